@@ -1,0 +1,73 @@
+//! Error type shared by the whole library.
+//!
+//! Every fallible constructor or analysis returns [`Result`]. Messages name the offending field
+//! and value so that a command-line user can fix the model file without reading code.
+
+use thiserror::Error;
+
+/// Everything that can go wrong when building or analysing a rotor.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A model parameter is outside its physical range.
+    #[error("invalid value for `{field}`: {value} ({reason})")]
+    InvalidParameter {
+        /// Dotted path of the parameter, e.g. `shaft.length_m` or `disk[0].position`.
+        field: String,
+        /// The rejected value, printed as given.
+        value: String,
+        /// Why it was rejected, including the admissible range.
+        reason: String,
+    },
+    /// The model file could not be parsed (syntax error, unknown key, wrong type).
+    #[error("cannot read model file: {0}")]
+    ModelFile(String),
+    /// An input/output failure, with the path involved.
+    #[error("{path}: {message}")]
+    Io {
+        /// File that could not be read or written.
+        path: String,
+        /// The operating-system message.
+        message: String,
+    },
+    /// The model is well formed but the requested analysis cannot be carried out on it.
+    #[error("cannot analyse this model: {0}")]
+    Unsolvable(String),
+    /// A numerical routine did not converge or met a singular matrix.
+    #[error("numerical failure in {routine}: {message}")]
+    Numerical {
+        /// Name of the routine that failed.
+        routine: &'static str,
+        /// What happened.
+        message: String,
+    },
+    /// A plot could not be drawn.
+    #[error("plotting failed: {0}")]
+    Plot(String),
+}
+
+impl Error {
+    /// Shorthand for [`Error::InvalidParameter`].
+    pub fn invalid(
+        field: impl Into<String>,
+        value: impl ToString,
+        reason: impl Into<String>,
+    ) -> Self {
+        Error::InvalidParameter {
+            field: field.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    /// Shorthand for [`Error::Numerical`].
+    pub fn numerical(routine: &'static str, message: impl Into<String>) -> Self {
+        Error::Numerical {
+            routine,
+            message: message.into(),
+        }
+    }
+}
+
+/// Result alias used throughout the crate.
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,6 @@
+//! Linear-algebra building blocks that faer does not provide directly: balancing of a
+//! non-symmetric matrix, banded factorisations, and Krylov eigen-solvers built on them.
+
+pub mod balance;
+pub mod banded;
+pub mod krylov;

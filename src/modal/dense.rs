@@ -1,0 +1,87 @@
+//! Dense reference eigen-solvers (faer), used as the test oracle and as the fallback of the
+//! banded Krylov solvers.
+//!
+//! * Undamped, non-rotating: Cholesky $M = LL^T$, symmetric eigen-solve of $L^{-1}KL^{-T}$.
+//! * Damped, gyroscopic: state matrix $A = [0, I; -M^{-1}K, -M^{-1}D]$, balanced
+//!   ([`crate::linalg::balance`]) before the dense non-symmetric eigen-solve; without balancing
+//!   the real parts are several per cent wrong (shared/DEPENDENCIES.md §2).
+
+use faer::linalg::solvers::Solve;
+use faer::{Mat, Side, c64};
+
+use crate::error::{Error, Result};
+use crate::linalg::balance::balance_in_place;
+use crate::linalg::krylov::{ComplexPairs, SymmetricPairs};
+
+/// All eigenpairs of $K\phi = \lambda M\phi$, ascending, $M$-orthonormal vectors.
+pub fn symmetric_generalized(k: &Mat<f64>, m: &Mat<f64>) -> Result<SymmetricPairs> {
+    let n = k.nrows();
+    let llt = m
+        .llt(Side::Lower)
+        .map_err(|_| Error::numerical("dense undamped", "mass matrix is not positive definite"))?;
+    let l = llt.L().to_owned();
+    // X = L^{-1} K L^{-T}: solve L Y = K, then L X^T = Y^T.
+    let mut y = k.clone();
+    faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+        l.as_ref(),
+        y.as_mut(),
+        faer::Par::Seq,
+    );
+    let mut x = y.transpose().to_owned();
+    faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+        l.as_ref(),
+        x.as_mut(),
+        faer::Par::Seq,
+    );
+    let sym = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (x[(i, j)] + x[(j, i)]));
+    let eig = sym
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| Error::numerical("dense undamped", format!("{e:?}")))?;
+    let mut u = eig.U().to_owned();
+    faer::linalg::triangular_solve::solve_upper_triangular_in_place(
+        l.transpose(),
+        u.as_mut(),
+        faer::Par::Seq,
+    );
+    let s = eig.S().column_vector();
+    Ok(SymmetricPairs {
+        values: (0..n).map(|i| s[i]).collect(),
+        vectors: (0..n)
+            .map(|j| (0..n).map(|i| u[(i, j)]).collect())
+            .collect(),
+    })
+}
+
+/// All eigenpairs of $\lambda^2 M + \lambda D + K$ from the balanced state matrix.
+pub fn state_space(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result<ComplexPairs> {
+    let n = m.nrows();
+    let llt = m
+        .llt(Side::Lower)
+        .map_err(|_| Error::numerical("dense damped", "mass matrix is not positive definite"))?;
+    let minv_k = llt.solve(k);
+    let minv_d = llt.solve(d);
+    let mut a = Mat::<f64>::zeros(2 * n, 2 * n);
+    for i in 0..n {
+        a[(i, n + i)] = 1.0;
+        for j in 0..n {
+            a[(n + i, j)] = -minv_k[(i, j)];
+            a[(n + i, n + j)] = -minv_d[(i, j)];
+        }
+    }
+    let scale = balance_in_place(&mut a);
+    let eig = a
+        .eigen()
+        .map_err(|e| Error::numerical("dense damped", format!("{e:?}")))?;
+    let s = eig.S().column_vector();
+    let u = eig.U();
+    Ok(ComplexPairs {
+        values: (0..2 * n).map(|i| s[i]).collect(),
+        vectors: (0..2 * n)
+            .map(|j| {
+                (0..n)
+                    .map(|i| u[(i, j)] * c64::new(scale[i], 0.0))
+                    .collect()
+            })
+            .collect(),
+    })
+}

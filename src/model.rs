@@ -1,0 +1,565 @@
+//! The model file (TOML or JSON): a serde description of the rotor, validated and converted to
+//! a [`RotorDefinition`]. This is the only place where user units are converted: positions are
+//! fractions of the shaft length from the left end, speeds in the file are rpm; everything
+//! else is SI.
+
+use std::path::Path;
+
+use nalgebra::Matrix2;
+use serde::{Deserialize, Serialize};
+
+use crate::element::bearing::{Bearing, BearingCoefficients};
+use crate::element::disk::Disk;
+use crate::error::{Error, Result};
+use crate::material::{Constituent, IsotropicProperties, REFERENCE_TEMPERATURE_K, TemperatureLaw};
+use crate::rotor::{EndCondition, Rotor, RotorDefinition};
+use crate::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial, ShearCoefficient};
+
+/// The embedded default model: the paper's §4.4 rotor with k = 5 (§4.5) and ΔT = 0.
+pub const DEFAULT_MODEL_TOML: &str = include_str!("../examples/models/paper_rotor.toml");
+
+/// Top level of a model file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFile {
+    /// Shaft geometry and mesh.
+    pub shaft: ShaftSpec,
+    /// Shaft material.
+    pub material: MaterialSpec,
+    /// Rigid disks.
+    #[serde(default, rename = "disk")]
+    pub disks: Vec<DiskSpec>,
+    /// Linear bearings.
+    #[serde(default, rename = "bearing")]
+    pub bearings: Vec<BearingSpec>,
+    /// End conditions (default: both free).
+    #[serde(default)]
+    pub ends: EndsSpec,
+}
+
+/// `[shaft]`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShaftSpec {
+    /// Length [m].
+    pub length_m: f64,
+    /// Outer diameter [m].
+    pub diameter_m: f64,
+    /// Number of elements (the mesh adds a node at every disk and bearing).
+    pub elements: i64,
+    /// `"cowper"` (default), `"hutchinson"` or a number.
+    #[serde(default)]
+    pub shear_coefficient: Option<ShearSpec>,
+}
+
+/// Shear coefficient in the file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ShearSpec {
+    /// A fixed value.
+    Value(f64),
+    /// `"cowper"` or `"hutchinson"`.
+    Named(String),
+}
+
+/// Kind of shaft material.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MaterialKind {
+    /// One isotropic material.
+    Homogeneous,
+    /// Metal/ceramic graded through the radius.
+    Graded,
+}
+
+/// A constituent: a built-in name (`"SUS304"`, `"ZrO2"`) or a full table of coefficients.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ConstituentSpec {
+    /// Built-in constituent.
+    Named(String),
+    /// User-defined constituent (`name`, `youngs_modulus_pa`, `poisson_ratio`, `density_kg_m3`,
+    /// each a table `{ c0 = .., c_minus1 = .., c1 = .., c2 = .., c3 = .. }`).
+    Custom(Constituent),
+}
+
+/// `[material]`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    /// `"homogeneous"` or `"graded"`.
+    pub kind: MaterialKind,
+    /// Homogeneous: Young's modulus [Pa].
+    pub youngs_modulus_pa: Option<f64>,
+    /// Homogeneous: Poisson's ratio [-].
+    pub poisson_ratio: Option<f64>,
+    /// Homogeneous: density [kg/m³].
+    pub density_kg_m3: Option<f64>,
+    /// Graded: metal constituent.
+    pub metal: Option<ConstituentSpec>,
+    /// Graded: ceramic constituent.
+    pub ceramic: Option<ConstituentSpec>,
+    /// Graded: override of the metal density [kg/m³].
+    pub metal_density_kg_m3: Option<f64>,
+    /// Graded: override of the ceramic density [kg/m³] (the paper: 5700; other work: 3000).
+    pub ceramic_density_kg_m3: Option<f64>,
+    /// Graded: `"power"` (default), `"exponential"`, `"sigmoid"`.
+    pub law: Option<GradationLaw>,
+    /// Graded: gradient index k ≥ 0 (power and sigmoid laws).
+    pub gradient_index: Option<f64>,
+    /// Graded: `"core"` (default) or `"surface"`.
+    pub ceramic_at: Option<CeramicAt>,
+    /// Graded: uniform temperature rise above 300 K [K].
+    pub temperature_rise_k: Option<f64>,
+}
+
+/// `[[disk]]`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiskSpec {
+    /// Position as a fraction of the shaft length.
+    pub position: f64,
+    /// Mass [kg].
+    pub mass_kg: f64,
+    /// Polar moment of inertia [kg m²].
+    #[serde(default)]
+    pub polar_inertia_kg_m2: f64,
+    /// Diametral moment of inertia [kg m²].
+    #[serde(default)]
+    pub diametral_inertia_kg_m2: f64,
+}
+
+/// A bearing coefficient: one number, or one number per entry of `speeds_rpm`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Coefficient {
+    /// Speed-independent value.
+    Value(f64),
+    /// Values at the speeds of `speeds_rpm`.
+    Table(Vec<f64>),
+}
+
+impl Default for Coefficient {
+    fn default() -> Self {
+        Coefficient::Value(0.0)
+    }
+}
+
+/// `[[bearing]]`; omitted coefficients are 0.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BearingSpec {
+    /// Position as a fraction of the shaft length.
+    pub position: f64,
+    /// Speeds [rpm] of a coefficient table (strictly increasing); coefficients given as arrays
+    /// are interpolated linearly in between. Outside the table is an error.
+    #[serde(default)]
+    pub speeds_rpm: Option<Vec<f64>>,
+    /// $k_{vv}$ [N/m].
+    #[serde(default)]
+    pub kvv_n_m: Coefficient,
+    /// $k_{vw}$ [N/m].
+    #[serde(default)]
+    pub kvw_n_m: Coefficient,
+    /// $k_{wv}$ [N/m].
+    #[serde(default)]
+    pub kwv_n_m: Coefficient,
+    /// $k_{ww}$ [N/m].
+    #[serde(default)]
+    pub kww_n_m: Coefficient,
+    /// $c_{vv}$ [N s/m].
+    #[serde(default)]
+    pub cvv_ns_m: Coefficient,
+    /// $c_{vw}$ [N s/m].
+    #[serde(default)]
+    pub cvw_ns_m: Coefficient,
+    /// $c_{wv}$ [N s/m].
+    #[serde(default)]
+    pub cwv_ns_m: Coefficient,
+    /// $c_{ww}$ [N s/m].
+    #[serde(default)]
+    pub cww_ns_m: Coefficient,
+}
+
+/// `[ends]`.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EndsSpec {
+    /// Left end (x = 0).
+    #[serde(default)]
+    pub left: EndCondition,
+    /// Right end (x = L).
+    #[serde(default)]
+    pub right: EndCondition,
+}
+
+impl ModelFile {
+    /// Parse TOML text.
+    pub fn from_toml(text: &str) -> Result<Self> {
+        toml::from_str(text).map_err(|e| Error::ModelFile(e.to_string()))
+    }
+
+    /// Parse JSON text.
+    pub fn from_json(text: &str) -> Result<Self> {
+        serde_json::from_str(text).map_err(|e| Error::ModelFile(e.to_string()))
+    }
+
+    /// Read a `.toml` or `.json` file (decided by the extension; anything else is read as TOML).
+    pub fn from_path(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let parsed = match path.extension().and_then(|e| e.to_str()) {
+            Some(ext) if ext.eq_ignore_ascii_case("json") => Self::from_json(&text),
+            _ => Self::from_toml(&text),
+        };
+        parsed.map_err(|e| match e {
+            Error::ModelFile(m) => Error::ModelFile(format!("{}: {m}", path.display())),
+            other => other,
+        })
+    }
+
+    /// The embedded default model.
+    pub fn default_model() -> Self {
+        Self::from_toml(DEFAULT_MODEL_TOML).expect("the embedded default model is valid")
+    }
+
+    /// Validate and convert to a rotor definition (SI, positions in metres).
+    pub fn definition(&self) -> Result<RotorDefinition> {
+        let s = &self.shaft;
+        positive("shaft.length_m", s.length_m)?;
+        positive("shaft.diameter_m", s.diameter_m)?;
+        if s.elements < 1 {
+            return Err(Error::invalid(
+                "shaft.elements",
+                s.elements,
+                "at least 1 element is needed",
+            ));
+        }
+        let shear = match &s.shear_coefficient {
+            None => ShearCoefficient::Cowper,
+            Some(ShearSpec::Value(v)) => {
+                positive("shaft.shear_coefficient", *v)?;
+                ShearCoefficient::Value(*v)
+            }
+            Some(ShearSpec::Named(n)) => match n.to_ascii_lowercase().as_str() {
+                "cowper" => ShearCoefficient::Cowper,
+                "hutchinson" => ShearCoefficient::Hutchinson,
+                _ => {
+                    return Err(Error::invalid(
+                        "shaft.shear_coefficient",
+                        n,
+                        "expected \"cowper\", \"hutchinson\" or a number",
+                    ));
+                }
+            },
+        };
+        let material = self.material.build()?;
+        let length = s.length_m;
+        let disks = self
+            .disks
+            .iter()
+            .enumerate()
+            .map(|(i, d)| {
+                fraction(&format!("disk[{i}].position"), d.position)?;
+                for (name, v) in [
+                    ("mass_kg", d.mass_kg),
+                    ("polar_inertia_kg_m2", d.polar_inertia_kg_m2),
+                    ("diametral_inertia_kg_m2", d.diametral_inertia_kg_m2),
+                ] {
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(Error::invalid(
+                            format!("disk[{i}].{name}"),
+                            v,
+                            "must be finite and >= 0",
+                        ));
+                    }
+                }
+                Ok((
+                    d.position * length,
+                    Disk {
+                        mass_kg: d.mass_kg,
+                        polar_inertia_kg_m2: d.polar_inertia_kg_m2,
+                        diametral_inertia_kg_m2: d.diametral_inertia_kg_m2,
+                    },
+                ))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let bearings = self
+            .bearings
+            .iter()
+            .enumerate()
+            .map(|(i, b)| Ok((b.position * length, b.build(i)?)))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(RotorDefinition {
+            length_m: length,
+            diameter_m: s.diameter_m,
+            elements: s.elements as usize,
+            material,
+            shear,
+            disks,
+            bearings,
+            ends: [self.ends.left, self.ends.right],
+        })
+    }
+
+    /// Validate, mesh and assemble.
+    pub fn build(&self) -> Result<Rotor> {
+        Rotor::new(self.definition()?)
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(field, v, "must be positive and finite"))
+    }
+}
+
+fn fraction(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && (0.0..=1.0).contains(&v) {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            v,
+            "positions are fractions of the shaft length, in [0, 1]",
+        ))
+    }
+}
+
+impl MaterialSpec {
+    fn build(&self) -> Result<ShaftMaterial> {
+        match self.kind {
+            MaterialKind::Homogeneous => {
+                for (name, set) in [
+                    ("metal", self.metal.is_some()),
+                    ("ceramic", self.ceramic.is_some()),
+                    ("metal_density_kg_m3", self.metal_density_kg_m3.is_some()),
+                    (
+                        "ceramic_density_kg_m3",
+                        self.ceramic_density_kg_m3.is_some(),
+                    ),
+                    ("law", self.law.is_some()),
+                    ("gradient_index", self.gradient_index.is_some()),
+                    ("ceramic_at", self.ceramic_at.is_some()),
+                    ("temperature_rise_k", self.temperature_rise_k.is_some()),
+                ] {
+                    if set {
+                        return Err(Error::invalid(
+                            format!("material.{name}"),
+                            "given",
+                            "does not apply to kind = \"homogeneous\"",
+                        ));
+                    }
+                }
+                let need = |name: &str, v: Option<f64>| {
+                    v.ok_or_else(|| {
+                        Error::invalid(
+                            format!("material.{name}"),
+                            "missing",
+                            "required for kind = \"homogeneous\"",
+                        )
+                    })
+                };
+                let p = IsotropicProperties {
+                    youngs_modulus_pa: need("youngs_modulus_pa", self.youngs_modulus_pa)?,
+                    poisson_ratio: need("poisson_ratio", self.poisson_ratio)?,
+                    density_kg_m3: need("density_kg_m3", self.density_kg_m3)?,
+                };
+                p.validate("material")?;
+                Ok(ShaftMaterial::Homogeneous(p))
+            }
+            MaterialKind::Graded => {
+                for (name, set) in [
+                    ("youngs_modulus_pa", self.youngs_modulus_pa.is_some()),
+                    ("poisson_ratio", self.poisson_ratio.is_some()),
+                    ("density_kg_m3", self.density_kg_m3.is_some()),
+                ] {
+                    if set {
+                        return Err(Error::invalid(
+                            format!("material.{name}"),
+                            "given",
+                            "does not apply to kind = \"graded\" (use metal/ceramic)",
+                        ));
+                    }
+                }
+                let mut metal = constituent("material.metal", self.metal.as_ref(), "SUS304")?;
+                let mut ceramic = constituent("material.ceramic", self.ceramic.as_ref(), "ZrO2")?;
+                if let Some(rho) = self.metal_density_kg_m3 {
+                    positive("material.metal_density_kg_m3", rho)?;
+                    metal.density_kg_m3 = TemperatureLaw::constant(rho);
+                }
+                if let Some(rho) = self.ceramic_density_kg_m3 {
+                    positive("material.ceramic_density_kg_m3", rho)?;
+                    ceramic.density_kg_m3 = TemperatureLaw::constant(rho);
+                }
+                let law = self.law.unwrap_or(GradationLaw::Power);
+                let gradient_index = match (law, self.gradient_index) {
+                    (GradationLaw::Exponential, Some(k)) => {
+                        return Err(Error::invalid(
+                            "material.gradient_index",
+                            k,
+                            "the exponential law has no index; remove it",
+                        ));
+                    }
+                    (GradationLaw::Exponential, None) => 0.0,
+                    (_, Some(k)) => k,
+                    (_, None) => {
+                        return Err(Error::invalid(
+                            "material.gradient_index",
+                            "missing",
+                            "required for the power and sigmoid laws",
+                        ));
+                    }
+                };
+                if !(gradient_index.is_finite() && gradient_index >= 0.0) {
+                    return Err(Error::invalid(
+                        "material.gradient_index",
+                        gradient_index,
+                        "must be finite and >= 0",
+                    ));
+                }
+                let rise = self.temperature_rise_k.unwrap_or(0.0);
+                let temperature_k = REFERENCE_TEMPERATURE_K + rise;
+                if !(rise.is_finite() && temperature_k > 0.0) {
+                    return Err(Error::invalid(
+                        "material.temperature_rise_k",
+                        rise,
+                        "300 K + rise must be a positive absolute temperature",
+                    ));
+                }
+                let g = GradedMaterial {
+                    metal,
+                    ceramic,
+                    law,
+                    gradient_index,
+                    ceramic_at: self.ceramic_at.unwrap_or(CeramicAt::Core),
+                    temperature_k,
+                };
+                g.validate()?;
+                Ok(ShaftMaterial::Graded(Box::new(g)))
+            }
+        }
+    }
+}
+
+fn constituent(field: &str, spec: Option<&ConstituentSpec>, default: &str) -> Result<Constituent> {
+    match spec {
+        None => Ok(Constituent::builtin(default).expect("built-in default exists")),
+        Some(ConstituentSpec::Named(n)) => Constituent::builtin(n).ok_or_else(|| {
+            Error::invalid(
+                field,
+                n,
+                "unknown constituent; built-ins are \"SUS304\" and \"ZrO2\", or give a table",
+            )
+        }),
+        Some(ConstituentSpec::Custom(c)) => Ok(c.clone()),
+    }
+}
+
+impl BearingSpec {
+    fn build(&self, i: usize) -> Result<Bearing> {
+        fraction(&format!("bearing[{i}].position"), self.position)?;
+        let names = [
+            "kvv_n_m", "kvw_n_m", "kwv_n_m", "kww_n_m", "cvv_ns_m", "cvw_ns_m", "cwv_ns_m",
+            "cww_ns_m",
+        ];
+        let coefs = [
+            &self.kvv_n_m,
+            &self.kvw_n_m,
+            &self.kwv_n_m,
+            &self.kww_n_m,
+            &self.cvv_ns_m,
+            &self.cvw_ns_m,
+            &self.cwv_ns_m,
+            &self.cww_ns_m,
+        ];
+        let rows = match &self.speeds_rpm {
+            None => 1,
+            Some(s) => {
+                if s.is_empty() {
+                    return Err(Error::invalid(
+                        format!("bearing[{i}].speeds_rpm"),
+                        "[]",
+                        "give at least one speed",
+                    ));
+                }
+                for w in s.windows(2) {
+                    if !(w[1] > w[0]) {
+                        return Err(Error::invalid(
+                            format!("bearing[{i}].speeds_rpm"),
+                            format!("{s:?}"),
+                            "must be strictly increasing",
+                        ));
+                    }
+                }
+                if s.iter().any(|v| !v.is_finite() || *v < 0.0) {
+                    return Err(Error::invalid(
+                        format!("bearing[{i}].speeds_rpm"),
+                        format!("{s:?}"),
+                        "speeds must be finite and >= 0",
+                    ));
+                }
+                s.len()
+            }
+        };
+        let mut table = vec![[0.0f64; 8]; rows];
+        for (c, (name, coef)) in names.iter().zip(coefs).enumerate() {
+            match coef {
+                Coefficient::Value(v) => {
+                    if !v.is_finite() {
+                        return Err(Error::invalid(
+                            format!("bearing[{i}].{name}"),
+                            v,
+                            "must be finite",
+                        ));
+                    }
+                    table.iter_mut().for_each(|row| row[c] = *v);
+                }
+                Coefficient::Table(vals) => {
+                    if self.speeds_rpm.is_none() {
+                        return Err(Error::invalid(
+                            format!("bearing[{i}].{name}"),
+                            format!("{vals:?}"),
+                            "an array needs `speeds_rpm` of the same length",
+                        ));
+                    }
+                    if vals.len() != rows {
+                        return Err(Error::invalid(
+                            format!("bearing[{i}].{name}"),
+                            format!("{} values", vals.len()),
+                            format!("needs {rows} values, one per entry of speeds_rpm"),
+                        ));
+                    }
+                    if let Some(bad) = vals.iter().find(|v| !v.is_finite()) {
+                        return Err(Error::invalid(
+                            format!("bearing[{i}].{name}"),
+                            bad,
+                            "must be finite",
+                        ));
+                    }
+                    table.iter_mut().zip(vals).for_each(|(row, v)| row[c] = *v);
+                }
+            }
+        }
+        let coefficients: Vec<BearingCoefficients> = table
+            .iter()
+            .map(|r| BearingCoefficients {
+                stiffness_n_m: Matrix2::new(r[0], r[1], r[2], r[3]),
+                damping_ns_m: Matrix2::new(r[4], r[5], r[6], r[7]),
+            })
+            .collect();
+        let speeds_rad_s = self
+            .speeds_rpm
+            .as_ref()
+            .map(|s| s.iter().map(|v| v * std::f64::consts::PI / 30.0).collect())
+            .unwrap_or_default();
+        Ok(Bearing {
+            speeds_rad_s,
+            coefficients,
+        })
+    }
+}

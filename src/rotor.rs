@@ -1,0 +1,326 @@
+//! The assembled rotor: mesh, shaft elements, disks, bearings, end conditions and the global
+//! matrices $M$, $G$, $K$, $C$ on the free degrees of freedom.
+//!
+//! Global index of node $i$, local DOF $a$ is $4i + a$; element $e$ joins nodes $e$ and $e+1$.
+//! Constrained DOFs are removed (not penalised). Matrices are stored dense but are banded with
+//! half-bandwidth 7, which the fast solvers exploit.
+
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+
+use crate::element::DOF_PER_NODE;
+use crate::element::bearing::{Bearing, BearingCoefficients};
+use crate::element::disk::Disk;
+use crate::element::shaft::ShaftElement;
+use crate::error::{Error, Result};
+use crate::mesh;
+use crate::section::{SectionProperties, ShaftMaterial, ShearCoefficient};
+
+/// Support condition at a shaft end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum EndCondition {
+    /// $v = w = 0$, rotations free.
+    SimplySupported,
+    /// All four DOFs zero.
+    Clamped,
+    /// Nothing removed (supports, if any, come from bearings).
+    #[default]
+    Free,
+}
+
+/// Everything needed to build a rotor, in SI units with positions in metres.
+#[derive(Debug, Clone)]
+pub struct RotorDefinition {
+    /// Shaft length [m].
+    pub length_m: f64,
+    /// Shaft outer diameter [m].
+    pub diameter_m: f64,
+    /// Requested number of shaft elements (the mesh may add nodes at stations, see [`mesh`]).
+    pub elements: usize,
+    /// Shaft material.
+    pub material: ShaftMaterial,
+    /// Shear coefficient rule.
+    pub shear: ShearCoefficient,
+    /// Disks with their axial position [m].
+    pub disks: Vec<(f64, Disk)>,
+    /// Bearings with their axial position [m].
+    pub bearings: Vec<(f64, Bearing)>,
+    /// Left and right end conditions.
+    pub ends: [EndCondition; 2],
+}
+
+/// Global matrices at one speed, on the free DOFs.
+#[derive(Debug, Clone)]
+pub struct SystemMatrices {
+    /// Mass $M$ (symmetric positive definite).
+    pub mass: Mat<f64>,
+    /// Stiffness $K$ (symmetric unless the bearings are cross-coupled asymmetrically).
+    pub stiffness: Mat<f64>,
+    /// Damping $C$.
+    pub damping: Mat<f64>,
+    /// Gyroscopic $G$ (skew-symmetric); the term in the equation of motion is $\Omega G \dot q$.
+    pub gyroscopic: Mat<f64>,
+    /// Spin speed these matrices belong to [rad/s].
+    pub speed_rad_s: f64,
+}
+
+/// An assembled rotor-bearing model.
+#[derive(Debug, Clone)]
+pub struct Rotor {
+    /// The definition the rotor was built from.
+    pub definition: RotorDefinition,
+    /// Node positions [m].
+    pub nodes_m: Vec<f64>,
+    /// Effective section (uniform along the shaft).
+    pub section: SectionProperties,
+    /// Node index of each disk (same order as the definition).
+    pub disk_nodes: Vec<usize>,
+    /// Node index of each bearing (same order as the definition).
+    pub bearing_nodes: Vec<usize>,
+    /// Global DOF index of each free (unconstrained) DOF.
+    pub free_dofs: Vec<usize>,
+    reduced_index: Vec<Option<usize>>,
+    mass: Mat<f64>,
+    gyroscopic: Mat<f64>,
+    shaft_stiffness: Mat<f64>,
+}
+
+impl Rotor {
+    /// Validate the definition, mesh the shaft and assemble the speed-independent matrices.
+    pub fn new(definition: RotorDefinition) -> Result<Self> {
+        let d = &definition;
+        if !(d.diameter_m.is_finite() && d.diameter_m > 0.0) {
+            return Err(Error::invalid(
+                "shaft.diameter_m",
+                d.diameter_m,
+                "must be positive and finite",
+            ));
+        }
+        let section = SectionProperties::new(&d.material, 0.5 * d.diameter_m, d.shear)?;
+        for (i, (x, disk)) in d.disks.iter().enumerate() {
+            check_station(&format!("disk[{i}].position"), *x, d.length_m)?;
+            for (name, v) in [
+                ("mass_kg", disk.mass_kg),
+                ("polar_inertia_kg_m2", disk.polar_inertia_kg_m2),
+                ("diametral_inertia_kg_m2", disk.diametral_inertia_kg_m2),
+            ] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(Error::invalid(
+                        format!("disk[{i}].{name}"),
+                        v,
+                        "must be finite and >= 0",
+                    ));
+                }
+            }
+        }
+        for (i, (x, b)) in d.bearings.iter().enumerate() {
+            check_station(&format!("bearing[{i}].position"), *x, d.length_m)?;
+            for c in &b.coefficients {
+                if c.stiffness_n_m
+                    .iter()
+                    .chain(c.damping_ns_m.iter())
+                    .any(|v| !v.is_finite())
+                {
+                    return Err(Error::invalid(
+                        format!("bearing[{i}]"),
+                        "non-finite",
+                        "coefficients must be finite",
+                    ));
+                }
+            }
+        }
+        let stations: Vec<f64> = d
+            .disks
+            .iter()
+            .map(|p| p.0)
+            .chain(d.bearings.iter().map(|p| p.0))
+            .collect();
+        let nodes_m = mesh::node_positions(d.length_m, d.elements, &stations)?;
+        let n_nodes = nodes_m.len();
+        let n_all = n_nodes * DOF_PER_NODE;
+
+        let disk_nodes: Vec<usize> = d
+            .disks
+            .iter()
+            .map(|(x, _)| mesh::nearest_node(&nodes_m, *x))
+            .collect();
+        let bearing_nodes: Vec<usize> = d
+            .bearings
+            .iter()
+            .map(|(x, _)| mesh::nearest_node(&nodes_m, *x))
+            .collect();
+
+        // constraints
+        let mut fixed = vec![false; n_all];
+        for (end, node) in [(d.ends[0], 0), (d.ends[1], n_nodes - 1)] {
+            let dofs: &[usize] = match end {
+                EndCondition::Free => &[],
+                EndCondition::SimplySupported => &[0, 1],
+                EndCondition::Clamped => &[0, 1, 2, 3],
+            };
+            for &a in dofs {
+                fixed[node * DOF_PER_NODE + a] = true;
+            }
+        }
+        let free_dofs: Vec<usize> = (0..n_all).filter(|&i| !fixed[i]).collect();
+        let mut reduced_index = vec![None; n_all];
+        for (r, &g) in free_dofs.iter().enumerate() {
+            reduced_index[g] = Some(r);
+        }
+        let n = free_dofs.len();
+        let mut mass = Mat::<f64>::zeros(n, n);
+        let mut gyroscopic = Mat::<f64>::zeros(n, n);
+        let mut shaft_stiffness = Mat::<f64>::zeros(n, n);
+        for e in 0..n_nodes - 1 {
+            let el = ShaftElement {
+                length_m: nodes_m[e + 1] - nodes_m[e],
+                section,
+            };
+            let (ke, me, ge) = (el.stiffness(), el.mass(), el.gyroscopic());
+            let base = e * DOF_PER_NODE;
+            for a in 0..8 {
+                let Some(ra) = reduced_index[base + a] else {
+                    continue;
+                };
+                for b in 0..8 {
+                    let Some(rb) = reduced_index[base + b] else {
+                        continue;
+                    };
+                    shaft_stiffness[(ra, rb)] += ke[(a, b)];
+                    mass[(ra, rb)] += me[(a, b)];
+                    gyroscopic[(ra, rb)] += ge[(a, b)];
+                }
+            }
+        }
+        for ((_, disk), &node) in d.disks.iter().zip(&disk_nodes) {
+            let (md, gd) = (disk.mass(), disk.gyroscopic());
+            let base = node * DOF_PER_NODE;
+            for a in 0..4 {
+                let Some(ra) = reduced_index[base + a] else {
+                    continue;
+                };
+                for b in 0..4 {
+                    let Some(rb) = reduced_index[base + b] else {
+                        continue;
+                    };
+                    mass[(ra, rb)] += md[(a, b)];
+                    gyroscopic[(ra, rb)] += gd[(a, b)];
+                }
+            }
+        }
+        Ok(Self {
+            nodes_m,
+            section,
+            disk_nodes,
+            bearing_nodes,
+            free_dofs,
+            reduced_index,
+            mass,
+            gyroscopic,
+            shaft_stiffness,
+            definition,
+        })
+    }
+
+    /// Number of free DOFs (size of the reduced matrices).
+    pub fn dof_count(&self) -> usize {
+        self.free_dofs.len()
+    }
+
+    /// Number of mesh nodes.
+    pub fn node_count(&self) -> usize {
+        self.nodes_m.len()
+    }
+
+    /// Reduced index of global DOF `4·node + local`, if it is free.
+    pub fn reduced(&self, node: usize, local: usize) -> Option<usize> {
+        self.reduced_index
+            .get(node * DOF_PER_NODE + local)
+            .copied()
+            .flatten()
+    }
+
+    /// True when some bearing coefficient depends on speed.
+    pub fn has_speed_dependent_bearings(&self) -> bool {
+        self.definition
+            .bearings
+            .iter()
+            .any(|(_, b)| b.is_speed_dependent())
+    }
+
+    /// Mass matrix (speed-independent).
+    pub fn mass(&self) -> &Mat<f64> {
+        &self.mass
+    }
+
+    /// Gyroscopic matrix (speed-independent; multiply by Ω).
+    pub fn gyroscopic(&self) -> &Mat<f64> {
+        &self.gyroscopic
+    }
+
+    /// All matrices at spin speed `speed_rad_s` (bearing coefficients evaluated there).
+    pub fn system(&self, speed_rad_s: f64) -> Result<SystemMatrices> {
+        if !speed_rad_s.is_finite() {
+            return Err(Error::invalid("speed", speed_rad_s, "must be finite"));
+        }
+        let n = self.dof_count();
+        let mut stiffness = self.shaft_stiffness.clone();
+        let mut damping = Mat::<f64>::zeros(n, n);
+        for ((_, bearing), &node) in self.definition.bearings.iter().zip(&self.bearing_nodes) {
+            let BearingCoefficients {
+                stiffness_n_m: kb,
+                damping_ns_m: cb,
+            } = bearing.at(speed_rad_s)?;
+            for a in 0..2 {
+                let Some(ra) = self.reduced(node, a) else {
+                    continue;
+                };
+                for b in 0..2 {
+                    let Some(rb) = self.reduced(node, b) else {
+                        continue;
+                    };
+                    stiffness[(ra, rb)] += kb[(a, b)];
+                    damping[(ra, rb)] += cb[(a, b)];
+                }
+            }
+        }
+        Ok(SystemMatrices {
+            mass: self.mass.clone(),
+            stiffness,
+            damping,
+            gyroscopic: self.gyroscopic.clone(),
+            speed_rad_s,
+        })
+    }
+
+    /// Expand a reduced vector to all DOFs (constrained DOFs are zero).
+    pub fn expand<T: Copy + Default>(&self, reduced: &[T]) -> Vec<T> {
+        let mut full = vec![T::default(); self.node_count() * DOF_PER_NODE];
+        for (r, &g) in self.free_dofs.iter().enumerate() {
+            full[g] = reduced[r];
+        }
+        full
+    }
+
+    /// True when nothing holds the shaft laterally (no bearing and no supported end).
+    pub fn is_unsupported(&self) -> bool {
+        self.definition.bearings.is_empty()
+            && self
+                .definition
+                .ends
+                .iter()
+                .all(|e| *e == EndCondition::Free)
+    }
+}
+
+fn check_station(field: &str, x_m: f64, length_m: f64) -> Result<()> {
+    if !(x_m.is_finite() && x_m >= 0.0 && x_m <= length_m) {
+        return Err(Error::invalid(
+            field,
+            x_m / length_m,
+            "position must be a fraction of the length in [0, 1]",
+        ));
+    }
+    Ok(())
+}
