@@ -1,1 +1,377 @@
-//! placeholder
+//! Campbell diagrams: modal analysis over a range of spin speeds, with modes tracked from speed to
+//! speed by the modal assurance criterion (MAC) of their complex shapes rather than by sort
+//! order, critical speeds where a tracked mode crosses an excitation order $r\Omega$, and the
+//! stability threshold where a log decrement first becomes negative.
+
+use faer::c64;
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::modal::{Mode, Solver, Whirl, analyse};
+use crate::rotor::Rotor;
+
+/// A mode counts as unstable when its log decrement is below `-LOG_DEC_TOLERANCE`; values within
+/// ±this are numerically zero (an undamped rotor is marginally stable, δ ≡ 0).
+pub const LOG_DEC_TOLERANCE: f64 = 1e-7;
+
+/// Options of a Campbell sweep.
+#[derive(Debug, Clone)]
+pub struct CampbellOptions {
+    /// Number of modes to track.
+    pub modes: usize,
+    /// Excitation orders $r$ for critical speeds ($\omega = r\Omega$); 1 is synchronous (1X).
+    pub orders: Vec<f64>,
+    /// Eigen-solver.
+    pub solver: Solver,
+}
+
+impl Default for CampbellOptions {
+    fn default() -> Self {
+        Self {
+            modes: 8,
+            orders: vec![1.0],
+            solver: Solver::Krylov,
+        }
+    }
+}
+
+/// One mode followed across the speed range.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrackedMode {
+    /// Damped natural frequency at each speed [rad/s].
+    pub frequency_rad_s: Vec<f64>,
+    /// Log decrement at each speed [-].
+    pub log_dec: Vec<f64>,
+    /// Whirl direction at each speed.
+    pub whirl: Vec<Whirl>,
+    /// Whirl index at each speed.
+    pub whirl_index: Vec<f64>,
+    /// MAC between this mode's shape at a speed and at the previous speed (1 at the first speed).
+    pub tracking_mac: Vec<f64>,
+    #[serde(skip)]
+    last_shape: Vec<c64>,
+}
+
+/// A crossing of a tracked mode with an excitation line $\omega = r\Omega$.
+#[derive(Debug, Clone, Serialize)]
+pub struct Crossing {
+    /// Spin speed of the crossing [rad/s].
+    pub speed_rad_s: f64,
+    /// Index of the tracked mode.
+    pub mode: usize,
+    /// Excitation order $r$.
+    pub order: f64,
+    /// Whirl of the mode at the crossing.
+    pub whirl: Whirl,
+}
+
+/// Result of a sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct Campbell {
+    /// Speeds of the sweep [rad/s].
+    pub speeds_rad_s: Vec<f64>,
+    /// Tracked modes.
+    pub modes: Vec<TrackedMode>,
+    /// All crossings with the requested orders, sorted by speed.
+    pub crossings: Vec<Crossing>,
+    /// Lowest speed at which a log decrement crosses below zero [rad/s]; `None` if stable over
+    /// the whole range. Equal to the first speed when the rotor is already unstable there.
+    pub stability_threshold_rad_s: Option<f64>,
+    /// True when the first speed of the sweep is already unstable.
+    pub unstable_at_start: bool,
+    /// Things the user should know.
+    pub warnings: Vec<String>,
+}
+
+impl Campbell {
+    /// Critical speeds [rad/s]: crossings of 1X with modes that are not backward whirl.
+    pub fn critical_speeds_rad_s(&self) -> Vec<f64> {
+        self.crossings
+            .iter()
+            .filter(|c| (c.order - 1.0).abs() < 1e-12 && c.whirl != Whirl::Backward)
+            .map(|c| c.speed_rad_s)
+            .collect()
+    }
+}
+
+/// Complex MAC $|a^H b|^2 / (a^H a\, b^H b)$.
+pub fn mac(a: &[c64], b: &[c64]) -> f64 {
+    let mut ab = c64::new(0.0, 0.0);
+    let (mut aa, mut bb) = (0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        ab += x.conj() * y;
+        aa += x.norm_sqr();
+        bb += y.norm_sqr();
+    }
+    if aa == 0.0 || bb == 0.0 {
+        0.0
+    } else {
+        ab.norm_sqr() / (aa * bb)
+    }
+}
+
+/// Run a Campbell sweep over `speeds_rad_s` (strictly increasing, at least two).
+pub fn campbell(
+    rotor: &Rotor,
+    speeds_rad_s: &[f64],
+    options: &CampbellOptions,
+) -> Result<Campbell> {
+    if speeds_rad_s.len() < 2 {
+        return Err(Error::invalid(
+            "speeds",
+            speeds_rad_s.len(),
+            "a Campbell diagram needs at least 2 speeds",
+        ));
+    }
+    if speeds_rad_s.iter().any(|s| !s.is_finite() || *s < 0.0)
+        || speeds_rad_s.windows(2).any(|w| w[1] <= w[0])
+    {
+        return Err(Error::invalid(
+            "speeds",
+            format!("{:?}", speeds_rad_s),
+            "speeds must be finite, >= 0 and strictly increasing",
+        ));
+    }
+    let count = options.modes;
+    let candidates = count + 4;
+    let mut warnings = Vec::new();
+    let mut modes: Vec<TrackedMode> = Vec::new();
+    let mut min_dec = Vec::with_capacity(speeds_rad_s.len());
+    for (step, &speed) in speeds_rad_s.iter().enumerate() {
+        let res = analyse(rotor, speed, candidates, options.solver)?;
+        for w in res.warnings {
+            if !warnings.contains(&w) {
+                warnings.push(w);
+            }
+        }
+        if step == 0 {
+            modes = res
+                .modes
+                .into_iter()
+                .take(count)
+                .map(|m| TrackedMode {
+                    frequency_rad_s: vec![m.frequency_rad_s],
+                    log_dec: vec![m.log_dec],
+                    whirl: vec![m.whirl],
+                    whirl_index: vec![m.whirl_index],
+                    tracking_mac: vec![1.0],
+                    last_shape: m.shape,
+                })
+                .collect();
+        } else {
+            let assignment = assign(&modes, &res.modes);
+            for (t, (j, score)) in modes.iter_mut().zip(assignment) {
+                let m = &res.modes[j];
+                t.frequency_rad_s.push(m.frequency_rad_s);
+                t.log_dec.push(m.log_dec);
+                t.whirl.push(m.whirl);
+                t.whirl_index.push(m.whirl_index);
+                t.tracking_mac.push(score);
+                t.last_shape = m.shape.clone();
+            }
+        }
+        min_dec.push(
+            modes
+                .iter()
+                .map(|t| *t.log_dec.last().expect("pushed"))
+                .fold(f64::INFINITY, f64::min),
+        );
+    }
+    let min_mac = modes
+        .iter()
+        .flat_map(|t| t.tracking_mac.iter())
+        .fold(1.0f64, |a, &b| a.min(b));
+    if min_mac < 0.5 {
+        warnings.push(format!("mode tracking is uncertain somewhere (lowest MAC between speeds {min_mac:.2}); refine the speed grid"));
+    }
+
+    let mut crossings = Vec::new();
+    for (mi, t) in modes.iter().enumerate() {
+        for &order in &options.orders {
+            for k in 1..speeds_rad_s.len() {
+                let g0 = t.frequency_rad_s[k - 1] - order * speeds_rad_s[k - 1];
+                let g1 = t.frequency_rad_s[k] - order * speeds_rad_s[k];
+                if g0 == 0.0 || g0.signum() != g1.signum() {
+                    let speed = refine_crossing(rotor, options, t, k, speeds_rad_s, order, g0, g1)?;
+                    let whirl =
+                        if (speed - speeds_rad_s[k - 1]).abs() < (speed - speeds_rad_s[k]).abs() {
+                            t.whirl[k - 1]
+                        } else {
+                            t.whirl[k]
+                        };
+                    crossings.push(Crossing {
+                        speed_rad_s: speed,
+                        mode: mi,
+                        order,
+                        whirl,
+                    });
+                }
+            }
+        }
+    }
+    crossings.sort_by(|a, b| a.speed_rad_s.total_cmp(&b.speed_rad_s));
+
+    let unstable = |d: f64| d < -LOG_DEC_TOLERANCE;
+    let unstable_at_start = unstable(min_dec[0]);
+    let stability_threshold_rad_s = if unstable_at_start {
+        Some(speeds_rad_s[0])
+    } else if let Some(k) = (1..min_dec.len()).find(|&k| unstable(min_dec[k])) {
+        Some(bisect_threshold(
+            rotor,
+            options,
+            speeds_rad_s[k - 1],
+            speeds_rad_s[k],
+        )?)
+    } else {
+        None
+    };
+    if stability_threshold_rad_s.is_none() && min_dec.iter().all(|d| d.abs() <= LOG_DEC_TOLERANCE) {
+        warnings
+            .push("every log decrement is zero: the rotor is undamped (marginally stable)".into());
+    }
+    Ok(Campbell {
+        speeds_rad_s: speeds_rad_s.to_vec(),
+        modes,
+        crossings,
+        stability_threshold_rad_s,
+        unstable_at_start,
+        warnings,
+    })
+}
+
+/// Greedy assignment of tracked modes to candidates by MAC, penalised by the relative frequency
+/// jump so that degenerate pairs (MAC ambiguous) go to the nearest frequency.
+fn assign(tracked: &[TrackedMode], candidates: &[Mode]) -> Vec<(usize, f64)> {
+    let mut scores = Vec::new();
+    for (i, t) in tracked.iter().enumerate() {
+        let w_prev = *t.frequency_rad_s.last().expect("non-empty");
+        for (j, c) in candidates.iter().enumerate() {
+            let m = mac(&t.last_shape, &c.shape);
+            let jump = ((c.frequency_rad_s - w_prev).abs() / w_prev.max(1e-30)).min(1.0);
+            scores.push((m - 0.5 * jump, i, j, m));
+        }
+    }
+    scores.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut out = vec![(usize::MAX, 0.0); tracked.len()];
+    let mut used = vec![false; candidates.len()];
+    for (_, i, j, m) in scores {
+        if out[i].0 == usize::MAX && !used[j] {
+            out[i] = (j, m);
+            used[j] = true;
+        }
+    }
+    // fewer candidates than tracked modes cannot happen (candidates = modes + 4) unless the model
+    // has fewer modes; then reuse the closest candidate
+    for (i, o) in out.iter_mut().enumerate() {
+        if o.0 == usize::MAX {
+            let w_prev = *tracked[i].frequency_rad_s.last().expect("non-empty");
+            let j = (0..candidates.len())
+                .min_by(|&a, &b| {
+                    (candidates[a].frequency_rad_s - w_prev)
+                        .abs()
+                        .total_cmp(&(candidates[b].frequency_rad_s - w_prev).abs())
+                })
+                .unwrap_or(0);
+            *o = (j, 0.0);
+        }
+    }
+    out
+}
+
+/// The candidate mode at `speed` that best continues tracked mode `t` (shape at bracket start).
+fn follow(
+    rotor: &Rotor,
+    options: &CampbellOptions,
+    shape: &[c64],
+    w_prev: f64,
+    speed: f64,
+) -> Result<Mode> {
+    let res = analyse(rotor, speed, options.modes + 4, options.solver)?;
+    res.modes
+        .into_iter()
+        .max_by(|a, b| {
+            let sa =
+                mac(shape, &a.shape) - 0.5 * ((a.frequency_rad_s - w_prev).abs() / w_prev).min(1.0);
+            let sb =
+                mac(shape, &b.shape) - 0.5 * ((b.frequency_rad_s - w_prev).abs() / w_prev).min(1.0);
+            sa.total_cmp(&sb)
+        })
+        .ok_or_else(|| Error::numerical("campbell", "no mode found while refining a crossing"))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn refine_crossing(
+    rotor: &Rotor,
+    options: &CampbellOptions,
+    t: &TrackedMode,
+    k: usize,
+    speeds: &[f64],
+    order: f64,
+    g0: f64,
+    g1: f64,
+) -> Result<f64> {
+    // Illinois (modified regula falsi) on g(Ω) = ω_tracked(Ω) − rΩ, re-solving the eigenproblem.
+    let (mut a, mut b) = (speeds[k - 1], speeds[k]);
+    let (mut ga, mut gb) = (g0, g1);
+    if ga == 0.0 {
+        return Ok(a);
+    }
+    // tracking reference: the mode re-solved at the bracket start (t.last_shape is the shape at
+    // the end of the sweep)
+    let w_ref = t.frequency_rad_s[k - 1];
+    let start = follow(rotor, options, &t.last_shape, w_ref, a)?;
+    let shape = start.shape;
+    let mut side = 0i8;
+    for _ in 0..60 {
+        let c = (a * gb - b * ga) / (gb - ga);
+        let m = follow(rotor, options, &shape, w_ref, c)?;
+        let gc = m.frequency_rad_s - order * c;
+        if gc.abs() <= 1e-12 * (order * c).abs().max(1.0) || (b - a).abs() <= 1e-12 * b.abs() {
+            return Ok(c);
+        }
+        if gc.signum() == gb.signum() {
+            b = c;
+            gb = gc;
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = c;
+            ga = gc;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    Ok((a * gb - b * ga) / (gb - ga))
+}
+
+fn bisect_threshold(
+    rotor: &Rotor,
+    options: &CampbellOptions,
+    mut stable: f64,
+    mut unstable: f64,
+) -> Result<f64> {
+    let min_dec = |speed: f64| -> Result<f64> {
+        let res = analyse(rotor, speed, options.modes, options.solver)?;
+        Ok(res
+            .modes
+            .iter()
+            .map(|m| m.log_dec)
+            .fold(f64::INFINITY, f64::min))
+    };
+    for _ in 0..60 {
+        let mid = 0.5 * (stable + unstable);
+        if min_dec(mid)? < 0.0 {
+            unstable = mid;
+        } else {
+            stable = mid;
+        }
+        if unstable - stable <= 1e-12 * unstable.abs().max(1.0) {
+            break;
+        }
+    }
+    Ok(0.5 * (stable + unstable))
+}

@@ -1,0 +1,196 @@
+//! Campbell sweeps against analytic results.
+//!
+//! 1. Stability threshold of a rigid rotor on damped bearings with speed-proportional
+//!    cross-coupled stiffness $k_{vw} = -k_{wv} = q_1\Omega$ (the classic destabilising seal/fluid
+//!    force). In $u = v + iw$ the cylindrical mode obeys $m s^2 + 2cs + 2(k - iq) = 0$, which is
+//!    neutrally stable at $q = c\,\omega_n$, $\omega_n = \sqrt{2k/m}$ (e.g. Childs,
+//!    *Turbomachinery Rotordynamics*, 1993, §3), so $\Omega_{th} = c\,\omega_n/q_1$.
+//! 2. Critical speeds of an offset rigid disk on a massless shaft: the quartic of
+//!    `modal_rotating_analytic.rs` with $\omega = \Omega$ (forward) and $\omega = -\Omega$ (backward).
+
+mod common;
+
+use common::*;
+use rotorcrack::campbell::{CampbellOptions, campbell};
+use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
+use rotorcrack::material::IsotropicProperties;
+use rotorcrack::modal::{Solver, Whirl};
+use rotorcrack::rotor::EndCondition::*;
+use rotorcrack::section::{ShaftMaterial, ShearCoefficient};
+
+fn rigid_rotor(bearings: Vec<(f64, Bearing)>) -> (rotorcrack::rotor::Rotor, f64) {
+    let (l, dia) = (0.5_f64, 0.05_f64);
+    let rho = 7800.0;
+    let mut def = beam(l, dia, 20, [Free, Free]);
+    def.material = ShaftMaterial::Homogeneous(IsotropicProperties {
+        youngs_modulus_pa: 2.1e15,
+        poisson_ratio: 0.3,
+        density_kg_m3: rho,
+    });
+    def.disks = vec![(0.5 * l, disk(8.0, 0.02, 0.012))];
+    def.bearings = bearings.into_iter().map(|(x, b)| (x * l, b)).collect();
+    let m_tot = 8.0 + rho * std::f64::consts::PI * dia * dia / 4.0 * l;
+    (build(def), m_tot)
+}
+
+fn speeds(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+#[test]
+fn threshold_with_speed_dependent_cross_coupling() {
+    let (k, c, q1) = (1.0e6, 300.0, 60.0); // q = q1·Ω [N/m per rad/s]
+    let table_top = 3000.0; // rad/s
+    let b = Bearing {
+        speeds_rad_s: vec![0.0, table_top],
+        coefficients: vec![
+            BearingCoefficients {
+                stiffness_n_m: nalgebra::Matrix2::new(k, 0.0, 0.0, k),
+                damping_ns_m: nalgebra::Matrix2::new(c, 0.0, 0.0, c),
+            },
+            BearingCoefficients {
+                stiffness_n_m: nalgebra::Matrix2::new(k, q1 * table_top, -q1 * table_top, k),
+                damping_ns_m: nalgebra::Matrix2::new(c, 0.0, 0.0, c),
+            },
+        ],
+    };
+    let (rotor, m_tot) = rigid_rotor(vec![(0.0, b.clone()), (1.0, b)]);
+    let omega_n = (2.0 * k / m_tot).sqrt();
+    let analytic = c * omega_n / q1;
+    for solver in [Solver::Krylov, Solver::Dense] {
+        let opts = CampbellOptions {
+            modes: 4,
+            orders: vec![1.0],
+            solver,
+        };
+        let res = campbell(&rotor, &speeds(0.0, table_top, 13), &opts).unwrap();
+        let th = res
+            .stability_threshold_rad_s
+            .expect("unstable inside the range");
+        assert!(!res.unstable_at_start);
+        assert!(
+            rel(th, analytic) < 1e-5,
+            "{solver:?}: threshold {th} vs analytic {analytic}"
+        );
+    }
+}
+
+#[test]
+fn constant_cross_coupling_is_stable_or_unstable_at_all_speeds() {
+    let (k, c) = (1.0e6, 300.0);
+    let (_, m_tot) = rigid_rotor(vec![]);
+    let q_crit = c * (2.0 * k / m_tot).sqrt();
+    for (q, unstable) in [(0.9 * q_crit, false), (1.1 * q_crit, true)] {
+        let (rotor, _) = rigid_rotor(vec![(0.0, bearing(k, c, q)), (1.0, bearing(k, c, q))]);
+        let res = campbell(
+            &rotor,
+            &speeds(0.0, 1000.0, 6),
+            &CampbellOptions {
+                modes: 4,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(res.unstable_at_start, unstable, "q/q_crit = {}", q / q_crit);
+        assert_eq!(res.stability_threshold_rad_s.is_some(), unstable);
+    }
+}
+
+#[test]
+fn critical_speeds_of_offset_disk_match_quartic() {
+    let (l, d) = (1.0_f64, 0.04_f64);
+    let e = 2.0e11;
+    let ei = e * std::f64::consts::PI * d.powi(4) / 64.0;
+    let (a, b) = (l / 3.0, 2.0 * l / 3.0);
+    let (m, id, ip) = (10.0, 0.05, 0.09);
+    let (f11, f12, f22) = (
+        a * a * b * b / (3.0 * ei * l),
+        a * b * (b - a) / (3.0 * ei * l),
+        (a * a - a * b + b * b) / (3.0 * ei * l),
+    );
+    let det = f11 * f22 - f12 * f12;
+    let (k11, k12, k22) = (f22 / det, -f12 / det, f11 / det);
+    let mut def = beam(l, d, 30, [SimplySupported, SimplySupported]);
+    def.material = ShaftMaterial::Homogeneous(IsotropicProperties {
+        youngs_modulus_pa: e,
+        poisson_ratio: 0.3,
+        density_kg_m3: 1e-4,
+    });
+    def.shear = ShearCoefficient::Value(1e9);
+    def.disks = vec![(a, disk(m, ip, id))];
+    let rotor = build(def);
+    let res = campbell(
+        &rotor,
+        &speeds(0.0, 3000.0, 41),
+        &CampbellOptions {
+            modes: 4,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    // forward: (k11 − mΩ²)(k22 + (Ip − Id)Ω²) = k12²; backward: (k11 − mΩ²)(k22 − (Ip + Id)Ω²) = k12²
+    let fw = |w: f64| (k11 - m * w * w) * (k22 + (ip - id) * w * w) - k12 * k12;
+    let bw = |w: f64| (k11 - m * w * w) * (k22 - (ip + id) * w * w) - k12 * k12;
+    let root = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| {
+        let (mut lo, mut hi) = (lo, hi);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid).signum() == f(lo).signum() {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let scan = |f: &dyn Fn(f64) -> f64| -> Vec<f64> {
+        let mut r = Vec::new();
+        for i in 0..30000 {
+            let (x0, x1) = (i as f64 * 0.1, (i + 1) as f64 * 0.1);
+            if f(x0).signum() != f(x1).signum() {
+                r.push(root(f, x0, x1));
+            }
+        }
+        r
+    };
+    let fw_roots = scan(&fw);
+    let bw_roots = scan(&bw);
+    assert_eq!(fw_roots.len(), 1);
+    let critical = res.critical_speeds_rad_s();
+    assert_eq!(critical.len(), 1, "{:?}", res.crossings);
+    assert!(
+        rel(critical[0], fw_roots[0]) < 2e-4,
+        "FW critical {} vs {}",
+        critical[0],
+        fw_roots[0]
+    );
+    let got_bw: Vec<f64> = res
+        .crossings
+        .iter()
+        .filter(|c| c.whirl == Whirl::Backward)
+        .map(|c| c.speed_rad_s)
+        .collect();
+    assert_eq!(
+        got_bw.len(),
+        bw_roots.len(),
+        "{:?} vs {bw_roots:?}",
+        res.crossings
+    );
+    for (g, w) in got_bw.iter().zip(&bw_roots) {
+        assert!(rel(*g, *w) < 2e-4, "BW crossing {g} vs {w}");
+    }
+    // tracked forward mode keeps its whirl across the sweep
+    let fw_mode = res
+        .crossings
+        .iter()
+        .find(|c| c.whirl == Whirl::Forward)
+        .unwrap()
+        .mode;
+    assert!(
+        res.modes[fw_mode].whirl[1..]
+            .iter()
+            .all(|w| *w == Whirl::Forward)
+    );
+}
