@@ -177,10 +177,26 @@ pub fn campbell(
                 .fold(f64::INFINITY, f64::min),
         );
     }
-    let min_mac = modes
-        .iter()
-        .flat_map(|t| t.tracking_mac.iter())
-        .fold(1.0f64, |a, &b| a.min(b));
+    // Tracked modes in order of their mean frequency over the sweep (at a degenerate first speed
+    // the initial order of a pair is arbitrary).
+    let mean =
+        |t: &TrackedMode| t.frequency_rad_s.iter().sum::<f64>() / t.frequency_rad_s.len() as f64;
+    modes.sort_by(|a, b| mean(a).total_cmp(&mean(b)));
+    // Lowest MAC between successive speeds, leaving out steps out of a repeated pair (the shapes of
+    // a degenerate pair are arbitrary combinations, MAC 0.5 is expected there).
+    let mut min_mac = 1.0f64;
+    for k in 1..speeds_rad_s.len() {
+        for (i, t) in modes.iter().enumerate() {
+            let w = t.frequency_rad_s[k - 1];
+            let repeated = modes
+                .iter()
+                .enumerate()
+                .any(|(j, o)| j != i && (o.frequency_rad_s[k - 1] - w).abs() <= 1e-6 * w);
+            if !repeated {
+                min_mac = min_mac.min(t.tracking_mac[k]);
+            }
+        }
+    }
     if min_mac < 0.5 {
         warnings.push(format!("mode tracking is uncertain somewhere (lowest MAC between speeds {min_mac:.2}); refine the speed grid"));
     }

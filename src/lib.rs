@@ -36,6 +36,7 @@ pub mod material;
 pub mod mesh;
 pub mod modal;
 pub mod model;
+pub mod plot;
 pub mod quadrature;
 pub mod rotor;
 pub mod section;

@@ -80,7 +80,7 @@ pub enum ConstituentSpec {
     Named(String),
     /// User-defined constituent (`name`, `youngs_modulus_pa`, `poisson_ratio`, `density_kg_m3`,
     /// each a table `{ c0 = .., c_minus1 = .., c1 = .., c2 = .., c3 = .. }`).
-    Custom(Constituent),
+    Custom(Box<Constituent>),
 }
 
 /// `[material]`.
@@ -456,7 +456,7 @@ fn constituent(field: &str, spec: Option<&ConstituentSpec>, default: &str) -> Re
                 "unknown constituent; built-ins are \"SUS304\" and \"ZrO2\", or give a table",
             )
         }),
-        Some(ConstituentSpec::Custom(c)) => Ok(c.clone()),
+        Some(ConstituentSpec::Custom(c)) => Ok((**c).clone()),
     }
 }
 
@@ -488,7 +488,7 @@ impl BearingSpec {
                     ));
                 }
                 for w in s.windows(2) {
-                    if !(w[1] > w[0]) {
+                    if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
                         return Err(Error::invalid(
                             format!("bearing[{i}].speeds_rpm"),
                             format!("{s:?}"),

@@ -57,22 +57,22 @@ impl Banded {
     /// `y = A x`.
     pub fn mul_into(&self, x: &[f64], y: &mut [f64]) {
         let n = self.n;
-        for i in 0..n {
+        for (i, yi) in y.iter_mut().enumerate().take(n) {
             let lo = i.saturating_sub(self.kl);
             let hi = (i + self.ku + 1).min(n);
             let row = &self.data[i * n + lo..i * n + hi];
-            y[i] = row.iter().zip(&x[lo..hi]).map(|(a, b)| a * b).sum();
+            *yi = row.iter().zip(&x[lo..hi]).map(|(a, b)| a * b).sum();
         }
     }
 
     /// `y += alpha A x`.
     pub fn mul_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
         let n = self.n;
-        for i in 0..n {
+        for (i, yi) in y.iter_mut().enumerate().take(n) {
             let lo = i.saturating_sub(self.kl);
             let hi = (i + self.ku + 1).min(n);
             let row = &self.data[i * n + lo..i * n + hi];
-            y[i] += alpha * row.iter().zip(&x[lo..hi]).map(|(a, b)| a * b).sum::<f64>();
+            *yi += alpha * row.iter().zip(&x[lo..hi]).map(|(a, b)| a * b).sum::<f64>();
         }
     }
 }
@@ -166,6 +166,8 @@ impl BandedLu {
     }
 
     /// Solve $A x = b$ in place.
+    // band index arithmetic (row i, column k of the factor) reads clearer with explicit indices
+    #[allow(clippy::needless_range_loop)]
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let n = self.n;
         for k in 0..n {

@@ -1,0 +1,280 @@
+//! Plots (plotters): Campbell diagrams and graded-property profiles, as PNG or SVG chosen by the
+//! file extension. Text is rendered with the embedded DejaVu Sans font, so no system fonts are
+//! needed.
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::campbell::Campbell;
+use crate::error::{Error, Result};
+use crate::modal::Whirl;
+
+const RPM_PER_RAD_S: f64 = 30.0 / std::f64::consts::PI;
+const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+
+fn register_font() {
+    static FONT: Once = Once::new();
+    FONT.call_once(|| {
+        // The embedded font is valid TrueType; failure here would be a packaging bug.
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+    });
+}
+
+fn plot_err(e: impl std::fmt::Display) -> Error {
+    Error::Plot(e.to_string())
+}
+
+/// Which file type a path asks for.
+enum Format {
+    Png,
+    Svg,
+}
+
+fn format_of(path: &Path) -> Result<Format> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+    {
+        Some(e) if e == "png" => Ok(Format::Png),
+        Some(e) if e == "svg" => Ok(Format::Svg),
+        _ => Err(Error::invalid(
+            "plot",
+            path.display(),
+            "the plot file must end in .png or .svg",
+        )),
+    }
+}
+
+/// Campbell diagram: frequency [Hz] against speed [rpm]; forward whirl blue, backward red,
+/// planar grey; excitation lines $r\Omega$ in black; critical speeds (1X, non-backward) marked.
+pub fn campbell(result: &Campbell, orders: &[f64], title: &str, path: &Path) -> Result<()> {
+    register_font();
+    match format_of(path)? {
+        Format::Png => draw_campbell(
+            BitMapBackend::new(path, (1000, 700)).into_drawing_area(),
+            result,
+            orders,
+            title,
+        ),
+        Format::Svg => draw_campbell(
+            SVGBackend::new(path, (1000, 700)).into_drawing_area(),
+            result,
+            orders,
+            title,
+        ),
+    }
+}
+
+fn whirl_color(w: Whirl) -> RGBColor {
+    match w {
+        Whirl::Forward => RGBColor(31, 90, 200),
+        Whirl::Backward => RGBColor(210, 50, 40),
+        Whirl::None => RGBColor(120, 120, 120),
+    }
+}
+
+fn draw_campbell<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    result: &Campbell,
+    orders: &[f64],
+    title: &str,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(plot_err)?;
+    let rpm: Vec<f64> = result
+        .speeds_rad_s
+        .iter()
+        .map(|s| s * RPM_PER_RAD_S)
+        .collect();
+    let x_max = *rpm.last().expect("at least two speeds");
+    let x_min = rpm[0];
+    let y_max = result
+        .modes
+        .iter()
+        .flat_map(|m| m.frequency_rad_s.iter())
+        .fold(0.0f64, |a, &b| a.max(b))
+        / TWO_PI
+        * 1.08;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 24))
+        .margin(15)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x_min..x_max, 0.0..y_max.max(1e-9))
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .x_desc("spin speed [rpm]")
+        .y_desc("natural whirl frequency [Hz]")
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
+        .draw()
+        .map_err(plot_err)?;
+    for (i, &order) in orders.iter().enumerate() {
+        let hz = |r: f64| order * r / RPM_PER_RAD_S / TWO_PI;
+        let s = chart
+            .draw_series(LineSeries::new(
+                vec![(x_min, hz(x_min)), (x_max, hz(x_max))],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(plot_err)?;
+        if i == 0 {
+            s.label("excitation rΩ")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+        }
+    }
+    let mut labelled = [false; 3];
+    for mode in &result.modes {
+        for k in 1..rpm.len() {
+            let w = mode.whirl[k];
+            let seg = vec![
+                (rpm[k - 1], mode.frequency_rad_s[k - 1] / TWO_PI),
+                (rpm[k], mode.frequency_rad_s[k] / TWO_PI),
+            ];
+            let s = chart
+                .draw_series(LineSeries::new(seg, whirl_color(w).stroke_width(2)))
+                .map_err(plot_err)?;
+            let slot = match w {
+                Whirl::Forward => 0,
+                Whirl::Backward => 1,
+                Whirl::None => 2,
+            };
+            if !labelled[slot] {
+                labelled[slot] = true;
+                let name = ["forward whirl", "backward whirl", "planar / degenerate"][slot];
+                let c = whirl_color(w);
+                s.label(name).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
+            }
+        }
+    }
+    let crit: Vec<(f64, f64)> = result
+        .crossings
+        .iter()
+        .filter(|c| c.whirl != Whirl::Backward)
+        .map(|c| {
+            (
+                c.speed_rad_s * RPM_PER_RAD_S,
+                c.order * c.speed_rad_s / TWO_PI,
+            )
+        })
+        .collect();
+    if !crit.is_empty() {
+        chart
+            .draw_series(crit.iter().map(|p| Circle::new(*p, 6, BLACK.filled())))
+            .map_err(plot_err)?
+            .label("critical speed")
+            .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));
+        for (x, _) in &crit {
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    format!("{x:.0} rpm"),
+                    (*x, y_max * 0.02),
+                    ("sans-serif", 14),
+                )))
+                .map_err(plot_err)?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font(("sans-serif", 16))
+        .draw()
+        .map_err(plot_err)?;
+    root.present().map_err(plot_err)?;
+    Ok(())
+}
+
+/// One curve of a profile plot.
+pub struct Profile {
+    /// Legend text.
+    pub label: String,
+    /// Points (r/R, value).
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Two-panel profile plot (paper Fig. 2): Young's modulus [GPa] and Poisson's ratio against r/R.
+pub fn profiles(youngs_gpa: &[Profile], poisson: &[Profile], path: &Path) -> Result<()> {
+    register_font();
+    match format_of(path)? {
+        Format::Png => draw_profiles(
+            BitMapBackend::new(path, (1300, 560)).into_drawing_area(),
+            youngs_gpa,
+            poisson,
+        ),
+        Format::Svg => draw_profiles(
+            SVGBackend::new(path, (1300, 560)).into_drawing_area(),
+            youngs_gpa,
+            poisson,
+        ),
+    }
+}
+
+fn draw_profiles<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    youngs: &[Profile],
+    poisson: &[Profile],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(plot_err)?;
+    let panels = root.split_evenly((1, 2));
+    for (panel, (curves, ylabel, title)) in panels.iter().zip([
+        (youngs, "Young's modulus E [GPa]", "(a) E(r, T)"),
+        (poisson, "Poisson's ratio ν [-]", "(b) ν(r, T)"),
+    ]) {
+        let (lo, hi) = curves
+            .iter()
+            .flat_map(|c| c.points.iter().map(|p| p.1))
+            .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
+        let pad = 0.05 * (hi - lo).max(1e-9);
+        let mut chart = ChartBuilder::on(panel)
+            .caption(title, ("sans-serif", 22))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(65)
+            .build_cartesian_2d(0.0..1.0, (lo - pad)..(hi + pad))
+            .map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("radial position r/R [-]")
+            .y_desc(ylabel)
+            .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 17))
+            .draw()
+            .map_err(plot_err)?;
+        for (i, c) in curves.iter().enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            chart
+                .draw_series(LineSeries::new(c.points.clone(), color.stroke_width(2)))
+                .map_err(plot_err)?
+                .label(c.label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(plot_err)?;
+    }
+    root.present().map_err(plot_err)?;
+    Ok(())
+}

@@ -1,0 +1,116 @@
+//! The command-line interface: exit codes, JSON schema, plots and CSV.
+
+use std::process::Command;
+
+fn rotorcrack(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rotorcrack"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = rotorcrack(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+}
+
+#[test]
+fn modal_json_schema() {
+    let v = json(&["modal", "--speed-rpm", "3000", "--modes", "4", "--json"]);
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 4);
+    for m in modes {
+        assert!(m["frequency_hz"].as_f64().unwrap() > 0.0);
+        assert!(["forward", "backward", "none"].contains(&m["whirl"].as_str().unwrap()));
+        assert!(m["log_dec"].is_number());
+    }
+    assert_eq!(modes[0]["whirl"], "backward");
+    assert_eq!(modes[1]["whirl"], "forward");
+}
+
+#[test]
+fn campbell_json_csv_and_plot() {
+    let dir = std::env::temp_dir().join(format!("rotorcrack-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, png, svg) = (dir.join("c.csv"), dir.join("c.png"), dir.join("c.svg"));
+    let v = json(&[
+        "campbell",
+        "--speeds-rpm",
+        "0:12000:25",
+        "--modes",
+        "4",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(v["speeds_rpm"].as_array().unwrap().len(), 25);
+    assert_eq!(v["modes"][0]["frequency_hz"].as_array().unwrap().len(), 25);
+    assert!(v["stability_threshold_rpm"].is_null());
+    let crit: Vec<f64> = v["critical_speeds_rpm"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    // forward critical speeds of the first two bending pairs of the default rotor lie in the range
+    assert_eq!(crit.len(), 2, "{crit:?}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 26);
+    assert!(text.starts_with("speed_rpm,mode1_hz"));
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(bytes.len() > 10_000 && bytes.starts_with(&[0x89, b'P', b'N', b'G']));
+    let out = rotorcrack(&[
+        "campbell",
+        "--speeds-rpm",
+        "0:12000:13",
+        "--modes",
+        "2",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn errors_exit_non_zero_with_a_message() {
+    for args in [
+        vec!["modal", "/no/such/file.toml"],
+        vec!["campbell", "--speeds-rpm", "100:0:5"],
+        vec!["campbell", "--speeds-rpm", "nonsense"],
+        vec!["modal", "--speed-rpm", "-5"],
+        vec!["modal", "--modes", "0"],
+        vec!["campbell", "--plot", "out.gif", "--speeds-rpm", "0:100:2"],
+    ] {
+        let out = rotorcrack(&args);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.starts_with("error"), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn material_json_has_profiles() {
+    let v = json(&[
+        "material",
+        "--json",
+        "--gradient-indices",
+        "0.5,5",
+        "--temperature-rises-k",
+        "0,600",
+    ]);
+    assert_eq!(v["profiles"].as_array().unwrap().len(), 4);
+    let e = v["profiles"][0]["youngs_modulus_pa"].as_array().unwrap();
+    // convention A: ceramic at the axis (168 GPa at 300 K), metal at the surface (207.8 GPa)
+    assert!((e[0].as_f64().unwrap() / 1e9 - 168.06).abs() < 0.01);
+    assert!((e[e.len() - 1].as_f64().unwrap() / 1e9 - 207.79).abs() < 0.01);
+}

@@ -1,0 +1,186 @@
+//! The model file: the embedded default, TOML/JSON equivalence, and clear errors for bad input.
+
+use rotorcrack::model::{DEFAULT_MODEL_TOML, ModelFile};
+
+fn err_of(text: &str) -> String {
+    match ModelFile::from_toml(text).and_then(|m| m.build()) {
+        Ok(_) => panic!("model was accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn with(replace: &str, by: &str) -> String {
+    assert!(DEFAULT_MODEL_TOML.contains(replace), "{replace}");
+    DEFAULT_MODEL_TOML.replacen(replace, by, 1)
+}
+
+#[test]
+fn default_model_builds_with_nodes_at_disk_and_bearings() {
+    let rotor = ModelFile::default_model().build().unwrap();
+    assert_eq!(rotor.node_count(), 26);
+    assert!((rotor.nodes_m[rotor.disk_nodes[0]] - 0.625).abs() < 1e-12);
+    assert_eq!(rotor.bearing_nodes, vec![0, 25]);
+}
+
+#[test]
+fn json_and_toml_describe_the_same_rotor() {
+    let m = ModelFile::default_model();
+    let json = serde_json::to_string(&m).unwrap();
+    let back = ModelFile::from_json(&json).unwrap();
+    let a = rotorcrack::modal::analyse(
+        &m.build().unwrap(),
+        0.0,
+        4,
+        rotorcrack::modal::Solver::Krylov,
+    )
+    .unwrap();
+    let b = rotorcrack::modal::analyse(
+        &back.build().unwrap(),
+        0.0,
+        4,
+        rotorcrack::modal::Solver::Krylov,
+    )
+    .unwrap();
+    for (x, y) in a.modes.iter().zip(&b.modes) {
+        assert_eq!(x.frequency_rad_s, y.frequency_rad_s);
+    }
+}
+
+#[test]
+fn unknown_keys_are_named() {
+    let e = err_of(&with("elements = 25", "elements = 25\nelement_count = 3"));
+    assert!(e.contains("element_count"), "{e}");
+    let e = err_of(&with("mass_kg = 1.406", "mass_kg = 1.406\nmass = 2.0"));
+    assert!(e.contains("mass"), "{e}");
+}
+
+#[test]
+fn impossible_values_name_field_and_value() {
+    let cases = [
+        ("length_m = 1.25", "length_m = -1.0", "shaft.length_m", "-1"),
+        (
+            "diameter_m = 0.1",
+            "diameter_m = 0.0",
+            "shaft.diameter_m",
+            "0",
+        ),
+        ("elements = 25", "elements = 0", "shaft.elements", "0"),
+        (
+            "gradient_index = 5.0",
+            "gradient_index = -2.0",
+            "material.gradient_index",
+            "-2",
+        ),
+        (
+            "position = 0.5",
+            "position = 1.5",
+            "disk[0].position",
+            "1.5",
+        ),
+        (
+            "position = 1.0",
+            "position = -0.25",
+            "bearing[1].position",
+            "-0.25",
+        ),
+        (
+            "temperature_rise_k = 0.0",
+            "temperature_rise_k = -300.0",
+            "material.temperature_rise_k",
+            "-300",
+        ),
+        ("mass_kg = 1.406", "mass_kg = -1.0", "disk[0].mass_kg", "-1"),
+    ];
+    for (from, to, field, value) in cases {
+        let e = err_of(&with(from, to));
+        assert!(e.contains(field) && e.contains(value), "{to}: {e}");
+    }
+}
+
+#[test]
+fn bearing_tables_are_checked() {
+    let bad_len = with(
+        "position = 1.0\nkvv_n_m = 1.7513e7",
+        "position = 1.0\nspeeds_rpm = [0.0, 1000.0]\nkvv_n_m = [1.0e7]",
+    );
+    assert!(err_of(&bad_len).contains("bearing[1].kvv_n_m"));
+    let no_speeds = with(
+        "position = 1.0\nkvv_n_m = 1.7513e7",
+        "position = 1.0\nkvv_n_m = [1.0e7, 2.0e7]",
+    );
+    assert!(err_of(&no_speeds).contains("speeds_rpm"));
+    let decreasing = with(
+        "position = 1.0\nkvv_n_m = 1.7513e7",
+        "position = 1.0\nspeeds_rpm = [100.0, 0.0]\nkvv_n_m = [1.0e7, 2.0e7]",
+    );
+    assert!(err_of(&decreasing).contains("strictly increasing"));
+    // outside the table is an error at analysis time, not an extrapolation
+    let ok = with(
+        "position = 1.0\nkvv_n_m = 1.7513e7",
+        "position = 1.0\nspeeds_rpm = [0.0, 1000.0]\nkvv_n_m = [1.0e7, 2.0e7]",
+    );
+    let rotor = ModelFile::from_toml(&ok).unwrap().build().unwrap();
+    let e = rotorcrack::modal::analyse(
+        &rotor,
+        2000.0 * std::f64::consts::PI / 30.0,
+        2,
+        rotorcrack::modal::Solver::Krylov,
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("outside the bearing coefficient table"),
+        "{e}"
+    );
+}
+
+#[test]
+fn material_kinds_reject_foreign_keys() {
+    let hom = with("kind = \"graded\"", "kind = \"homogeneous\"");
+    assert!(err_of(&hom).contains("does not apply"));
+    let text = "[shaft]\nlength_m = 1.0\ndiameter_m = 0.05\nelements = 10\n[material]\nkind = \"homogeneous\"\nyoungs_modulus_pa = 2.1e11\npoisson_ratio = 0.3\n[ends]\nleft = \"simply-supported\"\nright = \"simply-supported\"\n";
+    assert!(err_of(text).contains("material.density_kg_m3"));
+    let exp = with("law = \"power\"", "law = \"exponential\"");
+    assert!(err_of(&exp).contains("exponential law has no index"));
+}
+
+#[test]
+fn unsupported_rotor_reports_rigid_body_modes() {
+    let text = "[shaft]\nlength_m = 1.0\ndiameter_m = 0.05\nelements = 10\n[material]\nkind = \"homogeneous\"\nyoungs_modulus_pa = 2.1e11\npoisson_ratio = 0.3\ndensity_kg_m3 = 7800.0\n";
+    let rotor = ModelFile::from_toml(text).unwrap().build().unwrap();
+    let res =
+        rotorcrack::modal::analyse(&rotor, 0.0, 4, rotorcrack::modal::Solver::Krylov).unwrap();
+    assert_eq!(res.rigid_body_modes, 4);
+    assert!(
+        res.warnings.iter().any(|w| w.contains("no bearing")),
+        "{:?}",
+        res.warnings
+    );
+    // first flexible free-free mode: β₁L = 4.73004 (Euler–Bernoulli; L/D = 20 lowers it by ~0.5 %)
+    let eb = 4.730_04f64.powi(2) * (2.1e11 * 0.05f64.powi(2) / 16.0 / 7800.0).sqrt();
+    assert!(
+        (res.modes[0].frequency_rad_s / eb - 1.0).abs() < 0.01,
+        "{} vs {eb}",
+        res.modes[0].frequency_rad_s
+    );
+    // Spinning, the free rigid rotor keeps zero roots for translation and precession, and its tilt
+    // becomes a forward nutation at ω = Ω I_p / I_t (Euler's equations of a free symmetric body).
+    let speed = 500.0;
+    let res =
+        rotorcrack::modal::analyse(&rotor, speed, 4, rotorcrack::modal::Solver::Krylov).unwrap();
+    let (l, d, rho) = (1.0f64, 0.05f64, 7800.0);
+    let (area, inertia) = (
+        std::f64::consts::PI * d * d / 4.0,
+        std::f64::consts::PI * d.powi(4) / 64.0,
+    );
+    let ip = 2.0 * rho * inertia * l;
+    let it = rho * area * l.powi(3) / 12.0 + rho * inertia * l;
+    let nutation = speed * ip / it;
+    assert_eq!(res.rigid_body_modes, 3);
+    assert_eq!(res.modes[0].whirl, rotorcrack::modal::Whirl::Forward);
+    assert!(
+        (res.modes[0].frequency_rad_s / nutation - 1.0).abs() < 1e-6,
+        "{} vs {nutation}",
+        res.modes[0].frequency_rad_s
+    );
+}

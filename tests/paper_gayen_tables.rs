@@ -1,0 +1,192 @@
+//! The seed paper's validation tables that do not involve cracks.
+//!
+//! * Table 1 (homogeneous beam, fundamental frequency in Hz). The paper does not give the beam;
+//!   PHYSICS.md §6 shows that its no-disk rows are steel (210 GPa, 7800 kg/m³) with D/L² = 0.01 m⁻¹,
+//!   which we take as L = 1 m, D = 10 mm (L/D = 100, so shear and rotary inertia are negligible).
+//!   Its "classical" fixed–fixed value 45.846 Hz uses β₁L = 3π/2 instead of 4.7300, so the 0.75 %
+//!   "error" of the paper belongs to its reference; we compare with the paper's FE column, to the
+//!   printed 4–5 digits.
+//! * Table 3 (graded shaft, frequency parameter ϖ): the healthy-shaft values of PHYSICS.md §6
+//!   (independent prototype, 25 elements, SS, L/D = 12.5, no disk), tolerance 0.5 %, and the trend
+//!   of the paper: ϖ falls as ΔT rises, more for lower k.
+
+mod common;
+
+use common::*;
+use rotorcrack::material::Constituent;
+use rotorcrack::modal::{Solver, analyse, frequency_parameter};
+use rotorcrack::rotor::EndCondition::{self, *};
+use rotorcrack::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial};
+
+fn fundamental_hz(def: rotorcrack::rotor::RotorDefinition) -> f64 {
+    let rotor = build(def);
+    analyse(&rotor, 0.0, 1, Solver::Krylov).unwrap().modes[0].frequency_hz
+}
+
+#[test]
+fn table1_without_disk_matches_paper_fe_column() {
+    let cases: [([EndCondition; 2], f64); 3] = [
+        ([Clamped, Free], 7.259),
+        ([Clamped, Clamped], 46.189),
+        ([SimplySupported, SimplySupported], 20.375),
+    ];
+    for (ends, paper_fe) in cases {
+        // The paper's FE column is exactly Euler–Bernoulli (its ratios are the EB ratios). Our
+        // Timoshenko shaft at L/D = 100 is 4.6e-4 lower for CC (46.168 Hz) from shear alone, so
+        // the comparison switches shear deformation off (κ → ∞); rotary inertia stays (< 1e-5).
+        let mut d = beam(1.0, 0.01, 40, ends);
+        d.shear = rotorcrack::section::ShearCoefficient::Value(1e9);
+        let f = fundamental_hz(d);
+        // printed to 4-5 digits: half a unit of the last digit
+        assert!(
+            rel(f, paper_fe) < 1e-4,
+            "{ends:?}: {f} Hz vs paper {paper_fe}"
+        );
+    }
+    // the ratios of the paper's FE column are the Euler–Bernoulli ratios (β₁L)² / π²
+    let eb = |ends| {
+        let mut d = beam(1.0, 0.01, 40, ends);
+        d.shear = rotorcrack::section::ShearCoefficient::Value(1e9);
+        fundamental_hz(d)
+    };
+    let (ss, cf, cc) = (
+        eb([SimplySupported, SimplySupported]),
+        eb([Clamped, Free]),
+        eb([Clamped, Clamped]),
+    );
+    assert!((cf / ss - 0.35624).abs() < 1e-4, "CF/SS = {}", cf / ss);
+    assert!((cc / ss - 2.26685).abs() < 1e-4, "CC/SS = {}", cc / ss);
+}
+
+/// Disk rows of Table 1: the beam is unknown. PHYSICS.md §6 fits D ≈ 25.3 mm, L ≈ 1.59 m to the
+/// SS row with the 1.406 kg disk at midspan; the CC row is then a prediction (paper 36.811 Hz).
+/// The CF row (5.430 Hz) fits neither a midspan disk (≈ 6.9 Hz) nor a tip disk (≈ 5.24 Hz) and
+/// is not tested.
+#[test]
+fn table1_with_disk_cc_to_ss_ratio() {
+    let with_disk = |ends| {
+        let mut d = beam(1.59, 0.0253, 40, ends);
+        d.disks = vec![(0.795, disk(1.406, 0.0, 0.0))];
+        fundamental_hz(d)
+    };
+    let ss = with_disk([SimplySupported, SimplySupported]);
+    let cc = with_disk([Clamped, Clamped]);
+    assert!(rel(ss, 16.908) < 5e-3, "SS with disk {ss} Hz");
+    assert!(
+        rel(cc / ss, 36.811 / 16.908) < 5e-3,
+        "CC/SS with disk {} vs paper {}",
+        cc / ss,
+        36.811 / 16.908
+    );
+}
+
+fn graded_shaft(k: f64, rise: f64, at: CeramicAt) -> rotorcrack::rotor::RotorDefinition {
+    let mut d = beam(1.25, 0.1, 25, [SimplySupported, SimplySupported]);
+    d.material = ShaftMaterial::Graded(Box::new(GradedMaterial {
+        metal: Constituent::sus304(),
+        ceramic: Constituent::zro2(),
+        law: GradationLaw::Power,
+        gradient_index: k,
+        ceramic_at: at,
+        temperature_k: 300.0 + rise,
+    }));
+    d
+}
+
+/// ϖ of the first three distinct bending modes.
+fn varpi(def: rotorcrack::rotor::RotorDefinition) -> [f64; 3] {
+    let rotor = build(def);
+    let res = analyse(&rotor, 0.0, 6, Solver::Krylov).unwrap();
+    let w: Vec<f64> = res
+        .modes
+        .iter()
+        .step_by(2)
+        .map(|m| frequency_parameter(&rotor, m.frequency_rad_s).unwrap())
+        .collect();
+    [w[0], w[1], w[2]]
+}
+
+#[test]
+fn table3_healthy_graded_shaft_matches_prototype() {
+    let table: [(f64, CeramicAt, [[f64; 3]; 3]); 3] = [
+        (
+            0.5,
+            CeramicAt::Core,
+            [
+                [3.2041, 6.3358, 9.3398],
+                [3.0928, 6.1142, 9.0101],
+                [2.9460, 5.8241, 8.5828],
+            ],
+        ),
+        (
+            3.0,
+            CeramicAt::Core,
+            [
+                [3.1490, 6.2276, 9.1817],
+                [3.0800, 6.0902, 8.9773],
+                [2.9035, 5.7404, 8.4602],
+            ],
+        ),
+        (
+            0.5,
+            CeramicAt::Surface,
+            [
+                [3.2013, 6.3340, 9.3452],
+                [3.0242, 5.9842, 8.8302],
+                [2.9307, 5.7979, 8.5530],
+            ],
+        ),
+    ];
+    for (k, at, rows) in table {
+        for (rise, want) in [0.0, 300.0, 600.0].into_iter().zip(rows) {
+            let got = varpi(graded_shaft(k, rise, at));
+            for n in 0..3 {
+                assert!(
+                    rel(got[n], want[n]) < 5e-3,
+                    "k={k} {at:?} ΔT={rise} mode {}: {} vs {}",
+                    n + 1,
+                    got[n],
+                    want[n]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn frequencies_fall_as_temperature_rises_more_for_low_k() {
+    let drop = |k: f64| {
+        let cold = varpi(graded_shaft(k, 0.0, CeramicAt::Core));
+        let hot = varpi(graded_shaft(k, 300.0, CeramicAt::Core));
+        let hotter = varpi(graded_shaft(k, 600.0, CeramicAt::Core));
+        for n in 0..3 {
+            assert!(
+                hot[n] < cold[n] && hotter[n] < hot[n],
+                "k={k}: {cold:?} {hot:?} {hotter:?}"
+            );
+        }
+        1.0 - hot[0] / cold[0]
+    };
+    // paper §4.3: the reduction with ΔT is larger for the lower gradient index
+    assert!(drop(0.5) > drop(3.0));
+}
+
+#[test]
+fn graded_limits_equal_homogeneous_rotor() {
+    for (k, c) in [(0.0, Constituent::zro2()), (1e9, Constituent::sus304())] {
+        let fg = build(graded_shaft(k, 300.0, CeramicAt::Core));
+        let mut h = graded_shaft(k, 300.0, CeramicAt::Core);
+        h.material = ShaftMaterial::Homogeneous(c.at(600.0).unwrap());
+        let hom = build(h);
+        let a = analyse(&fg, 0.0, 6, Solver::Krylov).unwrap();
+        let b = analyse(&hom, 0.0, 6, Solver::Krylov).unwrap();
+        for (x, y) in a.modes.iter().zip(&b.modes) {
+            assert!(
+                rel(x.frequency_rad_s, y.frequency_rad_s) < 1e-10,
+                "k={k}: {} vs {}",
+                x.frequency_rad_s,
+                y.frequency_rad_s
+            );
+        }
+    }
+}
