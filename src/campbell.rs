@@ -7,7 +7,7 @@ use faer::c64;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::modal::{Mode, Solver, Whirl, analyse};
+use crate::modal::{Mode, Solver, Whirl, analyse, analyse_system_from};
 use crate::rotor::Rotor;
 
 /// A mode counts as unstable when its log decrement is below `-LOG_DEC_TOLERANCE`; values within
@@ -133,12 +133,15 @@ pub fn campbell(
         ));
     }
     let count = options.modes;
-    let candidates = count + 4;
+    let candidates = count + 2;
     let mut warnings = Vec::new();
     let mut modes: Vec<TrackedMode> = Vec::new();
     let mut min_dec = Vec::with_capacity(speeds_rad_s.len());
+    let mut start = crate::linalg::krylov::KrylovStart::default();
     for (step, &speed) in speeds_rad_s.iter().enumerate() {
-        let res = analyse(rotor, speed, candidates, options.solver)?;
+        let sys = rotor.system(speed)?;
+        let mut res = analyse_system_from(rotor, &sys, candidates, options.solver, &start)?;
+        start = std::mem::take(&mut res.next_start);
         for w in res.warnings {
             if !warnings.contains(&w) {
                 warnings.push(w);
@@ -302,7 +305,7 @@ fn follow(
     w_prev: f64,
     speed: f64,
 ) -> Result<Mode> {
-    let res = analyse(rotor, speed, options.modes + 4, options.solver)?;
+    let res = analyse(rotor, speed, options.modes + 2, options.solver)?;
     res.modes
         .into_iter()
         .max_by(|a, b| {

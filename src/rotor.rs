@@ -13,6 +13,7 @@ use crate::element::bearing::{Bearing, BearingCoefficients};
 use crate::element::disk::Disk;
 use crate::element::shaft::ShaftElement;
 use crate::error::{Error, Result};
+use crate::linalg::banded::Band;
 use crate::mesh;
 use crate::section::{SectionProperties, ShaftMaterial, ShearCoefficient};
 
@@ -63,6 +64,8 @@ pub struct SystemMatrices {
     pub gyroscopic: Mat<f64>,
     /// Spin speed these matrices belong to [rad/s].
     pub speed_rad_s: f64,
+    /// Band containing every nonzero of all four matrices.
+    pub band: Band,
 }
 
 /// An assembled rotor-bearing model.
@@ -81,6 +84,7 @@ pub struct Rotor {
     /// Global DOF index of each free (unconstrained) DOF.
     pub free_dofs: Vec<usize>,
     reduced_index: Vec<Option<usize>>,
+    band: Band,
     mass: Mat<f64>,
     gyroscopic: Mat<f64>,
     shaft_stiffness: Mat<f64>,
@@ -209,7 +213,14 @@ impl Rotor {
                 }
             }
         }
+        // Element and disk couplings stay within two neighbouring nodes; bearings couple v and w
+        // of one node (offset 1).
+        let band = Band::of(&shaft_stiffness)
+            .union(Band::of(&mass))
+            .union(Band::of(&gyroscopic))
+            .union(Band { lower: 1, upper: 1 });
         Ok(Self {
+            band,
             nodes_m,
             section,
             disk_nodes,
@@ -291,6 +302,7 @@ impl Rotor {
             damping,
             gyroscopic: self.gyroscopic.clone(),
             speed_rad_s,
+            band: self.band,
         })
     }
 

@@ -1,4 +1,4 @@
-//! Banded matrices: matrix–vector products and an LU factorisation with partial pivoting that
+//! Band matrices in compact storage: matrix–vector products and an LU factorisation with partial pivoting that
 //! only touches the band (cost $O(n\,k_l(k_l+k_u))$ instead of $O(n^3)$).
 //!
 //! Rotor matrices have half-bandwidth 7 (two nodes of four DOFs per element), so factorising
@@ -25,28 +25,53 @@ pub fn bandwidths(a: &Mat<f64>) -> (usize, usize) {
     (kl, ku)
 }
 
-/// A square matrix with its band, for fast products.
+/// Lower and upper bandwidth of a matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Band {
+    /// Largest `i - j` of a nonzero entry.
+    pub lower: usize,
+    /// Largest `j - i` of a nonzero entry.
+    pub upper: usize,
+}
+
+impl Band {
+    /// Band of a dense matrix (scans every entry).
+    pub fn of(a: &Mat<f64>) -> Self {
+        let (lower, upper) = bandwidths(a);
+        Self { lower, upper }
+    }
+
+    /// The band that contains both.
+    pub fn union(self, other: Band) -> Self {
+        Self {
+            lower: self.lower.max(other.lower),
+            upper: self.upper.max(other.upper),
+        }
+    }
+}
+
+/// A square band matrix in compact row storage, for fast products.
 #[derive(Debug, Clone)]
 pub struct Banded {
     n: usize,
-    kl: usize,
-    ku: usize,
-    /// row-major dense copy (only the band is read)
+    band: Band,
+    /// row i holds columns i - lower ..= i + upper
     data: Vec<f64>,
 }
 
 impl Banded {
-    /// Wrap a dense square matrix, detecting its bandwidths.
-    pub fn from_dense(a: &Mat<f64>) -> Self {
+    /// Copy the band of a dense square matrix. Entries outside `band` are ignored: the caller
+    /// guarantees there are none (rotor matrices are element- and node-local).
+    pub fn from_dense(a: &Mat<f64>, band: Band) -> Self {
         let n = a.nrows();
-        let (kl, ku) = bandwidths(a);
-        let mut data = vec![0.0; n * n];
+        let w = band.lower + band.upper + 1;
+        let mut data = vec![0.0; n * w];
         for i in 0..n {
-            for j in i.saturating_sub(kl)..(i + ku + 1).min(n) {
-                data[i * n + j] = a[(i, j)];
+            for j in i.saturating_sub(band.lower)..(i + band.upper + 1).min(n) {
+                data[i * w + j + band.lower - i] = a[(i, j)];
             }
         }
-        Self { n, kl, ku, data }
+        Self { n, band, data }
     }
 
     /// Order of the matrix.
@@ -56,63 +81,72 @@ impl Banded {
 
     /// `y = A x`.
     pub fn mul_into(&self, x: &[f64], y: &mut [f64]) {
-        let n = self.n;
-        for (i, yi) in y.iter_mut().enumerate().take(n) {
-            let lo = i.saturating_sub(self.kl);
-            let hi = (i + self.ku + 1).min(n);
-            let row = &self.data[i * n + lo..i * n + hi];
-            *yi = row.iter().zip(&x[lo..hi]).map(|(a, b)| a * b).sum();
-        }
+        y.iter_mut().for_each(|v| *v = 0.0);
+        self.mul_add(1.0, x, y);
     }
 
     /// `y += alpha A x`.
     pub fn mul_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
-        let n = self.n;
+        let (n, lo_w) = (self.n, self.band.lower);
+        let w = lo_w + self.band.upper + 1;
         for (i, yi) in y.iter_mut().enumerate().take(n) {
-            let lo = i.saturating_sub(self.kl);
-            let hi = (i + self.ku + 1).min(n);
-            let row = &self.data[i * n + lo..i * n + hi];
-            *yi += alpha * row.iter().zip(&x[lo..hi]).map(|(a, b)| a * b).sum::<f64>();
+            let lo = i.saturating_sub(lo_w);
+            let hi = (i + self.band.upper + 1).min(n);
+            let off = i * w + lo + lo_w - i;
+            let row = &self.data[off..off + (hi - lo)];
+            *yi += alpha * super::krylov::dot(row, &x[lo..hi]);
         }
     }
 }
 
-/// LU factorisation $PA = LU$ of a banded matrix with partial pivoting.
+/// LU factorisation $PA = LU$ of a band matrix with partial pivoting (LAPACK `gbtrf` layout:
+/// row pivoting widens the upper band of $U$ to `lower + upper`).
 #[derive(Debug, Clone)]
 pub struct BandedLu {
     n: usize,
     kl: usize,
+    /// upper bandwidth of U including fill
     ku_fill: usize,
+    /// row i holds columns i - kl ..= i + ku_fill
+    width: usize,
     data: Vec<f64>,
     pivots: Vec<usize>,
 }
 
 impl BandedLu {
-    /// Factorise the linear combination $\sum_i c_i A_i$ of dense matrices of equal size.
-    pub fn factor_combination(terms: &[(f64, &Mat<f64>)]) -> Result<Self> {
+    #[inline]
+    fn at(&self, i: usize, j: usize) -> usize {
+        i * self.width + j + self.kl - i
+    }
+
+    /// Factorise the linear combination $\sum_i c_i A_i$ of dense matrices whose nonzeros all
+    /// lie inside `band`.
+    pub fn factor_combination(terms: &[(f64, &Mat<f64>)], band: Band) -> Result<Self> {
         let n = terms.first().map(|t| t.1.nrows()).unwrap_or(0);
-        let (mut kl, mut ku) = (0, 0);
-        for (c, a) in terms {
-            if *c != 0.0 {
-                let (l, u) = bandwidths(a);
-                kl = kl.max(l);
-                ku = ku.max(u);
-            }
-        }
-        let ku_fill = (ku + kl).min(n.saturating_sub(1));
-        let mut data = vec![0.0; n * n];
+        let kl = band.lower;
+        let ku_fill = (band.upper + kl).min(n.saturating_sub(1));
+        let width = kl + ku_fill + 1;
+        let mut lu = Self {
+            n,
+            kl,
+            ku_fill,
+            width,
+            data: vec![0.0; n * width],
+            pivots: vec![0; n],
+        };
         let mut norm: f64 = 0.0;
         for (c, a) in terms {
             if *c == 0.0 {
                 continue;
             }
             for i in 0..n {
-                for j in i.saturating_sub(kl)..(i + ku + 1).min(n) {
-                    data[i * n + j] += c * a[(i, j)];
+                for j in i.saturating_sub(kl)..(i + band.upper + 1).min(n) {
+                    let idx = lu.at(i, j);
+                    lu.data[idx] += c * a[(i, j)];
                 }
             }
         }
-        for v in &data {
+        for v in &lu.data {
             norm = norm.max(v.abs());
         }
         if !norm.is_finite() {
@@ -121,12 +155,11 @@ impl BandedLu {
                 "matrix has non-finite entries",
             ));
         }
-        let mut pivots = vec![0; n];
         for k in 0..n {
             let last = (k + kl).min(n - 1);
-            let (mut p, mut best) = (k, data[k * n + k].abs());
+            let (mut p, mut best) = (k, lu.data[lu.at(k, k)].abs());
             for i in k + 1..=last {
-                let v = data[i * n + k].abs();
+                let v = lu.data[lu.at(i, k)].abs();
                 if v > best {
                     best = v;
                     p = i;
@@ -138,36 +171,31 @@ impl BandedLu {
                     format!("matrix is singular to working precision (pivot {k} of {n})"),
                 ));
             }
-            pivots[k] = p;
+            lu.pivots[k] = p;
             let jmax = (k + ku_fill).min(n - 1);
             if p != k {
                 for j in k..=jmax {
-                    data.swap(k * n + j, p * n + j);
+                    let (a, b) = (lu.at(k, j), lu.at(p, j));
+                    lu.data.swap(a, b);
                 }
             }
-            let pivot = data[k * n + k];
+            let pivot = lu.data[lu.at(k, k)];
+            let krow = lu.at(k, k);
             for i in k + 1..=last {
-                let l = data[i * n + k] / pivot;
-                data[i * n + k] = l;
+                let ik = lu.at(i, k);
+                let l = lu.data[ik] / pivot;
+                lu.data[ik] = l;
                 if l != 0.0 {
-                    for j in k + 1..=jmax {
-                        data[i * n + j] -= l * data[k * n + j];
+                    for t in 1..=jmax - k {
+                        lu.data[ik + t] -= l * lu.data[krow + t];
                     }
                 }
             }
         }
-        Ok(Self {
-            n,
-            kl,
-            ku_fill,
-            data,
-            pivots,
-        })
+        Ok(lu)
     }
 
     /// Solve $A x = b$ in place.
-    // band index arithmetic (row i, column k of the factor) reads clearer with explicit indices
-    #[allow(clippy::needless_range_loop)]
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let n = self.n;
         for k in 0..n {
@@ -177,17 +205,20 @@ impl BandedLu {
             }
             let bk = b[k];
             if bk != 0.0 {
-                for i in k + 1..=(k + self.kl).min(n.saturating_sub(1)) {
-                    b[i] -= self.data[i * n + k] * bk;
+                let last = (k + self.kl).min(n.saturating_sub(1));
+                for (i, bi) in b.iter_mut().enumerate().take(last + 1).skip(k + 1) {
+                    *bi -= self.data[self.at(i, k)] * bk;
                 }
             }
         }
         for k in (0..n).rev() {
+            let jmax = (k + self.ku_fill).min(n - 1);
+            let row = self.at(k, k);
             let mut s = b[k];
-            for j in k + 1..=(k + self.ku_fill).min(n - 1) {
-                s -= self.data[k * n + j] * b[j];
+            for (t, bj) in b[k + 1..=jmax].iter().enumerate() {
+                s -= self.data[row + 1 + t] * bj;
             }
-            b[k] = s / self.data[k * n + k];
+            b[k] = s / self.data[row];
         }
     }
 }
@@ -210,8 +241,10 @@ mod tests {
         });
         let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
         let mut b = vec![0.0; n];
-        Banded::from_dense(&a).mul_into(&x, &mut b);
-        let lu = BandedLu::factor_combination(&[(1.0, &a)]).unwrap();
+        let band = Band::of(&a);
+        assert_eq!(band, Band { lower: 3, upper: 2 });
+        Banded::from_dense(&a, band).mul_into(&x, &mut b);
+        let lu = BandedLu::factor_combination(&[(1.0, &a)], band).unwrap();
         lu.solve_in_place(&mut b);
         for i in 0..n {
             assert!((b[i] - x[i]).abs() < 1e-9, "{i}: {} vs {}", b[i], x[i]);
@@ -221,6 +254,6 @@ mod tests {
     #[test]
     fn singular_matrix_is_reported() {
         let a = Mat::<f64>::from_fn(4, 4, |i, j| if i == j && i < 3 { 1.0 } else { 0.0 });
-        assert!(BandedLu::factor_combination(&[(1.0, &a)]).is_err());
+        assert!(BandedLu::factor_combination(&[(1.0, &a)], Band::of(&a)).is_err());
     }
 }

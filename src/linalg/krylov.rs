@@ -8,12 +8,15 @@
 //!   inverse needs one banded solve with $K + \sigma D + \sigma^2 M$, never $M^{-1}$ or $A$ itself,
 //!   so the eleven-decade spread of $A$ never enters a dense eigen-solve.
 //!
-//! Both grow the Krylov space until every wanted Ritz pair has a relative residual below
-//! `1e-10` and fail (rather than return unconverged values) if the whole space is exhausted.
+//! Both grow the Krylov basis, checking every few steps, until every wanted Ritz pair has a
+//! relative residual below [`RITZ_TOLERANCE`]; they fail (rather than return unconverged values)
+//! if the whole space is exhausted. A start vector may be supplied (warm start from a nearby
+//! problem, e.g. the previous speed of a Campbell sweep) together with the basis size at which to
+//! check first.
 
 use faer::{Mat, Side, c64};
 
-use super::banded::{Banded, BandedLu};
+use super::banded::{Band, Banded, BandedLu};
 use crate::error::{Error, Result};
 
 /// Relative residual required of every returned Ritz pair.
@@ -32,8 +35,36 @@ fn start_vector(n: usize) -> Vec<f64> {
         .collect()
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// Dot product with eight independent partial sums, so that the compiler can vectorise it
+/// (a single running sum is a serial chain of floating-point additions).
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    acc.iter().sum::<f64>() + tail
+}
+
+fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += alpha * xi;
+    }
+}
+
+/// Where to start and when to first test convergence.
+#[derive(Debug, Clone, Default)]
+pub struct KrylovStart {
+    /// Start vector (length of the operator's space); `None` for the built-in deterministic one.
+    pub vector: Option<Vec<f64>>,
+    /// Basis size of the first convergence test; `None` for a default from the wanted count.
+    pub first_check: Option<usize>,
 }
 
 /// Real eigenpairs of the symmetric-definite pencil.
@@ -50,40 +81,17 @@ pub struct SymmetricPairs {
 pub fn lanczos_shift_invert(
     k: &Mat<f64>,
     m: &Mat<f64>,
+    band: Band,
     nev: usize,
     sigma: f64,
 ) -> Result<SymmetricPairs> {
     let n = k.nrows();
     let nev = nev.min(n);
-    let lu = BandedLu::factor_combination(&[(1.0, k), (-sigma, m)])?;
-    let mb = Banded::from_dense(m);
-    let mut steps = (2 * nev + 16).max(24).min(n);
-    loop {
-        match lanczos_run(&lu, &mb, n, nev, sigma, steps)? {
-            Some(pairs) => return Ok(pairs),
-            None if steps < n => steps = (2 * steps).min(n),
-            None => {
-                return Err(Error::numerical(
-                    "Lanczos",
-                    "Ritz pairs did not converge in the full space",
-                ));
-            }
-        }
-    }
-}
-
-fn lanczos_run(
-    lu: &BandedLu,
-    mb: &Banded,
-    n: usize,
-    nev: usize,
-    sigma: f64,
-    steps: usize,
-) -> Result<Option<SymmetricPairs>> {
-    let mut q: Vec<Vec<f64>> = Vec::with_capacity(steps + 1);
-    let mut mq: Vec<Vec<f64>> = Vec::with_capacity(steps + 1);
-    let mut alpha = Vec::with_capacity(steps);
-    let mut beta: Vec<f64> = Vec::with_capacity(steps);
+    let lu = BandedLu::factor_combination(&[(1.0, k), (-sigma, m)], band)?;
+    let mb = Banded::from_dense(m, band);
+    let mut q: Vec<Vec<f64>> = Vec::new();
+    let mut mq: Vec<Vec<f64>> = Vec::new();
+    let (mut alpha, mut beta) = (Vec::new(), Vec::new());
     let mut v = start_vector(n);
     let mut mv = vec![0.0; n];
     mb.mul_into(&v, &mut mv);
@@ -92,28 +100,35 @@ fn lanczos_run(
     mv.iter_mut().for_each(|x| *x /= nrm);
     q.push(v);
     mq.push(mv);
-    let mut residual_beta = 0.0;
-    for j in 0..steps {
-        // w = (K - σM)^{-1} M q_j
+    let mut next_check = (2 * nev + 6).max(12).min(n);
+    for j in 0..n {
+        // w = (K - σM)^{-1} M q_j, then M-orthogonalise against the basis (twice)
         let mut w = mq[j].clone();
         lu.solve_in_place(&mut w);
-        let a = dot(&w, &mq[j]);
-        alpha.push(a);
-        // full reorthogonalisation (twice) in the M inner product
+        alpha.push(dot(&w, &mq[j]));
         for _ in 0..2 {
             for i in 0..=j {
                 let c = dot(&w, &mq[i]);
-                for (wk, qk) in w.iter_mut().zip(&q[i]) {
-                    *wk -= c * qk;
-                }
+                axpy(-c, &q[i], &mut w);
             }
         }
         let mut mw = vec![0.0; n];
         mb.mul_into(&w, &mut mw);
         let b = dot(&w, &mw).max(0.0).sqrt();
-        residual_beta = b;
-        if j + 1 == steps || b <= 1e-13 * a.abs() {
-            break;
+        let m = j + 1;
+        let breakdown = b <= 1e-13 * alpha[j].abs();
+        if m >= next_check || breakdown || m == n {
+            let exhausted = breakdown || m == n;
+            if let Some(p) = lanczos_extract(&q, &alpha, &beta, b, nev, sigma, exhausted)? {
+                return Ok(p);
+            }
+            if exhausted {
+                return Err(Error::numerical(
+                    "Lanczos",
+                    "Ritz pairs did not converge in the full space",
+                ));
+            }
+            next_check = (m + (m / 4).max(4)).min(n);
         }
         beta.push(b);
         w.iter_mut().for_each(|x| *x /= b);
@@ -121,7 +136,25 @@ fn lanczos_run(
         q.push(w);
         mq.push(mw);
     }
+    Err(Error::numerical(
+        "Lanczos",
+        "Ritz pairs did not converge in the full space",
+    ))
+}
+
+fn lanczos_extract(
+    q: &[Vec<f64>],
+    alpha: &[f64],
+    beta: &[f64],
+    residual_beta: f64,
+    nev: usize,
+    sigma: f64,
+    exhausted: bool,
+) -> Result<Option<SymmetricPairs>> {
     let m = alpha.len();
+    if m < nev {
+        return Ok(None);
+    }
     let t = Mat::<f64>::from_fn(m, m, |i, j| {
         if i == j {
             alpha[i]
@@ -138,18 +171,12 @@ fn lanczos_run(
     })?;
     let theta = eig.S().column_vector();
     let y = eig.U();
-    // largest θ first ⇔ eigenvalues closest above σ
-    let mut order: Vec<usize> = (0..m).collect();
-    order.sort_by(|&a, &b| theta[b].total_cmp(&theta[a]));
-    let want = nev.min(m);
-    let mut values = Vec::with_capacity(want);
-    let mut vectors = Vec::with_capacity(want);
-    for &i in order.iter().take(want) {
+    // largest θ first ⇔ eigenvalues closest above σ; faer sorts ascending
+    let order: Vec<usize> = (0..m).rev().take(nev).collect();
+    for &i in &order {
         let th = theta[i];
-        let res = (residual_beta * y[(m - 1, i)]).abs();
-        let exhausted = m == n || residual_beta <= 1e-13 * th.abs();
-        if !(exhausted || res <= RITZ_TOLERANCE * th.abs()) || th <= 0.0 {
-            if th <= 0.0 && exhausted {
+        if th <= 0.0 {
+            if exhausted {
                 return Err(Error::numerical(
                     "Lanczos",
                     "shift is above the wanted eigenvalues",
@@ -157,18 +184,21 @@ fn lanczos_run(
             }
             return Ok(None);
         }
-        values.push(sigma + 1.0 / th);
+        let res = (residual_beta * y[(m - 1, i)]).abs();
+        if !(exhausted || res <= RITZ_TOLERANCE * th) {
+            return Ok(None);
+        }
+    }
+    let n = q[0].len();
+    let mut values = Vec::with_capacity(nev);
+    let mut vectors = Vec::with_capacity(nev);
+    for &i in &order {
+        values.push(sigma + 1.0 / theta[i]);
         let mut phi = vec![0.0; n];
         for (jj, qj) in q.iter().enumerate().take(m) {
-            let c = y[(jj, i)];
-            for (p, qv) in phi.iter_mut().zip(qj) {
-                *p += c * qv;
-            }
+            axpy(y[(jj, i)], qj, &mut phi);
         }
         vectors.push(phi);
-    }
-    if want < nev {
-        return Ok(None);
     }
     Ok(Some(SymmetricPairs { values, vectors }))
 }
@@ -180,40 +210,56 @@ pub struct ComplexPairs {
     pub values: Vec<c64>,
     /// Displacement parts $x$ of the eigenvectors (state vector $[x; \lambda x]$), one per value.
     pub vectors: Vec<Vec<c64>>,
+    /// Krylov basis size that was needed (0 for the dense solver).
+    pub krylov_steps: usize,
+}
+
+impl ComplexPairs {
+    /// A real state-space start vector spanning these eigenvectors (for a warm start on a
+    /// nearby problem): $\sum_i [\mathrm{Re}\,x_i + \mathrm{Im}\,x_i;\ \mathrm{Re}\,\lambda_i x_i + \mathrm{Im}\,\lambda_i x_i]$
+    /// with each eigenvector scaled to unit norm.
+    pub fn warm_start_vector(&self) -> Vec<f64> {
+        let n = self.vectors.first().map(|v| v.len()).unwrap_or(0);
+        let mut z = vec![0.0; 2 * n];
+        for (lam, x) in self.values.iter().zip(&self.vectors) {
+            let scale =
+                x.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt() * lam.norm().max(1.0).sqrt();
+            if scale == 0.0 {
+                continue;
+            }
+            for (i, xi) in x.iter().enumerate() {
+                z[i] += (xi.re + xi.im) / scale;
+                let vel = lam * xi;
+                z[n + i] += (vel.re + vel.im) / scale / lam.norm().max(1.0);
+            }
+        }
+        z
+    }
 }
 
 /// The `count` eigenvalues of $\lambda^2 M + \lambda D + K$ closest to the real shift `sigma`,
 /// with displacement eigenvectors. Needs $K + \sigma D + \sigma^2 M$ nonsingular.
+#[allow(clippy::too_many_arguments)]
 pub fn arnoldi_state_space(
     m: &Mat<f64>,
     d: &Mat<f64>,
     k: &Mat<f64>,
+    band: Band,
     count: usize,
     sigma: f64,
+    start: &KrylovStart,
 ) -> Result<ComplexPairs> {
     let n = m.nrows();
-    let lu = BandedLu::factor_combination(&[(1.0, k), (sigma, d), (sigma * sigma, m)])?;
+    let lu = BandedLu::factor_combination(&[(1.0, k), (sigma, d), (sigma * sigma, m)], band)?;
     let op = StateInverse {
         n,
         sigma,
         lu,
-        m: Banded::from_dense(m),
-        d: Banded::from_dense(d),
+        m: Banded::from_dense(m, band),
+        d: Banded::from_dense(d, band),
     };
     let count = count.min(2 * n);
-    let mut steps = (2 * count + 8).max(32).min(2 * n);
-    loop {
-        match arnoldi_run(&op, count, steps)? {
-            Some(p) => return Ok(p),
-            None if steps < 2 * n => steps = (2 * steps).min(2 * n),
-            None => {
-                return Err(Error::numerical(
-                    "Arnoldi",
-                    "Ritz pairs did not converge in the full space",
-                ));
-            }
-        }
-    }
+    arnoldi_run(&op, count, start)
 }
 
 struct StateInverse {
@@ -242,41 +288,81 @@ impl StateInverse {
     }
 }
 
-fn arnoldi_run(op: &StateInverse, count: usize, steps: usize) -> Result<Option<ComplexPairs>> {
-    let n = op.n;
-    let dim = 2 * n;
-    let mut v: Vec<Vec<f64>> = Vec::with_capacity(steps + 1);
-    let mut h = vec![vec![0.0; steps]; steps + 1];
-    let mut s = start_vector(dim);
+/// Arnoldi with classical Gram–Schmidt and a second pass only when the first lost more than
+/// 30 % of the norm (Daniel–Gragg–Kaufman–Stewart criterion); the basis grows until the `count`
+/// Ritz values of largest modulus have converged.
+fn arnoldi_run(op: &StateInverse, count: usize, start: &KrylovStart) -> Result<ComplexPairs> {
+    let dim = 2 * op.n;
+    let mut v: Vec<Vec<f64>> = Vec::new();
+    // column j of the Hessenberg matrix has j + 2 entries
+    let mut h: Vec<Vec<f64>> = Vec::new();
+    let mut s = match &start.vector {
+        Some(z) if z.len() == dim && dot(z, z) > 0.0 => z.clone(),
+        _ => start_vector(dim),
+    };
     let nrm = dot(&s, &s).sqrt();
     s.iter_mut().for_each(|x| *x /= nrm);
     v.push(s);
-    let mut m = 0;
-    let mut last_h = 0.0;
-    for j in 0..steps {
+    let mut next_check = start.first_check.unwrap_or(count + 16).max(count).min(dim);
+    for j in 0..dim {
         let mut w = vec![0.0; dim];
         op.apply(&v[j], &mut w);
-        let wn = dot(&w, &w).sqrt();
-        for _ in 0..2 {
+        let mut norm_before = dot(&w, &w).sqrt();
+        let wn = norm_before;
+        let mut col = vec![0.0; j + 2];
+        for _pass in 0..2 {
             for (i, vi) in v.iter().enumerate() {
                 let c = dot(&w, vi);
-                h[i][j] += c;
-                for (wk, vk) in w.iter_mut().zip(vi) {
-                    *wk -= c * vk;
-                }
+                col[i] += c;
+                axpy(-c, vi, &mut w);
             }
+            let after = dot(&w, &w).sqrt();
+            if after > 0.7 * norm_before {
+                break;
+            }
+            norm_before = after;
         }
         let b = dot(&w, &w).sqrt();
-        m = j + 1;
-        last_h = b;
-        h[j + 1][j] = b;
-        if j + 1 == steps || b <= 1e-13 * wn {
-            break;
+        col[j + 1] = b;
+        h.push(col);
+        let m = j + 1;
+        let breakdown = b <= 1e-13 * wn;
+        if m >= next_check || breakdown || m == dim {
+            let exhausted = breakdown || m == dim;
+            if let Some(pairs) = arnoldi_extract(op, &v, &h, m, count, exhausted)? {
+                return Ok(pairs);
+            }
+            if exhausted {
+                return Err(Error::numerical(
+                    "Arnoldi",
+                    "Ritz pairs did not converge in the full space",
+                ));
+            }
+            next_check = (m + (m / 4).max(4)).min(dim);
         }
         w.iter_mut().for_each(|x| *x /= b);
         v.push(w);
     }
-    let hm = Mat::<f64>::from_fn(m, m, |i, j| h[i][j]);
+    Err(Error::numerical(
+        "Arnoldi",
+        "Ritz pairs did not converge in the full space",
+    ))
+}
+
+fn arnoldi_extract(
+    op: &StateInverse,
+    v: &[Vec<f64>],
+    h: &[Vec<f64>],
+    m: usize,
+    count: usize,
+    exhausted: bool,
+) -> Result<Option<ComplexPairs>> {
+    if m < count {
+        return Ok(None);
+    }
+    let n = op.n;
+    let hm = Mat::<f64>::from_fn(m, m, |i, j| if i < h[j].len() { h[j][i] } else { 0.0 });
+    let last_h = h[m - 1][m];
     let eig = hm.eigen().map_err(|e| {
         Error::numerical("Arnoldi", format!("Hessenberg eigen-solve failed: {e:?}"))
     })?;
@@ -284,12 +370,6 @@ fn arnoldi_run(op: &StateInverse, count: usize, steps: usize) -> Result<Option<C
     let y = eig.U();
     let mut order: Vec<usize> = (0..m).collect();
     order.sort_by(|&a, &b| mu[b].norm().total_cmp(&mu[a].norm()));
-    let exhausted = m == dim || last_h <= 1e-13;
-    if m < count {
-        return Ok(None);
-    }
-    let mut values = Vec::with_capacity(count);
-    let mut vectors = Vec::with_capacity(count);
     for &i in order.iter().take(count) {
         let ynorm: f64 = (0..m).map(|r| y[(r, i)].norm_sqr()).sum::<f64>().sqrt();
         let res = last_h * y[(m - 1, i)].norm() / ynorm;
@@ -299,6 +379,10 @@ fn arnoldi_run(op: &StateInverse, count: usize, steps: usize) -> Result<Option<C
         if mu[i].norm() == 0.0 {
             return Err(Error::numerical("Arnoldi", "zero Ritz value"));
         }
+    }
+    let mut values = Vec::with_capacity(count);
+    let mut vectors = Vec::with_capacity(count);
+    for &i in order.iter().take(count) {
         values.push(c64::new(op.sigma, 0.0) + c64::new(1.0, 0.0) / mu[i]);
         let mut x = vec![c64::new(0.0, 0.0); n];
         for (jj, vj) in v.iter().enumerate().take(m) {
@@ -309,5 +393,9 @@ fn arnoldi_run(op: &StateInverse, count: usize, steps: usize) -> Result<Option<C
         }
         vectors.push(x);
     }
-    Ok(Some(ComplexPairs { values, vectors }))
+    Ok(Some(ComplexPairs {
+        values,
+        vectors,
+        krylov_steps: m,
+    }))
 }

@@ -83,5 +83,6 @@ pub fn state_space(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result<ComplexPa
                     .collect()
             })
             .collect(),
+        krylov_steps: 0,
     })
 }

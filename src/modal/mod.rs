@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::linalg::banded::BandedLu;
 use crate::linalg::krylov::{
-    ComplexPairs, SymmetricPairs, arnoldi_state_space, lanczos_shift_invert,
+    ComplexPairs, KrylovStart, SymmetricPairs, arnoldi_state_space, lanczos_shift_invert,
 };
 use crate::rotor::{Rotor, SystemMatrices};
 pub use whirl::Whirl;
@@ -65,6 +65,8 @@ pub struct ModalResult {
     pub rigid_body_modes: usize,
     /// Things the user should know (unsupported model, overdamped roots, ...).
     pub warnings: Vec<String>,
+    /// Warm start for a nearby problem (the next speed of a sweep); empty after a dense solve.
+    pub next_start: KrylovStart,
 }
 
 /// Natural modes of `rotor` at `speed_rad_s`: the `count` lowest by frequency.
@@ -85,6 +87,17 @@ pub fn analyse_system(
     count: usize,
     solver: Solver,
 ) -> Result<ModalResult> {
+    analyse_system_from(rotor, sys, count, solver, &KrylovStart::default())
+}
+
+/// As [`analyse_system`], starting the Krylov solver from `start` (see [`ModalResult::next_start`]).
+pub fn analyse_system_from(
+    rotor: &Rotor,
+    sys: &SystemMatrices,
+    count: usize,
+    solver: Solver,
+    start: &KrylovStart,
+) -> Result<ModalResult> {
     if count == 0 {
         return Err(Error::invalid("modes", 0, "ask for at least one mode"));
     }
@@ -92,9 +105,6 @@ pub fn analyse_system(
     let count = count.min(n);
     let d = total_damping(sys);
     let undamped = d.norm_max() == 0.0 && is_symmetric(&sys.stiffness);
-    // A singular K (rigid-body motion) needs a negative shift for the shift-invert solvers.
-    let singular = BandedLu::factor_combination(&[(1.0, &sys.stiffness)]).is_err();
-    let sigma = if singular { -1.0 } else { 0.0 };
     let mut warnings = Vec::new();
     if rotor.is_unsupported() {
         warnings.push(
@@ -102,18 +112,41 @@ pub fn analyse_system(
                 .to_string(),
         );
     }
-    let scale = frequency_scale(sys);
-    let rigid_limit = 1e-5 * scale;
+    let rigid_limit = 1e-5 * frequency_scale(sys);
+    // Shift-invert at σ = 0 needs a nonsingular K; rigid-body motion makes it singular, and then
+    // a small negative shift σ = -1 s⁻² is used and the zero roots are filtered out.
+    let singular_error = |e: &Error| {
+        matches!(
+            e,
+            Error::Numerical {
+                routine: "banded LU",
+                ..
+            }
+        )
+    };
 
     let mut raw: Vec<(c64, Vec<c64>)> = Vec::new();
     let mut rigid = 0;
     let mut overdamped = 0;
+    let mut singular = false;
+    let mut next_start = KrylovStart::default();
     if undamped {
-        let extra = if singular { 6 } else { 0 };
         let pairs = match solver {
-            Solver::Krylov => lanczos_shift_invert(&sys.stiffness, &sys.mass, count + extra, sigma)
-                .or_else(|_| dense::symmetric_generalized(&sys.stiffness, &sys.mass))?,
-            Solver::Dense => dense::symmetric_generalized(&sys.stiffness, &sys.mass)?,
+            Solver::Krylov => {
+                match lanczos_shift_invert(&sys.stiffness, &sys.mass, sys.band, count, 0.0) {
+                    Err(e) if singular_error(&e) => {
+                        singular = true;
+                        lanczos_shift_invert(&sys.stiffness, &sys.mass, sys.band, count + 6, -1.0)
+                    }
+                    other => other,
+                }
+                .or_else(|_| dense::symmetric_generalized(&sys.stiffness, &sys.mass))?
+            }
+            Solver::Dense => {
+                singular =
+                    BandedLu::factor_combination(&[(1.0, &sys.stiffness)], sys.band).is_err();
+                dense::symmetric_generalized(&sys.stiffness, &sys.mass)?
+            }
         };
         let SymmetricPairs { values, vectors } = pairs;
         for (lam, v) in values.into_iter().zip(vectors) {
@@ -128,22 +161,56 @@ pub fn analyse_system(
             ));
         }
     } else {
-        let mut want = 2 * count + 4;
+        let mut want = 2 * count;
         loop {
             let pairs: ComplexPairs = match solver {
-                Solver::Krylov => arnoldi_state_space(
+                Solver::Krylov => match arnoldi_state_space(
                     &sys.mass,
                     &d,
                     &sys.stiffness,
-                    want + if singular { 8 } else { 0 },
-                    sigma,
-                )
+                    sys.band,
+                    want,
+                    0.0,
+                    start,
+                ) {
+                    Err(e) if singular_error(&e) => {
+                        singular = true;
+                        arnoldi_state_space(
+                            &sys.mass,
+                            &d,
+                            &sys.stiffness,
+                            sys.band,
+                            want + 8,
+                            -1.0,
+                            &KrylovStart::default(),
+                        )
+                    }
+                    other => other,
+                }
                 .or_else(|_| dense::state_space(&sys.mass, &d, &sys.stiffness))?,
-                Solver::Dense => dense::state_space(&sys.mass, &d, &sys.stiffness)?,
+                Solver::Dense => {
+                    singular =
+                        BandedLu::factor_combination(&[(1.0, &sys.stiffness)], sys.band).is_err();
+                    dense::state_space(&sys.mass, &d, &sys.stiffness)?
+                }
             };
             raw.clear();
             rigid = 0;
             overdamped = 0;
+            if pairs.krylov_steps > 0 && !singular {
+                // warm start for the next speed: the converged vectors plus a little of the
+                // generic start vector, so that modes entering the wanted set are not missed
+                let mut z = pairs.warm_start_vector();
+                let norm = z.iter().map(|x| x * x).sum::<f64>().sqrt();
+                for (i, zi) in z.iter_mut().enumerate() {
+                    *zi += 0.1 * norm * (1.0 + ((i * 7919) % 101) as f64 / 101.0)
+                        / (2.0 * n as f64).sqrt();
+                }
+                next_start = KrylovStart {
+                    vector: Some(z),
+                    first_check: Some(pairs.krylov_steps),
+                };
+            }
             for (lam, v) in pairs.values.into_iter().zip(pairs.vectors) {
                 if singular && lam.norm() < rigid_limit {
                     rigid += 1;
@@ -181,6 +248,7 @@ pub fn analyse_system(
         modes,
         rigid_body_modes: rigid,
         warnings,
+        next_start,
     })
 }
 
