@@ -7,7 +7,7 @@ use faer::c64;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::modal::{Mode, Solver, Whirl, analyse, analyse_system_from};
+use crate::modal::{Mode, Plane, Solver, Whirl, analyse, analyse_system_from};
 use crate::rotor::Rotor;
 
 /// A mode counts as unstable when its log decrement is below `-LOG_DEC_TOLERANCE`; values within
@@ -46,6 +46,8 @@ pub struct TrackedMode {
     pub whirl: Vec<Whirl>,
     /// Whirl index at each speed.
     pub whirl_index: Vec<f64>,
+    /// Plane of a planar mode at each speed (V or H for a cracked shaft at rest), else `None`.
+    pub plane: Vec<Option<Plane>>,
     /// MAC between this mode's shape at a speed and at the previous speed (1 at the first speed).
     pub tracking_mac: Vec<f64>,
     #[serde(skip)]
@@ -157,6 +159,7 @@ pub fn campbell(
                     log_dec: vec![m.log_dec],
                     whirl: vec![m.whirl],
                     whirl_index: vec![m.whirl_index],
+                    plane: vec![m.plane],
                     tracking_mac: vec![1.0],
                     last_shape: m.shape,
                 })
@@ -169,6 +172,7 @@ pub fn campbell(
                 t.log_dec.push(m.log_dec);
                 t.whirl.push(m.whirl);
                 t.whirl_index.push(m.whirl_index);
+                t.plane.push(m.plane);
                 t.tracking_mac.push(score);
                 t.last_shape = m.shape.clone();
             }

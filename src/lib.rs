@@ -29,6 +29,7 @@
 #![warn(missing_docs)]
 
 pub mod campbell;
+pub mod crack;
 pub mod element;
 pub mod error;
 pub mod linalg;

@@ -203,6 +203,8 @@ fn run_modal(a: ModalArgs) -> Result<()> {
                     "damping_ratio": m.damping_ratio,
                     "whirl": m.whirl,
                     "whirl_index": m.whirl_index,
+                    "plane": m.plane,
+                    "polarisation_deg": m.polarisation_deg,
                     "frequency_parameter": p,
                 })
             })
@@ -235,14 +237,21 @@ fn run_modal(a: ModalArgs) -> Result<()> {
         "mode", "freq [Hz]", "freq [rad/s]", "log dec", "whirl", "index", "ϖ [-]"
     );
     for (i, (m, p)) in res.modes.iter().zip(&params).enumerate() {
+        let plane = match (m.plane, m.polarisation_deg) {
+            (Some(rotorcrack::modal::Plane::V), _) => "V".to_string(),
+            (Some(rotorcrack::modal::Plane::H), _) => "H".to_string(),
+            (Some(_), Some(deg)) => format!("{deg:.1}°"),
+            _ => "-".to_string(),
+        };
         println!(
-            "{:>4} {:>12.4} {:>13.4} {:>12.4e} {:>10} {:>9.4} {:>10.4}",
+            "{:>4} {:>12.4} {:>13.4} {:>12.4e} {:>10} {:>9.4} {:>9} {:>10.4}",
             i + 1,
             m.frequency_hz,
             m.frequency_rad_s,
             m.log_dec,
             format!("{:?}", m.whirl).to_lowercase(),
             m.whirl_index,
+            plane,
             p
         );
     }
@@ -326,6 +335,7 @@ fn run_campbell(a: CampbellArgs) -> Result<()> {
                     "frequency_hz": m.frequency_rad_s.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect::<Vec<_>>(),
                     "log_dec": m.log_dec,
                     "whirl": m.whirl,
+                    "plane": m.plane,
                     "tracking_mac": m.tracking_mac,
                 })
             })

@@ -102,3 +102,96 @@ mod tests {
         assert!(node_positions(1.0, 3, &[1.5]).is_err());
     }
 }
+
+/// Where a crack sits in the mesh: the element that contains it and its distance from that
+/// element's right node [m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrackSite {
+    /// Element index.
+    pub element: usize,
+    /// Distance from the element's right node [m].
+    pub distance_from_node2_m: f64,
+}
+
+/// Node positions with an element dedicated to each crack.
+///
+/// Each crack gets an element $[x_c - \ell_l, x_c + \ell_r]$ with $\ell_l, \ell_r \le h/2$
+/// ($h = L/N$), shortened so it never reaches past a station (disk, bearing, shaft end) or the
+/// midpoint to a neighbouring crack; nodes of the base mesh inside it are dropped, and base nodes
+/// closer than $10^{-3}h$ to its ends merge with them. The crack element therefore moves with the
+/// crack and the mesh changes continuously with the crack position: no frequency jump where a
+/// crack crosses a base element boundary (a sub-element shrinking to zero length becomes a rigid
+/// link, the same model as the merged node). A crack exactly at a station sits at the left end of
+/// its element, i.e. just to the right of the disk or bearing.
+pub fn node_positions_with_cracks(
+    length_m: f64,
+    elements: usize,
+    stations_m: &[f64],
+    cracks_m: &[f64],
+) -> Result<(Vec<f64>, Vec<CrackSite>)> {
+    let base = node_positions(length_m, elements, stations_m)?;
+    if cracks_m.is_empty() {
+        return Ok((base, Vec::new()));
+    }
+    let h = length_m / elements as f64;
+    let merge = 1e-3 * h;
+    let mut hard: Vec<f64> = vec![0.0, length_m];
+    hard.extend_from_slice(stations_m);
+    hard.sort_by(f64::total_cmp);
+    let mut order: Vec<usize> = (0..cracks_m.len()).collect();
+    order.sort_by(|&a, &b| cracks_m[a].total_cmp(&cracks_m[b]));
+    // interval [lo, hi] of every crack (in input order)
+    let mut intervals = vec![(0.0, 0.0); cracks_m.len()];
+    for (k, &i) in order.iter().enumerate() {
+        let x = cracks_m[i];
+        let left_hard = hard
+            .iter()
+            .copied()
+            .filter(|&s| s <= x + 1e-12 * length_m)
+            .fold(0.0, f64::max);
+        let right_hard = hard
+            .iter()
+            .copied()
+            .filter(|&s| s > x + 1e-12 * length_m)
+            .fold(length_m, f64::min);
+        let mut half_l = (0.5 * h).min(x - left_hard);
+        let mut half_r = (0.5 * h).min(right_hard - x);
+        if k > 0 {
+            half_l = half_l.min(0.5 * (x - cracks_m[order[k - 1]]));
+        }
+        if k + 1 < order.len() {
+            half_r = half_r.min(0.5 * (cracks_m[order[k + 1]] - x));
+        }
+        intervals[i] = (x - half_l.max(0.0), x + half_r.max(0.0));
+    }
+    let inside = |p: f64| {
+        intervals
+            .iter()
+            .any(|&(lo, hi)| p > lo - merge && p < hi + merge)
+    };
+    let is_hard = |p: f64| hard.iter().any(|&s| (s - p).abs() <= 1e-12 * length_m);
+    let mut nodes: Vec<f64> = base
+        .into_iter()
+        .filter(|&p| is_hard(p) || !inside(p))
+        .collect();
+    for &(lo, hi) in &intervals {
+        nodes.push(lo);
+        nodes.push(hi);
+    }
+    nodes.sort_by(f64::total_cmp);
+    nodes.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * length_m);
+    let sites = cracks_m
+        .iter()
+        .zip(&intervals)
+        .map(|(&x, &(lo, hi))| {
+            let element = nodes
+                .partition_point(|&p| p < lo - 1e-12 * length_m)
+                .min(nodes.len() - 2);
+            CrackSite {
+                element,
+                distance_from_node2_m: (hi - x).max(0.0),
+            }
+        })
+        .collect();
+    Ok((nodes, sites))
+}

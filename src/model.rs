@@ -8,11 +8,13 @@ use std::path::Path;
 use nalgebra::Matrix2;
 use serde::{Deserialize, Serialize};
 
+use crate::crack::breathing::BreathingLaw;
+use crate::crack::flexibility::{FlexibilityOptions, PlaneCondition};
 use crate::element::bearing::{Bearing, BearingCoefficients};
 use crate::element::disk::Disk;
 use crate::error::{Error, Result};
 use crate::material::{Constituent, IsotropicProperties, REFERENCE_TEMPERATURE_K, TemperatureLaw};
-use crate::rotor::{EndCondition, Rotor, RotorDefinition};
+use crate::rotor::{CrackDefinition, CrackModel, EndCondition, Rotor, RotorDefinition};
 use crate::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial, ShearCoefficient};
 
 /// The embedded default model: the paper's §4.4 rotor with k = 5 (§4.5) and ΔT = 0.
@@ -35,6 +37,50 @@ pub struct ModelFile {
     /// End conditions (default: both free).
     #[serde(default)]
     pub ends: EndsSpec,
+    /// Transverse cracks.
+    #[serde(default, rename = "crack", skip_serializing_if = "Vec::is_empty")]
+    pub cracks: Vec<CrackSpec>,
+    /// Crack flexibility and breathing options.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crack_model: Option<CrackModelSpec>,
+}
+
+/// `[[crack]]`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CrackSpec {
+    /// Position as a fraction of the shaft length, in (0, 1).
+    pub position: f64,
+    /// Depth α/R ∈ [0, 1).
+    pub depth_ratio: f64,
+    /// The paper's θ [deg]: 180 = fully open (default), 0 = closed by the static load.
+    #[serde(default = "default_orientation")]
+    pub orientation_deg: f64,
+}
+
+fn default_orientation() -> f64 {
+    180.0
+}
+
+/// `[crack_model]`.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CrackModelSpec {
+    /// `"stress"` (default, paper Eq. 5) or `"strain"`.
+    #[serde(default)]
+    pub plane: Option<PlaneCondition>,
+    /// Shear-stress factor k_s (default 1).
+    #[serde(default)]
+    pub shear_factor: Option<f64>,
+    /// Multiplier on every crack compliance (default 1).
+    #[serde(default)]
+    pub compliance_scale: Option<f64>,
+    /// Gauss–Legendre points per direction (default 40).
+    #[serde(default)]
+    pub quadrature_points: Option<usize>,
+    /// `"partial"` (default), `"mayes"`, `"switching"` or `"open"`.
+    #[serde(default)]
+    pub breathing: Option<BreathingLaw>,
 }
 
 /// `[shaft]`.
@@ -292,6 +338,45 @@ impl ModelFile {
             .enumerate()
             .map(|(i, b)| Ok((b.position * length, b.build(i)?)))
             .collect::<Result<Vec<_>>>()?;
+        let cracks = self
+            .cracks
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                if !(c.position.is_finite() && c.position > 0.0 && c.position < 1.0) {
+                    return Err(Error::invalid(
+                        format!("crack[{i}].position"),
+                        c.position,
+                        "must lie strictly inside the shaft, in (0, 1)",
+                    ));
+                }
+                if !(c.depth_ratio.is_finite() && (0.0..1.0).contains(&c.depth_ratio)) {
+                    return Err(Error::invalid(
+                        format!("crack[{i}].depth_ratio"),
+                        c.depth_ratio,
+                        "α/R must lie in [0, 1)",
+                    ));
+                }
+                if !c.orientation_deg.is_finite() {
+                    return Err(Error::invalid(
+                        format!("crack[{i}].orientation_deg"),
+                        c.orientation_deg,
+                        "must be finite",
+                    ));
+                }
+                Ok(CrackDefinition {
+                    position_m: c.position * length,
+                    depth_ratio: c.depth_ratio,
+                    orientation_rad: c.orientation_deg.to_radians(),
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let crack_model = self
+            .crack_model
+            .as_ref()
+            .map(|m| m.build())
+            .transpose()?
+            .unwrap_or_default();
         Ok(RotorDefinition {
             length_m: length,
             diameter_m: s.diameter_m,
@@ -301,6 +386,8 @@ impl ModelFile {
             disks,
             bearings,
             ends: [self.ends.left, self.ends.right],
+            cracks,
+            crack_model,
         })
     }
 
@@ -560,6 +647,23 @@ impl BearingSpec {
         Ok(Bearing {
             speeds_rad_s,
             coefficients,
+        })
+    }
+}
+
+impl CrackModelSpec {
+    fn build(&self) -> Result<CrackModel> {
+        let d = FlexibilityOptions::default();
+        let flexibility = FlexibilityOptions {
+            plane: self.plane.unwrap_or(d.plane),
+            shear_factor: self.shear_factor.unwrap_or(d.shear_factor),
+            compliance_scale: self.compliance_scale.unwrap_or(d.compliance_scale),
+            quadrature_points: self.quadrature_points.unwrap_or(d.quadrature_points),
+        };
+        flexibility.validate()?;
+        Ok(CrackModel {
+            flexibility,
+            breathing: self.breathing.unwrap_or_default(),
         })
     }
 }

@@ -8,9 +8,15 @@
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
+use crate::crack::breathing::{BreathingLaw, blend};
+use crate::crack::element::{CrackInElement, cracked_stiffness};
+use crate::crack::flexibility::{
+    CrackCompliance, FlexibilityOptions, Opening, crack_compliance, fixed_frame,
+};
 use crate::element::DOF_PER_NODE;
 use crate::element::bearing::{Bearing, BearingCoefficients};
 use crate::element::disk::Disk;
+use crate::element::shaft::ElementMatrix;
 use crate::element::shaft::ShaftElement;
 use crate::error::{Error, Result};
 use crate::linalg::banded::Band;
@@ -49,6 +55,44 @@ pub struct RotorDefinition {
     pub bearings: Vec<(f64, Bearing)>,
     /// Left and right end conditions.
     pub ends: [EndCondition; 2],
+    /// Transverse cracks.
+    pub cracks: Vec<CrackDefinition>,
+    /// Crack flexibility and breathing model (shared by all cracks).
+    pub crack_model: CrackModel,
+}
+
+/// One transverse crack.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrackDefinition {
+    /// Axial position [m], strictly inside the shaft.
+    pub position_m: f64,
+    /// Depth ratio α/R ∈ [0, 1).
+    pub depth_ratio: f64,
+    /// The paper's θ [rad]: crack-mouth angle from the position where the static (−Y) bending
+    /// load closes it, towards +Z; π is fully open.
+    pub orientation_rad: f64,
+}
+
+/// Crack model options.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CrackModel {
+    /// Flexibility integration options.
+    pub flexibility: FlexibilityOptions,
+    /// How the orientation sets the opening.
+    pub breathing: BreathingLaw,
+}
+
+/// A crack placed in the mesh.
+#[derive(Debug, Clone, Copy)]
+pub struct PlacedCrack {
+    /// The crack as defined.
+    pub definition: CrackDefinition,
+    /// Element that contains it.
+    pub element: usize,
+    /// Distance from the element's right node [m].
+    pub distance_from_node2_m: f64,
+    /// Fully open compliance in the crack frame.
+    pub open_compliance: CrackCompliance,
 }
 
 /// Global matrices at one speed, on the free DOFs.
@@ -83,6 +127,10 @@ pub struct Rotor {
     pub bearing_nodes: Vec<usize>,
     /// Global DOF index of each free (unconstrained) DOF.
     pub free_dofs: Vec<usize>,
+    /// Cracks with their element and local position.
+    pub cracks: Vec<PlacedCrack>,
+    /// Remarks about the model (e.g. cracks closer than the non-interaction distance).
+    pub warnings: Vec<String>,
     reduced_index: Vec<Option<usize>>,
     band: Band,
     mass: Mat<f64>,
@@ -140,7 +188,10 @@ impl Rotor {
             .map(|p| p.0)
             .chain(d.bearings.iter().map(|p| p.0))
             .collect();
-        let nodes_m = mesh::node_positions(d.length_m, d.elements, &stations)?;
+        validate_cracks(d)?;
+        let crack_positions: Vec<f64> = d.cracks.iter().map(|c| c.position_m).collect();
+        let (nodes_m, crack_sites) =
+            mesh::node_positions_with_cracks(d.length_m, d.elements, &stations, &crack_positions)?;
         let n_nodes = nodes_m.len();
         let n_all = n_nodes * DOF_PER_NODE;
 
@@ -176,12 +227,19 @@ impl Rotor {
         let mut mass = Mat::<f64>::zeros(n, n);
         let mut gyroscopic = Mat::<f64>::zeros(n, n);
         let mut shaft_stiffness = Mat::<f64>::zeros(n, n);
+        let (cracks, warnings) = place_cracks(d, &crack_sites, &section)?;
         for e in 0..n_nodes - 1 {
             let el = ShaftElement {
                 length_m: nodes_m[e + 1] - nodes_m[e],
                 section,
             };
-            let (ke, me, ge) = (el.stiffness(), el.mass(), el.gyroscopic());
+            let here: Vec<&PlacedCrack> = cracks.iter().filter(|c| c.element == e).collect();
+            let ke = if here.is_empty() {
+                el.stiffness()
+            } else {
+                cracked_element_stiffness(&el, &here, d, &section)?
+            };
+            let (me, ge) = (el.mass(), el.gyroscopic());
             let base = e * DOF_PER_NODE;
             for a in 0..8 {
                 let Some(ra) = reduced_index[base + a] else {
@@ -230,6 +288,8 @@ impl Rotor {
             mass,
             gyroscopic,
             shaft_stiffness,
+            cracks,
+            warnings,
             definition,
         })
     }
@@ -335,4 +395,137 @@ fn check_station(field: &str, x_m: f64, length_m: f64) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// Check crack parameters before meshing; returns remarks for cracks closer than one diameter.
+fn validate_cracks(d: &RotorDefinition) -> Result<Vec<String>> {
+    d.crack_model.flexibility.validate()?;
+    let mut warnings = Vec::new();
+    for (i, c) in d.cracks.iter().enumerate() {
+        let x = c.position_m;
+        if !(x.is_finite() && x > 0.0 && x < d.length_m) {
+            return Err(Error::invalid(
+                format!("crack[{i}].position"),
+                x / d.length_m,
+                "must lie strictly inside the shaft, in (0, 1)",
+            ));
+        }
+        if !(c.depth_ratio.is_finite() && (0.0..1.0).contains(&c.depth_ratio)) {
+            return Err(Error::invalid(
+                format!("crack[{i}].depth_ratio"),
+                c.depth_ratio,
+                "α/R must lie in [0, 1)",
+            ));
+        }
+        if !c.orientation_rad.is_finite() {
+            return Err(Error::invalid(
+                format!("crack[{i}].orientation_deg"),
+                c.orientation_rad.to_degrees(),
+                "must be finite",
+            ));
+        }
+        for (j, o) in d.cracks.iter().enumerate().take(i) {
+            let gap = (o.position_m - x).abs();
+            if gap <= 1e-9 * d.length_m {
+                return Err(Error::invalid(
+                    format!("crack[{i}].position"),
+                    x / d.length_m,
+                    format!(
+                        "coincides with crack[{j}]; two cracks at one section cannot be separated"
+                    ),
+                ));
+            }
+            if gap < d.diameter_m {
+                warnings.push(format!(
+                    "crack[{j}] and crack[{i}] are {gap:.3} m apart, less than one diameter: the model treats them as non-interacting"
+                ));
+            }
+        }
+    }
+    Ok(warnings)
+}
+
+/// Put every crack into the element that contains it and compute its open compliance.
+fn place_cracks(
+    d: &RotorDefinition,
+    sites: &[mesh::CrackSite],
+    section: &SectionProperties,
+) -> Result<(Vec<PlacedCrack>, Vec<String>)> {
+    let warnings = validate_cracks(d)?;
+    let mut placed = Vec::with_capacity(d.cracks.len());
+    for (i, c) in d.cracks.iter().enumerate() {
+        let open_compliance = crack_compliance(
+            &d.material,
+            section.radius_m,
+            c.depth_ratio,
+            Opening::Full,
+            &d.crack_model.flexibility,
+        )?;
+        let site = sites[i];
+        placed.push(PlacedCrack {
+            definition: *c,
+            element: site.element,
+            distance_from_node2_m: site.distance_from_node2_m,
+            open_compliance,
+        });
+    }
+    Ok((placed, warnings))
+}
+
+/// Stiffness of an element with cracks at their orientation, under the chosen breathing law.
+fn cracked_element_stiffness(
+    el: &ShaftElement,
+    cracks: &[&PlacedCrack],
+    d: &RotorDefinition,
+    section: &SectionProperties,
+) -> Result<ElementMatrix> {
+    let law = d.crack_model.breathing;
+    let open_in_element = |c: &PlacedCrack| CrackInElement {
+        compliance: fixed_frame(&c.open_compliance, c.definition.orientation_rad),
+        distance_from_node2_m: c.distance_from_node2_m,
+    };
+    match law {
+        BreathingLaw::Open => cracked_stiffness(
+            el,
+            &cracks
+                .iter()
+                .map(|c| open_in_element(c))
+                .collect::<Vec<_>>(),
+        ),
+        BreathingLaw::Partial => {
+            let parts = cracks
+                .iter()
+                .map(|c| {
+                    let theta = c.definition.orientation_rad;
+                    let cc = crack_compliance(
+                        &d.material,
+                        section.radius_m,
+                        c.definition.depth_ratio,
+                        Opening::Partial {
+                            orientation_rad: theta,
+                        },
+                        &d.crack_model.flexibility,
+                    )?;
+                    Ok(CrackInElement {
+                        compliance: fixed_frame(&cc, theta),
+                        distance_from_node2_m: c.distance_from_node2_m,
+                    })
+                })
+                .collect::<Result<Vec<_>>>()?;
+            cracked_stiffness(el, &parts)
+        }
+        BreathingLaw::Mayes | BreathingLaw::Switching => {
+            // K = K_uc − Σ_c f_c (K_uc − K_open,c): paper Eq. 7 per crack
+            let k_uc = el.stiffness();
+            let mut k = k_uc;
+            for c in cracks {
+                let f = law
+                    .opening_fraction(c.definition.orientation_rad)
+                    .unwrap_or(1.0);
+                let k_open = cracked_stiffness(el, &[open_in_element(c)])?;
+                k = k - (k_uc - blend(&k_uc, &k_open, f));
+            }
+            Ok(k)
+        }
+    }
 }

@@ -20,6 +20,21 @@ use crate::linalg::krylov::{
 use crate::rotor::{Rotor, SystemMatrices};
 pub use whirl::Whirl;
 
+/// Plane of a planar mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Plane {
+    /// Motion along Y (the paper's ω_V).
+    V,
+    /// Motion along Z (the paper's ω_H).
+    H,
+    /// Motion along another direction (e.g. a crack at an intermediate orientation).
+    #[serde(rename = "inclined")]
+    Inclined,
+}
+
+/// A planar mode within this angle [deg] of Y or Z is labelled V or H.
+pub const PLANE_TOLERANCE_DEG: f64 = 0.5;
+
 /// Which eigen-solver to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -48,6 +63,11 @@ pub struct Mode {
     pub whirl: Whirl,
     /// Whirl index in [-1, 1] (+1 circular forward, -1 circular backward, 0 planar).
     pub whirl_index: f64,
+    /// Plane of a planar mode: vertical (V, motion along Y), horizontal (H, along Z) or inclined;
+    /// `None` for whirling modes and members of a repeated pair.
+    pub plane: Option<Plane>,
+    /// Direction of motion of a planar mode [deg], from +Y towards +Z, in [0, 180).
+    pub polarisation_deg: Option<f64>,
     /// Complex mode shape on all DOFs (constrained ones are zero), normalised so that the largest
     /// translation is 1.
     #[serde(skip)]
@@ -105,7 +125,7 @@ pub fn analyse_system_from(
     let count = count.min(n);
     let d = total_damping(sys);
     let undamped = d.norm_max() == 0.0 && is_symmetric(&sys.stiffness);
-    let mut warnings = Vec::new();
+    let mut warnings = rotor.warnings.clone();
     if rotor.is_unsupported() {
         warnings.push(
             "the shaft has no bearing and no supported end: rigid-body modes are left out"
@@ -299,6 +319,30 @@ fn make_mode(rotor: &Rotor, lam: c64, reduced: &[c64]) -> Mode {
     }
     let index = whirl::whirl_index(&shape);
     let omega = lam.im;
+    let (plane, polarisation_deg) = if whirl::classify(index) == Whirl::None {
+        // principal direction of the (real) translations: ½ atan2(2 Σvw, Σv² − Σw²)
+        let (mut svv, mut sww, mut svw) = (0.0, 0.0, 0.0);
+        for node in shape.chunks_exact(4) {
+            let (v, w) = (node[0].re, node[1].re);
+            svv += v * v;
+            sww += w * w;
+            svw += v * w;
+        }
+        let mut deg = 0.5 * (2.0 * svw).atan2(svv - sww).to_degrees();
+        if deg < 0.0 {
+            deg += 180.0;
+        }
+        let plane = if deg.min(180.0 - deg) <= PLANE_TOLERANCE_DEG {
+            Plane::V
+        } else if (deg - 90.0).abs() <= PLANE_TOLERANCE_DEG {
+            Plane::H
+        } else {
+            Plane::Inclined
+        };
+        (Some(plane), Some(deg))
+    } else {
+        (None, None)
+    };
     Mode {
         eigenvalue_re: lam.re,
         frequency_rad_s: omega,
@@ -307,6 +351,8 @@ fn make_mode(rotor: &Rotor, lam: c64, reduced: &[c64]) -> Mode {
         damping_ratio: -lam.re / lam.norm(),
         whirl: whirl::classify(index),
         whirl_index: index,
+        plane,
+        polarisation_deg,
         shape,
     }
 }
@@ -320,8 +366,11 @@ fn mark_degenerate_pairs(modes: &mut [Mode]) {
         let close =
             (a - b).abs() <= 1e-7 * a.abs() && (da - db).abs() <= 1e-7 * a.abs().max(1e-300);
         if close {
-            modes[i - 1].whirl = Whirl::None;
-            modes[i].whirl = Whirl::None;
+            for m in [i - 1, i] {
+                modes[m].whirl = Whirl::None;
+                modes[m].plane = None;
+                modes[m].polarisation_deg = None;
+            }
         }
     }
 }

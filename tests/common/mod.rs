@@ -32,6 +32,8 @@ pub fn beam(
         disks: vec![],
         bearings: vec![],
         ends,
+        cracks: vec![],
+        crack_model: Default::default(),
     }
 }
 

@@ -1,0 +1,156 @@
+//! Stiffness of a shaft element containing cracks, by the flexibility method (PHYSICS.md §4;
+//! Papadopoulos & Dimarogonas 1987, Sekhar 1999).
+//!
+//! With node 1 clamped, the displacements of node 2 under its loads $P_2 = (F_v, F_w, M_\beta, M_\Gamma)$
+//! are $C_e P_2$ with $C_e = C_0 + \sum_c B(d_c)^T C_c B(d_c)$: $C_0$ is the Timoshenko cantilever
+//! flexibility, $C_c$ a crack compliance in the fixed frame and $B(d)$ carries the node-2 loads to
+//! the crack section at distance $d$ from node 2. Equilibrium $[P_1; P_2] = \mathcal T P_2$ then gives
+//! $K_e = \mathcal T C_e^{-1} \mathcal T^T$. Because $d$ is continuous, a crack may sit anywhere
+//! inside the element and the stiffness varies smoothly with its position.
+
+use nalgebra::{Matrix4, SMatrix};
+
+use crate::element::shaft::{ElementMatrix, ShaftElement};
+use crate::error::{Error, Result};
+
+/// A crack inside one element: compliance in the fixed frame and distance from node 2.
+#[derive(Debug, Clone, Copy)]
+pub struct CrackInElement {
+    /// Compliance on $(F_Y, F_Z, M_Y, M_Z)$ at the crack section.
+    pub compliance: Matrix4<f64>,
+    /// Distance from the element's right node [m], in $[0, \ell]$.
+    pub distance_from_node2_m: f64,
+}
+
+/// Load transfer from node-2 loads to the section at distance `d` from node 2.
+fn transfer(d: f64) -> Matrix4<f64> {
+    #[rustfmt::skip]
+    let b = Matrix4::new(
+        1.0, 0.0, 0.0, 0.0,
+        0.0, 1.0, 0.0, 0.0,
+        0.0, -d, 1.0, 0.0,
+        d, 0.0, 0.0, 1.0,
+    );
+    b
+}
+
+/// Flexibility of the uncracked element as a cantilever from node 1.
+fn cantilever_flexibility(el: &ShaftElement) -> Matrix4<f64> {
+    let l = el.length_m;
+    let ei = el.section.ei_n_m2;
+    let a = l.powi(3) / (3.0 * ei) + l / el.section.kappa_ga_n();
+    let b = l * l / (2.0 * ei);
+    let c = l / ei;
+    #[rustfmt::skip]
+    let c0 = Matrix4::new(
+        a, 0.0, 0.0, b,
+        0.0, a, -b, 0.0,
+        0.0, -b, c, 0.0,
+        b, 0.0, 0.0, c,
+    );
+    c0
+}
+
+/// Stiffness matrix of `el` with the given cracks (none gives Nelson's stiffness).
+pub fn cracked_stiffness(el: &ShaftElement, cracks: &[CrackInElement]) -> Result<ElementMatrix> {
+    let l = el.length_m;
+    let mut flex = cantilever_flexibility(el);
+    for c in cracks {
+        let d = c.distance_from_node2_m;
+        if !(d.is_finite() && d >= -1e-12 * l && d <= l * (1.0 + 1e-12)) {
+            return Err(Error::invalid(
+                "crack position",
+                d,
+                "must lie inside its element",
+            ));
+        }
+        let b = transfer(d.clamp(0.0, l));
+        flex += b.transpose() * c.compliance * b;
+    }
+    let stiff = flex
+        .try_inverse()
+        .ok_or_else(|| Error::numerical("cracked element", "element flexibility is singular"))?;
+    #[rustfmt::skip]
+    let t = SMatrix::<f64, 8, 4>::from_row_slice(&[
+        -1.0, 0.0, 0.0, 0.0,
+        0.0, -1.0, 0.0, 0.0,
+        0.0, l, -1.0, 0.0,
+        -l, 0.0, 0.0, -1.0,
+        1.0, 0.0, 0.0, 0.0,
+        0.0, 1.0, 0.0, 0.0,
+        0.0, 0.0, 1.0, 0.0,
+        0.0, 0.0, 0.0, 1.0,
+    ]);
+    let k = t * stiff * t.transpose();
+    // exact symmetry (the product is symmetric up to rounding)
+    Ok(0.5 * (k + k.transpose()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::IsotropicProperties;
+    use crate::section::{SectionProperties, ShaftMaterial, ShearCoefficient};
+
+    fn element() -> ShaftElement {
+        let p = IsotropicProperties {
+            youngs_modulus_pa: 2.1e11,
+            poisson_ratio: 0.3,
+            density_kg_m3: 7800.0,
+        };
+        let section = SectionProperties::new(
+            &ShaftMaterial::Homogeneous(p),
+            0.05,
+            ShearCoefficient::Cowper,
+        )
+        .unwrap();
+        ShaftElement {
+            length_m: 0.05,
+            section,
+        }
+    }
+
+    /// PHYSICS.md §4 gate: with no crack the flexibility method gives Nelson's K.
+    #[test]
+    fn uncracked_equals_nelson() {
+        let e = element();
+        let k = cracked_stiffness(&e, &[]).unwrap();
+        let n = e.stiffness();
+        assert!(
+            (k - n).norm() <= 1e-12 * n.norm(),
+            "{}",
+            (k - n).norm() / n.norm()
+        );
+    }
+
+    #[test]
+    fn crack_softens_and_keeps_rigid_body_modes() {
+        let e = element();
+        let mut c = Matrix4::zeros();
+        c[(3, 3)] = 1e-7;
+        let k = cracked_stiffness(
+            &e,
+            &[CrackInElement {
+                compliance: c,
+                distance_from_node2_m: 0.02,
+            }],
+        )
+        .unwrap();
+        let n = e.stiffness();
+        let l = e.length_m;
+        let rot =
+            nalgebra::SVector::<f64, 8>::from_column_slice(&[0.0, 0.0, 0.0, 1.0, l, 0.0, 0.0, 1.0]);
+        assert!((k * rot).norm() < 1e-9 * k.norm());
+        // K_uncracked − K_cracked is positive semi-definite
+        let diff = n - k;
+        let eig = diff.symmetric_eigen();
+        assert!(
+            eig.eigenvalues.iter().all(|v| *v > -1e-9 * n.norm()),
+            "{:?}",
+            eig.eigenvalues
+        );
+        // only the V plane (M_Γ ↔ Γ, v) is affected by a pure M_Z compliance
+        assert!((k[(1, 1)] - n[(1, 1)]).abs() < 1e-9 * n[(1, 1)]);
+        assert!(k[(0, 0)] < n[(0, 0)]);
+    }
+}

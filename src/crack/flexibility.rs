@@ -1,0 +1,454 @@
+//! Local flexibility of a transverse crack in a (graded) circular shaft: paper Eqs. 5–6 with the
+//! strip method of Dimarogonas & Papadopoulos (PHYSICS.md §4).
+//!
+//! Castigliano's theorem applied to the strain energy released by the crack,
+//! $C_{ij} = \partial^2 U_c / \partial P_i \partial P_j$ with
+//! $U_c = \iint [ (\sum K_I)^2 / E' + (\sum K_{II})^2 / E' + (1+\nu)(\sum K_{III})^2 / E ]\,dA$,
+//! where $E(r,T)$ and $\nu(r,T)$ are evaluated at the radius of each point of the crack face.
+//!
+//! Crack frame: $\eta$ points from the shaft centre to the crack mouth, $\xi = e_X \times \eta$ runs
+//! along the crack front. Loads, in this order: shear $F_\eta$ (mode II), shear $F_\xi$ (mode III),
+//! edge moment $M_\eta$, opening moment $M_\xi$ (mode I). Lengths are normalised by $R$: strip
+//! coordinate $\bar x \in [-\bar b, \bar b]$, $\bar b = \sqrt{\bar\alpha(2-\bar\alpha)}$, depth below the
+//! surface $\bar y \in [0, \bar a(\bar x)]$, $\bar a = \sqrt{1-\bar x^2} - (1-\bar\alpha)$, strip height
+//! $\bar h = 2\sqrt{1-\bar x^2}$, relative depth $s = \bar y / \bar h$.
+//!
+//! **Partial opening** (the paper gives no model): only the part of the crack face where the
+//! static bending stress is tensile is open. The static load acts along $-Y$ (gravity, vertical
+//! V-plane), so a point at fixed-frame height $Y$ is open when $Y < 0$: the closure line is the
+//! neutral axis $Y = 0$ of the uncracked section. The integrals run over the open part only; for
+//! an orientation θ (angle of the crack mouth from $+Y$ towards $+Z$) θ = 180° is fully open and
+//! θ = 0 fully closed. The open region is bounded by straight lines in the strip coordinates, so
+//! its limits are computed exactly and the quadrature never straddles the closure line.
+
+use nalgebra::Matrix4;
+use serde::{Deserialize, Serialize};
+
+use super::sif::{f_ii, f_iii, f1, f2};
+use crate::error::{Error, Result};
+use crate::quadrature::gauss_legendre;
+use crate::section::ShaftMaterial;
+
+/// Plane condition of the energy release rate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum PlaneCondition {
+    /// $E' = E$ (paper Eq. 5). Default.
+    #[default]
+    Stress,
+    /// $E' = E/(1-\nu^2)$ (Papadopoulos & Dimarogonas, ROSS).
+    Strain,
+}
+
+/// Options of the crack flexibility model.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlexibilityOptions {
+    /// Plane stress (default) or plane strain.
+    #[serde(default)]
+    pub plane: PlaneCondition,
+    /// Shear-stress factor $k_s$ in the mode II/III intensity factors (default 1, PHYSICS.md §4).
+    #[serde(default = "one")]
+    pub shear_factor: f64,
+    /// Multiplier on every crack compliance (default 1: standard LEFM). Table 3 of the paper is
+    /// reproduced only with ≈ π² (PHYSICS.md §6).
+    #[serde(default = "one")]
+    pub compliance_scale: f64,
+    /// Gauss–Legendre points per direction and per sub-interval (convergence is tested).
+    #[serde(default = "default_points")]
+    pub quadrature_points: usize,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn default_points() -> usize {
+    40
+}
+
+impl Default for FlexibilityOptions {
+    fn default() -> Self {
+        Self {
+            plane: PlaneCondition::Stress,
+            shear_factor: 1.0,
+            compliance_scale: 1.0,
+            quadrature_points: 40,
+        }
+    }
+}
+
+impl FlexibilityOptions {
+    /// Check the options.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.shear_factor.is_finite() && self.shear_factor > 0.0) {
+            return Err(Error::invalid(
+                "crack_model.shear_factor",
+                self.shear_factor,
+                "must be positive",
+            ));
+        }
+        if !(self.compliance_scale.is_finite() && self.compliance_scale >= 0.0) {
+            return Err(Error::invalid(
+                "crack_model.compliance_scale",
+                self.compliance_scale,
+                "must be finite and >= 0",
+            ));
+        }
+        if !(4..=400).contains(&self.quadrature_points) {
+            return Err(Error::invalid(
+                "crack_model.quadrature_points",
+                self.quadrature_points,
+                "must be in 4..=400",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Which part of the crack face is open.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Opening {
+    /// The whole face (the paper's θ = 180° reference state, at any orientation).
+    Full,
+    /// The part in tension under the static load along −Y, for the crack mouth at angle
+    /// `orientation_rad` from +Y towards +Z.
+    Partial {
+        /// Orientation θ [rad].
+        orientation_rad: f64,
+    },
+}
+
+/// Crack compliance in the crack frame [m/N for shear, 1/(N m) for moments].
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct CrackCompliance {
+    /// $C_{11}$: shear $F_\eta$ (mode II) [m/N].
+    pub c11: f64,
+    /// $C_{22}$: shear $F_\xi$ (mode III) [m/N].
+    pub c22: f64,
+    /// $C_{33}$: edge moment $M_\eta$ [1/(N m)].
+    pub c33: f64,
+    /// $C_{34}$: coupling of the two moments (zero for a symmetric open region) [1/(N m)].
+    pub c34: f64,
+    /// $C_{44}$: opening moment $M_\xi$ (mode I, the dominant term) [1/(N m)].
+    pub c44: f64,
+}
+
+impl CrackCompliance {
+    /// 4×4 matrix on $(F_\eta, F_\xi, M_\eta, M_\xi)$.
+    pub fn matrix(&self) -> Matrix4<f64> {
+        let mut c = Matrix4::zeros();
+        c[(0, 0)] = self.c11;
+        c[(1, 1)] = self.c22;
+        c[(2, 2)] = self.c33;
+        c[(2, 3)] = self.c34;
+        c[(3, 2)] = self.c34;
+        c[(3, 3)] = self.c44;
+        c
+    }
+
+    /// The paper's §4.2 nondimensional values, read as PHYSICS.md §4 explains (the printed
+    /// $C/(\pi E_{SS}R)$ is dimensionally wrong): $\bar C = \pi E_{ref} R\,C$ for shear and
+    /// $\pi E_{ref} R^3 C$ for moments, $E_{ref}$ = SUS304 at 300 K (or the homogeneous material).
+    pub fn nondimensional(&self, reference_modulus_pa: f64, radius_m: f64) -> CrackCompliance {
+        let pi = std::f64::consts::PI;
+        let s = pi * reference_modulus_pa * radius_m;
+        let m = s * radius_m * radius_m;
+        CrackCompliance {
+            c11: self.c11 * s,
+            c22: self.c22 * s,
+            c33: self.c33 * m,
+            c34: self.c34 * m,
+            c44: self.c44 * m,
+        }
+    }
+}
+
+/// Compliance of a crack of relative depth `depth_ratio` = α/R ∈ [0, 1] in a shaft of radius
+/// `radius_m` made of `material`.
+pub fn crack_compliance(
+    material: &ShaftMaterial,
+    radius_m: f64,
+    depth_ratio: f64,
+    opening: Opening,
+    options: &FlexibilityOptions,
+) -> Result<CrackCompliance> {
+    options.validate()?;
+    if !(depth_ratio.is_finite() && (0.0..=1.0).contains(&depth_ratio)) {
+        return Err(Error::invalid(
+            "depth_ratio",
+            depth_ratio,
+            "α/R must lie in [0, 1] (the strip model breaks down past the centre)",
+        ));
+    }
+    if !(radius_m.is_finite() && radius_m > 0.0) {
+        return Err(Error::invalid("radius", radius_m, "must be positive"));
+    }
+    if depth_ratio == 0.0 {
+        return Ok(CrackCompliance::default());
+    }
+    let alpha = depth_ratio;
+    let b = (alpha * (2.0 - alpha)).sqrt();
+    let (cos_t, sin_t) = match opening {
+        Opening::Full => (-1.0, 0.0),
+        Opening::Partial { orientation_rad } => (orientation_rad.cos(), orientation_rad.sin()),
+    };
+    // open range of the depth coordinate ȳ in the strip at x̄ (empty → None)
+    let limits = |x: f64| -> Option<(f64, f64)> {
+        let top = (1.0 - x * x).max(0.0).sqrt();
+        let a = top - (1.0 - alpha);
+        if a <= 0.0 {
+            return None;
+        }
+        // point at depth ȳ is at distance t = top − ȳ from the centre along η;
+        // fixed-frame Y = −x̄ sinθ + t cosθ; open where Y < 0
+        let (mut lo, mut hi) = (0.0, a);
+        if matches!(opening, Opening::Full) {
+            return Some((lo, hi));
+        }
+        if cos_t.abs() < 1e-15 {
+            // Y = −x̄ sinθ: the whole strip is open or closed
+            if -x * sin_t < 0.0 {
+                Some((lo, hi))
+            } else {
+                None
+            }
+        } else {
+            let t_star = x * sin_t / cos_t; // Y = 0 at t = t*
+            let y_star = top - t_star;
+            if cos_t > 0.0 {
+                // open where t < t*  ⇔  ȳ > y*
+                lo = lo.max(y_star);
+            } else {
+                // open where t > t*  ⇔  ȳ < y*
+                hi = hi.min(y_star);
+            }
+            if hi > lo { Some((lo, hi)) } else { None }
+        }
+    };
+    // breakpoints of the outer integrand: where the closure line meets the surface or the front
+    let mut cuts = vec![-b, b];
+    if let Opening::Partial { .. } = opening {
+        for x in [cos_t, -cos_t] {
+            cuts.push(x);
+        }
+        if sin_t.abs() > 1e-15 {
+            cuts.push((1.0 - alpha) * cos_t / sin_t);
+        }
+    }
+    cuts.retain(|x| x.is_finite() && *x >= -b && *x <= b);
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup_by(|a, c| (*a - *c).abs() < 1e-14);
+
+    let (gx, gw) = gauss_legendre(options.quadrature_points);
+    let ks2 = options.shear_factor * options.shear_factor;
+    let mut acc = [0.0f64; 5];
+    for seg in cuts.windows(2) {
+        let (x0, x1) = (seg[0], seg[1]);
+        let (xm, xh) = (0.5 * (x0 + x1), 0.5 * (x1 - x0));
+        for (&xi, &wi) in gx.iter().zip(&gw) {
+            let x = xm + xh * xi;
+            let Some((y0, y1)) = limits(x) else { continue };
+            let top = (1.0 - x * x).sqrt();
+            let h = 2.0 * top;
+            let (ym, yh) = (0.5 * (y0 + y1), 0.5 * (y1 - y0));
+            for (&yj, &wj) in gx.iter().zip(&gw) {
+                let y = ym + yh * yj;
+                let s = y / h;
+                let t = top - y;
+                let r = (x * x + t * t).sqrt().min(1.0);
+                let p = material.local(r);
+                let e = p.youngs_modulus_pa;
+                let e_prime = match options.plane {
+                    PlaneCondition::Stress => e,
+                    PlaneCondition::Strain => e / (1.0 - p.poisson_ratio * p.poisson_ratio),
+                };
+                let w = wi * xh * wj * yh * y;
+                let (g1, g2) = (f1(s), f2(s));
+                acc[0] += w * ks2 * f_ii(s).powi(2) / e_prime;
+                acc[1] += w * ks2 * (1.0 + p.poisson_ratio) * f_iii(s).powi(2) / e;
+                acc[2] += w * x * x * g1 * g1 / e_prime;
+                // K_I from M_ξ carries the sign of −t (compression on the crack side for M_ξ > 0)
+                acc[3] -= w * x * top * g1 * g2 / e_prime;
+                acc[4] += w * (1.0 - x * x) * g2 * g2 / e_prime;
+            }
+        }
+    }
+    let pi = std::f64::consts::PI;
+    let r = radius_m;
+    let shear = 2.0 / (pi * r) * options.compliance_scale;
+    let moment = 32.0 / (pi * r.powi(3)) * options.compliance_scale;
+    Ok(CrackCompliance {
+        c11: shear * acc[0],
+        c22: shear * acc[1],
+        c33: moment * acc[2],
+        c34: moment * acc[3],
+        c44: moment * acc[4],
+    })
+}
+
+/// Rotation $T_\theta$ from fixed-frame section loads $(F_Y, F_Z, M_Y, M_Z)$ to crack-frame loads
+/// $(F_\eta, F_\xi, M_\eta, M_\xi)$ for the crack mouth at angle θ from +Y towards +Z.
+pub fn crack_frame_rotation(orientation_rad: f64) -> Matrix4<f64> {
+    let (c, s) = (orientation_rad.cos(), orientation_rad.sin());
+    #[rustfmt::skip]
+    let t = Matrix4::new(
+        c, s, 0.0, 0.0,
+        -s, c, 0.0, 0.0,
+        0.0, 0.0, c, s,
+        0.0, 0.0, -s, c,
+    );
+    t
+}
+
+/// Compliance in the fixed frame on $(F_Y, F_Z, M_Y, M_Z) = (F_v, F_w, M_\beta, M_\Gamma)$:
+/// $T_\theta^T C_c T_\theta$.
+pub fn fixed_frame(compliance: &CrackCompliance, orientation_rad: f64) -> Matrix4<f64> {
+    let t = crack_frame_rotation(orientation_rad);
+    t.transpose() * compliance.matrix() * t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::IsotropicProperties;
+
+    fn steel() -> ShaftMaterial {
+        ShaftMaterial::Homogeneous(IsotropicProperties {
+            youngs_modulus_pa: 2.0e11,
+            poisson_ratio: 0.3,
+            density_kg_m3: 7800.0,
+        })
+    }
+
+    /// Dimensionless integrals of PHYSICS.md §4 (verified against ROSS's PAPADOPOULOS.csv for the
+    /// open, mode-II and mode-III columns): Ĉ = C E' R³ (moments), C E' R (shear, without k_s and 1+ν).
+    #[test]
+    fn homogeneous_open_crack_matches_papadopoulos_table() {
+        let table = [
+            (0.2, 0.14461, 0.0094991, 0.010597, 0.0084305),
+            (0.4, 0.72488, 0.10904, 0.058970, 0.047101),
+            (0.6, 1.8922, 0.49402, 0.16088, 0.12921),
+            (0.8, 3.9735, 1.6551, 0.33047, 0.26691),
+            (1.0, 7.7904, 5.2664, 0.58836, 0.47693),
+        ];
+        let (e, r, nu) = (2.0e11, 0.05, 0.3);
+        for (a, open, edge, m2, m3) in table {
+            let c = crack_compliance(
+                &steel(),
+                r,
+                a,
+                Opening::Full,
+                &FlexibilityOptions::default(),
+            )
+            .unwrap();
+            let rel = |x: f64, y: f64| (x - y).abs() / y;
+            assert!(
+                rel(c.c44 * e * r.powi(3), open) < 2e-4,
+                "α/R={a}: open {}",
+                c.c44 * e * r.powi(3)
+            );
+            assert!(
+                rel(c.c33 * e * r.powi(3), edge) < 2e-4,
+                "α/R={a}: edge {}",
+                c.c33 * e * r.powi(3)
+            );
+            assert!(
+                rel(c.c11 * e * r, m2) < 2e-4,
+                "α/R={a}: mode II {}",
+                c.c11 * e * r
+            );
+            assert!(
+                rel(c.c22 * e * r / (1.0 + nu), m3) < 2e-4,
+                "α/R={a}: mode III {}",
+                c.c22 * e * r / (1.0 + nu)
+            );
+            assert!(
+                c.c34.abs() < 1e-12 * c.c44,
+                "open crack couples the moments: {}",
+                c.c34
+            );
+        }
+    }
+
+    #[test]
+    fn quadrature_is_converged() {
+        for opening in [
+            Opening::Full,
+            Opening::Partial {
+                orientation_rad: 2.0,
+            },
+        ] {
+            let lo = crack_compliance(&steel(), 0.05, 0.8, opening, &FlexibilityOptions::default())
+                .unwrap();
+            let hi = crack_compliance(
+                &steel(),
+                0.05,
+                0.8,
+                opening,
+                &FlexibilityOptions {
+                    quadrature_points: 96,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            for (a, b) in [
+                (lo.c11, hi.c11),
+                (lo.c22, hi.c22),
+                (lo.c33, hi.c33),
+                (lo.c44, hi.c44),
+            ] {
+                assert!((a - b).abs() <= 1e-8 * b.abs(), "{opening:?}: {a} vs {b}");
+            }
+            assert!(
+                (lo.c34 - hi.c34).abs() <= 1e-8 * hi.c44,
+                "{opening:?}: {} vs {}",
+                lo.c34,
+                hi.c34
+            );
+        }
+    }
+
+    #[test]
+    fn partial_opening_limits() {
+        let o = FlexibilityOptions::default();
+        let full = crack_compliance(&steel(), 0.05, 0.6, Opening::Full, &o).unwrap();
+        let at180 = crack_compliance(
+            &steel(),
+            0.05,
+            0.6,
+            Opening::Partial {
+                orientation_rad: std::f64::consts::PI,
+            },
+            &o,
+        )
+        .unwrap();
+        let at0 = crack_compliance(
+            &steel(),
+            0.05,
+            0.6,
+            Opening::Partial {
+                orientation_rad: 0.0,
+            },
+            &o,
+        )
+        .unwrap();
+        assert!((at180.c44 - full.c44).abs() < 1e-12 * full.c44);
+        assert_eq!(at0.c44, 0.0);
+        // opening grows monotonically from closed (0) to open (180°)
+        let mut last = 0.0;
+        for deg in (0..=180).step_by(15) {
+            let c = crack_compliance(
+                &steel(),
+                0.05,
+                0.6,
+                Opening::Partial {
+                    orientation_rad: (deg as f64).to_radians(),
+                },
+                &o,
+            )
+            .unwrap();
+            assert!(c.c44 >= last - 1e-20, "{deg}°: {} < {last}", c.c44);
+            last = c.c44;
+        }
+    }
+}

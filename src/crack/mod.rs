@@ -1,0 +1,7 @@
+//! Transverse cracks: local flexibility from fracture mechanics ([`flexibility`]), the stiffness
+//! of a cracked shaft element ([`element`]) and breathing laws ([`breathing`]).
+
+pub mod breathing;
+pub mod element;
+pub mod flexibility;
+pub mod sif;
