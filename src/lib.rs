@@ -37,6 +37,7 @@ pub mod material;
 pub mod mesh;
 pub mod modal;
 pub mod model;
+pub mod paper;
 pub mod plot;
 pub mod quadrature;
 pub mod rotor;

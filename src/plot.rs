@@ -198,66 +198,97 @@ where
     Ok(())
 }
 
-/// One curve of a profile plot.
+/// One curve of a line plot.
 pub struct Profile {
     /// Legend text.
     pub label: String,
-    /// Points (r/R, value).
+    /// Points (x, y).
     pub points: Vec<(f64, f64)>,
 }
 
+/// One panel of a multi-panel line plot.
+pub struct Panel {
+    /// Panel title.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Curves.
+    pub curves: Vec<Profile>,
+}
+
 /// Two-panel profile plot (paper Fig. 2): Young's modulus [GPa] and Poisson's ratio against r/R.
-pub fn profiles(youngs_gpa: &[Profile], poisson: &[Profile], path: &Path) -> Result<()> {
+pub fn profiles(youngs_gpa: Vec<Profile>, poisson: Vec<Profile>, path: &Path) -> Result<()> {
+    panels(
+        vec![
+            Panel {
+                title: "(a) E(r, T)".into(),
+                x_label: "radial position r/R [-]".into(),
+                y_label: "Young's modulus E [GPa]".into(),
+                curves: youngs_gpa,
+            },
+            Panel {
+                title: "(b) ν(r, T)".into(),
+                x_label: "radial position r/R [-]".into(),
+                y_label: "Poisson's ratio ν [-]".into(),
+                curves: poisson,
+            },
+        ],
+        path,
+    )
+}
+
+/// Panels side by side, as PNG or SVG by the extension of `path`.
+pub fn panels(panels: Vec<Panel>, path: &Path) -> Result<()> {
     register_font();
+    let width = 650 * panels.len().max(1) as u32;
     match format_of(path)? {
-        Format::Png => draw_profiles(
-            BitMapBackend::new(path, (1300, 560)).into_drawing_area(),
-            youngs_gpa,
-            poisson,
+        Format::Png => draw_panels(
+            BitMapBackend::new(path, (width, 560)).into_drawing_area(),
+            &panels,
         ),
-        Format::Svg => draw_profiles(
-            SVGBackend::new(path, (1300, 560)).into_drawing_area(),
-            youngs_gpa,
-            poisson,
+        Format::Svg => draw_panels(
+            SVGBackend::new(path, (width, 560)).into_drawing_area(),
+            &panels,
         ),
     }
 }
 
-fn draw_profiles<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    youngs: &[Profile],
-    poisson: &[Profile],
-) -> Result<()>
+fn draw_panels<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel]) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(plot_err)?;
-    let panels = root.split_evenly((1, 2));
-    for (panel, (curves, ylabel, title)) in panels.iter().zip([
-        (youngs, "Young's modulus E [GPa]", "(a) E(r, T)"),
-        (poisson, "Poisson's ratio ν [-]", "(b) ν(r, T)"),
-    ]) {
-        let (lo, hi) = curves
-            .iter()
-            .flat_map(|c| c.points.iter().map(|p| p.1))
-            .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
-        let pad = 0.05 * (hi - lo).max(1e-9);
-        let mut chart = ChartBuilder::on(panel)
-            .caption(title, ("sans-serif", 22))
+    let areas = root.split_evenly((1, panels.len().max(1)));
+    for (area, panel) in areas.iter().zip(panels) {
+        let pts = || panel.curves.iter().flat_map(|c| c.points.iter());
+        let (xlo, xhi) = pts().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
+        let (lo, hi) = pts().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        if !(xlo.is_finite() && xhi.is_finite() && lo.is_finite() && hi.is_finite()) {
+            return Err(Error::Plot(format!(
+                "panel '{}' has no finite data",
+                panel.title
+            )));
+        }
+        let pad = 0.05 * (hi - lo).max(1e-12 * hi.abs().max(1.0));
+        let xpad = if xhi > xlo { 0.0 } else { 1.0 };
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.title, ("sans-serif", 22))
             .margin(15)
             .x_label_area_size(45)
-            .y_label_area_size(65)
-            .build_cartesian_2d(0.0..1.0, (lo - pad)..(hi + pad))
+            .y_label_area_size(70)
+            .build_cartesian_2d((xlo - xpad)..(xhi + xpad), (lo - pad)..(hi + pad))
             .map_err(plot_err)?;
         chart
             .configure_mesh()
-            .x_desc("radial position r/R [-]")
-            .y_desc(ylabel)
+            .x_desc(panel.x_label.as_str())
+            .y_desc(panel.y_label.as_str())
             .label_style(("sans-serif", 15))
             .axis_desc_style(("sans-serif", 17))
             .draw()
             .map_err(plot_err)?;
-        for (i, c) in curves.iter().enumerate() {
+        for (i, c) in panel.curves.iter().enumerate() {
             let color = Palette99::pick(i).to_rgba();
             chart
                 .draw_series(LineSeries::new(c.points.clone(), color.stroke_width(2)))
