@@ -215,7 +215,8 @@ pub fn campbell(
                 let g0 = t.frequency_rad_s[k - 1] - order * speeds_rad_s[k - 1];
                 let g1 = t.frequency_rad_s[k] - order * speeds_rad_s[k];
                 if g0 == 0.0 || g0.signum() != g1.signum() {
-                    let speed = refine_crossing(rotor, options, t, k, speeds_rad_s, order, g0, g1)?;
+                    let speed =
+                        refine_crossing(rotor, options, t, mi, k, speeds_rad_s, order, g0, g1)?;
                     let whirl =
                         if (speed - speeds_rad_s[k - 1]).abs() < (speed - speeds_rad_s[k]).abs() {
                             t.whirl[k - 1]
@@ -305,11 +306,12 @@ fn assign(tracked: &[TrackedMode], candidates: &[Mode]) -> Vec<(usize, f64)> {
 fn follow(
     rotor: &Rotor,
     options: &CampbellOptions,
+    count: usize,
     shape: &[c64],
     w_prev: f64,
     speed: f64,
 ) -> Result<Mode> {
-    let res = analyse(rotor, speed, options.modes + 2, options.solver)?;
+    let res = analyse(rotor, speed, count, options.solver)?;
     res.modes
         .into_iter()
         .max_by(|a, b| {
@@ -327,6 +329,7 @@ fn refine_crossing(
     rotor: &Rotor,
     options: &CampbellOptions,
     t: &TrackedMode,
+    rank: usize,
     k: usize,
     speeds: &[f64],
     order: f64,
@@ -342,14 +345,16 @@ fn refine_crossing(
     // tracking reference: the mode re-solved at the bracket start (t.last_shape is the shape at
     // the end of the sweep)
     let w_ref = t.frequency_rad_s[k - 1];
-    let start = follow(rotor, options, &t.last_shape, w_ref, a)?;
+    // the tracked mode is about the `rank`-th by frequency: solving for a few more is enough
+    let count = (rank + 3).min(options.modes + 2);
+    let start = follow(rotor, options, count, &t.last_shape, w_ref, a)?;
     let shape = start.shape;
     let mut side = 0i8;
     for _ in 0..60 {
         let c = (a * gb - b * ga) / (gb - ga);
-        let m = follow(rotor, options, &shape, w_ref, c)?;
+        let m = follow(rotor, options, count, &shape, w_ref, c)?;
         let gc = m.frequency_rad_s - order * c;
-        if gc.abs() <= 1e-12 * (order * c).abs().max(1.0) || (b - a).abs() <= 1e-12 * b.abs() {
+        if gc.abs() <= 1e-10 * (order * c).abs().max(1.0) || (b - a).abs() <= 1e-10 * b.abs() {
             return Ok(c);
         }
         if gc.signum() == gb.signum() {

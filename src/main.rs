@@ -201,6 +201,13 @@ fn main() -> ExitCode {
     }
 }
 
+fn print_json(doc: &serde_json::Value) {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(doc).expect("JSON of plain values")
+    );
+}
+
 fn load(arg: &ModelArg) -> Result<(ModelFile, String)> {
     match &arg.model {
         Some(p) => Ok((ModelFile::from_path(p)?, p.display().to_string())),
@@ -268,10 +275,7 @@ fn run_modal(a: ModalArgs) -> Result<()> {
             "rigid_body_modes": res.rigid_body_modes,
             "warnings": res.warnings,
         });
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&doc).expect("JSON of plain values")
-        );
+        print_json(&doc);
         return Ok(());
     }
     println!("model: {label}");
@@ -409,10 +413,7 @@ fn run_campbell(a: CampbellArgs) -> Result<()> {
             "unstable_at_start": res.unstable_at_start,
             "warnings": res.warnings,
         });
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&doc).expect("JSON of plain values")
-        );
+        print_json(&doc);
         return Ok(());
     }
     println!("model: {label}");
@@ -580,10 +581,7 @@ fn run_material(a: MaterialArgs) -> Result<()> {
             })
             .collect();
         let doc = json!({"model": label, "section": section, "kappa_ga_n": section.kappa_ga_n(), "profiles": profs});
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&doc).expect("JSON of plain values")
-        );
+        print_json(&doc);
         return Ok(());
     }
     println!("model: {label}");
@@ -618,13 +616,20 @@ fn run_material(a: MaterialArgs) -> Result<()> {
     Ok(())
 }
 
+/// Median and minimum time of one call of `f` [s]: each sample runs `f` as often as fits in
+/// about 2 ms, so that short jobs are not dominated by timer resolution.
 fn time_it(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Result<(f64, f64)> {
-    f()?; // warm-up
+    let start = Instant::now();
+    f()?; // warm-up, and a first estimate of the cost
+    let once = start.elapsed().as_secs_f64();
+    let batch = ((2e-3 / once.max(1e-9)) as usize).clamp(1, 10_000);
     let mut t = Vec::with_capacity(repeat);
     for _ in 0..repeat.max(1) {
         let start = Instant::now();
-        f()?;
-        t.push(start.elapsed().as_secs_f64());
+        for _ in 0..batch {
+            f()?;
+        }
+        t.push(start.elapsed().as_secs_f64() / batch as f64);
     }
     t.sort_by(f64::total_cmp);
     Ok((t[t.len() / 2], t[0]))
@@ -646,6 +651,67 @@ fn run_bench(a: BenchArgs) -> Result<()> {
             min * 1e6
         )
     };
+    {
+        use rotorcrack::crack::flexibility::{FlexibilityOptions, Opening, crack_compliance};
+        let m = rotorcrack::paper::graded_material(5.0, 0.0);
+        let o = FlexibilityOptions::default();
+        report(
+            "crack LFC matrix, fully open (graded, 16×16 Gauss)",
+            "≤ 50 µs",
+            time_it(a.repeat, || {
+                crack_compliance(&m, 0.05, 0.6, Opening::Full, &o).map(|_| ())
+            })?,
+        );
+        report(
+            "crack LFC matrix, partial opening θ = 120°",
+            "≤ 50 µs",
+            time_it(a.repeat, || {
+                crack_compliance(
+                    &m,
+                    0.05,
+                    0.6,
+                    Opening::Partial {
+                        orientation_rad: 120f64.to_radians(),
+                    },
+                    &o,
+                )
+                .map(|_| ())
+            })?,
+        );
+        let mut cracked_def = file.definition()?;
+        cracked_def.cracks = vec![
+            rotorcrack::rotor::CrackDefinition {
+                position_m: 0.34 * 1.25,
+                depth_ratio: 0.8,
+                orientation_rad: std::f64::consts::PI,
+            },
+            rotorcrack::rotor::CrackDefinition {
+                position_m: 0.5 * 1.25,
+                depth_ratio: 0.8,
+                orientation_rad: 2.0,
+            },
+        ];
+        report(
+            "build rotor with 2 cracks (mesh, LFCs, assembly)",
+            "-",
+            time_it(a.repeat, || Rotor::new(cracked_def.clone()).map(|_| ()))?,
+        );
+        let cracked = Rotor::new(cracked_def)?;
+        report(
+            "cracked rotor: lowest 8 undamped (Lanczos)",
+            "≤ uncracked",
+            time_it(a.repeat, || {
+                analyse(&cracked, 0.0, 8, Solver::Krylov).map(|_| ())
+            })?,
+        );
+        report(
+            "cracked rotor: lowest 8 damped pairs at 3000 rpm",
+            "≤ uncracked",
+            time_it(a.repeat, || {
+                analyse(&cracked, speed, 8, Solver::Krylov).map(|_| ())
+            })?,
+        );
+    }
     report(
         "lowest 8 undamped frequencies (Lanczos)",
         "≤ 200 µs",
@@ -769,10 +835,7 @@ fn run_lfc(a: LfcArgs) -> Result<()> {
                 "temperature_rise_k": a.temperature_rise_k, "orientation_deg": a.orientation_deg,
                 "radius_m": rotorcrack::paper::RADIUS_M, "c_bar": c_bar_json(&c),
             });
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&doc).expect("JSON of plain values")
-            );
+            print_json(&doc);
         } else {
             println!(
                 "SS/ZrO2 shaft R = {} m, ceramic core, k = {}, ΔT = {} K, α/R = {}, θ = {}°",

@@ -75,7 +75,7 @@ pub struct CrackModelSpec {
     /// Multiplier on every crack compliance (default 1).
     #[serde(default)]
     pub compliance_scale: Option<f64>,
-    /// Gauss–Legendre points per direction (default 40).
+    /// Gauss–Legendre points per direction (default 16).
     #[serde(default)]
     pub quadrature_points: Option<usize>,
     /// `"partial"` (default), `"mayes"`, `"switching"` or `"open"`.
@@ -338,39 +338,16 @@ impl ModelFile {
             .enumerate()
             .map(|(i, b)| Ok((b.position * length, b.build(i)?)))
             .collect::<Result<Vec<_>>>()?;
+        // crack ranges are checked by the rotor, the one place for file and API users
         let cracks = self
             .cracks
             .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                if !(c.position.is_finite() && c.position > 0.0 && c.position < 1.0) {
-                    return Err(Error::invalid(
-                        format!("crack[{i}].position"),
-                        c.position,
-                        "must lie strictly inside the shaft, in (0, 1)",
-                    ));
-                }
-                if !(c.depth_ratio.is_finite() && (0.0..1.0).contains(&c.depth_ratio)) {
-                    return Err(Error::invalid(
-                        format!("crack[{i}].depth_ratio"),
-                        c.depth_ratio,
-                        "α/R must lie in [0, 1)",
-                    ));
-                }
-                if !c.orientation_deg.is_finite() {
-                    return Err(Error::invalid(
-                        format!("crack[{i}].orientation_deg"),
-                        c.orientation_deg,
-                        "must be finite",
-                    ));
-                }
-                Ok(CrackDefinition {
-                    position_m: c.position * length,
-                    depth_ratio: c.depth_ratio,
-                    orientation_rad: c.orientation_deg.to_radians(),
-                })
+            .map(|c| CrackDefinition {
+                position_m: c.position * length,
+                depth_ratio: c.depth_ratio,
+                orientation_rad: c.orientation_deg.to_radians(),
             })
-            .collect::<Result<Vec<_>>>()?;
+            .collect();
         let crack_model = self
             .crack_model
             .as_ref()

@@ -51,6 +51,22 @@ fn legendre_and_derivative(n: usize, x: f64) -> (f64, f64) {
     (p1, d)
 }
 
+/// Nodes and weights of a quadrature rule.
+pub type Rule = (Vec<f64>, Vec<f64>);
+
+/// Gauss–Legendre rule of `n` points, computed once per `n` and shared.
+pub fn gauss_legendre_cached(n: usize) -> std::sync::Arc<Rule> {
+    use std::collections::HashMap;
+    use std::sync::{Arc, Mutex, OnceLock};
+    static RULES: OnceLock<Mutex<HashMap<usize, Arc<Rule>>>> = OnceLock::new();
+    let rules = RULES.get_or_init(|| Mutex::new(HashMap::new()));
+    // a poisoned lock only means another thread panicked while inserting; the map is still valid
+    let mut map = rules.lock().unwrap_or_else(|e| e.into_inner());
+    map.entry(n)
+        .or_insert_with(|| Arc::new(gauss_legendre(n)))
+        .clone()
+}
+
 /// Integrate `f` over `[a, b]` with a fixed `n`-point Gauss–Legendre rule.
 pub fn integrate_gauss(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
     let (x, w) = gauss_legendre(n);

@@ -523,7 +523,7 @@ fn cracked_element_stiffness(
                     .opening_fraction(c.definition.orientation_rad)
                     .unwrap_or(1.0);
                 let k_open = cracked_stiffness(el, &[open_in_element(c)])?;
-                k = k - (k_uc - blend(&k_uc, &k_open, f));
+                k -= k_uc - blend(&k_uc, &k_open, f);
             }
             Ok(k)
         }

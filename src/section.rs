@@ -169,7 +169,95 @@ fn raw(c: &Constituent, t: f64) -> IsotropicProperties {
     }
 }
 
+/// A material with its constituent properties evaluated once at the temperature, for fast
+/// repeated evaluation through the radius (crack-face integrals).
+#[derive(Debug, Clone, Copy)]
+pub struct RadialProfile {
+    law: Option<GradationLaw>,
+    ceramic_at: CeramicAt,
+    index: f64,
+    metal: IsotropicProperties,
+    ceramic: IsotropicProperties,
+}
+
+impl RadialProfile {
+    /// $x^k$, with integer and half-integer indices taken exactly and fast (libm's `pow` is the
+    /// dominant cost of the crack-face integrals otherwise).
+    #[inline]
+    fn power(&self, x: f64) -> f64 {
+        let k = self.index;
+        if k == 0.0 {
+            1.0
+        } else if k.fract() == 0.0 && k <= 64.0 {
+            x.powi(k as i32)
+        } else if (2.0 * k).fract() == 0.0 && k <= 64.0 {
+            x.powi((k - 0.5) as i32) * x.sqrt()
+        } else {
+            x.powf(k)
+        }
+    }
+
+    /// Local E, ν, ρ at normalised radius `s = r/R` (same values as [`ShaftMaterial::local`]).
+    #[inline]
+    pub fn at(&self, s: f64) -> IsotropicProperties {
+        match self.law {
+            None => self.metal,
+            Some(GradationLaw::Exponential) => {
+                let (core, surf) = match self.ceramic_at {
+                    CeramicAt::Core => (self.ceramic, self.metal),
+                    CeramicAt::Surface => (self.metal, self.ceramic),
+                };
+                let geo = |a: f64, b: f64| a * (b / a).powf(s);
+                IsotropicProperties {
+                    youngs_modulus_pa: geo(core.youngs_modulus_pa, surf.youngs_modulus_pa),
+                    poisson_ratio: geo(core.poisson_ratio, surf.poisson_ratio),
+                    density_kg_m3: geo(core.density_kg_m3, surf.density_kg_m3),
+                }
+            }
+            Some(law) => {
+                let from_ceramic = match self.ceramic_at {
+                    CeramicAt::Core => s,
+                    CeramicAt::Surface => 1.0 - s,
+                };
+                let t = 1.0 - from_ceramic;
+                let v = match law {
+                    GradationLaw::Power => self.power(t),
+                    _ if t >= 0.5 => 1.0 - 0.5 * self.power(2.0 - 2.0 * t),
+                    _ => 0.5 * self.power(2.0 * t),
+                };
+                let (m, c) = (self.metal, self.ceramic);
+                IsotropicProperties {
+                    youngs_modulus_pa: m.youngs_modulus_pa
+                        + (c.youngs_modulus_pa - m.youngs_modulus_pa) * v,
+                    poisson_ratio: m.poisson_ratio + (c.poisson_ratio - m.poisson_ratio) * v,
+                    density_kg_m3: m.density_kg_m3 + (c.density_kg_m3 - m.density_kg_m3) * v,
+                }
+            }
+        }
+    }
+}
+
 impl ShaftMaterial {
+    /// Pre-evaluated radial profile (constituents at the temperature).
+    pub fn profile(&self) -> RadialProfile {
+        match self {
+            ShaftMaterial::Homogeneous(p) => RadialProfile {
+                law: None,
+                ceramic_at: CeramicAt::Core,
+                index: 0.0,
+                metal: *p,
+                ceramic: *p,
+            },
+            ShaftMaterial::Graded(g) => RadialProfile {
+                law: Some(g.law),
+                ceramic_at: g.ceramic_at,
+                index: g.gradient_index,
+                metal: raw(&g.metal, g.temperature_k),
+                ceramic: raw(&g.ceramic, g.temperature_k),
+            },
+        }
+    }
+
     /// Local properties at normalised radius `s = r/R`.
     pub fn local(&self, s: f64) -> IsotropicProperties {
         match self {
@@ -428,6 +516,28 @@ mod tests {
                 (g.ceramic_fraction(0.0) - 1.0).abs() < 1e-15
                     && g.ceramic_fraction(1.0).abs() < 1e-15
             );
+        }
+    }
+
+    #[test]
+    fn radial_profile_equals_local() {
+        for law in [
+            GradationLaw::Power,
+            GradationLaw::Exponential,
+            GradationLaw::Sigmoid,
+        ] {
+            for at in [CeramicAt::Core, CeramicAt::Surface] {
+                let m = graded(1.7, at, 300.0, law);
+                let p = m.profile();
+                for s in [0.0, 0.2, 0.5, 0.77, 1.0] {
+                    let (a, b) = (m.local(s), p.at(s));
+                    assert!(
+                        (a.youngs_modulus_pa - b.youngs_modulus_pa).abs() <= 1e-6
+                            && (a.poisson_ratio - b.poisson_ratio).abs() < 1e-15,
+                        "{law:?} {at:?} {s}"
+                    );
+                }
+            }
         }
     }
 

@@ -16,7 +16,7 @@ use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::material::IsotropicProperties;
 use rotorcrack::modal::{Solver, Whirl};
 use rotorcrack::rotor::EndCondition::*;
-use rotorcrack::section::{ShaftMaterial, ShearCoefficient};
+use rotorcrack::section::ShaftMaterial;
 
 fn rigid_rotor(bearings: Vec<(f64, Bearing)>) -> (rotorcrack::rotor::Rotor, f64) {
     let (l, dia) = (0.5_f64, 0.05_f64);
@@ -100,27 +100,15 @@ fn constant_cross_coupling_is_stable_or_unstable_at_all_speeds() {
 
 #[test]
 fn critical_speeds_of_offset_disk_match_quartic() {
-    let (l, d) = (1.0_f64, 0.04_f64);
-    let e = 2.0e11;
-    let ei = e * std::f64::consts::PI * d.powi(4) / 64.0;
-    let (a, b) = (l / 3.0, 2.0 * l / 3.0);
-    let (m, id, ip) = (10.0, 0.05, 0.09);
-    let (f11, f12, f22) = (
-        a * a * b * b / (3.0 * ei * l),
-        a * b * (b - a) / (3.0 * ei * l),
-        (a * a - a * b + b * b) / (3.0 * ei * l),
-    );
-    let det = f11 * f22 - f12 * f12;
-    let (k11, k12, k22) = (f22 / det, -f12 / det, f11 / det);
-    let mut def = beam(l, d, 30, [SimplySupported, SimplySupported]);
-    def.material = ShaftMaterial::Homogeneous(IsotropicProperties {
-        youngs_modulus_pa: e,
-        poisson_ratio: 0.3,
-        density_kg_m3: 1e-4,
-    });
-    def.shear = ShearCoefficient::Value(1e9);
-    def.disks = vec![(a, disk(m, ip, id))];
-    let rotor = build(def);
+    let OffsetDisk {
+        k11,
+        k12,
+        k22,
+        m,
+        id,
+        ip,
+        rotor,
+    } = offset_disk();
     let res = campbell(
         &rotor,
         &speeds(0.0, 3000.0, 41),
@@ -133,30 +121,8 @@ fn critical_speeds_of_offset_disk_match_quartic() {
     // forward: (k11 − mΩ²)(k22 + (Ip − Id)Ω²) = k12²; backward: (k11 − mΩ²)(k22 − (Ip + Id)Ω²) = k12²
     let fw = |w: f64| (k11 - m * w * w) * (k22 + (ip - id) * w * w) - k12 * k12;
     let bw = |w: f64| (k11 - m * w * w) * (k22 - (ip + id) * w * w) - k12 * k12;
-    let root = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| {
-        let (mut lo, mut hi) = (lo, hi);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if f(mid).signum() == f(lo).signum() {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
-        0.5 * (lo + hi)
-    };
-    let scan = |f: &dyn Fn(f64) -> f64| -> Vec<f64> {
-        let mut r = Vec::new();
-        for i in 0..30000 {
-            let (x0, x1) = (i as f64 * 0.1, (i + 1) as f64 * 0.1);
-            if f(x0).signum() != f(x1).signum() {
-                r.push(root(f, x0, x1));
-            }
-        }
-        r
-    };
-    let fw_roots = scan(&fw);
-    let bw_roots = scan(&bw);
+    let fw_roots = roots(fw, 0.0, 3000.0, 30_000);
+    let bw_roots = roots(bw, 0.0, 3000.0, 30_000);
     assert_eq!(fw_roots.len(), 1);
     let critical = res.critical_speeds_rad_s();
     assert_eq!(critical.len(), 1, "{:?}", res.crossings);

@@ -36,7 +36,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
     #[test]
-    fn compliance_is_symmetric_psd(depth in 0.01f64..0.99, theta in 0.0f64..6.2832, k in 0.0f64..10.0, rise in 0.0f64..600.0, surface in any::<bool>()) {
+    fn compliance_is_symmetric_psd(depth in 0.01f64..0.99, theta in 0.0f64..std::f64::consts::TAU, k in 0.0f64..10.0, rise in 0.0f64..600.0, surface in any::<bool>()) {
         let m = graded(k, rise, surface);
         let c = crack_compliance(&m, 0.05, depth, Opening::Partial { orientation_rad: theta }, &FlexibilityOptions::default()).unwrap();
         prop_assert!(c.c11 >= 0.0 && c.c22 >= 0.0 && c.c33 >= 0.0 && c.c44 >= 0.0);
@@ -62,7 +62,7 @@ proptest! {
     }
 
     #[test]
-    fn cracked_element_never_stiffer(depth in 0.05f64..0.95, theta in 0.0f64..6.2832, frac in 0.0f64..1.0, k in 0.0f64..10.0) {
+    fn cracked_element_never_stiffer(depth in 0.05f64..0.95, theta in 0.0f64..std::f64::consts::TAU, frac in 0.0f64..1.0, k in 0.0f64..10.0) {
         let m = graded(k, 0.0, false);
         let section = SectionProperties::new(&m, 0.05, ShearCoefficient::Cowper).unwrap();
         let el = ShaftElement { length_m: 0.05, section };
@@ -79,7 +79,7 @@ proptest! {
 
     /// Rayleigh: a softer stiffness with the same mass lowers every frequency.
     #[test]
-    fn cracked_rotor_frequencies_never_rise(x in 0.05f64..0.95, depth in 0.05f64..0.9, theta in 0.0f64..6.2832) {
+    fn cracked_rotor_frequencies_never_rise(x in 0.05f64..0.95, depth in 0.05f64..0.9, theta in 0.0f64..std::f64::consts::TAU) {
         let healthy = build(beam(1.25, 0.1, 20, [SimplySupported, SimplySupported]));
         let mut d = beam(1.25, 0.1, 20, [SimplySupported, SimplySupported]);
         d.cracks = vec![CrackDefinition { position_m: x * 1.25, depth_ratio: depth, orientation_rad: theta }];

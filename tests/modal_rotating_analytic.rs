@@ -17,64 +17,22 @@ use faer::c64;
 use rotorcrack::material::IsotropicProperties;
 use rotorcrack::modal::{Solver, Whirl, analyse};
 use rotorcrack::rotor::EndCondition::*;
-use rotorcrack::section::{ShaftMaterial, ShearCoefficient};
-
-fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    let mut flo = f(lo);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        let fm = f(mid);
-        if fm.signum() == flo.signum() {
-            lo = mid;
-            flo = fm;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
-fn roots(f: impl Fn(f64) -> f64 + Copy, from: f64, to: f64) -> Vec<f64> {
-    let steps = 200_000;
-    let mut out = Vec::new();
-    let h = (to - from) / steps as f64;
-    for i in 0..steps {
-        let (a, b) = (from + i as f64 * h, from + (i + 1) as f64 * h);
-        if f(a).signum() != f(b).signum() {
-            out.push(bisect(f, a, b));
-        }
-    }
-    out
-}
+use rotorcrack::section::ShaftMaterial;
 
 #[test]
 fn offset_disk_on_massless_shaft_matches_gyroscopic_quartic() {
-    let (l, d) = (1.0_f64, 0.04_f64);
-    let e = 2.0e11;
-    let pi = std::f64::consts::PI;
-    let ei = e * pi * d.powi(4) / 64.0;
-    let (a, b) = (l / 3.0, 2.0 * l / 3.0);
-    let (m, id, ip) = (10.0, 0.05, 0.09);
-    // flexibility → stiffness at the disk (v, Γ)
-    let (f11, f12, f22) = (
-        a * a * b * b / (3.0 * ei * l),
-        a * b * (b - a) / (3.0 * ei * l),
-        (a * a - a * b + b * b) / (3.0 * ei * l),
-    );
-    let det = f11 * f22 - f12 * f12;
-    let (k11, k12, k22) = (f22 / det, -f12 / det, f11 / det);
-    let mut def = beam(l, d, 30, [SimplySupported, SimplySupported]);
-    def.material = ShaftMaterial::Homogeneous(IsotropicProperties {
-        youngs_modulus_pa: e,
-        poisson_ratio: 0.3,
-        density_kg_m3: 1e-4,
-    });
-    def.shear = ShearCoefficient::Value(1e9); // no shear deformation: Euler–Bernoulli statics
-    def.disks = vec![(a, disk(m, ip, id))];
-    let rotor = build(def);
+    let OffsetDisk {
+        k11,
+        k12,
+        k22,
+        m,
+        id,
+        ip,
+        rotor,
+    } = offset_disk();
     for speed in [0.0, 300.0, 1500.0] {
         let quartic = |w: f64| (k11 - m * w * w) * (k22 - id * w * w + ip * speed * w) - k12 * k12;
-        let r = roots(quartic, -20000.0, 20000.0);
+        let r = roots(quartic, -20000.0, 20000.0, 200_000);
         assert_eq!(r.len(), 4, "quartic roots {r:?}");
         let mut fw: Vec<f64> = r.iter().filter(|w| **w > 0.0).copied().collect();
         let mut bw: Vec<f64> = r.iter().filter(|w| **w < 0.0).map(|w| -w).collect();

@@ -184,3 +184,56 @@ fn unsupported_rotor_reports_rigid_body_modes() {
         res.modes[0].frequency_rad_s
     );
 }
+
+#[test]
+fn crack_entries_are_validated() {
+    let crack = |body: &str| format!("{DEFAULT_MODEL_TOML}\n[[crack]]\n{body}\n");
+    let cases = [
+        (
+            "position = 0.3\ndepth_ratio = 1.0",
+            "crack[0].depth_ratio",
+            "1",
+        ),
+        (
+            "position = 0.3\ndepth_ratio = -0.1",
+            "crack[0].depth_ratio",
+            "-0.1",
+        ),
+        (
+            "position = 0.0\ndepth_ratio = 0.5",
+            "crack[0].position",
+            "0",
+        ),
+        (
+            "position = 1.2\ndepth_ratio = 0.5",
+            "crack[0].position",
+            "1.2",
+        ),
+        ("position = 0.3\ndepth_ratio = 0.5\nwidth = 2", "width", ""),
+    ];
+    for (body, field, value) in cases {
+        let e = err_of(&crack(body));
+        assert!(e.contains(field) && e.contains(value), "{body}: {e}");
+    }
+    let two = format!(
+        "{DEFAULT_MODEL_TOML}\n[[crack]]\nposition = 0.3\ndepth_ratio = 0.5\n[[crack]]\nposition = 0.3\ndepth_ratio = 0.2\n"
+    );
+    assert!(err_of(&two).contains("coincides with crack[0]"));
+    let bad_model = format!("{DEFAULT_MODEL_TOML}\n[crack_model]\nbreathing = \"sometimes\"\n");
+    assert!(err_of(&bad_model).contains("sometimes"));
+    let bad_scale = format!("{DEFAULT_MODEL_TOML}\n[crack_model]\ncompliance_scale = -1.0\n");
+    assert!(err_of(&bad_scale).contains("crack_model.compliance_scale"));
+    // close cracks are accepted with a warning (non-interacting assumption)
+    let close = format!(
+        "{DEFAULT_MODEL_TOML}\n[[crack]]\nposition = 0.30\ndepth_ratio = 0.5\n[[crack]]\nposition = 0.35\ndepth_ratio = 0.2\n"
+    );
+    let rotor = ModelFile::from_toml(&close).unwrap().build().unwrap();
+    assert!(
+        rotor
+            .warnings
+            .iter()
+            .any(|w| w.contains("less than one diameter")),
+        "{:?}",
+        rotor.warnings
+    );
+}

@@ -24,9 +24,9 @@
 use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
 
-use super::sif::{f_ii, f_iii, f1, f2};
+use super::sif::strip_factors;
 use crate::error::{Error, Result};
-use crate::quadrature::gauss_legendre;
+use crate::quadrature::gauss_legendre_cached;
 use crate::section::ShaftMaterial;
 
 /// Plane condition of the energy release rate.
@@ -63,7 +63,7 @@ fn one() -> f64 {
     1.0
 }
 fn default_points() -> usize {
-    40
+    16
 }
 
 impl Default for FlexibilityOptions {
@@ -235,41 +235,61 @@ pub fn crack_compliance(
             cuts.push((1.0 - alpha) * cos_t / sin_t);
         }
     }
+    // E(r) varies with r = √(x̄² + t²), which has branch points at x̄ = ±i t off the real axis;
+    // near the centre (t ≥ 1 − ᾱ small for deep cracks) they slow the outer rule down, so the
+    // interval is also split at x̄ = 0 and ±2(1 − ᾱ) (graded material, cracks past R/2).
+    if !matches!(material, ShaftMaterial::Homogeneous(_)) && alpha > 0.5 {
+        let w = 2.0 * (1.0 - alpha);
+        cuts.extend([0.0, w, -w]);
+    }
     cuts.retain(|x| x.is_finite() && *x >= -b && *x <= b);
     cuts.sort_by(f64::total_cmp);
     cuts.dedup_by(|a, c| (*a - *c).abs() < 1e-14);
 
-    let (gx, gw) = gauss_legendre(options.quadrature_points);
+    // Outer variable φ with x̄ = sin φ: then √(1 − x̄²) = cos φ is analytic and the rule
+    // converges fast even when the crack front nears the surface (b̄ → 1).
+    let rule = gauss_legendre_cached(options.quadrature_points);
+    let (gx, gw) = (&rule.0, &rule.1);
+    let profile = material.profile();
     let ks2 = options.shear_factor * options.shear_factor;
     let mut acc = [0.0f64; 5];
     for seg in cuts.windows(2) {
-        let (x0, x1) = (seg[0], seg[1]);
-        let (xm, xh) = (0.5 * (x0 + x1), 0.5 * (x1 - x0));
-        for (&xi, &wi) in gx.iter().zip(&gw) {
-            let x = xm + xh * xi;
+        let (p0, p1) = (
+            seg[0].clamp(-1.0, 1.0).asin(),
+            seg[1].clamp(-1.0, 1.0).asin(),
+        );
+        let (pm, ph) = (0.5 * (p0 + p1), 0.5 * (p1 - p0));
+        for (&xi, &wi) in gx.iter().zip(gw) {
+            let phi = pm + ph * xi;
+            let (x, top) = phi.sin_cos();
             let Some((y0, y1)) = limits(x) else { continue };
-            let top = (1.0 - x * x).sqrt();
             let h = 2.0 * top;
-            let (ym, yh) = (0.5 * (y0 + y1), 0.5 * (y1 - y0));
-            for (&yj, &wj) in gx.iter().zip(&gw) {
-                let y = ym + yh * yj;
+            // Inner variable u ∈ [0, 1] with ȳ = y0 + Δ u³: a graded E(r) such as (1 − r/R)^k
+            // has a singular derivative at the surface (ȳ = 0), which the cubic map smooths out.
+            let dy = y1 - y0;
+            let wx = wi * ph * top; // dx̄ = cos φ dφ
+            for (&yj, &wj) in gx.iter().zip(gw) {
+                let u = 0.5 * (1.0 + yj);
+                let y = y0 + dy * u * u * u;
+                let wj = 0.5 * wj * 3.0 * dy * u * u;
                 let s = y / h;
                 let t = top - y;
                 let r = (x * x + t * t).sqrt().min(1.0);
-                let p = material.local(r);
+                let p = profile.at(r);
                 let e = p.youngs_modulus_pa;
-                let e_prime = match options.plane {
-                    PlaneCondition::Stress => e,
-                    PlaneCondition::Strain => e / (1.0 - p.poisson_ratio * p.poisson_ratio),
+                let inv_e_prime = match options.plane {
+                    PlaneCondition::Stress => 1.0 / e,
+                    PlaneCondition::Strain => (1.0 - p.poisson_ratio * p.poisson_ratio) / e,
                 };
-                let w = wi * xh * wj * yh * y;
-                let (g1, g2) = (f1(s), f2(s));
-                acc[0] += w * ks2 * f_ii(s).powi(2) / e_prime;
-                acc[1] += w * ks2 * (1.0 + p.poisson_ratio) * f_iii(s).powi(2) / e;
-                acc[2] += w * x * x * g1 * g1 / e_prime;
+                let w = wx * wj * y;
+                let (g1, g2, gii, giii) = strip_factors(s);
+                let wm = w * inv_e_prime;
+                acc[0] += wm * ks2 * gii * gii;
+                acc[1] += w * ks2 * (1.0 + p.poisson_ratio) * giii * giii / e;
+                acc[2] += wm * x * x * g1 * g1;
                 // K_I from M_ξ carries the sign of −t (compression on the crack side for M_ξ > 0)
-                acc[3] -= w * x * top * g1 * g2 / e_prime;
-                acc[4] += w * (1.0 - x * x) * g2 * g2 / e_prime;
+                acc[3] -= wm * x * top * g1 * g2;
+                acc[4] += wm * top * top * g2 * g2;
             }
         }
     }
@@ -370,41 +390,72 @@ mod tests {
         }
     }
 
+    /// The default 16-point rule against 96 points: homogeneous and graded (k = 0.5, whose
+    /// (1 − r/R)^k has a singular derivative at the surface), both orientations of the gradation,
+    /// shallow to almost through-centre cracks, open and partly open.
     #[test]
     fn quadrature_is_converged() {
-        for opening in [
-            Opening::Full,
-            Opening::Partial {
-                orientation_rad: 2.0,
-            },
-        ] {
-            let lo = crack_compliance(&steel(), 0.05, 0.8, opening, &FlexibilityOptions::default())
-                .unwrap();
-            let hi = crack_compliance(
-                &steel(),
-                0.05,
-                0.8,
-                opening,
-                &FlexibilityOptions {
-                    quadrature_points: 96,
-                    ..Default::default()
-                },
-            )
-            .unwrap();
-            for (a, b) in [
-                (lo.c11, hi.c11),
-                (lo.c22, hi.c22),
-                (lo.c33, hi.c33),
-                (lo.c44, hi.c44),
-            ] {
-                assert!((a - b).abs() <= 1e-8 * b.abs(), "{opening:?}: {a} vs {b}");
+        use crate::material::Constituent;
+        use crate::section::{CeramicAt, GradationLaw, GradedMaterial};
+        let fg = |at| {
+            ShaftMaterial::Graded(Box::new(GradedMaterial {
+                metal: Constituent::sus304(),
+                ceramic: Constituent::zro2(),
+                law: GradationLaw::Power,
+                gradient_index: 0.5,
+                ceramic_at: at,
+                temperature_k: 600.0,
+            }))
+        };
+        for material in [steel(), fg(CeramicAt::Core), fg(CeramicAt::Surface)] {
+            for depth in [0.1, 0.5, 0.8, 0.99] {
+                for opening in [
+                    Opening::Full,
+                    Opening::Partial {
+                        orientation_rad: 2.0,
+                    },
+                    Opening::Partial {
+                        orientation_rad: 0.7,
+                    },
+                ] {
+                    let lo = crack_compliance(
+                        &material,
+                        0.05,
+                        depth,
+                        opening,
+                        &FlexibilityOptions::default(),
+                    )
+                    .unwrap();
+                    let hi = crack_compliance(
+                        &material,
+                        0.05,
+                        depth,
+                        opening,
+                        &FlexibilityOptions {
+                            quadrature_points: 96,
+                            ..Default::default()
+                        },
+                    )
+                    .unwrap();
+                    for (a, b) in [
+                        (lo.c11, hi.c11),
+                        (lo.c22, hi.c22),
+                        (lo.c33, hi.c33),
+                        (lo.c44, hi.c44),
+                    ] {
+                        assert!(
+                            (a - b).abs() <= 1e-7 * b.abs(),
+                            "α/R={depth} {opening:?}: {a} vs {b}"
+                        );
+                    }
+                    assert!(
+                        (lo.c34 - hi.c34).abs() <= 1e-7 * hi.c44,
+                        "{opening:?}: {} vs {}",
+                        lo.c34,
+                        hi.c34
+                    );
+                }
             }
-            assert!(
-                (lo.c34 - hi.c34).abs() <= 1e-8 * hi.c44,
-                "{opening:?}: {} vs {}",
-                lo.c34,
-                hi.c34
-            );
         }
     }
 

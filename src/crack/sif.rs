@@ -34,11 +34,36 @@ pub fn f_iii(s: f64) -> f64 {
     (lam.tan() / lam).sqrt()
 }
 
+/// All four factors at once, sharing the trigonometry: $(F_1, F_2, F_{II}, F_{III})$.
+pub fn strip_factors(s: f64) -> (f64, f64, f64, f64) {
+    let lam = std::f64::consts::FRAC_PI_2 * s;
+    if lam == 0.0 {
+        return (0.752 + 0.37, 0.923 + 0.199, 1.122, 1.0);
+    }
+    let (sin, cos) = lam.sin_cos();
+    let g = (sin / (cos * lam)).sqrt(); // sqrt(tan λ / λ)
+    let one_minus = 1.0 - sin;
+    let f1 = g * (0.752 + 2.02 * s + 0.37 * one_minus.powi(3)) / cos;
+    let f2 = g * (0.923 + 0.199 * one_minus.powi(4)) / cos;
+    let fii = (1.122 - 0.561 * s + 0.085 * s * s + 0.180 * s.powi(3)) / (1.0 - s).sqrt();
+    (f1, f2, fii, g)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     /// Shallow-crack limits: the edge-crack factor 1.122 for tension/bending-type loading.
+    #[test]
+    fn combined_evaluation_matches_separate() {
+        for s in [0.0, 1e-6, 0.1, 0.3, 0.49] {
+            let (a, b, c, d) = strip_factors(s);
+            for (x, y) in [(a, f1(s)), (b, f2(s)), (c, f_ii(s)), (d, f_iii(s))] {
+                assert!((x - y).abs() <= 1e-14 * y.abs(), "s={s}: {x} vs {y}");
+            }
+        }
+    }
+
     #[test]
     fn shallow_limits_are_continuous() {
         for f in [f1, f2, f_ii, f_iii] {

@@ -60,3 +60,79 @@ pub fn build(def: RotorDefinition) -> Rotor {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
+
+/// Bisection for a sign change of `f` in [lo, hi].
+pub fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let mut flo = f(lo);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        let fm = f(mid);
+        if fm.signum() == flo.signum() {
+            lo = mid;
+            flo = fm;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// All sign changes of `f` on [from, to], scanned in `steps` intervals and bisected.
+pub fn roots(f: impl Fn(f64) -> f64 + Copy, from: f64, to: f64, steps: usize) -> Vec<f64> {
+    let h = (to - from) / steps as f64;
+    (0..steps)
+        .filter_map(|i| {
+            let (a, b) = (from + i as f64 * h, from + (i + 1) as f64 * h);
+            (f(a).signum() != f(b).signum()).then(|| bisect(f, a, b))
+        })
+        .collect()
+}
+
+/// A rigid disk at L/3 of a massless, shear-rigid SS shaft (L = 1 m, D = 40 mm, E = 200 GPa)
+/// with its analytic stiffness at the disk from the SS-beam influence coefficients
+/// a²b²/(3EIL), ab(b−a)/(3EIL), (a²−ab+b²)/(3EIL).
+pub struct OffsetDisk {
+    pub k11: f64,
+    pub k12: f64,
+    pub k22: f64,
+    pub m: f64,
+    pub id: f64,
+    pub ip: f64,
+    pub rotor: Rotor,
+}
+
+pub fn offset_disk() -> OffsetDisk {
+    let (l, d) = (1.0_f64, 0.04_f64);
+    let e = 2.0e11;
+    let ei = e * std::f64::consts::PI * d.powi(4) / 64.0;
+    let (a, b) = (l / 3.0, 2.0 * l / 3.0);
+    let (m, id, ip) = (10.0, 0.05, 0.09);
+    let (f11, f12, f22) = (
+        a * a * b * b / (3.0 * ei * l),
+        a * b * (b - a) / (3.0 * ei * l),
+        (a * a - a * b + b * b) / (3.0 * ei * l),
+    );
+    let det = f11 * f22 - f12 * f12;
+    let mut def = beam(
+        l,
+        d,
+        30,
+        [EndCondition::SimplySupported, EndCondition::SimplySupported],
+    );
+    def.material = ShaftMaterial::Homogeneous(IsotropicProperties {
+        youngs_modulus_pa: e,
+        poisson_ratio: 0.3,
+        density_kg_m3: 1e-4,
+    });
+    def.shear = ShearCoefficient::Value(1e9); // no shear deformation: Euler–Bernoulli statics
+    def.disks = vec![(a, disk(m, ip, id))];
+    OffsetDisk {
+        k11: f22 / det,
+        k12: -f12 / det,
+        k22: f11 / det,
+        m,
+        id,
+        ip,
+        rotor: build(def),
+    }
+}
