@@ -5,6 +5,8 @@
 //! Constrained DOFs are removed (not penalised). Matrices are stored dense but are banded with
 //! half-bandwidth 7, which the fast solvers exploit.
 
+use std::sync::Arc;
+
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
@@ -98,14 +100,14 @@ pub struct PlacedCrack {
 /// Global matrices at one speed, on the free DOFs.
 #[derive(Debug, Clone)]
 pub struct SystemMatrices {
-    /// Mass $M$ (symmetric positive definite).
-    pub mass: Mat<f64>,
+    /// Mass $M$ (symmetric positive definite; shared with the rotor, speed-independent).
+    pub mass: Arc<Mat<f64>>,
     /// Stiffness $K$ (symmetric unless the bearings are cross-coupled asymmetrically).
     pub stiffness: Mat<f64>,
     /// Damping $C$.
     pub damping: Mat<f64>,
     /// Gyroscopic $G$ (skew-symmetric); the term in the equation of motion is $\Omega G \dot q$.
-    pub gyroscopic: Mat<f64>,
+    pub gyroscopic: Arc<Mat<f64>>,
     /// Spin speed these matrices belong to [rad/s].
     pub speed_rad_s: f64,
     /// Band containing every nonzero of all four matrices.
@@ -133,8 +135,8 @@ pub struct Rotor {
     pub warnings: Vec<String>,
     reduced_index: Vec<Option<usize>>,
     band: Band,
-    mass: Mat<f64>,
-    gyroscopic: Mat<f64>,
+    mass: Arc<Mat<f64>>,
+    gyroscopic: Arc<Mat<f64>>,
     shaft_stiffness: Mat<f64>,
 }
 
@@ -285,8 +287,8 @@ impl Rotor {
             bearing_nodes,
             free_dofs,
             reduced_index,
-            mass,
-            gyroscopic,
+            mass: Arc::new(mass),
+            gyroscopic: Arc::new(gyroscopic),
             shaft_stiffness,
             cracks,
             warnings,

@@ -14,7 +14,7 @@
 //! problem, e.g. the previous speed of a Campbell sweep) together with the basis size at which to
 //! check first.
 
-use faer::{Mat, Side, c64};
+use faer::{Mat, c64};
 
 use super::banded::{Band, Banded, BandedLu};
 use crate::error::{Error, Result};
@@ -106,15 +106,24 @@ pub fn lanczos_shift_invert(
         let mut w = mq[j].clone();
         lu.solve_in_place(&mut w);
         alpha.push(dot(&w, &mq[j]));
-        for _ in 0..2 {
+        // M-orthogonalise against the whole basis; a second pass only if the first removed most
+        // of the vector (Daniel–Gragg–Kaufman–Stewart criterion), measured in the M-norm
+        let mut mw = vec![0.0; n];
+        mb.mul_into(&w, &mut mw);
+        let mut norm_before = dot(&w, &mw).max(0.0).sqrt();
+        let mut b = 0.0;
+        for _pass in 0..2 {
             for i in 0..=j {
                 let c = dot(&w, &mq[i]);
                 axpy(-c, &q[i], &mut w);
             }
+            mb.mul_into(&w, &mut mw);
+            b = dot(&w, &mw).max(0.0).sqrt();
+            if b > 0.7 * norm_before {
+                break;
+            }
+            norm_before = b;
         }
-        let mut mw = vec![0.0; n];
-        mb.mul_into(&w, &mut mw);
-        let b = dot(&w, &mw).max(0.0).sqrt();
         let m = j + 1;
         let breakdown = b <= 1e-13 * alpha[j].abs();
         if m >= next_check || breakdown || m == n {
@@ -155,23 +164,8 @@ fn lanczos_extract(
     if m < nev {
         return Ok(None);
     }
-    let t = Mat::<f64>::from_fn(m, m, |i, j| {
-        if i == j {
-            alpha[i]
-        } else if i == j + 1 {
-            beta[j]
-        } else if j == i + 1 {
-            beta[i]
-        } else {
-            0.0
-        }
-    });
-    let eig = t.self_adjoint_eigen(Side::Lower).map_err(|e| {
-        Error::numerical("Lanczos", format!("tridiagonal eigen-solve failed: {e:?}"))
-    })?;
-    let theta = eig.S().column_vector();
-    let y = eig.U();
-    // largest θ first ⇔ eigenvalues closest above σ; faer sorts ascending
+    let (theta, y) = super::tridiagonal::eigen(alpha, &beta[..m - 1])?;
+    // largest θ first ⇔ eigenvalues closest above σ (sorted ascending)
     let order: Vec<usize> = (0..m).rev().take(nev).collect();
     for &i in &order {
         let th = theta[i];
@@ -184,7 +178,7 @@ fn lanczos_extract(
             }
             return Ok(None);
         }
-        let res = (residual_beta * y[(m - 1, i)]).abs();
+        let res = (residual_beta * y[i][m - 1]).abs();
         if !(exhausted || res <= RITZ_TOLERANCE * th) {
             return Ok(None);
         }
@@ -196,7 +190,7 @@ fn lanczos_extract(
         values.push(sigma + 1.0 / theta[i]);
         let mut phi = vec![0.0; n];
         for (jj, qj) in q.iter().enumerate().take(m) {
-            axpy(y[(jj, i)], qj, &mut phi);
+            axpy(y[i][jj], qj, &mut phi);
         }
         vectors.push(phi);
     }

@@ -4,3 +4,4 @@
 pub mod balance;
 pub mod banded;
 pub mod krylov;
+pub mod tridiagonal;

@@ -123,8 +123,8 @@ pub fn analyse_system_from(
     }
     let n = sys.mass.nrows();
     let count = count.min(n);
-    let d = total_damping(sys);
-    let undamped = d.norm_max() == 0.0 && is_symmetric(&sys.stiffness);
+    let no_gyroscopic = sys.speed_rad_s == 0.0 || sys.gyroscopic.norm_max() == 0.0;
+    let undamped = no_gyroscopic && sys.damping.norm_max() == 0.0 && is_symmetric(&sys.stiffness);
     let mut warnings = rotor.warnings.clone();
     if rotor.is_unsupported() {
         warnings.push(
@@ -181,6 +181,7 @@ pub fn analyse_system_from(
             ));
         }
     } else {
+        let d = total_damping(sys);
         let mut want = 2 * count;
         loop {
             let pairs: ComplexPairs = match solver {
