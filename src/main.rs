@@ -662,6 +662,19 @@ fn run_bench(a: BenchArgs) -> Result<()> {
                 crack_compliance(&m, 0.05, 0.6, Opening::Full, &o).map(|_| ())
             })?,
         );
+        let table = rotorcrack::crack::table::ComplianceTable::open(&m, 0.05, &o, 48)?;
+        report(
+            "crack LFC matrix, fully open, from the 48-point depth table",
+            "≤ 50 µs",
+            time_it(a.repeat, || table.at(0.6).map(|_| ()))?,
+        );
+        report(
+            "building that table (48 quadratures)",
+            "-",
+            time_it(a.repeat.min(5), || {
+                rotorcrack::crack::table::ComplianceTable::open(&m, 0.05, &o, 48).map(|_| ())
+            })?,
+        );
         report(
             "crack LFC matrix, partial opening θ = 120°",
             "≤ 50 µs",

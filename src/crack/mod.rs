@@ -5,3 +5,4 @@ pub mod breathing;
 pub mod element;
 pub mod flexibility;
 pub mod sif;
+pub mod table;
