@@ -130,7 +130,7 @@ mod tests {
         }
         assert!(vals.windows(2).all(|w| w[0] <= w[1]));
         // a known spectrum: the (2, -1) Toeplitz matrix has eigenvalues 2 - 2cos(kπ/(n+1))
-        let (v, _) = eigen(&vec![2.0; 10], &vec![-1.0; 9]).unwrap();
+        let (v, _) = eigen(&[2.0; 10], &[-1.0; 9]).unwrap();
         for (k, lam) in v.iter().enumerate() {
             let want = 2.0 - 2.0 * (std::f64::consts::PI * (k + 1) as f64 / 11.0).cos();
             assert!((lam - want).abs() < 1e-13);
