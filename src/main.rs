@@ -662,6 +662,22 @@ fn run_bench(a: BenchArgs) -> Result<()> {
                 crack_compliance(&m, 0.05, 0.6, Opening::Full, &o).map(|_| ())
             })?,
         );
+        report(
+            "crack LFC matrix, partial opening, repeated (memo hit)",
+            "≤ 50 µs",
+            time_it(a.repeat, || {
+                rotorcrack::crack::flexibility::crack_compliance_cached(
+                    &m,
+                    0.05,
+                    0.6,
+                    Opening::Partial {
+                        orientation_rad: 120f64.to_radians(),
+                    },
+                    &o,
+                )
+                .map(|_| ())
+            })?,
+        );
         let table = rotorcrack::crack::table::ComplianceTable::open(&m, 0.05, &o, 48)?;
         report(
             "crack LFC matrix, fully open, from the 48-point depth table",

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::crack::breathing::{BreathingLaw, blend};
 use crate::crack::element::{CrackInElement, cracked_stiffness};
 use crate::crack::flexibility::{
-    CrackCompliance, FlexibilityOptions, Opening, crack_compliance, fixed_frame,
+    CrackCompliance, FlexibilityOptions, Opening, crack_compliance_cached, fixed_frame,
 };
 use crate::element::DOF_PER_NODE;
 use crate::element::bearing::{Bearing, BearingCoefficients};
@@ -456,7 +456,7 @@ fn place_cracks(
     let warnings = validate_cracks(d)?;
     let mut placed = Vec::with_capacity(d.cracks.len());
     for (i, c) in d.cracks.iter().enumerate() {
-        let open_compliance = crack_compliance(
+        let open_compliance = crack_compliance_cached(
             &d.material,
             section.radius_m,
             c.depth_ratio,
@@ -499,7 +499,7 @@ fn cracked_element_stiffness(
                 .iter()
                 .map(|c| {
                     let theta = c.definition.orientation_rad;
-                    let cc = crack_compliance(
+                    let cc = crack_compliance_cached(
                         &d.material,
                         section.radius_m,
                         c.definition.depth_ratio,

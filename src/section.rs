@@ -181,6 +181,31 @@ pub struct RadialProfile {
 }
 
 impl RadialProfile {
+    /// Every parameter as bits, for exact-match caches of results that depend on the material.
+    pub fn key_bits(&self) -> [u64; 9] {
+        let law = match self.law {
+            None => 0,
+            Some(GradationLaw::Power) => 1,
+            Some(GradationLaw::Exponential) => 2,
+            Some(GradationLaw::Sigmoid) => 3,
+        };
+        let at = match self.ceramic_at {
+            CeramicAt::Core => 0,
+            CeramicAt::Surface => 1,
+        };
+        [
+            law * 2 + at,
+            self.index.to_bits(),
+            self.metal.youngs_modulus_pa.to_bits(),
+            self.metal.poisson_ratio.to_bits(),
+            self.metal.density_kg_m3.to_bits(),
+            self.ceramic.youngs_modulus_pa.to_bits(),
+            self.ceramic.poisson_ratio.to_bits(),
+            self.ceramic.density_kg_m3.to_bits(),
+            0,
+        ]
+    }
+
     /// $x^k$, with integer and half-integer indices taken exactly and fast (libm's `pow` is the
     /// dominant cost of the crack-face integrals otherwise).
     #[inline]

@@ -306,6 +306,61 @@ pub fn crack_compliance(
     })
 }
 
+/// [`crack_compliance`] with an exact-match memo: identification loops and Campbell/parameter
+/// sweeps rebuild rotors with the same cracks over and over (only a position or a speed
+/// changes), and a repeated evaluation then costs a hash look-up instead of a quadrature.
+/// The memo keeps at most 4096 entries and is cleared when full.
+pub fn crack_compliance_cached(
+    material: &ShaftMaterial,
+    radius_m: f64,
+    depth_ratio: f64,
+    opening: Opening,
+    options: &FlexibilityOptions,
+) -> Result<CrackCompliance> {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    type Key = [u64; 16];
+    static MEMO: OnceLock<Mutex<HashMap<Key, CrackCompliance>>> = OnceLock::new();
+    let m = material.profile().key_bits();
+    let (tag, theta) = match opening {
+        Opening::Full => (0u64, 0.0f64),
+        Opening::Partial { orientation_rad } => (1, orientation_rad),
+    };
+    let plane = match options.plane {
+        PlaneCondition::Stress => 0u64,
+        PlaneCondition::Strain => 1,
+    };
+    let key: Key = [
+        m[0],
+        m[1],
+        m[2],
+        m[3],
+        m[4],
+        m[5],
+        m[6],
+        m[7],
+        radius_m.to_bits(),
+        depth_ratio.to_bits(),
+        tag,
+        theta.to_bits(),
+        plane,
+        options.shear_factor.to_bits(),
+        options.compliance_scale.to_bits(),
+        options.quadrature_points as u64,
+    ];
+    let memo = MEMO.get_or_init(|| Mutex::new(HashMap::new()));
+    if let Some(c) = memo.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+        return Ok(*c);
+    }
+    let c = crack_compliance(material, radius_m, depth_ratio, opening, options)?;
+    let mut map = memo.lock().unwrap_or_else(|e| e.into_inner());
+    if map.len() >= 4096 {
+        map.clear();
+    }
+    map.insert(key, c);
+    Ok(c)
+}
+
 /// Rotation $T_\theta$ from fixed-frame section loads $(F_Y, F_Z, M_Y, M_Z)$ to crack-frame loads
 /// $(F_\eta, F_\xi, M_\eta, M_\xi)$ for the crack mouth at angle θ from +Y towards +Z.
 pub fn crack_frame_rotation(orientation_rad: f64) -> Matrix4<f64> {
@@ -457,6 +512,34 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn memo_returns_the_direct_values_for_each_distinct_input() {
+        let o = FlexibilityOptions::default();
+        for (depth, opening) in [
+            (0.4, Opening::Full),
+            (
+                0.4,
+                Opening::Partial {
+                    orientation_rad: 1.0,
+                },
+            ),
+            (0.41, Opening::Full),
+        ] {
+            let direct = crack_compliance(&steel(), 0.05, depth, opening, &o).unwrap();
+            for _ in 0..2 {
+                let cached = crack_compliance_cached(&steel(), 0.05, depth, opening, &o).unwrap();
+                assert_eq!(cached, direct, "{depth} {opening:?}");
+            }
+        }
+        let scaled = FlexibilityOptions {
+            compliance_scale: 2.0,
+            ..o
+        };
+        let a = crack_compliance_cached(&steel(), 0.05, 0.4, Opening::Full, &o).unwrap();
+        let b = crack_compliance_cached(&steel(), 0.05, 0.4, Opening::Full, &scaled).unwrap();
+        assert!((b.c44 / a.c44 - 2.0).abs() < 1e-12);
     }
 
     #[test]
