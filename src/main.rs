@@ -184,6 +184,20 @@ impl From<SolverArg> for Solver {
 }
 
 fn main() -> ExitCode {
+    // Output piped into a program that stops reading (`| head`) is not an error of ours: leave
+    // quietly instead of reporting println!'s broken-pipe panic.
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let text = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .unwrap_or("");
+        if text.contains("Broken pipe") {
+            std::process::exit(0);
+        }
+        default_hook(info);
+    }));
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Modal(a) => run_modal(a),

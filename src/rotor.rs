@@ -190,7 +190,7 @@ impl Rotor {
             .map(|p| p.0)
             .chain(d.bearings.iter().map(|p| p.0))
             .collect();
-        validate_cracks(d)?;
+        let warnings = validate_cracks(d)?;
         let crack_positions: Vec<f64> = d.cracks.iter().map(|c| c.position_m).collect();
         let (nodes_m, crack_sites) =
             mesh::node_positions_with_cracks(d.length_m, d.elements, &stations, &crack_positions)?;
@@ -229,7 +229,7 @@ impl Rotor {
         let mut mass = Mat::<f64>::zeros(n, n);
         let mut gyroscopic = Mat::<f64>::zeros(n, n);
         let mut shaft_stiffness = Mat::<f64>::zeros(n, n);
-        let (cracks, warnings) = place_cracks(d, &crack_sites, &section)?;
+        let cracks = place_cracks(d, &crack_sites, &section)?;
         for e in 0..n_nodes - 1 {
             let el = ShaftElement {
                 length_m: nodes_m[e + 1] - nodes_m[e],
@@ -452,8 +452,7 @@ fn place_cracks(
     d: &RotorDefinition,
     sites: &[mesh::CrackSite],
     section: &SectionProperties,
-) -> Result<(Vec<PlacedCrack>, Vec<String>)> {
-    let warnings = validate_cracks(d)?;
+) -> Result<Vec<PlacedCrack>> {
     let mut placed = Vec::with_capacity(d.cracks.len());
     for (i, c) in d.cracks.iter().enumerate() {
         let open_compliance = crack_compliance_cached(
@@ -471,7 +470,7 @@ fn place_cracks(
             open_compliance,
         });
     }
-    Ok((placed, warnings))
+    Ok(placed)
 }
 
 /// Stiffness of an element with cracks at their orientation, under the chosen breathing law.
