@@ -87,7 +87,7 @@ const TABLE3: [(f64, [[f64; 3]; 3]); 2] = [
 ];
 
 /// Mode 2 (node at the crack). At ΔT = 300 K the paper's values cannot be reproduced: ours are
-/// 6.1132 (k = 0.5) and 6.0894 (k = 3) against the printed 6.0231 and 6.0352, 1.5 % and 0.9 % off,
+/// 6.1132 (k = 0.5) and 6.0893 (k = 3) against the printed 6.0231 and 6.0352, 1.5 % and 0.9 % off,
 /// while ΔT = 0 and 600 K agree within 0.5 %. The crack moves this mode by < 0.05 % (our healthy
 /// shaft gives 6.1142 and 6.0902, the independent prototype of PHYSICS.md §6 the same), so the
 /// gap is in the paper's material data at 600 K, not in the crack model; there we check the
