@@ -665,6 +665,8 @@ fn run_bench(a: BenchArgs) -> Result<()> {
             min * 1e6
         )
     };
+    // (name, target, rotor, speed [rad/s], solver) of the modal jobs, run after the crack jobs
+    let mut modal_jobs: Vec<(&str, &str, Rotor, f64, Solver)> = Vec::new();
     {
         use rotorcrack::crack::flexibility::{FlexibilityOptions, Opening, crack_compliance};
         let m = rotorcrack::paper::graded_material(5.0, 0.0);
@@ -740,49 +742,58 @@ fn run_bench(a: BenchArgs) -> Result<()> {
             time_it(a.repeat, || Rotor::new(cracked_def.clone()).map(|_| ()))?,
         );
         let cracked = Rotor::new(cracked_def)?;
-        report(
+        modal_jobs.push((
             "cracked rotor: lowest 8 undamped (Lanczos)",
             "≤ uncracked",
-            time_it(a.repeat, || {
-                analyse(&cracked, 0.0, 8, Solver::Krylov).map(|_| ())
-            })?,
-        );
-        report(
+            cracked.clone(),
+            0.0,
+            Solver::Krylov,
+        ));
+        modal_jobs.push((
             "cracked rotor: lowest 8 damped pairs at 3000 rpm",
             "≤ uncracked",
-            time_it(a.repeat, || {
-                analyse(&cracked, speed, 8, Solver::Krylov).map(|_| ())
-            })?,
+            cracked,
+            speed,
+            Solver::Krylov,
+        ));
+    }
+    modal_jobs.extend([
+        (
+            "lowest 8 undamped frequencies (Lanczos)",
+            "≤ 200 µs",
+            rotor.clone(),
+            0.0,
+            Solver::Krylov,
+        ),
+        (
+            "lowest 8 undamped frequencies (dense reference)",
+            "-",
+            rotor.clone(),
+            0.0,
+            Solver::Dense,
+        ),
+        (
+            "lowest 8 damped gyroscopic pairs at 3000 rpm (Arnoldi)",
+            "≤ 1 ms",
+            rotor.clone(),
+            speed,
+            Solver::Krylov,
+        ),
+        (
+            "lowest 8 damped pairs at 3000 rpm (dense, balanced)",
+            "-",
+            rotor.clone(),
+            speed,
+            Solver::Dense,
+        ),
+    ]);
+    for (name, target, r, omega, solver) in &modal_jobs {
+        report(
+            name,
+            target,
+            time_it(a.repeat, || analyse(r, *omega, 8, *solver).map(|_| ()))?,
         );
     }
-    report(
-        "lowest 8 undamped frequencies (Lanczos)",
-        "≤ 200 µs",
-        time_it(a.repeat, || {
-            analyse(&rotor, 0.0, 8, Solver::Krylov).map(|_| ())
-        })?,
-    );
-    report(
-        "lowest 8 undamped frequencies (dense reference)",
-        "-",
-        time_it(a.repeat, || {
-            analyse(&rotor, 0.0, 8, Solver::Dense).map(|_| ())
-        })?,
-    );
-    report(
-        "lowest 8 damped gyroscopic pairs at 3000 rpm (Arnoldi)",
-        "≤ 1 ms",
-        time_it(a.repeat, || {
-            analyse(&rotor, speed, 8, Solver::Krylov).map(|_| ())
-        })?,
-    );
-    report(
-        "lowest 8 damped pairs at 3000 rpm (dense, balanced)",
-        "-",
-        time_it(a.repeat.min(10), || {
-            analyse(&rotor, speed, 8, Solver::Dense).map(|_| ())
-        })?,
-    );
     for n in [50usize, 200] {
         let speeds: Vec<f64> = (0..n)
             .map(|i| 30000.0 * RAD_S_PER_RPM * i as f64 / (n - 1) as f64)
