@@ -349,9 +349,12 @@ fn refine_crossing(
     let count = (rank + 3).min(options.modes + 2);
     let start = follow(rotor, options, count, &t.last_shape, w_ref, a)?;
     let shape = start.shape;
+    // first trial point: the root of the cubic through four grid values of g around the
+    // bracket (much closer than the linear one), then Illinois iterations
+    let mut first = Some(cubic_root(t, k, speeds, order, a, b, ga, gb));
     let mut side = 0i8;
     for _ in 0..60 {
-        let c = (a * gb - b * ga) / (gb - ga);
+        let c = first.take().unwrap_or((a * gb - b * ga) / (gb - ga));
         let m = follow(rotor, options, count, &shape, w_ref, c)?;
         let gc = m.frequency_rad_s - order * c;
         if gc.abs() <= 1e-10 * (order * c).abs().max(1.0) || (b - a).abs() <= 1e-10 * b.abs() {
@@ -374,6 +377,58 @@ fn refine_crossing(
         }
     }
     Ok((a * gb - b * ga) / (gb - ga))
+}
+
+/// Root in (a, b) of the cubic interpolating g(Ω) = ω(Ω) − rΩ of tracked mode `t` at four grid
+/// speeds around the bracket [speeds[k−1], speeds[k]] (linear if the grid has fewer points).
+#[allow(clippy::too_many_arguments)]
+fn cubic_root(
+    t: &TrackedMode,
+    k: usize,
+    speeds: &[f64],
+    order: f64,
+    a: f64,
+    b: f64,
+    ga: f64,
+    gb: f64,
+) -> f64 {
+    let linear = (a * gb - b * ga) / (gb - ga);
+    if speeds.len() < 4 {
+        return linear;
+    }
+    let lo = k.saturating_sub(2).min(speeds.len() - 4);
+    let xs: Vec<f64> = speeds[lo..lo + 4].to_vec();
+    let gs: Vec<f64> = (lo..lo + 4)
+        .map(|i| t.frequency_rad_s[i] - order * speeds[i])
+        .collect();
+    let cubic = |x: f64| -> f64 {
+        (0..4)
+            .map(|i| {
+                let l: f64 = (0..4)
+                    .filter(|&j| j != i)
+                    .map(|j| (x - xs[j]) / (xs[i] - xs[j]))
+                    .product();
+                gs[i] * l
+            })
+            .sum()
+    };
+    // bisection on the cubic inside the bracket (its values at the ends are exactly ga, gb
+    // when both ends are among the four points)
+    let (mut lo_x, mut hi_x, mut f_lo) = (a, b, cubic(a));
+    if f_lo.signum() == cubic(b).signum() {
+        return linear;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo_x + hi_x);
+        let fm = cubic(mid);
+        if fm.signum() == f_lo.signum() {
+            lo_x = mid;
+            f_lo = fm;
+        } else {
+            hi_x = mid;
+        }
+    }
+    0.5 * (lo_x + hi_x)
 }
 
 fn bisect_threshold(
