@@ -368,6 +368,62 @@ impl Rotor {
         })
     }
 
+    /// System matrices with the shaft turned by `rotation_rad` from its reference position:
+    /// every crack's orientation becomes θ₀ + φ (paper Eq. 7 with φ = Ωt), and its element
+    /// stiffness follows the chosen breathing law. Mass, gyroscopic, damping and bearing matrices
+    /// are those of [`Rotor::system`] (fixed-frame model, isotropic shaft section).
+    pub fn system_at_rotation(
+        &self,
+        speed_rad_s: f64,
+        rotation_rad: f64,
+    ) -> Result<SystemMatrices> {
+        if !rotation_rad.is_finite() {
+            return Err(Error::invalid("rotation", rotation_rad, "must be finite"));
+        }
+        let mut sys = self.system(speed_rad_s)?;
+        if rotation_rad == 0.0 {
+            return Ok(sys);
+        }
+        let mut elements: Vec<usize> = self.cracks.iter().map(|c| c.element).collect();
+        elements.sort_unstable();
+        elements.dedup();
+        for e in elements {
+            let el = ShaftElement {
+                length_m: self.nodes_m[e + 1] - self.nodes_m[e],
+                section: self.section,
+            };
+            let here: Vec<&PlacedCrack> = self.cracks.iter().filter(|c| c.element == e).collect();
+            let k_ref = cracked_element_stiffness(&el, &here, &self.definition, &self.section)?;
+            let turned: Vec<PlacedCrack> = here
+                .iter()
+                .map(|c| {
+                    let mut c = **c;
+                    c.definition.orientation_rad += rotation_rad;
+                    c
+                })
+                .collect();
+            let k_now = cracked_element_stiffness(
+                &el,
+                &turned.iter().collect::<Vec<_>>(),
+                &self.definition,
+                &self.section,
+            )?;
+            let base = e * DOF_PER_NODE;
+            for a in 0..8 {
+                let Some(ra) = self.reduced_index[base + a] else {
+                    continue;
+                };
+                for b in 0..8 {
+                    let Some(rb) = self.reduced_index[base + b] else {
+                        continue;
+                    };
+                    sys.stiffness[(ra, rb)] += k_now[(a, b)] - k_ref[(a, b)];
+                }
+            }
+        }
+        Ok(sys)
+    }
+
     /// Expand a reduced vector to all DOFs (constrained DOFs are zero).
     pub fn expand<T: Copy + Default>(&self, reduced: &[T]) -> Vec<T> {
         let mut full = vec![T::default(); self.node_count() * DOF_PER_NODE];

@@ -48,3 +48,58 @@ fn no_jump_across_base_nodes_and_smooth_slope() {
         );
     }
 }
+
+/// Turning the shaft by φ moves every crack to θ₀ + φ: the same stiffness as a rotor built with
+/// the turned orientation, for the breathing laws that depend on the angle.
+#[test]
+fn rotation_equals_a_rotor_built_at_the_turned_orientation() {
+    for law in [
+        rotorcrack::crack::breathing::BreathingLaw::Partial,
+        rotorcrack::crack::breathing::BreathingLaw::Mayes,
+    ] {
+        let make = |theta: f64| {
+            let mut d = beam(1.25, 0.1, 25, [SimplySupported, SimplySupported]);
+            d.cracks = vec![CrackDefinition {
+                position_m: 0.4,
+                depth_ratio: 0.6,
+                orientation_rad: theta,
+            }];
+            d.crack_model.breathing = law;
+            build(d)
+        };
+        let (theta0, phi) = (0.3, 2.1);
+        let turned = make(theta0).system_at_rotation(0.0, phi).unwrap();
+        let direct = make(theta0 + phi).system(0.0).unwrap();
+        let diff = (0..turned.stiffness.nrows())
+            .flat_map(|i| (0..turned.stiffness.ncols()).map(move |j| (i, j)))
+            .map(|(i, j)| (turned.stiffness[(i, j)] - direct.stiffness[(i, j)]).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            diff <= 1e-9 * direct.stiffness.norm_max(),
+            "{law:?}: {diff}"
+        );
+        // a closed crack (θ = 0) opening as the shaft turns half a revolution softens the shaft
+        let closed = make(0.0);
+        let w_closed = rotorcrack::modal::analyse_system(
+            &closed,
+            &closed.system(0.0).unwrap(),
+            1,
+            Solver::Krylov,
+        )
+        .unwrap()
+        .modes[0]
+            .frequency_rad_s;
+        let w_open = rotorcrack::modal::analyse_system(
+            &closed,
+            &closed
+                .system_at_rotation(0.0, std::f64::consts::PI)
+                .unwrap(),
+            1,
+            Solver::Krylov,
+        )
+        .unwrap()
+        .modes[0]
+            .frequency_rad_s;
+        assert!(w_open < w_closed * 0.99, "{law:?}: {w_open} vs {w_closed}");
+    }
+}
