@@ -66,6 +66,10 @@ struct ModalArgs {
     /// Eigen-solver: krylov (banded shift-invert, default) or dense (reference).
     #[arg(long, value_enum, default_value_t = SolverArg::Krylov)]
     solver: SolverArg,
+    /// With --json: add each mode's complex shape per node (v, w [m], β, Γ [rad] as [re, im],
+    /// normalised so that the largest translation is 1).
+    #[arg(long)]
+    shapes: bool,
 }
 
 #[derive(Args)]
@@ -266,8 +270,17 @@ fn run_modal(a: ModalArgs) -> Result<()> {
             .zip(&params)
             .enumerate()
             .map(|(i, (m, p))| {
+                let shape: Option<Vec<serde_json::Value>> = a.shapes.then(|| {
+                    rotor
+                        .nodes_m
+                        .iter()
+                        .zip(m.shape.chunks_exact(4))
+                        .map(|(x, d)| json!({"x_m": x, "v": [d[0].re, d[0].im], "w": [d[1].re, d[1].im], "beta": [d[2].re, d[2].im], "gamma": [d[3].re, d[3].im]}))
+                        .collect()
+                });
                 json!({
                     "index": i + 1,
+                    "shape": shape,
                     "frequency_hz": m.frequency_hz,
                     "frequency_rad_s": m.frequency_rad_s,
                     "log_dec": m.log_dec,

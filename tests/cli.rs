@@ -34,6 +34,30 @@ fn modal_json_schema() {
 }
 
 #[test]
+fn modal_json_shapes() {
+    let v = json(&[
+        "modal",
+        "--speed-rpm",
+        "3000",
+        "--modes",
+        "2",
+        "--json",
+        "--shapes",
+    ]);
+    let shape = v["modes"][0]["shape"].as_array().unwrap();
+    assert_eq!(shape.len(), v["nodes"].as_u64().unwrap() as usize);
+    // normalised: the largest translation has modulus 1
+    let largest = shape
+        .iter()
+        .flat_map(|n| {
+            ["v", "w"].map(|k| n[k][0].as_f64().unwrap().hypot(n[k][1].as_f64().unwrap()))
+        })
+        .fold(0.0, f64::max);
+    assert!((largest - 1.0).abs() < 1e-12, "{largest}");
+    assert!(json(&["modal", "--modes", "1", "--json"])["modes"][0]["shape"].is_null());
+}
+
+#[test]
 fn campbell_json_csv_and_plot() {
     let dir = std::env::temp_dir().join(format!("rotorcrack-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
