@@ -100,7 +100,7 @@ pub fn lanczos_shift_invert(
     mv.iter_mut().for_each(|x| *x /= nrm);
     q.push(v);
     mq.push(mv);
-    let mut next_check = (2 * nev + 6).max(12).min(n);
+    let mut next_check = (2 * nev + 10).max(12).min(n);
     for j in 0..n {
         // w = (K - σM)^{-1} M q_j, then M-orthogonalise against the basis (twice)
         let mut w = mq[j].clone();
@@ -297,7 +297,7 @@ fn arnoldi_run(op: &StateInverse, count: usize, start: &KrylovStart) -> Result<C
     let nrm = dot(&s, &s).sqrt();
     s.iter_mut().for_each(|x| *x /= nrm);
     v.push(s);
-    let mut next_check = start.first_check.unwrap_or(count + 16).max(count).min(dim);
+    let mut next_check = start.first_check.unwrap_or(count + 20).max(count).min(dim);
     for j in 0..dim {
         let mut w = vec![0.0; dim];
         op.apply(&v[j], &mut w);
