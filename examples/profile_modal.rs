@@ -22,9 +22,19 @@ fn main() {
     }
     if which == "campbell" {
         let speeds: Vec<f64> = (0..50).map(|i| 3141.6 * i as f64 / 49.0).collect();
-        let opts = rotorcrack::campbell::CampbellOptions::default();
-        for _ in 0..20 {
-            rotorcrack::campbell::campbell(&rotor, &speeds, &opts).unwrap();
+        for orders in [vec![1.0], vec![]] {
+            let opts = rotorcrack::campbell::CampbellOptions {
+                orders: orders.clone(),
+                ..Default::default()
+            };
+            let t = std::time::Instant::now();
+            for _ in 0..10 {
+                rotorcrack::campbell::campbell(&rotor, &speeds, &opts).unwrap();
+            }
+            println!(
+                "campbell 50 speeds, orders {orders:?}: {:.1} ms",
+                t.elapsed().as_secs_f64() / 10.0 * 1e3
+            );
         }
         return;
     }

@@ -135,7 +135,7 @@ pub fn campbell(
         ));
     }
     let count = options.modes;
-    let candidates = count + 2;
+    let candidates = count + 1;
     let mut warnings = Vec::new();
     let mut modes: Vec<TrackedMode> = Vec::new();
     let mut min_dec = Vec::with_capacity(speeds_rad_s.len());
@@ -144,6 +144,7 @@ pub fn campbell(
         let sys = rotor.system(speed)?;
         let mut res = analyse_system_from(rotor, &sys, candidates, options.solver, &start)?;
         start = std::mem::take(&mut res.next_start);
+
         for w in res.warnings {
             if !warnings.contains(&w) {
                 warnings.push(w);
