@@ -684,6 +684,9 @@ fn run_bench(a: BenchArgs) -> Result<()> {
         use rotorcrack::crack::flexibility::{FlexibilityOptions, Opening, crack_compliance};
         let m = rotorcrack::paper::graded_material(5.0, 0.0);
         let o = FlexibilityOptions::default();
+        let partial = Opening::Partial {
+            orientation_rad: 120f64.to_radians(),
+        };
         report(
             "crack LFC matrix, fully open (graded, 16×16 Gauss)",
             "≤ 50 µs",
@@ -695,16 +698,8 @@ fn run_bench(a: BenchArgs) -> Result<()> {
             "crack LFC matrix, partial opening, repeated (memo hit)",
             "≤ 50 µs",
             time_it(a.repeat, || {
-                rotorcrack::crack::flexibility::crack_compliance_cached(
-                    &m,
-                    0.05,
-                    0.6,
-                    Opening::Partial {
-                        orientation_rad: 120f64.to_radians(),
-                    },
-                    &o,
-                )
-                .map(|_| ())
+                rotorcrack::crack::flexibility::crack_compliance_cached(&m, 0.05, 0.6, partial, &o)
+                    .map(|_| ())
             })?,
         );
         let table = rotorcrack::crack::table::ComplianceTable::open(&m, 0.05, &o, 48)?;
@@ -724,16 +719,7 @@ fn run_bench(a: BenchArgs) -> Result<()> {
             "crack LFC matrix, partial opening θ = 120°",
             "≤ 50 µs",
             time_it(a.repeat, || {
-                crack_compliance(
-                    &m,
-                    0.05,
-                    0.6,
-                    Opening::Partial {
-                        orientation_rad: 120f64.to_radians(),
-                    },
-                    &o,
-                )
-                .map(|_| ())
+                crack_compliance(&m, 0.05, 0.6, partial, &o).map(|_| ())
             })?,
         );
         let mut cracked_def = file.definition()?;

@@ -67,18 +67,6 @@ pub fn gauss_legendre_cached(n: usize) -> std::sync::Arc<Rule> {
         .clone()
 }
 
-/// Integrate `f` over `[a, b]` with a fixed `n`-point Gauss–Legendre rule.
-pub fn integrate_gauss(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
-    let (x, w) = gauss_legendre(n);
-    let half = 0.5 * (b - a);
-    let mid = 0.5 * (a + b);
-    x.iter()
-        .zip(&w)
-        .map(|(xi, wi)| wi * f(mid + half * xi))
-        .sum::<f64>()
-        * half
-}
-
 // Gauss–Kronrod 7/15 abscissae and weights (Piessens et al., QUADPACK).
 const XGK: [f64; 8] = [
     0.991_455_371_120_812_6,

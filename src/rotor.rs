@@ -314,14 +314,6 @@ impl Rotor {
             .flatten()
     }
 
-    /// True when some bearing coefficient depends on speed.
-    pub fn has_speed_dependent_bearings(&self) -> bool {
-        self.definition
-            .bearings
-            .iter()
-            .any(|(_, b)| b.is_speed_dependent())
-    }
-
     /// Mass matrix (speed-independent).
     pub fn mass(&self) -> &Mat<f64> {
         &self.mass

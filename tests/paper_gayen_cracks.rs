@@ -18,9 +18,10 @@ use rotorcrack::crack::flexibility::{
     CrackCompliance, FlexibilityOptions, Opening, crack_compliance,
 };
 use rotorcrack::material::Constituent;
-use rotorcrack::modal::{Plane, Solver, analyse, frequency_parameter};
+use rotorcrack::modal::{Plane, Solver, analyse};
+use rotorcrack::paper;
 use rotorcrack::rotor::EndCondition::*;
-use rotorcrack::rotor::{CrackDefinition, CrackModel, RotorDefinition};
+use rotorcrack::rotor::{CrackDefinition, RotorDefinition};
 use rotorcrack::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial};
 
 fn graded(k: f64, rise: f64) -> ShaftMaterial {
@@ -42,49 +43,8 @@ fn crack(x: f64, depth: f64, theta_deg: f64) -> CrackDefinition {
     }
 }
 
-/// ϖ of the first three modes in the V plane (the plane the θ = 180° crack weakens).
-fn weak_plane_varpi(def: RotorDefinition) -> Vec<f64> {
-    let rotor = build(def);
-    let res = analyse(&rotor, 0.0, 6, Solver::Krylov).unwrap();
-    res.modes
-        .iter()
-        .filter(|m| m.plane == Some(Plane::V))
-        .map(|m| frequency_parameter(&rotor, m.frequency_rad_s).unwrap())
-        .collect()
-}
-
-fn table3_rotor(k: f64, rise: f64, scale: f64) -> RotorDefinition {
-    let mut d = beam(1.25, 0.1, 25, [SimplySupported, SimplySupported]);
-    d.material = graded(k, rise);
-    d.cracks = vec![crack(0.625, 0.6, 180.0)];
-    d.crack_model = CrackModel {
-        flexibility: FlexibilityOptions {
-            compliance_scale: scale,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
-    d
-}
-
-const TABLE3: [(f64, [[f64; 3]; 3]); 2] = [
-    (
-        0.5,
-        [
-            [2.6237, 6.3202, 8.4184],
-            [2.5105, 6.0231, 8.0313],
-            [2.4153, 5.7956, 7.7270],
-        ],
-    ),
-    (
-        3.0,
-        [
-            [2.5945, 6.2273, 8.3027],
-            [2.5287, 6.0352, 8.0590],
-            [2.4018, 5.7300, 7.6515],
-        ],
-    ),
-];
+// Tables 2 and 3 are checked on `rotorcrack::paper`'s data, the same numbers that
+// `cargo run --release --example paper` writes into its report.
 
 /// Mode 2 (node at the crack). At ΔT = 300 K the paper's values cannot be reproduced: ours are
 /// 6.1132 (k = 0.5) and 6.0893 (k = 3) against the printed 6.0231 and 6.0352, 1.5 % and 0.9 % off,
@@ -94,74 +54,54 @@ const TABLE3: [(f64, [[f64; 3]; 3]); 2] = [
 /// crack's small effect instead.
 #[test]
 fn table3_second_mode_with_standard_flexibility() {
-    for (k, rows) in TABLE3 {
-        for (rise, paper) in [0.0, 300.0, 600.0].into_iter().zip(rows) {
-            let w = weak_plane_varpi(table3_rotor(k, rise, 1.0));
-            if rise == 300.0 {
-                let mut healthy = table3_rotor(k, rise, 1.0);
-                healthy.cracks.clear();
-                let rotor = build(healthy);
-                let w0 = analyse(&rotor, 0.0, 4, Solver::Krylov).unwrap().modes[2].frequency_rad_s;
-                let w0 = frequency_parameter(&rotor, w0).unwrap();
-                assert!(
-                    w[1] < w0 && rel(w[1], w0) < 5e-4,
-                    "k={k}: cracked {} healthy {w0}",
-                    w[1]
-                );
-                assert!(
-                    rel(w[1], paper[1]) > 5e-3,
-                    "k={k}: the paper's ΔT = 300 K value is now matched; update the comment"
-                );
-                continue;
-            }
+    let table = paper::table3().unwrap();
+    assert_eq!(table.len(), 6);
+    for c in &table {
+        let (k, rise, w, p) = (c.gradient_index, c.rise_k, c.standard, c.paper);
+        if rise == 300.0 {
+            let w0 = c.healthy[1];
             assert!(
-                rel(w[1], paper[1]) < 5e-3,
-                "k={k} ΔT={rise}: ϖ₂ {} vs paper {}",
-                w[1],
-                paper[1]
+                w[1] < w0 && rel(w[1], w0) < 5e-4,
+                "k={k}: cracked {} healthy {w0}",
+                w[1]
             );
-            // modes 1 and 3 sit well above the paper (see the file header); the prototype agrees
-            if k == 0.5 && rise == 0.0 {
-                assert!(
-                    rel(w[0], 3.1135) < 5e-4 && rel(w[2], 9.1189) < 5e-4,
-                    "{w:?}"
-                );
-            }
+            assert!(
+                rel(w[1], p[1]) > 5e-3,
+                "k={k}: the paper's ΔT = 300 K value is now matched; update the comment"
+            );
+            continue;
+        }
+        assert!(
+            rel(w[1], p[1]) < 5e-3,
+            "k={k} ΔT={rise}: ϖ₂ {} vs paper {}",
+            w[1],
+            p[1]
+        );
+        // modes 1 and 3 sit well above the paper (see the file header); the prototype agrees
+        if k == 0.5 && rise == 0.0 {
+            assert!(
+                rel(w[0], 3.1135) < 5e-4 && rel(w[2], 9.1189) < 5e-4,
+                "{w:?}"
+            );
         }
     }
 }
 
 #[test]
 fn table3_with_compliance_scale_pi_squared() {
-    for (k, rows) in TABLE3 {
-        for (rise, paper) in [0.0, 300.0, 600.0].into_iter().zip(rows) {
-            let w = weak_plane_varpi(table3_rotor(k, rise, 9.87));
-            for n in 0..3 {
-                assert!(
-                    rel(w[n], paper[n]) < 1.5e-2,
-                    "k={k} ΔT={rise} mode {}: {} vs paper {}",
-                    n + 1,
-                    w[n],
-                    paper[n]
-                );
-            }
+    for c in paper::table3().unwrap() {
+        for n in 0..3 {
+            assert!(
+                rel(c.scaled[n], c.paper[n]) < 1.5e-2,
+                "k={} ΔT={} mode {}: {} vs paper {}",
+                c.gradient_index,
+                c.rise_k,
+                n + 1,
+                c.scaled[n],
+                c.paper[n]
+            );
         }
     }
-}
-
-/// Returns ω/ω₀ of the fundamental for Table 2's configuration.
-fn table2_ratio(x2: f64, depth2: f64) -> f64 {
-    let (l, d) = (0.8, 0.1); // L/D = 8
-    let mk = |cracks: Vec<CrackDefinition>| {
-        let mut def = beam(l, d, 32, [SimplySupported, SimplySupported]);
-        def.cracks = cracks;
-        let rotor = build(def);
-        analyse(&rotor, 0.0, 1, Solver::Krylov).unwrap().modes[0].frequency_rad_s
-    };
-    mk(vec![
-        crack(0.35 * l, 0.2, 180.0),
-        crack(x2 * l, depth2, 180.0),
-    ]) / mk(vec![])
 }
 
 /// Paper Table 2 "Present" column. On any SS shaft with symmetric supports, crack 2 at 0.15 L and
@@ -169,35 +109,38 @@ fn table2_ratio(x2: f64, depth2: f64) -> f64 {
 /// close; the paper's 0.915 vs 0.969 (α₂/R = 0.8) cannot both hold. We get 0.957/0.957 there.
 #[test]
 fn table2_two_cracks() {
-    let cols = [0.15, 0.25, 0.45, 0.85];
-    let paper = [
-        (0.4, [0.979, 0.968, 0.956, 0.989]),
-        (0.6, [0.957, 0.928, 0.899, 0.982]),
-        (0.8, [0.915, 0.859, 0.810, 0.969]),
-    ];
-    // the independent prototype of PHYSICS.md §6 (same model: SS, standard LFC, plane stress)
+    // the independent prototype of PHYSICS.md §6 (same model: SS, standard LFC, plane stress),
+    // rows α₂/R = 0.4, 0.6, 0.8, columns L_c2/L = 0.15, 0.25, 0.45, 0.85
     let prototype = [
         [0.987, 0.978, 0.963, 0.988],
         [0.976, 0.952, 0.917, 0.976],
         [0.957, 0.910, 0.850, 0.957],
     ];
-    for ((depth, row), proto) in paper.into_iter().zip(prototype) {
-        let ours: Vec<f64> = cols.iter().map(|&x| table2_ratio(x, depth)).collect();
+    let cells = paper::table2().unwrap();
+    assert_eq!(cells.len(), 12);
+    for (row, proto) in cells.chunks(4).zip(prototype) {
+        let depth = row[0].depth2;
         // symmetry of our own model (crack 1 is shallow and off-centre, so only approximately)
-        assert!((ours[0] - ours[3]).abs() < 0.01, "α₂={depth}: {ours:?}");
-        for (c, ((o, p), q)) in cols.iter().zip(ours.iter().zip(row).zip(proto)) {
+        assert!(
+            (row[0].ours - row[3].ours).abs() < 0.01,
+            "α₂={depth}: {} vs {}",
+            row[0].ours,
+            row[3].ours
+        );
+        for (cell, q) in row.iter().zip(proto) {
+            let (o, p, c) = (cell.ours, cell.paper, cell.position2);
             assert!(
                 (o - q).abs() <= 0.0015,
                 "α₂/R={depth}, L_c2/L={c}: ours {o:.4} vs prototype {q}"
             );
-            if depth == 0.8 && *c == 0.25 {
+            if depth == 0.8 && c == 0.25 {
                 // not reproducible: ours 0.9105, paper 0.859 (6.0 %); Sekhar's rotor is unknown and,
                 // by the 0.15/0.85 asymmetry of the same row, not a symmetric SS shaft
-                assert!(rel(*o, p) > 0.05);
+                assert!(rel(o, p) > 0.05);
                 continue;
             }
             assert!(
-                rel(*o, p) < 0.05,
+                rel(o, p) < 0.05,
                 "α₂/R={depth}, L_c2/L={c}: ours {o:.4} vs paper {p}"
             );
         }

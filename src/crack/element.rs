@@ -89,25 +89,9 @@ pub fn cracked_stiffness(el: &ShaftElement, cracks: &[CrackInElement]) -> Result
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::IsotropicProperties;
-    use crate::section::{SectionProperties, ShaftMaterial, ShearCoefficient};
 
     fn element() -> ShaftElement {
-        let p = IsotropicProperties {
-            youngs_modulus_pa: 2.1e11,
-            poisson_ratio: 0.3,
-            density_kg_m3: 7800.0,
-        };
-        let section = SectionProperties::new(
-            &ShaftMaterial::Homogeneous(p),
-            0.05,
-            ShearCoefficient::Cowper,
-        )
-        .unwrap();
-        ShaftElement {
-            length_m: 0.05,
-            section,
-        }
+        crate::element::shaft::test_support::steel_element(0.05)
     }
 
     /// PHYSICS.md §4 gate: with no crack the flexibility method gives Nelson's K.

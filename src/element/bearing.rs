@@ -33,11 +33,6 @@ impl Bearing {
         }
     }
 
-    /// True when the coefficients depend on speed.
-    pub fn is_speed_dependent(&self) -> bool {
-        !self.speeds_rad_s.is_empty()
-    }
-
     /// Coefficients at spin speed `speed_rad_s`.
     pub fn at(&self, speed_rad_s: f64) -> Result<BearingCoefficients> {
         if self.speeds_rad_s.is_empty() {

@@ -127,13 +127,14 @@ fn both_planes(p: &Plane) -> ElementMatrix {
     out
 }
 
+/// A steel element (E = 210 GPa, ν = 0.3, ρ = 7800 kg/m³, D = 0.1 m) for unit tests.
 #[cfg(test)]
-mod tests {
-    use super::*;
+pub(crate) mod test_support {
+    use super::ShaftElement;
     use crate::material::IsotropicProperties;
     use crate::section::{SectionProperties, ShaftMaterial, ShearCoefficient};
 
-    fn element(l: f64) -> ShaftElement {
+    pub(crate) fn steel_element(l: f64) -> ShaftElement {
         let p = IsotropicProperties {
             youngs_modulus_pa: 2.1e11,
             poisson_ratio: 0.3,
@@ -150,6 +151,12 @@ mod tests {
             section,
         }
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use test_support::steel_element as element;
 
     #[test]
     fn matrices_are_symmetric_and_gyroscopic_is_skew() {

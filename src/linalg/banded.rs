@@ -74,11 +74,6 @@ impl Banded {
         Self { n, band, data }
     }
 
-    /// Order of the matrix.
-    pub fn n(&self) -> usize {
-        self.n
-    }
-
     /// `y = A x`.
     pub fn mul_into(&self, x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);
