@@ -50,8 +50,9 @@ pub struct TrackedMode {
     pub plane: Vec<Option<Plane>>,
     /// MAC between this mode's shape at a speed and at the previous speed (1 at the first speed).
     pub tracking_mac: Vec<f64>,
+    /// Mode shape at each speed (full DOFs), for tracking and crossing refinement.
     #[serde(skip)]
-    last_shape: Vec<c64>,
+    shapes: Vec<Vec<c64>>,
 }
 
 /// A crossing of a tracked mode with an excitation line $\omega = r\Omega$.
@@ -162,7 +163,7 @@ pub fn campbell(
                     whirl_index: vec![m.whirl_index],
                     plane: vec![m.plane],
                     tracking_mac: vec![1.0],
-                    last_shape: m.shape,
+                    shapes: vec![m.shape],
                 })
                 .collect();
         } else {
@@ -175,7 +176,7 @@ pub fn campbell(
                 t.whirl_index.push(m.whirl_index);
                 t.plane.push(m.plane);
                 t.tracking_mac.push(score);
-                t.last_shape = m.shape.clone();
+                t.shapes.push(m.shape.clone());
             }
         }
         min_dec.push(
@@ -271,7 +272,7 @@ fn assign(tracked: &[TrackedMode], candidates: &[Mode]) -> Vec<(usize, f64)> {
     for (i, t) in tracked.iter().enumerate() {
         let w_prev = *t.frequency_rad_s.last().expect("non-empty");
         for (j, c) in candidates.iter().enumerate() {
-            let m = mac(&t.last_shape, &c.shape);
+            let m = mac(t.shapes.last().expect("non-empty"), &c.shape);
             let jump = ((c.frequency_rad_s - w_prev).abs() / w_prev.max(1e-30)).min(1.0);
             scores.push((m - 0.5 * jump, i, j, m));
         }
@@ -343,20 +344,18 @@ fn refine_crossing(
     if ga == 0.0 {
         return Ok(a);
     }
-    // tracking reference: the mode re-solved at the bracket start (t.last_shape is the shape at
-    // the end of the sweep)
+    // tracking reference: the mode's shape and frequency at the bracket start
     let w_ref = t.frequency_rad_s[k - 1];
+    let shape = &t.shapes[k - 1];
     // the tracked mode is about the `rank`-th by frequency: solving for a few more is enough
     let count = (rank + 3).min(options.modes + 2);
-    let start = follow(rotor, options, count, &t.last_shape, w_ref, a)?;
-    let shape = start.shape;
     // first trial point: the root of the cubic through four grid values of g around the
     // bracket (much closer than the linear one), then Illinois iterations
     let mut first = Some(cubic_root(t, k, speeds, order, a, b, ga, gb));
     let mut side = 0i8;
     for _ in 0..60 {
         let c = first.take().unwrap_or((a * gb - b * ga) / (gb - ga));
-        let m = follow(rotor, options, count, &shape, w_ref, c)?;
+        let m = follow(rotor, options, count, shape, w_ref, c)?;
         let gc = m.frequency_rad_s - order * c;
         if gc.abs() <= 1e-10 * (order * c).abs().max(1.0) || (b - a).abs() <= 1e-10 * b.abs() {
             return Ok(c);
