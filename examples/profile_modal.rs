@@ -27,6 +27,8 @@ fn main() {
                 orders: orders.clone(),
                 ..Default::default()
             };
+            let c = rotorcrack::campbell::campbell(&rotor, &speeds, &opts).unwrap();
+            println!("full solves: {}", c.full_solves);
             let t = std::time::Instant::now();
             for _ in 0..10 {
                 rotorcrack::campbell::campbell(&rotor, &speeds, &opts).unwrap();

@@ -7,12 +7,20 @@ use faer::c64;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::modal::{Mode, Plane, Solver, Whirl, analyse, analyse_system_from};
+use crate::modal::refine::refine_pair;
+use crate::modal::{
+    Mode, Plane, Solver, Whirl, analyse, analyse_system_from, make_mode, mark_degenerate_pairs,
+};
 use crate::rotor::Rotor;
 
 /// A mode counts as unstable when its log decrement is below `-LOG_DEC_TOLERANCE`; values within
 /// ±this are numerically zero (an undamped rotor is marginally stable, δ ≡ 0).
 pub const LOG_DEC_TOLERANCE: f64 = 1e-7;
+
+/// A mode continued from the previous speed by eigenpair refinement is accepted only if its shape
+/// keeps at least this MAC with the previous one; otherwise that speed is solved in full and the
+/// modes are reassigned by MAC (mode veering, crossings of similar shapes).
+pub const CONTINUATION_MAC: f64 = 0.9;
 
 /// Options of a Campbell sweep.
 #[derive(Debug, Clone)]
@@ -53,6 +61,36 @@ pub struct TrackedMode {
     /// Mode shape at each speed (full DOFs), for tracking and crossing refinement.
     #[serde(skip)]
     shapes: Vec<Vec<c64>>,
+    /// Eigenvalue at each speed [1/s].
+    #[serde(skip)]
+    eigenvalues: Vec<c64>,
+}
+
+impl TrackedMode {
+    fn start(m: Mode) -> Self {
+        Self {
+            frequency_rad_s: vec![m.frequency_rad_s],
+            log_dec: vec![m.log_dec],
+            whirl: vec![m.whirl],
+            whirl_index: vec![m.whirl_index],
+            plane: vec![m.plane],
+            tracking_mac: vec![1.0],
+            eigenvalues: vec![c64::new(m.eigenvalue_re, m.frequency_rad_s)],
+            shapes: vec![m.shape],
+        }
+    }
+
+    fn push(&mut self, m: Mode, tracking_mac: f64) {
+        self.frequency_rad_s.push(m.frequency_rad_s);
+        self.log_dec.push(m.log_dec);
+        self.whirl.push(m.whirl);
+        self.whirl_index.push(m.whirl_index);
+        self.plane.push(m.plane);
+        self.tracking_mac.push(tracking_mac);
+        self.eigenvalues
+            .push(c64::new(m.eigenvalue_re, m.frequency_rad_s));
+        self.shapes.push(m.shape);
+    }
 }
 
 /// A crossing of a tracked mode with an excitation line $\omega = r\Omega$.
@@ -84,6 +122,10 @@ pub struct Campbell {
     pub unstable_at_start: bool,
     /// Things the user should know.
     pub warnings: Vec<String>,
+    /// Number of speeds that needed a full eigen-solve; the others were continued mode by mode
+    /// from the previous speed (always all speeds with the dense solver).
+    #[serde(skip)]
+    pub full_solves: usize,
 }
 
 impl Campbell {
@@ -141,42 +183,42 @@ pub fn campbell(
     let mut modes: Vec<TrackedMode> = Vec::new();
     let mut min_dec = Vec::with_capacity(speeds_rad_s.len());
     let mut start = crate::linalg::krylov::KrylovStart::default();
+    let continuation = options.solver == Solver::Krylov;
+    let mut full_solves = 0;
     for (step, &speed) in speeds_rad_s.iter().enumerate() {
-        let sys = rotor.system(speed)?;
-        let mut res = analyse_system_from(rotor, &sys, candidates, options.solver, &start)?;
-        start = std::mem::take(&mut res.next_start);
-
-        for w in res.warnings {
-            if !warnings.contains(&w) {
-                warnings.push(w);
-            }
-        }
-        if step == 0 {
-            modes = res
-                .modes
-                .into_iter()
-                .take(count)
-                .map(|m| TrackedMode {
-                    frequency_rad_s: vec![m.frequency_rad_s],
-                    log_dec: vec![m.log_dec],
-                    whirl: vec![m.whirl],
-                    whirl_index: vec![m.whirl_index],
-                    plane: vec![m.plane],
-                    tracking_mac: vec![1.0],
-                    shapes: vec![m.shape],
-                })
-                .collect();
+        let continued = if step > 0 && continuation {
+            continue_modes(rotor, &modes, &speeds_rad_s[..step], speed)?
         } else {
-            let assignment = assign(&modes, &res.modes);
-            for (t, (j, score)) in modes.iter_mut().zip(assignment) {
-                let m = &res.modes[j];
-                t.frequency_rad_s.push(m.frequency_rad_s);
-                t.log_dec.push(m.log_dec);
-                t.whirl.push(m.whirl);
-                t.whirl_index.push(m.whirl_index);
-                t.plane.push(m.plane);
-                t.tracking_mac.push(score);
-                t.shapes.push(m.shape.clone());
+            None
+        };
+        if let Some(next) = continued {
+            for (t, (m, score)) in modes.iter_mut().zip(next) {
+                t.push(m, score);
+            }
+            // the Krylov warm start belongs to an older speed now
+            start = Default::default();
+        } else {
+            full_solves += 1;
+            let sys = rotor.system(speed)?;
+            let mut res = analyse_system_from(rotor, &sys, candidates, options.solver, &start)?;
+            start = std::mem::take(&mut res.next_start);
+            for w in res.warnings {
+                if !warnings.contains(&w) {
+                    warnings.push(w);
+                }
+            }
+            if step == 0 {
+                modes = res
+                    .modes
+                    .into_iter()
+                    .take(count)
+                    .map(TrackedMode::start)
+                    .collect();
+            } else {
+                let assignment = assign(&modes, &res.modes);
+                for (t, (j, score)) in modes.iter_mut().zip(assignment) {
+                    t.push(res.modes[j].clone(), score);
+                }
             }
         }
         min_dec.push(
@@ -262,7 +304,82 @@ pub fn campbell(
         stability_threshold_rad_s,
         unstable_at_start,
         warnings,
+        full_solves,
     })
+}
+
+/// Lagrange extrapolation of a mode's eigenvalue from its last (up to) three speeds.
+fn extrapolate(speeds: &[f64], values: &[c64], at: f64) -> c64 {
+    let k = values.len().min(speeds.len()).min(3);
+    let (xs, ys) = (&speeds[speeds.len() - k..], &values[values.len() - k..]);
+    (0..k)
+        .map(|i| {
+            let l: f64 = (0..k)
+                .filter(|&j| j != i)
+                .map(|j| (at - xs[j]) / (xs[i] - xs[j]))
+                .product();
+            ys[i] * l
+        })
+        .sum()
+}
+
+/// Refine one tracked mode at `speed` from the predicted eigenvalue `guess` and its shape
+/// `shape` (full DOFs) at a nearby speed; `None` if the refinement fails or lands on a mode of a
+/// different shape.
+fn refine_tracked(
+    rotor: &Rotor,
+    t: &crate::linalg::complex_band::QuadraticBand,
+    guess: c64,
+    shape: &[c64],
+) -> Option<(Mode, f64)> {
+    let p = refine_pair(t, guess, &rotor.restrict(shape)).ok()?;
+    if p.value.im <= 1e-9 * p.value.norm() {
+        return None; // became overdamped, or landed on the conjugate
+    }
+    let m = make_mode(rotor, p.value, &p.vector);
+    let score = mac(shape, &m.shape);
+    (score >= CONTINUATION_MAC).then_some((m, score))
+}
+
+/// Continue every tracked mode from the previous speed to `speed` (one band LU per mode, see
+/// [`crate::modal::refine`]); `None` when any mode cannot be continued unambiguously, and the
+/// speed must be solved in full.
+fn continue_modes(
+    rotor: &Rotor,
+    modes: &[TrackedMode],
+    previous: &[f64],
+    speed: f64,
+) -> Result<Option<Vec<(Mode, f64)>>> {
+    let t = rotor.quadratic_band(speed)?;
+    let mut out = Vec::with_capacity(modes.len());
+    for tm in modes {
+        let guess = extrapolate(previous, &tm.eigenvalues, speed);
+        let shape = tm.shapes.last().expect("non-empty");
+        match refine_tracked(rotor, &t, guess, shape) {
+            Some(r) => out.push(r),
+            None => return Ok(None),
+        }
+    }
+    // two tracked modes must not have landed on the same eigenpair
+    for i in 0..out.len() {
+        for j in i + 1..out.len() {
+            let (a, b) = (&out[i].0, &out[j].0);
+            let close = (a.frequency_rad_s - b.frequency_rad_s).abs() <= 1e-6 * a.frequency_rad_s
+                && (a.eigenvalue_re - b.eigenvalue_re).abs() <= 1e-6 * a.frequency_rad_s;
+            if close && mac(&a.shape, &b.shape) > 0.5 {
+                return Ok(None);
+            }
+        }
+    }
+    let mut found: Vec<Mode> = out.iter().map(|(m, _)| m.clone()).collect();
+    mark_degenerate_pairs(&mut found);
+    Ok(Some(
+        found
+            .into_iter()
+            .zip(out)
+            .map(|(m, (_, score))| (m, score))
+            .collect(),
+    ))
 }
 
 /// Greedy assignment of tracked modes to candidates by MAC, penalised by the relative frequency
@@ -311,8 +428,15 @@ fn follow(
     count: usize,
     shape: &[c64],
     w_prev: f64,
+    guess: c64,
     speed: f64,
 ) -> Result<Mode> {
+    if options.solver == Solver::Krylov {
+        let t = rotor.quadratic_band(speed)?;
+        if let Some((m, _)) = refine_tracked(rotor, &t, guess, shape) {
+            return Ok(m);
+        }
+    }
     let res = analyse(rotor, speed, count, options.solver)?;
     res.modes
         .into_iter()
@@ -355,7 +479,8 @@ fn refine_crossing(
     let mut side = 0i8;
     for _ in 0..60 {
         let c = first.take().unwrap_or((a * gb - b * ga) / (gb - ga));
-        let m = follow(rotor, options, count, shape, w_ref, c)?;
+        let guess = interpolate_eigenvalue(t, k, speeds, c);
+        let m = follow(rotor, options, count, shape, w_ref, guess, c)?;
         let gc = m.frequency_rad_s - order * c;
         if gc.abs() <= 1e-10 * (order * c).abs().max(1.0) || (b - a).abs() <= 1e-10 * b.abs() {
             return Ok(c);
@@ -377,6 +502,24 @@ fn refine_crossing(
         }
     }
     Ok((a * gb - b * ga) / (gb - ga))
+}
+
+/// Eigenvalue of tracked mode `t` at speed `at` inside the bracket [speeds[k−1], speeds[k]],
+/// interpolated through (up to) four grid speeds around it.
+fn interpolate_eigenvalue(t: &TrackedMode, k: usize, speeds: &[f64], at: f64) -> c64 {
+    let count = speeds.len().min(4);
+    let lo = k.saturating_sub(2).min(speeds.len() - count);
+    let xs = &speeds[lo..lo + count];
+    let ys = &t.eigenvalues[lo..lo + count];
+    (0..count)
+        .map(|i| {
+            let l: f64 = (0..count)
+                .filter(|&j| j != i)
+                .map(|j| (at - xs[j]) / (xs[i] - xs[j]))
+                .product();
+            ys[i] * l
+        })
+        .sum()
 }
 
 /// Root in (a, b) of the cubic interpolating g(Ω) = ω(Ω) − rΩ of tracked mode `t` at four grid

@@ -21,7 +21,8 @@ use crate::element::disk::Disk;
 use crate::element::shaft::ElementMatrix;
 use crate::element::shaft::ShaftElement;
 use crate::error::{Error, Result};
-use crate::linalg::banded::Band;
+use crate::linalg::banded::{Band, Banded};
+use crate::linalg::complex_band::QuadraticBand;
 use crate::mesh;
 use crate::section::{SectionProperties, ShaftMaterial, ShearCoefficient};
 
@@ -138,6 +139,8 @@ pub struct Rotor {
     mass: Arc<Mat<f64>>,
     gyroscopic: Arc<Mat<f64>>,
     shaft_stiffness: Mat<f64>,
+    /// `mass`, `gyroscopic` and `shaft_stiffness` in band storage
+    bands: Arc<[Banded; 3]>,
 }
 
 impl Rotor {
@@ -279,8 +282,14 @@ impl Rotor {
             .union(Band::of(&mass))
             .union(Band::of(&gyroscopic))
             .union(Band { lower: 1, upper: 1 });
+        let bands = Arc::new([
+            Banded::from_dense(&mass, band),
+            Banded::from_dense(&gyroscopic, band),
+            Banded::from_dense(&shaft_stiffness, band),
+        ]);
         Ok(Self {
             band,
+            bands,
             nodes_m,
             section,
             disk_nodes,
@@ -360,6 +369,36 @@ impl Rotor {
         })
     }
 
+    /// $T(\lambda) = \lambda^2 M + \lambda (C + \Omega G) + K$ at `speed_rad_s` in band storage
+    /// (the matrices of [`Rotor::system`] without dense copies).
+    pub fn quadratic_band(&self, speed_rad_s: f64) -> Result<QuadraticBand> {
+        if !speed_rad_s.is_finite() {
+            return Err(Error::invalid("speed", speed_rad_s, "must be finite"));
+        }
+        let [mass, gyroscopic, shaft] = &*self.bands;
+        let mut stiffness = shaft.clone();
+        let mut damping = gyroscopic.scaled(speed_rad_s);
+        for ((_, bearing), &node) in self.definition.bearings.iter().zip(&self.bearing_nodes) {
+            let BearingCoefficients {
+                stiffness_n_m: kb,
+                damping_ns_m: cb,
+            } = bearing.at(speed_rad_s)?;
+            for a in 0..2 {
+                let Some(ra) = self.reduced(node, a) else {
+                    continue;
+                };
+                for b in 0..2 {
+                    let Some(rb) = self.reduced(node, b) else {
+                        continue;
+                    };
+                    stiffness.add(ra, rb, kb[(a, b)])?;
+                    damping.add(ra, rb, cb[(a, b)])?;
+                }
+            }
+        }
+        QuadraticBand::new(mass.clone(), damping, stiffness)
+    }
+
     /// System matrices with the shaft turned by `rotation_rad` from its reference position:
     /// every crack's orientation becomes θ₀ + φ (paper Eq. 7 with φ = Ωt), and its element
     /// stiffness follows the chosen breathing law. Mass, gyroscopic, damping and bearing matrices
@@ -423,6 +462,11 @@ impl Rotor {
             full[g] = reduced[r];
         }
         full
+    }
+
+    /// The free-DOF part of a full vector (inverse of [`Rotor::expand`]).
+    pub fn restrict<T: Copy>(&self, full: &[T]) -> Vec<T> {
+        self.free_dofs.iter().map(|&g| full[g]).collect()
     }
 
     /// True when nothing holds the shaft laterally (no bearing and no supported end).

@@ -74,6 +74,73 @@ impl Banded {
         Self { n, band, data }
     }
 
+    /// The band of $\sum_i c_i A_i$ for dense square matrices whose nonzeros lie inside `band`.
+    pub fn from_combination(terms: &[(f64, &Mat<f64>)], band: Band) -> Self {
+        let n = terms.first().map(|t| t.1.nrows()).unwrap_or(0);
+        let w = band.lower + band.upper + 1;
+        let mut data = vec![0.0; n * w];
+        for (c, a) in terms {
+            if *c == 0.0 {
+                continue;
+            }
+            for i in 0..n {
+                for j in i.saturating_sub(band.lower)..(i + band.upper + 1).min(n) {
+                    data[i * w + j + band.lower - i] += c * a[(i, j)];
+                }
+            }
+        }
+        Self { n, band, data }
+    }
+
+    /// Scaled copy, `c A`.
+    pub fn scaled(&self, c: f64) -> Self {
+        Self {
+            n: self.n,
+            band: self.band,
+            data: self.data.iter().map(|v| c * v).collect(),
+        }
+    }
+
+    /// Add `value` to entry (`i`, `j`), which must lie inside the band.
+    pub fn add(&mut self, i: usize, j: usize, value: f64) -> Result<()> {
+        let inside =
+            i < self.n && j < self.n && i <= j + self.band.lower && j <= i + self.band.upper;
+        if !inside {
+            return Err(Error::numerical(
+                "band matrix",
+                format!("entry ({i}, {j}) lies outside the band"),
+            ));
+        }
+        let w = self.band.lower + self.band.upper + 1;
+        self.data[i * w + j + self.band.lower - i] += value;
+        Ok(())
+    }
+
+    /// Largest absolute entry.
+    pub fn max_abs(&self) -> f64 {
+        self.data.iter().fold(0.0, |m, v| m.max(v.abs()))
+    }
+
+    /// Matrix size.
+    pub fn size(&self) -> usize {
+        self.n
+    }
+
+    /// The band.
+    pub fn band(&self) -> Band {
+        self.band
+    }
+
+    /// Row `i` inside the band: the first column index and the stored entries.
+    pub fn row(&self, i: usize) -> (usize, &[f64]) {
+        let (n, lo_w) = (self.n, self.band.lower);
+        let w = lo_w + self.band.upper + 1;
+        let lo = i.saturating_sub(lo_w);
+        let hi = (i + self.band.upper + 1).min(n);
+        let off = i * w + lo + lo_w - i;
+        (lo, &self.data[off..off + (hi - lo)])
+    }
+
     /// `y = A x`.
     pub fn mul_into(&self, x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);

@@ -3,5 +3,6 @@
 
 pub mod balance;
 pub mod banded;
+pub mod complex_band;
 pub mod krylov;
 pub mod tridiagonal;

@@ -7,13 +7,15 @@
 //! generalised problem $K\phi = \omega^2 M\phi$; everything else through the state-space form.
 
 pub mod dense;
+pub mod refine;
 pub mod whirl;
 
 use faer::{Mat, c64};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::linalg::banded::BandedLu;
+use crate::linalg::banded::{Banded, BandedLu};
+use crate::linalg::complex_band::QuadraticBand;
 use crate::linalg::krylov::{
     ComplexPairs, KrylovStart, SymmetricPairs, arnoldi_state_space, lanczos_shift_invert,
 };
@@ -296,7 +298,7 @@ fn frequency_scale(sys: &SystemMatrices) -> f64 {
     (kmax / mmax).sqrt()
 }
 
-fn make_mode(rotor: &Rotor, lam: c64, reduced: &[c64]) -> Mode {
+pub(crate) fn make_mode(rotor: &Rotor, lam: c64, reduced: &[c64]) -> Mode {
     let mut shape = rotor.expand(reduced);
     // normalise: largest translation becomes 1 (real)
     let mut best = c64::new(0.0, 0.0);
@@ -360,20 +362,38 @@ fn make_mode(rotor: &Rotor, lam: c64, reduced: &[c64]) -> Mode {
 
 /// Members of a (numerically) repeated pair have no defined whirl: any combination of the two
 /// eigenvectors is an eigenvector, so the direction the solver happened to return is meaningless.
-fn mark_degenerate_pairs(modes: &mut [Mode]) {
-    for i in 1..modes.len() {
-        let (a, b) = (modes[i - 1].frequency_rad_s, modes[i].frequency_rad_s);
-        let (da, db) = (modes[i - 1].eigenvalue_re, modes[i].eigenvalue_re);
-        let close =
-            (a - b).abs() <= 1e-7 * a.abs() && (da - db).abs() <= 1e-7 * a.abs().max(1e-300);
-        if close {
-            for m in [i - 1, i] {
-                modes[m].whirl = Whirl::None;
-                modes[m].plane = None;
-                modes[m].polarisation_deg = None;
+/// `modes` may be in any order.
+pub(crate) fn mark_degenerate_pairs(modes: &mut [Mode]) {
+    let mut repeated = vec![false; modes.len()];
+    for i in 0..modes.len() {
+        for j in i + 1..modes.len() {
+            let (a, b) = (modes[i].frequency_rad_s, modes[j].frequency_rad_s);
+            let (da, db) = (modes[i].eigenvalue_re, modes[j].eigenvalue_re);
+            if (a - b).abs() <= 1e-7 * a.abs() && (da - db).abs() <= 1e-7 * a.abs().max(1e-300) {
+                repeated[i] = true;
+                repeated[j] = true;
             }
         }
     }
+    for (m, r) in modes.iter_mut().zip(repeated) {
+        if r {
+            m.whirl = Whirl::None;
+            m.plane = None;
+            m.polarisation_deg = None;
+        }
+    }
+}
+
+/// $T(\lambda) = \lambda^2 M + \lambda (C + \Omega G) + K$ of `sys` in band storage.
+pub fn quadratic_band(sys: &SystemMatrices) -> Result<QuadraticBand> {
+    QuadraticBand::new(
+        Banded::from_dense(&sys.mass, sys.band),
+        Banded::from_combination(
+            &[(1.0, &sys.damping), (sys.speed_rad_s, &sys.gyroscopic)],
+            sys.band,
+        ),
+        Banded::from_dense(&sys.stiffness, sys.band),
+    )
 }
 
 /// The paper's frequency parameter (§4.3): $\varpi^4 = \rho_{ref} A L^4 \omega^2 / (E_{ref} I)$ with

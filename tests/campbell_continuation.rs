@@ -1,0 +1,112 @@
+//! The Krylov Campbell sweep continues each tracked mode from speed to speed by eigenpair
+//! refinement (one band LU per mode) instead of solving every speed in full. Its result must be
+//! the one of the dense reference, which solves the whole balanced state-space problem at every
+//! speed and tracks modes by MAC: same modes, same order, same frequencies, log decrements,
+//! whirl directions and critical speeds.
+
+mod common;
+
+use common::*;
+use rotorcrack::campbell::{Campbell, CampbellOptions, campbell};
+use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
+use rotorcrack::modal::Solver;
+use rotorcrack::rotor::{CrackDefinition, EndCondition::*, Rotor};
+
+fn sweep(rotor: &Rotor, top_rad_s: f64, n: usize, modes: usize, solver: Solver) -> Campbell {
+    let speeds: Vec<f64> = (0..n)
+        .map(|i| top_rad_s * i as f64 / (n - 1) as f64)
+        .collect();
+    let opts = CampbellOptions {
+        modes,
+        orders: vec![1.0, 2.0],
+        solver,
+    };
+    campbell(rotor, &speeds, &opts).expect("sweep runs")
+}
+
+/// Compare the continued sweep with the dense one; returns the number of full solves the
+/// continued sweep needed.
+fn assert_same(rotor: &Rotor, top_rad_s: f64, n: usize, modes: usize) -> usize {
+    let fast = sweep(rotor, top_rad_s, n, modes, Solver::Krylov);
+    let reference = sweep(rotor, top_rad_s, n, modes, Solver::Dense);
+    assert_eq!(reference.full_solves, n);
+    assert_eq!(fast.modes.len(), reference.modes.len());
+    for (i, (a, b)) in fast.modes.iter().zip(&reference.modes).enumerate() {
+        for k in 0..n {
+            let (fa, fb) = (a.frequency_rad_s[k], b.frequency_rad_s[k]);
+            assert!(rel(fa, fb) < 1e-8, "mode {i} speed {k}: {fa} vs dense {fb}");
+            let (da, db) = (a.log_dec[k], b.log_dec[k]);
+            assert!(
+                (da - db).abs() < 1e-7 * (1.0 + db.abs()),
+                "mode {i} speed {k}: log dec {da} vs dense {db}"
+            );
+            if k > 0 {
+                assert_eq!(a.whirl[k], b.whirl[k], "mode {i} speed {k}");
+            }
+        }
+    }
+    assert_eq!(fast.crossings.len(), reference.crossings.len());
+    for (a, b) in fast.crossings.iter().zip(&reference.crossings) {
+        assert_eq!((a.mode, a.order), (b.mode, b.order));
+        assert!(
+            rel(a.speed_rad_s, b.speed_rad_s) < 1e-8,
+            "crossing {} vs dense {}",
+            a.speed_rad_s,
+            b.speed_rad_s
+        );
+    }
+    assert_eq!(
+        fast.stability_threshold_rad_s.is_some(),
+        reference.stability_threshold_rad_s.is_some()
+    );
+    eprintln!("{} of {n} speeds solved in full", fast.full_solves);
+    fast.full_solves
+}
+
+#[test]
+fn damped_anisotropic_cross_coupled_rotor_matches_dense_sweep() {
+    let mut def = beam(1.2, 0.06, 24, [Free, Free]);
+    def.disks = vec![
+        (0.35, disk(12.0, 0.09, 0.05)),
+        (0.85, disk(6.0, 0.03, 0.018)),
+    ];
+    let aniso = Bearing::constant(BearingCoefficients {
+        stiffness_n_m: nalgebra::Matrix2::new(4e7, 2e6, -1e6, 2.5e7),
+        damping_ns_m: nalgebra::Matrix2::new(900.0, 50.0, 50.0, 600.0),
+    });
+    def.bearings = vec![(0.0, aniso.clone()), (1.2, aniso)];
+    let rotor = build(def);
+    let full = assert_same(&rotor, 3000.0, 41, 6);
+    assert!(
+        full <= 5,
+        "continuation used only at {} of 41 speeds",
+        41 - full
+    );
+}
+
+#[test]
+fn undamped_paper_rotor_matches_dense_sweep() {
+    // degenerate pairs at rest (isotropic): the first steps must be solved in full
+    let rotor = rotorcrack::model::ModelFile::default_model()
+        .build()
+        .unwrap();
+    let full = assert_same(&rotor, 3141.6, 30, 8);
+    assert!(
+        full <= 5,
+        "continuation used only at {} of 30 speeds",
+        30 - full
+    );
+}
+
+#[test]
+fn cracked_rotor_matches_dense_sweep() {
+    let file = rotorcrack::model::ModelFile::default_model();
+    let mut def = file.definition().unwrap();
+    def.cracks = vec![CrackDefinition {
+        position_m: 0.4 * def.length_m,
+        depth_ratio: 0.6,
+        orientation_rad: 2.2,
+    }];
+    let rotor = Rotor::new(def).unwrap();
+    assert_same(&rotor, 2500.0, 26, 6);
+}
