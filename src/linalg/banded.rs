@@ -285,6 +285,115 @@ impl BandedLu {
     }
 }
 
+/// Cholesky factorisation $A = LL^T$ of a symmetric positive definite band matrix (half-bandwidth
+/// `kl`): half the storage and a third of the solve work of [`BandedLu`], no pivoting.
+#[derive(Debug, Clone)]
+pub struct BandedCholesky {
+    n: usize,
+    kl: usize,
+    /// row i holds L[i, i - kl ..= i] (entries left of column 0 are zero padding)
+    data: Vec<f64>,
+}
+
+impl BandedCholesky {
+    /// Factorise $\sum_i c_i A_i$ (symmetric; only the lower band is read). Fails if the
+    /// combination is not numerically positive definite.
+    pub fn factor_combination(terms: &[(f64, &Mat<f64>)], band: Band) -> Result<Self> {
+        let n = terms.first().map(|t| t.1.nrows()).unwrap_or(0);
+        let kl = band.lower.max(band.upper);
+        let w = kl + 1;
+        let mut data = vec![0.0; n * w];
+        for (c, a) in terms {
+            if *c == 0.0 {
+                continue;
+            }
+            for i in 0..n {
+                for j in i.saturating_sub(kl)..=i {
+                    data[i * w + j + kl - i] += c * a[(i, j)];
+                }
+            }
+        }
+        let not_pd = |i: usize| {
+            Err(Error::numerical(
+                "banded Cholesky",
+                format!("matrix is not positive definite (pivot {i} of {n})"),
+            ))
+        };
+        for i in 0..n {
+            let diag_in = data[i * w + kl];
+            for j in i.saturating_sub(kl)..=i {
+                // columns both rows i and j have: max(i, j) - kl ..= j - 1 = i - kl ..= j - 1
+                let k0 = i.saturating_sub(kl);
+                let mut sum = data[i * w + j + kl - i];
+                for k in k0..j {
+                    sum -= data[i * w + k + kl - i] * data[j * w + k + kl - j];
+                }
+                if j == i {
+                    if !(sum > 1e-14 * diag_in.abs()) || !sum.is_finite() {
+                        return not_pd(i);
+                    }
+                    data[i * w + kl] = sum.sqrt();
+                } else {
+                    data[i * w + j + kl - i] = sum / data[j * w + kl];
+                }
+            }
+        }
+        Ok(Self { n, kl, data })
+    }
+
+    /// Solve $A x = b$ in place.
+    pub fn solve_in_place(&self, b: &mut [f64]) {
+        let (n, kl) = (self.n, self.kl);
+        let w = kl + 1;
+        for i in 0..n {
+            let k0 = i.saturating_sub(kl);
+            let row = &self.data[i * w + k0 + kl - i..i * w + kl];
+            let s: f64 = row.iter().zip(&b[k0..i]).map(|(l, y)| l * y).sum();
+            b[i] = (b[i] - s) / self.data[i * w + kl];
+        }
+        for i in (0..n).rev() {
+            let xi = b[i] / self.data[i * w + kl];
+            b[i] = xi;
+            let k0 = i.saturating_sub(kl);
+            let row = &self.data[i * w + k0 + kl - i..i * w + kl];
+            for (bk, l) in b[k0..i].iter_mut().zip(row) {
+                *bk -= l * xi;
+            }
+        }
+    }
+}
+
+/// A factorisation of a band matrix: Cholesky when it is symmetric positive definite, else LU.
+#[derive(Debug, Clone)]
+pub enum BandFactor {
+    /// $LL^T$.
+    Cholesky(BandedCholesky),
+    /// $PA = LU$.
+    Lu(BandedLu),
+}
+
+impl BandFactor {
+    /// Cholesky if `symmetric` and it succeeds, otherwise LU (whose error reports singularity).
+    pub fn factor_combination(
+        terms: &[(f64, &Mat<f64>)],
+        band: Band,
+        symmetric: bool,
+    ) -> Result<Self> {
+        if symmetric && let Ok(c) = BandedCholesky::factor_combination(terms, band) {
+            return Ok(Self::Cholesky(c));
+        }
+        BandedLu::factor_combination(terms, band).map(Self::Lu)
+    }
+
+    /// Solve $A x = b$ in place.
+    pub fn solve_in_place(&self, b: &mut [f64]) {
+        match self {
+            Self::Cholesky(c) => c.solve_in_place(b),
+            Self::Lu(l) => l.solve_in_place(b),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -311,6 +420,34 @@ mod tests {
         for i in 0..n {
             assert!((b[i] - x[i]).abs() < 1e-9, "{i}: {} vs {}", b[i], x[i]);
         }
+    }
+
+    #[test]
+    fn banded_cholesky_solves_spd_system_and_rejects_indefinite() {
+        let n = 40;
+        // B Bᵀ-like SPD band matrix: diagonally dominant with half-bandwidth 4
+        let a = Mat::<f64>::from_fn(n, n, |i, j| {
+            let d = i.abs_diff(j);
+            if d == 0 {
+                10.0 + (i % 3) as f64
+            } else if d <= 4 {
+                1.0 / (1.0 + d as f64) * if (i + j) % 2 == 0 { 1.0 } else { -1.0 }
+            } else {
+                0.0
+            }
+        });
+        let band = Band::of(&a);
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.21).cos()).collect();
+        let mut b = vec![0.0; n];
+        Banded::from_dense(&a, band).mul_into(&x, &mut b);
+        let c = BandedCholesky::factor_combination(&[(1.0, &a)], band).unwrap();
+        c.solve_in_place(&mut b);
+        for i in 0..n {
+            assert!((b[i] - x[i]).abs() < 1e-12, "{i}: {} vs {}", b[i], x[i]);
+        }
+        // shifting by -12 I makes it indefinite
+        let eye = Mat::<f64>::identity(n, n);
+        assert!(BandedCholesky::factor_combination(&[(1.0, &a), (-12.0, &eye)], band).is_err());
     }
 
     #[test]

@@ -16,11 +16,18 @@
 
 use faer::{Mat, c64};
 
-use super::banded::{Band, Banded, BandedLu};
+use super::banded::{Band, BandFactor, Banded};
 use crate::error::{Error, Result};
 
 /// Relative residual required of every returned Ritz pair.
 pub const RITZ_TOLERANCE: f64 = 1e-10;
+
+/// Exact symmetry of a band matrix.
+fn band_symmetric(a: &Mat<f64>, band: Band) -> bool {
+    let n = a.nrows();
+    let w = band.lower.max(band.upper);
+    (0..n).all(|i| (i.saturating_sub(w)..i).all(|j| a[(i, j)] == a[(j, i)]))
+}
 
 /// Deterministic start vector (reproducible results, no random-number state).
 fn start_vector(n: usize) -> Vec<f64> {
@@ -78,16 +85,21 @@ pub struct SymmetricPairs {
 
 /// Lowest `nev` eigenpairs of $K\phi = \lambda M\phi$ above the shift `sigma` (choose `sigma`
 /// below the lowest eigenvalue; 0 for a supported rotor).
+///
+/// `first_check` is the basis size of the first convergence test (`None`: $2\,nev + 10$). A
+/// single-vector Krylov space finds a repeated eigenvalue only through rounding, late; test early
+/// only when the spectrum is known to be simple (e.g. one bending plane).
 pub fn lanczos_shift_invert(
     k: &Mat<f64>,
     m: &Mat<f64>,
     band: Band,
     nev: usize,
     sigma: f64,
+    first_check: Option<usize>,
 ) -> Result<SymmetricPairs> {
     let n = k.nrows();
     let nev = nev.min(n);
-    let lu = BandedLu::factor_combination(&[(1.0, k), (-sigma, m)], band)?;
+    let factor = BandFactor::factor_combination(&[(1.0, k), (-sigma, m)], band, true)?;
     let mb = Banded::from_dense(m, band);
     let mut q: Vec<Vec<f64>> = Vec::new();
     let mut mq: Vec<Vec<f64>> = Vec::new();
@@ -100,11 +112,11 @@ pub fn lanczos_shift_invert(
     mv.iter_mut().for_each(|x| *x /= nrm);
     q.push(v);
     mq.push(mv);
-    let mut next_check = (2 * nev + 10).max(12).min(n);
+    let mut next_check = first_check.unwrap_or(2 * nev + 10).max(nev + 1).min(n);
     for j in 0..n {
         // w = (K - σM)^{-1} M q_j, then M-orthogonalise against the basis (twice)
         let mut w = mq[j].clone();
-        lu.solve_in_place(&mut w);
+        factor.solve_in_place(&mut w);
         alpha.push(dot(&w, &mq[j]));
         // M-orthogonalise against the whole basis; a second pass only if the first removed most
         // of the vector (Daniel–Gragg–Kaufman–Stewart criterion), measured in the M-norm
@@ -128,8 +140,8 @@ pub fn lanczos_shift_invert(
         let breakdown = b <= 1e-13 * alpha[j].abs();
         if m >= next_check || breakdown || m == n {
             let exhausted = breakdown || m == n;
-            if let Some(p) = lanczos_extract(&q, &alpha, &beta, b, nev, sigma, exhausted)? {
-                return Ok(p);
+            if lanczos_converged(&alpha, &beta, b, nev, exhausted)? {
+                return lanczos_pairs(&q, &alpha, &beta, nev, sigma);
             }
             if exhausted {
                 return Err(Error::numerical(
@@ -137,7 +149,8 @@ pub fn lanczos_shift_invert(
                     "Ritz pairs did not converge in the full space",
                 ));
             }
-            next_check = (m + (m / 4).max(4)).min(n);
+            // the test costs O(m²): test often
+            next_check = (m + 3).min(n);
         }
         beta.push(b);
         w.iter_mut().for_each(|x| *x /= b);
@@ -151,23 +164,20 @@ pub fn lanczos_shift_invert(
     ))
 }
 
-fn lanczos_extract(
-    q: &[Vec<f64>],
+/// Whether the `nev` largest Ritz values θ (eigenvalues closest above σ) have converged.
+fn lanczos_converged(
     alpha: &[f64],
     beta: &[f64],
     residual_beta: f64,
     nev: usize,
-    sigma: f64,
     exhausted: bool,
-) -> Result<Option<SymmetricPairs>> {
+) -> Result<bool> {
     let m = alpha.len();
     if m < nev {
-        return Ok(None);
+        return Ok(false);
     }
-    let (theta, y) = super::tridiagonal::eigen(alpha, &beta[..m - 1])?;
-    // largest θ first ⇔ eigenvalues closest above σ (sorted ascending)
-    let order: Vec<usize> = (0..m).rev().take(nev).collect();
-    for &i in &order {
+    let (theta, last) = super::tridiagonal::eigen_last_components(alpha, &beta[..m - 1])?;
+    for i in (0..m).rev().take(nev) {
         let th = theta[i];
         if th <= 0.0 {
             if exhausted {
@@ -176,17 +186,29 @@ fn lanczos_extract(
                     "shift is above the wanted eigenvalues",
                 ));
             }
-            return Ok(None);
+            return Ok(false);
         }
-        let res = (residual_beta * y[i][m - 1]).abs();
-        if !(exhausted || res <= RITZ_TOLERANCE * th) {
-            return Ok(None);
+        if !(exhausted || (residual_beta * last[i]).abs() <= RITZ_TOLERANCE * th) {
+            return Ok(false);
         }
     }
+    Ok(true)
+}
+
+fn lanczos_pairs(
+    q: &[Vec<f64>],
+    alpha: &[f64],
+    beta: &[f64],
+    nev: usize,
+    sigma: f64,
+) -> Result<SymmetricPairs> {
+    let m = alpha.len();
+    let (theta, y) = super::tridiagonal::eigen(alpha, &beta[..m - 1])?;
+    // largest θ first ⇔ eigenvalues closest above σ (sorted ascending)
     let n = q[0].len();
     let mut values = Vec::with_capacity(nev);
     let mut vectors = Vec::with_capacity(nev);
-    for &i in &order {
+    for i in (0..m).rev().take(nev) {
         values.push(sigma + 1.0 / theta[i]);
         let mut phi = vec![0.0; n];
         for (jj, qj) in q.iter().enumerate().take(m) {
@@ -194,7 +216,7 @@ fn lanczos_extract(
         }
         vectors.push(phi);
     }
-    Ok(Some(SymmetricPairs { values, vectors }))
+    Ok(SymmetricPairs { values, vectors })
 }
 
 /// Complex eigenpairs of the quadratic problem.
@@ -244,7 +266,13 @@ pub fn arnoldi_state_space(
     start: &KrylovStart,
 ) -> Result<ComplexPairs> {
     let n = m.nrows();
-    let lu = BandedLu::factor_combination(&[(1.0, k), (sigma, d), (sigma * sigma, m)], band)?;
+    // at σ = 0 the operator needs K alone: Cholesky when K is symmetric (no cross-coupling)
+    let symmetric = sigma == 0.0 && band_symmetric(k, band);
+    let lu = BandFactor::factor_combination(
+        &[(1.0, k), (sigma, d), (sigma * sigma, m)],
+        band,
+        symmetric,
+    )?;
     let op = StateInverse {
         n,
         sigma,
@@ -259,7 +287,7 @@ pub fn arnoldi_state_space(
 struct StateInverse {
     n: usize,
     sigma: f64,
-    lu: BandedLu,
+    lu: BandFactor,
     m: Banded,
     d: Banded,
 }

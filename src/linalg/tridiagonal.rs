@@ -8,6 +8,18 @@ use crate::error::{Error, Result};
 /// symmetric tridiagonal matrix with diagonal `diag` and off-diagonal `off` (`off.len() + 1 ==
 /// diag.len()`).
 pub fn eigen(diag: &[f64], off: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+    ql(diag, off, false)
+}
+
+/// Eigenvalues (ascending) and the last component of each unit eigenvector: what a Lanczos
+/// convergence test needs, in $O(n^2)$ instead of $O(n^3)$.
+pub fn eigen_last_components(diag: &[f64], off: &[f64]) -> Result<(Vec<f64>, Vec<f64>)> {
+    let (values, vectors) = ql(diag, off, true)?;
+    Ok((values, vectors.into_iter().map(|v| v[0]).collect()))
+}
+
+/// Implicit QL; with `last_only` each returned "vector" holds only the last component.
+fn ql(diag: &[f64], off: &[f64], last_only: bool) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
     let n = diag.len();
     if n == 0 || off.len() + 1 != n {
         return Err(Error::numerical(
@@ -17,10 +29,16 @@ pub fn eigen(diag: &[f64], off: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
     }
     let mut d = diag.to_vec();
     let mut e: Vec<f64> = off.iter().copied().chain(std::iter::once(0.0)).collect();
-    // z[i·n + k]: component k of eigenvector i (vectors stored contiguously), start from I
-    let mut z = vec![0.0; n * n];
-    for i in 0..n {
-        z[i * n + i] = 1.0;
+    // z[i·rows + k]: tracked component k of eigenvector i (vectors stored contiguously), start
+    // from I (or from its last row)
+    let rows = if last_only { 1 } else { n };
+    let mut z = vec![0.0; n * rows];
+    if last_only {
+        z[n - 1] = 1.0;
+    } else {
+        for i in 0..n {
+            z[i * n + i] = 1.0;
+        }
     }
     // √(a² + b²) without libm's overflow-safe (and slow) hypot: Lanczos entries are O(1)
     let hyp = |a: f64, b: f64| (a * a + b * b).sqrt();
@@ -72,8 +90,8 @@ pub fn eigen(diag: &[f64], off: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
                 p = s * r;
                 d[i + 1] = g + p;
                 g = c * r - b;
-                let (lo, hi) = z.split_at_mut((i + 1) * n);
-                for (zi, zi1) in lo[i * n..].iter_mut().zip(&mut hi[..n]) {
+                let (lo, hi) = z.split_at_mut((i + 1) * rows);
+                for (zi, zi1) in lo[i * rows..].iter_mut().zip(&mut hi[..rows]) {
                     let t = *zi1;
                     *zi1 = s * *zi + c * t;
                     *zi = c * *zi - s * t;
@@ -92,7 +110,7 @@ pub fn eigen(diag: &[f64], off: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
     let values = order.iter().map(|&i| d[i]).collect();
     let vectors = order
         .iter()
-        .map(|&i| z[i * n..(i + 1) * n].to_vec())
+        .map(|&i| z[i * rows..(i + 1) * rows].to_vec())
         .collect();
     Ok((values, vectors))
 }
@@ -129,6 +147,11 @@ mod tests {
             }
         }
         assert!(vals.windows(2).all(|w| w[0] <= w[1]));
+        let (vals_only, last) = eigen_last_components(&diag, &off).unwrap();
+        for i in 0..n {
+            assert_eq!(vals_only[i], vals[i]);
+            assert_eq!(last[i], vecs[i][n - 1]);
+        }
         // a known spectrum: the (2, -1) Toeplitz matrix has eigenvalues 2 - 2cos(kπ/(n+1))
         let (v, _) = eigen(&[2.0; 10], &[-1.0; 9]).unwrap();
         for (k, lam) in v.iter().enumerate() {

@@ -14,7 +14,7 @@ use faer::{Mat, c64};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::linalg::banded::{Banded, BandedLu};
+use crate::linalg::banded::{Band, Banded, BandedLu};
 use crate::linalg::complex_band::QuadraticBand;
 use crate::linalg::krylov::{
     ComplexPairs, KrylovStart, SymmetricPairs, arnoldi_state_space, lanczos_shift_invert,
@@ -154,16 +154,13 @@ pub fn analyse_system_from(
     let mut next_start = KrylovStart::default();
     if undamped {
         let pairs = match solver {
-            Solver::Krylov => {
-                match lanczos_shift_invert(&sys.stiffness, &sys.mass, sys.band, count, 0.0) {
-                    Err(e) if singular_error(&e) => {
-                        singular = true;
-                        lanczos_shift_invert(&sys.stiffness, &sys.mass, sys.band, count + 6, -1.0)
-                    }
-                    other => other,
+            Solver::Krylov => match undamped_krylov(rotor, sys, count) {
+                Ok((p, s)) => {
+                    singular = s;
+                    p
                 }
-                .or_else(|_| dense::symmetric_generalized(&sys.stiffness, &sys.mass))?
-            }
+                Err(_) => dense::symmetric_generalized(&sys.stiffness, &sys.mass)?,
+            },
             Solver::Dense => {
                 singular =
                     BandedLu::factor_combination(&[(1.0, &sys.stiffness)], sys.band).is_err();
@@ -275,6 +272,180 @@ pub fn analyse_system_from(
     })
 }
 
+/// Shift-invert Lanczos at σ = 0, or at σ = −1 s⁻² when $K$ is singular (rigid-body motion;
+/// then six more pairs are asked for, to make room for the zero roots). Returns the pairs and
+/// whether $K$ was singular.
+fn lanczos_with_retry(
+    k: &Mat<f64>,
+    m: &Mat<f64>,
+    band: Band,
+    count: usize,
+    first_check: Option<usize>,
+) -> Result<(SymmetricPairs, bool)> {
+    match lanczos_shift_invert(k, m, band, count, 0.0, first_check) {
+        Err(Error::Numerical {
+            routine: "banded LU",
+            ..
+        }) => lanczos_shift_invert(k, m, band, count + 6, -1.0, first_check.map(|f| f + 6))
+            .map(|p| (p, true)),
+        other => other.map(|p| (p, false)),
+    }
+}
+
+/// Free DOFs of the two bending planes, (v, Γ) and (w, β), if $K$ and $M$ do not couple them
+/// (no cross-coupled bearing, no crack at an intermediate angle).
+fn bending_planes(rotor: &Rotor, sys: &SystemMatrices) -> Option<[Vec<usize>; 2]> {
+    let plane_of = |r: usize| match rotor.free_dofs[r] % crate::element::DOF_PER_NODE {
+        0 | 3 => 0,
+        _ => 1,
+    };
+    let n = sys.mass.nrows();
+    let w = sys.band.lower.max(sys.band.upper);
+    for i in 0..n {
+        for j in i.saturating_sub(w)..(i + w + 1).min(n) {
+            if plane_of(i) != plane_of(j)
+                && (sys.stiffness[(i, j)] != 0.0 || sys.mass[(i, j)] != 0.0)
+            {
+                return None;
+            }
+        }
+    }
+    let mut planes = [Vec::new(), Vec::new()];
+    for r in 0..n {
+        planes[plane_of(r)].push(r);
+    }
+    Some(planes)
+}
+
+/// If plane (w, β) equals plane (v, Γ) up to the sign of the rotations (an isotropic rotor:
+/// $K_{ab}^{(w,\beta)} = s_a s_b K_{ab}^{(v,\Gamma)}$ with $s = +1$ for translations and $-1$ for
+/// rotations, the same for $M$), the signs $s$.
+fn mirrored_planes(
+    rotor: &Rotor,
+    sys: &SystemMatrices,
+    planes: &[Vec<usize>; 2],
+) -> Option<Vec<f64>> {
+    let [p0, p1] = planes;
+    if p0.len() != p1.len() {
+        return None;
+    }
+    let dpn = crate::element::DOF_PER_NODE;
+    let mut signs = Vec::with_capacity(p0.len());
+    for (&a, &b) in p0.iter().zip(p1) {
+        let (ga, gb) = (rotor.free_dofs[a], rotor.free_dofs[b]);
+        // v ↔ w (translations), Γ ↔ β (rotations), at the same node
+        match (ga % dpn, gb % dpn) {
+            _ if ga / dpn != gb / dpn => return None,
+            (0, 1) => signs.push(1.0),
+            (3, 2) => signs.push(-1.0),
+            _ => return None,
+        }
+    }
+    let w = sys.band.lower.max(sys.band.upper);
+    for a in sys_pairs(p0.len(), w) {
+        let (i, j) = a;
+        let s = signs[i] * signs[j];
+        for m in [&sys.stiffness, &sys.mass] {
+            let (x, y) = (m[(p0[i], p0[j])], m[(p1[i], p1[j])]);
+            if (y - s * x).abs() > 1e-13 * x.abs().max(y.abs()) {
+                return None;
+            }
+        }
+    }
+    Some(signs)
+}
+
+/// Index pairs (i, j) of an n×n matrix with |i − j| ≤ w (a plane's band lies inside the band of
+/// the full matrix).
+fn sys_pairs(n: usize, w: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..n).flat_map(move |i| (i.saturating_sub(w)..(i + w + 1).min(n)).map(move |j| (i, j)))
+}
+
+/// Lowest `count` undamped pairs by Lanczos. When the bending planes decouple, each plane is
+/// solved on its own: half the size, and repeated eigenvalues of an isotropic rotor (one per
+/// plane) become simple ones, which a single-vector Krylov method finds reliably.
+fn undamped_krylov(
+    rotor: &Rotor,
+    sys: &SystemMatrices,
+    count: usize,
+) -> Result<(SymmetricPairs, bool)> {
+    let Some(planes) = bending_planes(rotor, sys) else {
+        return lanczos_with_retry(&sys.stiffness, &sys.mass, sys.band, count, None);
+    };
+    let n = sys.mass.nrows();
+    let solve_plane = |idx: &[usize], want: usize| -> Result<(SymmetricPairs, bool)> {
+        let np = idx.len();
+        let kp = Mat::<f64>::from_fn(np, np, |a, b| sys.stiffness[(idx[a], idx[b])]);
+        let mp = Mat::<f64>::from_fn(np, np, |a, b| sys.mass[(idx[a], idx[b])]);
+        let band = Band::of(&kp).union(Band::of(&mp));
+        let want = want.min(np);
+        lanczos_with_retry(&kp, &mp, band, want, Some(want + 6))
+    };
+    if let Some(signs) = mirrored_planes(rotor, sys, &planes) {
+        // isotropic: plane (w, β) is plane (v, Γ) with the rotations' signs flipped, so every
+        // eigenvalue is double; solve one plane and mirror its vectors
+        let (p, singular) = solve_plane(&planes[0], count.div_ceil(2))?;
+        let mut values = Vec::with_capacity(2 * p.values.len());
+        let mut vectors = Vec::with_capacity(2 * p.values.len());
+        for (value, v) in p.values.into_iter().zip(p.vectors) {
+            let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+            for (i, x) in v.iter().enumerate() {
+                a[planes[0][i]] = *x;
+                b[planes[1][i]] = signs[i] * x;
+            }
+            values.extend([value, value]);
+            vectors.extend([a, b]);
+        }
+        return Ok((SymmetricPairs { values, vectors }, singular));
+    }
+    // first ask each plane for a little over half; a plane all of whose values fall inside the
+    // lowest `count` may hold more below the cut, and is solved again for `count`
+    let mut results = Vec::with_capacity(2);
+    for idx in &planes {
+        let want = (count / 2 + 2).min(idx.len());
+        results.push((solve_plane(idx, want)?, want));
+    }
+    let merged_cut = |results: &[((SymmetricPairs, bool), usize)]| {
+        let mut all: Vec<f64> = results
+            .iter()
+            .flat_map(|((p, _), _)| p.values.iter().copied())
+            .collect();
+        all.sort_by(f64::total_cmp);
+        let rigid_room = if results.iter().any(|((_, s), _)| *s) {
+            6
+        } else {
+            0
+        };
+        all.get(count + rigid_room - 1)
+            .copied()
+            .unwrap_or(f64::INFINITY)
+    };
+    let cut = merged_cut(&results);
+    for (pi, idx) in planes.iter().enumerate() {
+        let ((p, _), want) = &results[pi];
+        let complete = *want >= idx.len();
+        if !complete && p.values.iter().all(|v| *v <= cut) {
+            let again = solve_plane(idx, count)?;
+            results[pi] = (again, count);
+        }
+    }
+    let singular = results.iter().any(|((_, s), _)| *s);
+    let mut pairs: Vec<(f64, Vec<f64>)> = Vec::new();
+    for (((p, _), _), idx) in results.into_iter().zip(&planes) {
+        for (value, v) in p.values.into_iter().zip(p.vectors) {
+            let mut full = vec![0.0; n];
+            for (a, &r) in idx.iter().enumerate() {
+                full[r] = v[a];
+            }
+            pairs.push((value, full));
+        }
+    }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pairs.truncate(count + if singular { 6 } else { 0 });
+    let (values, vectors) = pairs.into_iter().unzip();
+    Ok((SymmetricPairs { values, vectors }, singular))
+}
+
 /// $D = C + \Omega G$.
 pub fn total_damping(sys: &SystemMatrices) -> Mat<f64> {
     let n = sys.mass.nrows();
@@ -350,8 +521,9 @@ pub(crate) fn make_mode(rotor: &Rotor, lam: c64, reduced: &[c64]) -> Mode {
         eigenvalue_re: lam.re,
         frequency_rad_s: omega,
         frequency_hz: omega / (2.0 * std::f64::consts::PI),
-        log_dec: -2.0 * std::f64::consts::PI * lam.re / omega,
-        damping_ratio: -lam.re / lam.norm(),
+        // + 0.0 turns the −0 of an undamped mode into 0
+        log_dec: -2.0 * std::f64::consts::PI * lam.re / omega + 0.0,
+        damping_ratio: -lam.re / lam.norm() + 0.0,
         whirl: whirl::classify(index),
         whirl_index: index,
         plane,
