@@ -329,7 +329,7 @@ impl BandedCholesky {
                     sum -= data[i * w + k + kl - i] * data[j * w + k + kl - j];
                 }
                 if j == i {
-                    if !(sum > 1e-14 * diag_in.abs()) || !sum.is_finite() {
+                    if !sum.is_finite() || sum <= 1e-14 * diag_in.abs() {
                         return not_pd(i);
                     }
                     data[i * w + kl] = sum.sqrt();
