@@ -17,6 +17,7 @@
 use faer::{Mat, c64};
 
 use super::banded::{Band, BandFactor, Banded};
+use super::hessenberg::Hessenberg;
 use crate::error::{Error, Result};
 
 /// Relative residual required of every returned Ritz pair.
@@ -383,18 +384,59 @@ fn arnoldi_extract(
         return Ok(None);
     }
     let n = op.n;
-    let hm = Mat::<f64>::from_fn(m, m, |i, j| if i < h[j].len() { h[j][i] } else { 0.0 });
+    let hm = Hessenberg::from_fn(m, |i, j| if i < h[j].len() { h[j][i] } else { 0.0 });
     let last_h = h[m - 1][m];
-    let eig = hm.eigen().map_err(|e| {
-        Error::numerical("Arnoldi", format!("Hessenberg eigen-solve failed: {e:?}"))
-    })?;
-    let mu = eig.S().column_vector();
-    let y = eig.U();
+    let mu = hm.eigenvalues()?;
     let mut order: Vec<usize> = (0..m).collect();
     order.sort_by(|&a, &b| mu[b].norm().total_cmp(&mu[a].norm()));
-    for &i in order.iter().take(count) {
-        let ynorm: f64 = (0..m).map(|r| y[(r, i)].norm_sqr()).sum::<f64>().sqrt();
-        let res = last_h * y[(m - 1, i)].norm() / ynorm;
+    order.truncate(count);
+    // eigenvectors of H for the wanted Ritz values only: by inverse iteration for Im μ ≥ 0,
+    // conjugated for the partner of a pair; vectors of (numerically) repeated values are kept
+    // orthogonal to each other
+    let close = |a: c64, b: c64| (a - b).norm() <= 1e-8 * a.norm().max(b.norm());
+    let mut y: Vec<Option<Vec<c64>>> = vec![None; m];
+    for &i in &order {
+        if mu[i].im < 0.0 {
+            continue;
+        }
+        let cluster: Vec<Vec<c64>> = order
+            .iter()
+            .filter(|&&j| j != i && close(mu[j], mu[i]))
+            .filter_map(|&j| y[j].clone())
+            .collect();
+        y[i] = Some(hm.eigenvector(mu[i], &cluster)?);
+    }
+    let mut partner_used = vec![false; m];
+    for &i in &order {
+        if mu[i].im >= 0.0 {
+            continue;
+        }
+        let partner = order
+            .iter()
+            .copied()
+            .find(|&j| mu[j].im >= 0.0 && !partner_used[j] && close(mu[j], mu[i].conj()));
+        y[i] = Some(match partner {
+            Some(j) => {
+                partner_used[j] = true;
+                y[j].as_ref()
+                    .expect("computed")
+                    .iter()
+                    .map(|v| v.conj())
+                    .collect()
+            }
+            None => {
+                let cluster: Vec<Vec<c64>> = order
+                    .iter()
+                    .filter(|&&j| j != i && close(mu[j], mu[i]))
+                    .filter_map(|&j| y[j].clone())
+                    .collect();
+                hm.eigenvector(mu[i], &cluster)?
+            }
+        });
+    }
+    for &i in &order {
+        let yi = y[i].as_ref().expect("computed");
+        let res = last_h * yi[m - 1].norm(); // y has unit norm
         if !(exhausted || res <= RITZ_TOLERANCE * mu[i].norm()) {
             return Ok(None);
         }
@@ -404,11 +446,12 @@ fn arnoldi_extract(
     }
     let mut values = Vec::with_capacity(count);
     let mut vectors = Vec::with_capacity(count);
-    for &i in order.iter().take(count) {
+    for &i in &order {
         values.push(c64::new(op.sigma, 0.0) + c64::new(1.0, 0.0) / mu[i]);
+        let yi = y[i].as_ref().expect("computed");
         let mut x = vec![c64::new(0.0, 0.0); n];
         for (jj, vj) in v.iter().enumerate().take(m) {
-            let c = y[(jj, i)];
+            let c = yi[jj];
             for (xk, vk) in x.iter_mut().zip(&vj[..n]) {
                 *xk += c * *vk;
             }

@@ -4,5 +4,6 @@
 pub mod balance;
 pub mod banded;
 pub mod complex_band;
+pub mod hessenberg;
 pub mod krylov;
 pub mod tridiagonal;
