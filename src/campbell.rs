@@ -284,11 +284,12 @@ pub fn campbell(
     let stability_threshold_rad_s = if unstable_at_start {
         Some(speeds_rad_s[0])
     } else if let Some(k) = (1..min_dec.len()).find(|&k| unstable(min_dec[k])) {
-        Some(bisect_threshold(
+        Some(threshold_in_bracket(
             rotor,
             options,
-            speeds_rad_s[k - 1],
-            speeds_rad_s[k],
+            &modes,
+            k,
+            speeds_rad_s,
         )?)
     } else {
         None
@@ -572,6 +573,72 @@ fn cubic_root(
         }
     }
     0.5 * (lo_x + hi_x)
+}
+
+/// Stability threshold inside [speeds[k−1], speeds[k]]: the lowest zero crossing of the log
+/// decrement among the tracked modes that are unstable at speeds[k], each found by the Illinois
+/// method on that mode (continued by eigenpair refinement). Bisection on the lowest log decrement
+/// of full solves if no tracked mode explains the sign change.
+fn threshold_in_bracket(
+    rotor: &Rotor,
+    options: &CampbellOptions,
+    modes: &[TrackedMode],
+    k: usize,
+    speeds: &[f64],
+) -> Result<f64> {
+    let mut lowest: Option<f64> = None;
+    for (rank, t) in modes.iter().enumerate() {
+        let (da, db) = (t.log_dec[k - 1], t.log_dec[k]);
+        if db >= -LOG_DEC_TOLERANCE {
+            continue;
+        }
+        let (mut a, mut b, mut fa, mut fb) = (speeds[k - 1], speeds[k], da, db);
+        let root = if fa <= 0.0 {
+            a
+        } else {
+            let count = (rank + 3).min(options.modes + 2);
+            let mut side = 0i8;
+            let mut c = (a * fb - b * fa) / (fb - fa);
+            for _ in 0..100 {
+                c = (a * fb - b * fa) / (fb - fa);
+                let guess = interpolate_eigenvalue(t, k, speeds, c);
+                let m = follow(
+                    rotor,
+                    options,
+                    count,
+                    &t.shapes[k - 1],
+                    t.frequency_rad_s[k - 1],
+                    guess,
+                    c,
+                )?;
+                let fc = m.log_dec;
+                if fc.abs() <= 1e-13 || (b - a) <= 1e-12 * b.abs().max(1.0) {
+                    break;
+                }
+                if fc.signum() == fb.signum() {
+                    b = c;
+                    fb = fc;
+                    if side == 1 {
+                        fa *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    a = c;
+                    fa = fc;
+                    if side == -1 {
+                        fb *= 0.5;
+                    }
+                    side = -1;
+                }
+            }
+            c
+        };
+        lowest = Some(lowest.map_or(root, |l: f64| l.min(root)));
+    }
+    match lowest {
+        Some(r) => Ok(r),
+        None => bisect_threshold(rotor, options, speeds[k - 1], speeds[k]),
+    }
 }
 
 fn bisect_threshold(

@@ -55,10 +55,17 @@ fn assert_same(rotor: &Rotor, top_rad_s: f64, n: usize, modes: usize) -> usize {
             b.speed_rad_s
         );
     }
-    assert_eq!(
-        fast.stability_threshold_rad_s.is_some(),
-        reference.stability_threshold_rad_s.is_some()
-    );
+    match (
+        fast.stability_threshold_rad_s,
+        reference.stability_threshold_rad_s,
+    ) {
+        (Some(a), Some(b)) => {
+            eprintln!("stability threshold {a} rad/s (dense {b})");
+            assert!(rel(a, b) < 1e-8, "threshold {a} vs dense {b}");
+        }
+        (None, None) => {}
+        (a, b) => panic!("threshold {a:?} vs dense {b:?}"),
+    }
     eprintln!("{} of {n} speeds solved in full", fast.full_solves);
     fast.full_solves
 }

@@ -19,6 +19,9 @@ use crate::linalg::complex_band::QuadraticBand;
 /// Normwise backward error required of a refined pair.
 pub const BACKWARD_TOLERANCE: f64 = 1e-12;
 
+/// Backward error at which iterating further gains nothing in double precision.
+const ROUNDING_FLOOR: f64 = 1e-15;
+
 /// Iterations before giving up.
 const MAX_ITERATIONS: usize = 12;
 
@@ -87,6 +90,7 @@ pub fn refine_pair(t: &QuadraticBand, shift: c64, start: &[c64]) -> Result<Refin
     let mut factorisations = 1;
     let mut near = shift;
     let mut last_error = f64::INFINITY;
+    let mut accepted: Option<RefinedPair> = None;
     for it in 0..MAX_ITERATIONS {
         let p = t.products(&x);
         let a = dot_h(&x, &p.mx);
@@ -105,10 +109,28 @@ pub fn refine_pair(t: &QuadraticBand, shift: c64, start: &[c64]) -> Result<Refin
         if !backward_error.is_finite() {
             break;
         }
-        if backward_error <= BACKWARD_TOLERANCE {
+        if let Some(best) = &accepted
+            && backward_error >= best.backward_error
+        {
+            return Ok(accepted.expect("checked"));
+        }
+        // accept below the tolerance, but keep iterating while each step still gains a factor
+        // 10: a backward error of 1e-12 relative to max|K| can leave 1e-10 in λ (log decrements
+        // near a stability threshold need better), and one more step costs one solve
+        let improving = backward_error < 0.1 * last_error;
+        if backward_error <= BACKWARD_TOLERANCE && (!improving || backward_error <= ROUNDING_FLOOR)
+        {
             return Ok(RefinedPair {
                 value: lam,
                 vector: x,
+                backward_error,
+                factorisations,
+            });
+        }
+        if backward_error <= BACKWARD_TOLERANCE {
+            accepted = Some(RefinedPair {
+                value: lam,
+                vector: x.clone(),
                 backward_error,
                 factorisations,
             });
@@ -125,6 +147,9 @@ pub fn refine_pair(t: &QuadraticBand, shift: c64, start: &[c64]) -> Result<Refin
         }
         normalise(&mut x)?;
         near = lam;
+    }
+    if let Some(best) = accepted {
+        return Ok(best);
     }
     Err(Error::numerical(
         "eigenpair refinement",
