@@ -57,9 +57,28 @@ pub struct Banded {
     band: Band,
     /// row i holds columns i - lower ..= i + upper
     data: Vec<f64>,
+    /// the same entries by diagonal: `diagonals[(d + lower)·n + i]` = A[i, i + d], so that a
+    /// product is a few long vectorisable sweeps instead of many 15-term dot products
+    diagonals: Vec<f64>,
 }
 
 impl Banded {
+    fn new(n: usize, band: Band, data: Vec<f64>) -> Self {
+        let w = band.lower + band.upper + 1;
+        let mut diagonals = vec![0.0; w * n];
+        for i in 0..n {
+            for j in i.saturating_sub(band.lower)..(i + band.upper + 1).min(n) {
+                diagonals[(j + band.lower - i) * n + i] = data[i * w + j + band.lower - i];
+            }
+        }
+        Self {
+            n,
+            band,
+            data,
+            diagonals,
+        }
+    }
+
     /// Copy the band of a dense square matrix. Entries outside `band` are ignored: the caller
     /// guarantees there are none (rotor matrices are element- and node-local).
     pub fn from_dense(a: &Mat<f64>, band: Band) -> Self {
@@ -71,7 +90,7 @@ impl Banded {
                 data[i * w + j + band.lower - i] = a[(i, j)];
             }
         }
-        Self { n, band, data }
+        Self::new(n, band, data)
     }
 
     /// The band of $\sum_i c_i A_i$ for dense square matrices whose nonzeros lie inside `band`.
@@ -89,7 +108,7 @@ impl Banded {
                 }
             }
         }
-        Self { n, band, data }
+        Self::new(n, band, data)
     }
 
     /// Scaled copy, `c A`.
@@ -98,6 +117,7 @@ impl Banded {
             n: self.n,
             band: self.band,
             data: self.data.iter().map(|v| c * v).collect(),
+            diagonals: self.diagonals.iter().map(|v| c * v).collect(),
         }
     }
 
@@ -113,6 +133,7 @@ impl Banded {
         }
         let w = self.band.lower + self.band.upper + 1;
         self.data[i * w + j + self.band.lower - i] += value;
+        self.diagonals[(j + self.band.lower - i) * self.n + i] += value;
         Ok(())
     }
 
@@ -149,14 +170,24 @@ impl Banded {
 
     /// `y += alpha A x`.
     pub fn mul_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
-        let (n, lo_w) = (self.n, self.band.lower);
-        let w = lo_w + self.band.upper + 1;
-        for (i, yi) in y.iter_mut().enumerate().take(n) {
-            let lo = i.saturating_sub(lo_w);
-            let hi = (i + self.band.upper + 1).min(n);
-            let off = i * w + lo + lo_w - i;
-            let row = &self.data[off..off + (hi - lo)];
-            *yi += alpha * super::krylov::dot(row, &x[lo..hi]);
+        if alpha == 0.0 {
+            return;
+        }
+        let n = self.n;
+        let lower = self.band.lower as isize;
+        for (k, diag) in self.diagonals.chunks_exact(n).enumerate() {
+            let d = k as isize - lower; // column offset j − i
+            let (i0, i1) = (
+                (-d).max(0) as usize,
+                (n as isize - d.max(0)).max(0) as usize,
+            );
+            if i1 <= i0 {
+                continue;
+            }
+            let xs = &x[(i0 as isize + d) as usize..(i1 as isize + d) as usize];
+            for ((yi, a), xv) in y[i0..i1].iter_mut().zip(&diag[i0..i1]).zip(xs) {
+                *yi += alpha * a * xv;
+            }
         }
     }
 }
@@ -293,6 +324,8 @@ pub struct BandedCholesky {
     kl: usize,
     /// row i holds L[i, i - kl ..= i] (entries left of column 0 are zero padding)
     data: Vec<f64>,
+    /// 1 / L[i, i]
+    inv_diag: Vec<f64>,
 }
 
 impl BandedCholesky {
@@ -338,21 +371,37 @@ impl BandedCholesky {
                 }
             }
         }
-        Ok(Self { n, kl, data })
+        let inv_diag = (0..n).map(|i| 1.0 / data[i * w + kl]).collect();
+        Ok(Self {
+            n,
+            kl,
+            data,
+            inv_diag,
+        })
     }
 
     /// Solve $A x = b$ in place.
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let (n, kl) = (self.n, self.kl);
         let w = kl + 1;
+        // forward: the sum over the row is split in two chains, and the division by the
+        // diagonal is a multiplication, so that only the last term waits for b[i − 1]
         for i in 0..n {
             let k0 = i.saturating_sub(kl);
             let row = &self.data[i * w + k0 + kl - i..i * w + kl];
-            let s: f64 = row.iter().zip(&b[k0..i]).map(|(l, y)| l * y).sum();
-            b[i] = (b[i] - s) / self.data[i * w + kl];
+            let (mut s0, mut s1) = (0.0, 0.0);
+            let mut pairs = row.chunks_exact(2).zip(b[k0..i].chunks_exact(2));
+            for (l, y) in &mut pairs {
+                s0 += l[0] * y[0];
+                s1 += l[1] * y[1];
+            }
+            if row.len() % 2 == 1 {
+                s0 += row[row.len() - 1] * b[i - 1];
+            }
+            b[i] = (b[i] - (s0 + s1)) * self.inv_diag[i];
         }
         for i in (0..n).rev() {
-            let xi = b[i] / self.data[i * w + kl];
+            let xi = b[i] * self.inv_diag[i];
             b[i] = xi;
             let k0 = i.saturating_sub(kl);
             let row = &self.data[i * w + k0 + kl - i..i * w + kl];

@@ -224,14 +224,15 @@ impl Hessenberg {
         let mut mult = vec![zero; n];
         let mut swapped = vec![false; n];
         for k in 0..n.saturating_sub(1) {
-            if u[(k + 1) * n + k].norm() > u[k * n + k].norm() {
+            let l1 = |z: c64| z.re.abs() + z.im.abs();
+            if l1(u[(k + 1) * n + k]) > l1(u[k * n + k]) {
                 swapped[k] = true;
                 for j in k..n {
                     u.swap(k * n + j, (k + 1) * n + j);
                 }
             }
             let piv = u[k * n + k];
-            let l = if piv.norm() == 0.0 {
+            let l = if piv == zero {
                 zero
             } else {
                 u[(k + 1) * n + k] / piv
@@ -247,7 +248,7 @@ impl Hessenberg {
         // a zero pivot (μ exact) is replaced by a tiny one: inverse iteration wants that
         let tiny = f64::EPSILON * norm;
         for k in 0..n {
-            if u[k * n + k].norm() < tiny {
+            if u[k * n + k].re.abs() + u[k * n + k].im.abs() < tiny {
                 u[k * n + k] = c64::new(tiny, 0.0);
             }
         }

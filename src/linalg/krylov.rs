@@ -302,7 +302,7 @@ impl StateInverse {
         let (u1, u2) = u.split_at_mut(n);
         self.m.mul_into(z2, u1);
         self.d.mul_add(1.0, z1, u1);
-        self.m.mul_add(self.sigma, z1, u1);
+        self.m.mul_add(self.sigma, z1, u1); // nothing at σ = 0
         u1.iter_mut().for_each(|x| *x = -*x);
         self.lu.solve_in_place(u1);
         for i in 0..n {
