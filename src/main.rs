@@ -742,50 +742,40 @@ fn run_bench(a: BenchArgs) -> Result<()> {
         );
         let cracked = Rotor::new(cracked_def)?;
         modal_jobs.push((
-            "cracked rotor: lowest 8 undamped (Lanczos)",
-            "≤ uncracked",
+            "cracked rotor (planes coupled): lowest 8 undamped (Lanczos)",
+            "-",
             cracked.clone(),
             0.0,
             Solver::Krylov,
         ));
         modal_jobs.push((
             "cracked rotor: lowest 8 damped pairs at 3000 rpm",
-            "≤ uncracked",
+            "-",
             cracked,
             speed,
             Solver::Krylov,
         ));
     }
-    modal_jobs.extend([
-        (
-            "lowest 8 undamped frequencies (Lanczos)",
-            "≤ 200 µs",
-            rotor.clone(),
-            0.0,
-            Solver::Krylov,
-        ),
-        (
-            "lowest 8 undamped frequencies (dense reference)",
-            "-",
-            rotor.clone(),
-            0.0,
-            Solver::Dense,
-        ),
-        (
-            "lowest 8 damped gyroscopic pairs at 3000 rpm (Arnoldi)",
-            "≤ 1 ms",
-            rotor.clone(),
-            speed,
-            Solver::Krylov,
-        ),
-        (
-            "lowest 8 damped pairs at 3000 rpm (dense, balanced)",
-            "-",
-            rotor.clone(),
-            speed,
-            Solver::Dense,
-        ),
-    ]);
+    // the paper rotor's jobs first, the dense references last
+    modal_jobs.splice(
+        0..0,
+        [
+            (
+                "lowest 8 undamped frequencies (Lanczos)",
+                "≤ 200 µs",
+                rotor.clone(),
+                0.0,
+                Solver::Krylov,
+            ),
+            (
+                "lowest 8 damped gyroscopic pairs at 3000 rpm (Arnoldi)",
+                "≤ 1 ms",
+                rotor.clone(),
+                speed,
+                Solver::Krylov,
+            ),
+        ],
+    );
     for (name, target, r, omega, solver) in &modal_jobs {
         report(
             name,
@@ -802,12 +792,26 @@ fn run_bench(a: BenchArgs) -> Result<()> {
             orders: vec![1.0],
             solver: Solver::Krylov,
         };
+        let full = campbell(&rotor, &speeds, &opts)?.full_solves;
         let target = if n == 50 { "≤ 25 ms" } else { "-" };
         report(
-            &format!("Campbell diagram, {n} speeds, 8 modes"),
+            &format!("Campbell diagram, {n} speeds, 8 modes ({full} solved in full)"),
             target,
-            time_it(a.repeat.min(5), || {
+            time_it(a.repeat.min(10), || {
                 campbell(&rotor, &speeds, &opts).map(|_| ())
+            })?,
+        );
+    }
+    let dense_jobs = [
+        ("lowest 8 undamped frequencies (dense reference)", 0.0),
+        ("lowest 8 damped pairs at 3000 rpm (dense, balanced)", speed),
+    ];
+    for (name, omega) in dense_jobs {
+        report(
+            name,
+            "-",
+            time_it(a.repeat.min(10), || {
+                analyse(&rotor, omega, 8, Solver::Dense).map(|_| ())
             })?,
         );
     }

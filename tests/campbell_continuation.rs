@@ -28,6 +28,14 @@ fn sweep(rotor: &Rotor, top_rad_s: f64, n: usize, modes: usize, solver: Solver) 
 /// continued sweep needed.
 fn assert_same(rotor: &Rotor, top_rad_s: f64, n: usize, modes: usize) -> usize {
     let fast = sweep(rotor, top_rad_s, n, modes, Solver::Krylov);
+    assert!(
+        !fast
+            .warnings
+            .iter()
+            .any(|w| w.contains("Krylov solver failed")),
+        "{:?}",
+        fast.warnings
+    );
     let reference = sweep(rotor, top_rad_s, n, modes, Solver::Dense);
     assert_eq!(reference.full_solves, n);
     assert_eq!(fast.modes.len(), reference.modes.len());
@@ -103,6 +111,19 @@ fn undamped_paper_rotor_matches_dense_sweep() {
         "continuation used only at {} of 30 speeds",
         30 - full
     );
+}
+
+#[test]
+fn paper_rotor_bench_grid_needs_no_dense_fallback() {
+    // 0–30 000 rpm in 50 speeds (the bench's grid): at 64.1 rad/s the Arnoldi projection has two
+    // nearly repeated complex pairs; the Hessenberg QR once stalled on it and the whole solve
+    // fell back to the dense solver (correct, but 30× slower). The QR itself is tested on that
+    // matrix in linalg::hessenberg; here: the sweep must not report a fallback.
+    let rotor = rotorcrack::model::ModelFile::default_model()
+        .build()
+        .unwrap();
+    let full = assert_same(&rotor, 30000.0 * std::f64::consts::PI / 30.0, 50, 8);
+    assert!(full <= 3);
 }
 
 #[test]

@@ -9,6 +9,9 @@ use faer::c64;
 
 use crate::error::{Error, Result};
 
+/// Double-shift sweeps allowed per eigenvalue.
+const MAX_ITERATIONS: usize = 100;
+
 /// Square matrix in row-major order.
 #[derive(Debug, Clone)]
 pub struct Hessenberg {
@@ -99,20 +102,25 @@ impl Hessenberg {
                     hi -= 2;
                     break;
                 }
-                if its == 60 {
+                if its == MAX_ITERATIONS {
                     return Err(Error::numerical(
                         "Hessenberg QR",
-                        "no convergence in 60 iterations",
+                        format!("no convergence in {MAX_ITERATIONS} iterations"),
                     ));
                 }
                 let (mut x, mut y, mut w) = (x, y, w);
-                if its == 10 || its == 20 {
-                    // exceptional shift
+                if its > 0 && its % 10 == 0 {
+                    // exceptional shift every ten stalled sweeps (nearly repeated eigenvalues);
+                    // alternately from the bottom and the top of the active block
                     shift_sum += x;
                     for i in 0..=nn {
                         a[idx(i, i)] -= x;
                     }
-                    let s = a[idx(nn, nn - 1)].abs() + a[idx(nn - 1, nn - 2)].abs();
+                    let s = if its % 20 == 0 {
+                        a[idx(l + 1, l)].abs() + a[idx(l + 2, l + 1)].abs()
+                    } else {
+                        a[idx(nn, nn - 1)].abs() + a[idx(nn - 1, nn - 2)].abs()
+                    };
                     x = 0.75 * s;
                     y = x;
                     w = -0.4375 * s * s;
@@ -353,6 +361,78 @@ mod tests {
                 let y = h.eigenvector(*mu, &[]).unwrap();
                 assert!(h.residual(*mu, &y) < 1e-10, "n = {n}, μ = {mu}");
             }
+        }
+    }
+
+    #[test]
+    fn nearly_repeated_complex_pairs_converge() {
+        // companion matrix (upper Hessenberg) of a polynomial with two complex pairs 1e-7 apart
+        let roots = [
+            c64::new(0.3, 1.7),
+            c64::new(0.3, -1.7),
+            c64::new(0.3 + 1e-7, 1.7 + 1e-7),
+            c64::new(0.3 + 1e-7, -1.7 - 1e-7),
+            c64::new(-1.0, 0.0),
+            c64::new(2.0, 0.0),
+        ];
+        let mut coef = vec![c64::new(1.0, 0.0)]; // highest power first
+        for r in roots {
+            let mut next = vec![c64::new(0.0, 0.0); coef.len() + 1];
+            for (i, c) in coef.iter().enumerate() {
+                next[i] += *c;
+                next[i + 1] -= *c * r;
+            }
+            coef = next;
+        }
+        let n = roots.len();
+        // x^n + a_{n-1}x^{n-1} + … + a_0: H[i+1][i] = 1, H[i][n-1] = −a_i
+        let h = Hessenberg::from_fn(n, |i, j| {
+            if j == n - 1 {
+                -coef[n - i].re
+            } else if i == j + 1 {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        let values = h.eigenvalues().unwrap();
+        for r in roots {
+            let d = values
+                .iter()
+                .map(|v| (v - r).norm())
+                .fold(f64::INFINITY, f64::min);
+            // a near-double root is only determined to about √ε·(its spread)
+            assert!(d < 1e-6, "root {r}: nearest computed {d:e} away");
+        }
+    }
+
+    #[test]
+    fn arnoldi_projection_with_two_nearly_repeated_pairs_converges() {
+        // the 38×38 projection of the paper rotor's damped problem at 64.1 rad/s (the second
+        // speed of the bench's Campbell grid): two FW/BW pairs split by only the small gyroscopic
+        // effect. With exceptional shifts only at sweeps 10 and 20 the QR stalled on it.
+        let text = include_str!("testdata/stalled_projection.txt");
+        let mut lines = text.lines();
+        let n: usize = lines.next().unwrap().trim().parse().unwrap();
+        let mut dense = Mat::<f64>::zeros(n, n);
+        for l in lines {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            let (i, j): (usize, usize) = (f[0].parse().unwrap(), f[1].parse().unwrap());
+            dense[(i, j)] = f[2].parse().unwrap();
+        }
+        let h = Hessenberg::from_fn(n, |i, j| dense[(i, j)]);
+        let ours = h.eigenvalues().expect("converges");
+        let scale = ours.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+        for r in dense.eigenvalues().unwrap() {
+            let d = ours
+                .iter()
+                .map(|v| (v - r).norm())
+                .fold(f64::INFINITY, f64::min);
+            assert!(d < 1e-9 * scale, "faer's {r}: nearest of ours {d:e} away");
+        }
+        for mu in &ours {
+            let y = h.eigenvector(*mu, &[]).unwrap();
+            assert!(h.residual(*mu, &y) < 1e-9 * scale);
         }
     }
 

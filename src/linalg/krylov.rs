@@ -386,7 +386,15 @@ fn arnoldi_extract(
     let n = op.n;
     let hm = Hessenberg::from_fn(m, |i, j| if i < h[j].len() { h[j][i] } else { 0.0 });
     let last_h = h[m - 1][m];
-    let mu = hm.eigenvalues()?;
+    // our QR, else faer's (it balances and uses a multishift QR: slower, and a last resort)
+    let mu = match hm.eigenvalues() {
+        Ok(mu) => mu,
+        Err(_) => Mat::<f64>::from_fn(m, m, |i, j| if i < h[j].len() { h[j][i] } else { 0.0 })
+            .eigenvalues()
+            .map_err(|e| {
+                Error::numerical("Arnoldi", format!("Hessenberg eigen-solve failed: {e:?}"))
+            })?,
+    };
     let mut order: Vec<usize> = (0..m).collect();
     order.sort_by(|&a, &b| mu[b].norm().total_cmp(&mu[a].norm()));
     order.truncate(count);

@@ -159,7 +159,12 @@ pub fn analyse_system_from(
                     singular = s;
                     p
                 }
-                Err(_) => dense::symmetric_generalized(&sys.stiffness, &sys.mass)?,
+                Err(e) => {
+                    warnings.push(format!(
+                        "the Krylov solver failed ({e}); the dense solver was used instead"
+                    ));
+                    dense::symmetric_generalized(&sys.stiffness, &sys.mass)?
+                }
             },
             Solver::Dense => {
                 singular =
@@ -182,6 +187,7 @@ pub fn analyse_system_from(
     } else {
         let d = total_damping(sys);
         let mut want = 2 * count;
+        let mut fallback: Option<String> = None;
         loop {
             let pairs: ComplexPairs = match solver {
                 Solver::Krylov => match arnoldi_state_space(
@@ -207,7 +213,10 @@ pub fn analyse_system_from(
                     }
                     other => other,
                 }
-                .or_else(|_| dense::state_space(&sys.mass, &d, &sys.stiffness))?,
+                .or_else(|e| {
+                    fallback = Some(e.to_string());
+                    dense::state_space(&sys.mass, &d, &sys.stiffness)
+                })?,
                 Solver::Dense => {
                     singular =
                         BandedLu::factor_combination(&[(1.0, &sys.stiffness)], sys.band).is_err();
@@ -246,6 +255,11 @@ pub fn analyse_system_from(
             want = (2 * want).min(2 * n);
         }
         rigid /= 2; // each rigid-body mode is a double root of the state matrix
+        if let Some(e) = fallback {
+            warnings.push(format!(
+                "the Krylov solver failed ({e}); the dense solver was used instead"
+            ));
+        }
     }
     if overdamped > 0 {
         warnings.push(format!("{overdamped} real (overdamped) roots left out"));
