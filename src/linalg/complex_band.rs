@@ -57,7 +57,7 @@ impl QuadraticBand {
         self.mass.size()
     }
 
-    /// $Mx$, $Dx$, $Kx$ (one pass over the three bands).
+    /// $Mx$, $Dx$, $Kx$.
     pub fn products(&self, x: &[c64]) -> Products {
         let n = self.size();
         let zero = c64::new(0.0, 0.0);
@@ -66,36 +66,21 @@ impl QuadraticBand {
             dx: vec![zero; n],
             kx: vec![zero; n],
         };
-        for i in 0..n {
-            let (lo_m, rm) = self.mass.row(i);
-            let (lo_d, rd) = self.damping.row(i);
-            let (lo_k, rk) = self.stiffness.row(i);
-            if lo_d == lo_m && lo_k == lo_m && rd.len() == rm.len() && rk.len() == rm.len() {
-                // one pass, six independent sums (latency-bound otherwise)
-                let mut acc = [0.0f64; 6];
-                for (((m, d), k), v) in rm.iter().zip(rd).zip(rk).zip(&x[lo_m..]) {
-                    acc[0] += m * v.re;
-                    acc[1] += m * v.im;
-                    acc[2] += d * v.re;
-                    acc[3] += d * v.im;
-                    acc[4] += k * v.re;
-                    acc[5] += k * v.im;
-                }
-                p.mx[i] = c64::new(acc[0], acc[1]);
-                p.dx[i] = c64::new(acc[2], acc[3]);
-                p.kx[i] = c64::new(acc[4], acc[5]);
-            } else {
-                let dot = |row: &[f64], xs: &[c64]| {
-                    let (mut re, mut im) = (0.0, 0.0);
-                    for (a, v) in row.iter().zip(xs) {
-                        re += a * v.re;
-                        im += a * v.im;
-                    }
-                    c64::new(re, im)
-                };
-                p.mx[i] = dot(rm, &x[lo_m..]);
-                p.dx[i] = dot(rd, &x[lo_d..]);
-                p.kx[i] = dot(rk, &x[lo_k..]);
+        // real and imaginary parts apart: six plain real band products, which vectorise
+        let xr: Vec<f64> = x.iter().map(|v| v.re).collect();
+        let xi: Vec<f64> = x.iter().map(|v| v.im).collect();
+        let (mut yr, mut yi) = (vec![0.0; n], vec![0.0; n]);
+        for (a, out) in [
+            (&self.mass, &mut p.mx),
+            (&self.damping, &mut p.dx),
+            (&self.stiffness, &mut p.kx),
+        ] {
+            yr.iter_mut().for_each(|v| *v = 0.0);
+            yi.iter_mut().for_each(|v| *v = 0.0);
+            a.mul_add(1.0, &xr, &mut yr);
+            a.mul_add(1.0, &xi, &mut yi);
+            for ((o, r), i) in out.iter_mut().zip(&yr).zip(&yi) {
+                *o = c64::new(*r, *i);
             }
         }
         p

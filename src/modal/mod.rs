@@ -489,19 +489,19 @@ pub(crate) fn make_mode(rotor: &Rotor, lam: c64, reduced: &[c64]) -> Mode {
     let mut best = c64::new(0.0, 0.0);
     for node in shape.chunks_exact(4) {
         for &t in &node[..2] {
-            if t.norm() > best.norm() {
+            if t.norm_sqr() > best.norm_sqr() {
                 best = t;
             }
         }
     }
-    if best.norm() == 0.0 {
+    if best.norm_sqr() == 0.0 {
         best = shape
             .iter()
             .copied()
-            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+            .max_by(|a, b| a.norm_sqr().total_cmp(&b.norm_sqr()))
             .unwrap_or(c64::new(1.0, 0.0));
     }
-    if best.norm() > 0.0 {
+    if best.norm_sqr() > 0.0 {
         let inv = c64::new(1.0, 0.0) / best;
         shape.iter_mut().for_each(|x| *x *= inv);
     }
