@@ -743,14 +743,14 @@ fn run_bench(a: BenchArgs) -> Result<()> {
         let cracked = Rotor::new(cracked_def)?;
         modal_jobs.push((
             "cracked rotor (planes coupled): lowest 8 undamped (Lanczos)",
-            "-",
+            "≈ uncracked",
             cracked.clone(),
             0.0,
             Solver::Krylov,
         ));
         modal_jobs.push((
             "cracked rotor: lowest 8 damped pairs at 3000 rpm",
-            "-",
+            "≈ uncracked",
             cracked,
             speed,
             Solver::Krylov,

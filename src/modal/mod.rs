@@ -384,7 +384,10 @@ fn undamped_krylov(
     count: usize,
 ) -> Result<(SymmetricPairs, bool)> {
     let Some(planes) = bending_planes(rotor, sys) else {
-        return lanczos_with_retry(&sys.stiffness, &sys.mass, sys.band, count, None);
+        // coupled planes (a crack at an intermediate angle, cross-coupled bearings): whatever
+        // couples the planes also splits the pairs, so the spectrum is simple and convergence
+        // may be tested early
+        return lanczos_with_retry(&sys.stiffness, &sys.mass, sys.band, count, Some(count + 6));
     };
     let n = sys.mass.nrows();
     let solve_plane = |idx: &[usize], want: usize| -> Result<(SymmetricPairs, bool)> {
