@@ -7,7 +7,7 @@ use faer::c64;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::modal::refine::refine_pair;
+use crate::modal::refine::{refine_pair, split_pair};
 use crate::modal::{
     Mode, Plane, Solver, Whirl, analyse, analyse_system_from, make_mode, mark_degenerate_pairs,
 };
@@ -352,12 +352,52 @@ fn continue_modes(
     speed: f64,
 ) -> Result<Option<Vec<(Mode, f64)>>> {
     let t = rotor.quadratic_band(speed)?;
+    // (predicted eigenvalue, start shape) of each mode; members of a repeated pair at the
+    // previous speed (arbitrary shapes in their eigenspace) start from the split of the pair
+    let mut plan: Vec<(c64, Vec<c64>)> = modes
+        .iter()
+        .map(|tm| {
+            (
+                extrapolate(previous, &tm.eigenvalues, speed),
+                tm.shapes.last().expect("non-empty").clone(),
+            )
+        })
+        .collect();
+    let last = |tm: &TrackedMode| *tm.eigenvalues.last().expect("non-empty");
+    let mut paired = vec![false; modes.len()];
+    for i in 0..modes.len() {
+        for j in i + 1..modes.len() {
+            let (li, lj) = (last(&modes[i]), last(&modes[j]));
+            if paired[i] || paired[j] || (li - lj).norm() > 1e-7 * li.norm() {
+                continue;
+            }
+            let centre = (plan[i].0 + plan[j].0) * 0.5;
+            let (xa, xb) = (rotor.restrict(&plan[i].1), rotor.restrict(&plan[j].1));
+            let Some([(gi, si), (gj, sj)]) = split_pair(&t, centre, &xa, &xb) else {
+                return Ok(None);
+            };
+            if (gi - gj).norm() <= 1e-9 * centre.norm() {
+                continue; // still repeated (nothing splits it): the old shapes stay eigenvectors
+            }
+            plan[i] = (gi, rotor.expand(&si));
+            plan[j] = (gj, rotor.expand(&sj));
+            paired[i] = true;
+            paired[j] = true;
+        }
+    }
     let mut out = Vec::with_capacity(modes.len());
-    for tm in modes {
-        let guess = extrapolate(previous, &tm.eigenvalues, speed);
-        let shape = tm.shapes.last().expect("non-empty");
-        match refine_tracked(rotor, &t, guess, shape) {
-            Some(r) => out.push(r),
+    for ((tm, (guess, start)), split) in modes.iter().zip(&plan).zip(&paired) {
+        match refine_tracked(rotor, &t, *guess, start) {
+            Some((m, score)) => {
+                // out of a repeated pair the MAC to the previous (arbitrary) shape means little;
+                // report it anyway, the check above was against the split start
+                let score = if *split {
+                    mac(tm.shapes.last().expect("non-empty"), &m.shape)
+                } else {
+                    score
+                };
+                out.push((m, score));
+            }
             None => return Ok(None),
         }
     }

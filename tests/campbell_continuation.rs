@@ -123,7 +123,22 @@ fn paper_rotor_bench_grid_needs_no_dense_fallback() {
         .build()
         .unwrap();
     let full = assert_same(&rotor, 30000.0 * std::f64::consts::PI / 30.0, 50, 8);
-    assert!(full <= 3);
+    // only the first speed: the repeated pairs at rest are split by their 2×2 first-order problem
+    assert_eq!(full, 1);
+}
+
+#[test]
+fn damped_isotropic_rotor_splits_its_repeated_pairs() {
+    // at rest every damped pair is double (two planes); the gyroscopic term splits them
+    let mut def = beam(1.0, 0.05, 20, [Free, Free]);
+    def.disks = vec![(0.4, disk(10.0, 0.08, 0.045))];
+    def.bearings = vec![
+        (0.0, bearing(3e7, 1500.0, 0.0)),
+        (1.0, bearing(3e7, 1500.0, 0.0)),
+    ];
+    let rotor = build(def);
+    let full = assert_same(&rotor, 2500.0, 30, 6);
+    assert_eq!(full, 1);
 }
 
 #[test]

@@ -157,6 +157,79 @@ pub fn refine_pair(t: &QuadraticBand, shift: c64, start: &[c64]) -> Result<Refin
     ))
 }
 
+/// Starting points for the two members of a (numerically) repeated eigenvalue `lambda0` of a
+/// nearby problem whose eigenvectors `xa`, `xb` are an arbitrary basis of its eigenspace: to
+/// first order in $\delta = \lambda - \lambda_0$, $X^H(T(\lambda_0) + \delta T'(\lambda_0))Xc = 0$
+/// with $X = [x_a, x_b]$, a 2×2 problem whose two roots and null vectors $c$ give the guesses
+/// $\lambda_0 + \delta$ and start vectors $Xc$ that continue the split pair. `None` if the 2×2
+/// problem is degenerate (no first-order splitting).
+pub fn split_pair(
+    t: &QuadraticBand,
+    lambda0: c64,
+    xa: &[c64],
+    xb: &[c64],
+) -> Option<[(c64, Vec<c64>); 2]> {
+    let (pa, pb) = (t.products(xa), t.products(xb));
+    let two = c64::new(2.0, 0.0);
+    // T(λ0)x and T'(λ0)x of both vectors
+    let tx = |p: &crate::linalg::complex_band::Products| -> (Vec<c64>, Vec<c64>) {
+        let l2 = lambda0 * lambda0;
+        let v = (0..p.mx.len())
+            .map(|i| l2 * p.mx[i] + lambda0 * p.dx[i] + p.kx[i])
+            .collect();
+        let d = (0..p.mx.len())
+            .map(|i| two * lambda0 * p.mx[i] + p.dx[i])
+            .collect();
+        (v, d)
+    };
+    let ((ta, da), (tb, db)) = (tx(&pa), tx(&pb));
+    let x = [xa, xb];
+    let p = [
+        [dot_h(x[0], &ta), dot_h(x[0], &tb)],
+        [dot_h(x[1], &ta), dot_h(x[1], &tb)],
+    ];
+    let q = [
+        [dot_h(x[0], &da), dot_h(x[0], &db)],
+        [dot_h(x[1], &da), dot_h(x[1], &db)],
+    ];
+    // det(P + δQ) = det(Q) δ² + (P00 Q11 + P11 Q00 − P01 Q10 − P10 Q01) δ + det(P)
+    let a = q[0][0] * q[1][1] - q[0][1] * q[1][0];
+    let b = p[0][0] * q[1][1] + p[1][1] * q[0][0] - p[0][1] * q[1][0] - p[1][0] * q[0][1];
+    let c = p[0][0] * p[1][1] - p[0][1] * p[1][0];
+    if a.norm() == 0.0 || !(a.re.is_finite() && b.re.is_finite() && c.re.is_finite()) {
+        return None;
+    }
+    let zero = c64::new(0.0, 0.0);
+    let d1 = quadratic_root_near(a, b, c, zero);
+    let d2 = {
+        // the other root: sum of roots is −b/a
+        -b / a - d1
+    };
+    let start = |d: c64| -> Vec<c64> {
+        let n = [
+            [p[0][0] + d * q[0][0], p[0][1] + d * q[0][1]],
+            [p[1][0] + d * q[1][0], p[1][1] + d * q[1][1]],
+        ];
+        // null vector of the (singular) 2×2 matrix from its larger row
+        let c =
+            if n[0][0].norm_sqr() + n[0][1].norm_sqr() >= n[1][0].norm_sqr() + n[1][1].norm_sqr() {
+                [n[0][1], -n[0][0]]
+            } else {
+                [n[1][1], -n[1][0]]
+            };
+        xa.iter()
+            .zip(xb)
+            .map(|(u, v)| c[0] * *u + c[1] * *v)
+            .collect()
+    };
+    let (s1, s2) = (start(d1), start(d2));
+    let norm = |v: &[c64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>();
+    if norm(&s1) == 0.0 || norm(&s2) == 0.0 || (d1 - d2).norm() == 0.0 {
+        return None;
+    }
+    Some([(lambda0 + d1, s1), (lambda0 + d2, s2)])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
