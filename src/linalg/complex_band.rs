@@ -98,6 +98,9 @@ impl QuadraticBand {
     }
 }
 
+/// Threshold pivoting: the diagonal stays the pivot while |a_kk| ≥ 0.1 max |a_ik|.
+const PIVOT_THRESHOLD_SQ: f64 = 1e-2;
+
 /// $PT = LU$ of a complex band matrix with partial pivoting; each row of $U$ only spans the
 /// columns that pivoting actually filled in.
 #[derive(Debug, Clone)]
@@ -162,13 +165,21 @@ impl ComplexBandLu {
         for k in 0..n {
             let last = (k + kl).min(n - 1);
             // entry (i, k) sits at i·w + k + kl − i = i·(w − 1) + k + kl
-            let (mut p, mut best) = (k, data[k * w + kl].norm_sqr());
+            let diag = data[k * w + kl].norm_sqr();
+            let (mut p, mut best) = (k, diag);
             for i in k + 1..=last {
                 let v = data[i * (w - 1) + k + kl].norm_sqr();
                 if v > best {
                     best = v;
                     p = i;
                 }
+            }
+            // threshold pivoting: keep the diagonal unless it is below a tenth of the column's
+            // largest entry (squared: 1e-2); fewer swaps, less fill. The factorisation only
+            // preconditions residual inverse iteration, whose residuals are always exact.
+            if p != k && diag >= PIVOT_THRESHOLD_SQ * best {
+                p = k;
+                best = diag;
             }
             // exactly singular only: T(λ) at an eigenvalue is singular in theory, and a tiny
             // pivot still gives a useful (huge, eigenvector-rich) solution for inverse iteration
