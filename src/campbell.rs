@@ -309,19 +309,26 @@ pub fn campbell(
     })
 }
 
-/// Lagrange extrapolation of a mode's eigenvalue from its last (up to) three speeds.
-fn extrapolate(speeds: &[f64], values: &[c64], at: f64) -> c64 {
-    let k = values.len().min(speeds.len()).min(3);
-    let (xs, ys) = (&speeds[speeds.len() - k..], &values[values.len() - k..]);
-    (0..k)
+/// Value at `at` of the polynomial through the points (`xs[i]`, `ys[i]`) (Lagrange form).
+fn lagrange<T>(xs: &[f64], ys: &[T], at: f64) -> T
+where
+    T: Copy + std::ops::Mul<f64, Output = T> + std::iter::Sum,
+{
+    (0..xs.len())
         .map(|i| {
-            let l: f64 = (0..k)
+            let l: f64 = (0..xs.len())
                 .filter(|&j| j != i)
                 .map(|j| (at - xs[j]) / (xs[i] - xs[j]))
                 .product();
             ys[i] * l
         })
         .sum()
+}
+
+/// A mode's eigenvalue extrapolated from its last (up to) three speeds.
+fn extrapolate(speeds: &[f64], values: &[c64], at: f64) -> c64 {
+    let k = values.len().min(speeds.len()).min(3);
+    lagrange(&speeds[speeds.len() - k..], &values[values.len() - k..], at)
 }
 
 /// Refine one tracked mode at `speed` from the predicted eigenvalue `guess` and its shape
@@ -503,9 +510,9 @@ fn refine_crossing(
     g0: f64,
     g1: f64,
 ) -> Result<f64> {
-    // Illinois (modified regula falsi) on g(Ω) = ω_tracked(Ω) − rΩ, re-solving the eigenproblem.
-    let (mut a, mut b) = (speeds[k - 1], speeds[k]);
-    let (mut ga, mut gb) = (g0, g1);
+    // Illinois on g(Ω) = ω_tracked(Ω) − rΩ, the mode continued to each trial speed
+    let (a, b) = (speeds[k - 1], speeds[k]);
+    let (ga, gb) = (g0, g1);
     if ga == 0.0 {
         return Ok(a);
     }
@@ -516,51 +523,71 @@ fn refine_crossing(
     let count = (rank + 3).min(options.modes + 2);
     // first trial point: the root of the cubic through four grid values of g around the
     // bracket (much closer than the linear one), then Illinois iterations
-    let mut first = Some(cubic_root(t, k, speeds, order, a, b, ga, gb));
+    let first = cubic_root(t, k, speeds, order, a, b, ga, gb);
+    illinois(
+        |c| {
+            let guess = interpolate_eigenvalue(t, k, speeds, c);
+            Ok(follow(rotor, options, count, shape, w_ref, guess, c)?.frequency_rad_s - order * c)
+        },
+        (a, ga),
+        (b, gb),
+        Some(first),
+        60,
+        |c, gc, a, b| {
+            gc.abs() <= 1e-10 * (order * c).abs().max(1.0) || (b - a).abs() <= 1e-10 * b.abs()
+        },
+    )
+}
+
+/// Root of `f` in the bracket [a, b] (f(a), f(b) of opposite signs) by the Illinois method
+/// (regula falsi that halves the retained end's value when one end stays twice), starting from
+/// `first` if given; stops when `converged(c, f(c), a, b)` or after `max_iter` evaluations.
+fn illinois(
+    mut f: impl FnMut(f64) -> Result<f64>,
+    (mut a, mut fa): (f64, f64),
+    (mut b, mut fb): (f64, f64),
+    mut first: Option<f64>,
+    max_iter: usize,
+    converged: impl Fn(f64, f64, f64, f64) -> bool,
+) -> Result<f64> {
     let mut side = 0i8;
-    for _ in 0..60 {
-        let c = first.take().unwrap_or((a * gb - b * ga) / (gb - ga));
-        let guess = interpolate_eigenvalue(t, k, speeds, c);
-        let m = follow(rotor, options, count, shape, w_ref, guess, c)?;
-        let gc = m.frequency_rad_s - order * c;
-        if gc.abs() <= 1e-10 * (order * c).abs().max(1.0) || (b - a).abs() <= 1e-10 * b.abs() {
+    for _ in 0..max_iter {
+        let c = first.take().unwrap_or((a * fb - b * fa) / (fb - fa));
+        let fc = f(c)?;
+        if converged(c, fc, a, b) {
             return Ok(c);
         }
-        if gc.signum() == gb.signum() {
+        if fc.signum() == fb.signum() {
             b = c;
-            gb = gc;
+            fb = fc;
             if side == 1 {
-                ga *= 0.5;
+                fa *= 0.5;
             }
             side = 1;
         } else {
             a = c;
-            ga = gc;
+            fa = fc;
             if side == -1 {
-                gb *= 0.5;
+                fb *= 0.5;
             }
             side = -1;
         }
     }
-    Ok((a * gb - b * ga) / (gb - ga))
+    Ok((a * fb - b * fa) / (fb - fa))
 }
 
 /// Eigenvalue of tracked mode `t` at speed `at` inside the bracket [speeds[k−1], speeds[k]],
 /// interpolated through (up to) four grid speeds around it.
 fn interpolate_eigenvalue(t: &TrackedMode, k: usize, speeds: &[f64], at: f64) -> c64 {
-    let count = speeds.len().min(4);
-    let lo = k.saturating_sub(2).min(speeds.len() - count);
-    let xs = &speeds[lo..lo + count];
-    let ys = &t.eigenvalues[lo..lo + count];
-    (0..count)
-        .map(|i| {
-            let l: f64 = (0..count)
-                .filter(|&j| j != i)
-                .map(|j| (at - xs[j]) / (xs[i] - xs[j]))
-                .product();
-            ys[i] * l
-        })
-        .sum()
+    let (lo, hi) = window(k, speeds.len());
+    lagrange(&speeds[lo..hi], &t.eigenvalues[lo..hi], at)
+}
+
+/// Up to four grid indices around the bracket [k − 1, k].
+fn window(k: usize, len: usize) -> (usize, usize) {
+    let count = len.min(4);
+    let lo = k.saturating_sub(2).min(len - count);
+    (lo, lo + count)
 }
 
 /// Root in (a, b) of the cubic interpolating g(Ω) = ω(Ω) − rΩ of tracked mode `t` at four grid
@@ -580,22 +607,11 @@ fn cubic_root(
     if speeds.len() < 4 {
         return linear;
     }
-    let lo = k.saturating_sub(2).min(speeds.len() - 4);
-    let xs: Vec<f64> = speeds[lo..lo + 4].to_vec();
-    let gs: Vec<f64> = (lo..lo + 4)
+    let (lo, hi) = window(k, speeds.len());
+    let gs: Vec<f64> = (lo..hi)
         .map(|i| t.frequency_rad_s[i] - order * speeds[i])
         .collect();
-    let cubic = |x: f64| -> f64 {
-        (0..4)
-            .map(|i| {
-                let l: f64 = (0..4)
-                    .filter(|&j| j != i)
-                    .map(|j| (x - xs[j]) / (xs[i] - xs[j]))
-                    .product();
-                gs[i] * l
-            })
-            .sum()
-    };
+    let cubic = |x: f64| lagrange(&speeds[lo..hi], &gs, x);
     // bisection on the cubic inside the bracket (its values at the ends are exactly ga, gb
     // when both ends are among the four points)
     let (mut lo_x, mut hi_x, mut f_lo) = (a, b, cubic(a));
@@ -632,46 +648,23 @@ fn threshold_in_bracket(
         if db >= -LOG_DEC_TOLERANCE {
             continue;
         }
-        let (mut a, mut b, mut fa, mut fb) = (speeds[k - 1], speeds[k], da, db);
-        let root = if fa <= 0.0 {
-            a
+        let root = if da <= 0.0 {
+            speeds[k - 1]
         } else {
             let count = (rank + 3).min(options.modes + 2);
-            let mut side = 0i8;
-            let mut c = (a * fb - b * fa) / (fb - fa);
-            for _ in 0..100 {
-                c = (a * fb - b * fa) / (fb - fa);
-                let guess = interpolate_eigenvalue(t, k, speeds, c);
-                let m = follow(
-                    rotor,
-                    options,
-                    count,
-                    &t.shapes[k - 1],
-                    t.frequency_rad_s[k - 1],
-                    guess,
-                    c,
-                )?;
-                let fc = m.log_dec;
-                if fc.abs() <= 1e-13 || (b - a) <= 1e-12 * b.abs().max(1.0) {
-                    break;
-                }
-                if fc.signum() == fb.signum() {
-                    b = c;
-                    fb = fc;
-                    if side == 1 {
-                        fa *= 0.5;
-                    }
-                    side = 1;
-                } else {
-                    a = c;
-                    fa = fc;
-                    if side == -1 {
-                        fb *= 0.5;
-                    }
-                    side = -1;
-                }
-            }
-            c
+            illinois(
+                |c| {
+                    let guess = interpolate_eigenvalue(t, k, speeds, c);
+                    let shape = &t.shapes[k - 1];
+                    let w_ref = t.frequency_rad_s[k - 1];
+                    Ok(follow(rotor, options, count, shape, w_ref, guess, c)?.log_dec)
+                },
+                (speeds[k - 1], da),
+                (speeds[k], db),
+                None,
+                100,
+                |_, fc, a, b| fc.abs() <= 1e-13 || (b - a) <= 1e-12 * b.abs().max(1.0),
+            )?
         };
         lowest = Some(lowest.map_or(root, |l: f64| l.min(root)));
     }

@@ -93,24 +93,6 @@ impl Banded {
         Self::new(n, band, data)
     }
 
-    /// The band of $\sum_i c_i A_i$ for dense square matrices whose nonzeros lie inside `band`.
-    pub fn from_combination(terms: &[(f64, &Mat<f64>)], band: Band) -> Self {
-        let n = terms.first().map(|t| t.1.nrows()).unwrap_or(0);
-        let w = band.lower + band.upper + 1;
-        let mut data = vec![0.0; n * w];
-        for (c, a) in terms {
-            if *c == 0.0 {
-                continue;
-            }
-            for i in 0..n {
-                for j in i.saturating_sub(band.lower)..(i + band.upper + 1).min(n) {
-                    data[i * w + j + band.lower - i] += c * a[(i, j)];
-                }
-            }
-        }
-        Self::new(n, band, data)
-    }
-
     /// Scaled copy, `c A`.
     pub fn scaled(&self, c: f64) -> Self {
         Self {

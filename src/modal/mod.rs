@@ -14,8 +14,7 @@ use faer::{Mat, c64};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::linalg::banded::{Band, Banded, BandedLu};
-use crate::linalg::complex_band::QuadraticBand;
+use crate::linalg::banded::{Band, BandedLu};
 use crate::linalg::krylov::{
     ComplexPairs, KrylovStart, SymmetricPairs, arnoldi_state_space, lanczos_shift_invert,
 };
@@ -571,18 +570,6 @@ pub(crate) fn mark_degenerate_pairs(modes: &mut [Mode]) {
             m.polarisation_deg = None;
         }
     }
-}
-
-/// $T(\lambda) = \lambda^2 M + \lambda (C + \Omega G) + K$ of `sys` in band storage.
-pub fn quadratic_band(sys: &SystemMatrices) -> Result<QuadraticBand> {
-    QuadraticBand::new(
-        Banded::from_dense(&sys.mass, sys.band),
-        Banded::from_combination(
-            &[(1.0, &sys.damping), (sys.speed_rad_s, &sys.gyroscopic)],
-            sys.band,
-        ),
-        Banded::from_dense(&sys.stiffness, sys.band),
-    )
 }
 
 /// The paper's frequency parameter (§4.3): $\varpi^4 = \rho_{ref} A L^4 \omega^2 / (E_{ref} I)$ with
