@@ -333,6 +333,26 @@ impl Rotor {
         &self.gyroscopic
     }
 
+    /// The bearings' contributions at `speed_rad_s`: (row, column, stiffness [N/m], damping
+    /// [N s/m]) on the free DOFs (v, w of each bearing node that is not constrained).
+    fn bearing_entries(&self, speed_rad_s: f64) -> Result<Vec<(usize, usize, f64, f64)>> {
+        let mut out = Vec::with_capacity(4 * self.bearing_nodes.len());
+        for ((_, bearing), &node) in self.definition.bearings.iter().zip(&self.bearing_nodes) {
+            let BearingCoefficients {
+                stiffness_n_m: kb,
+                damping_ns_m: cb,
+            } = bearing.at(speed_rad_s)?;
+            for a in 0..2 {
+                for b in 0..2 {
+                    if let (Some(ra), Some(rb)) = (self.reduced(node, a), self.reduced(node, b)) {
+                        out.push((ra, rb, kb[(a, b)], cb[(a, b)]));
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+
     /// All matrices at spin speed `speed_rad_s` (bearing coefficients evaluated there).
     pub fn system(&self, speed_rad_s: f64) -> Result<SystemMatrices> {
         if !speed_rad_s.is_finite() {
@@ -341,23 +361,9 @@ impl Rotor {
         let n = self.dof_count();
         let mut stiffness = self.shaft_stiffness.clone();
         let mut damping = Mat::<f64>::zeros(n, n);
-        for ((_, bearing), &node) in self.definition.bearings.iter().zip(&self.bearing_nodes) {
-            let BearingCoefficients {
-                stiffness_n_m: kb,
-                damping_ns_m: cb,
-            } = bearing.at(speed_rad_s)?;
-            for a in 0..2 {
-                let Some(ra) = self.reduced(node, a) else {
-                    continue;
-                };
-                for b in 0..2 {
-                    let Some(rb) = self.reduced(node, b) else {
-                        continue;
-                    };
-                    stiffness[(ra, rb)] += kb[(a, b)];
-                    damping[(ra, rb)] += cb[(a, b)];
-                }
-            }
+        for (ra, rb, k, c) in self.bearing_entries(speed_rad_s)? {
+            stiffness[(ra, rb)] += k;
+            damping[(ra, rb)] += c;
         }
         Ok(SystemMatrices {
             mass: self.mass.clone(),
@@ -378,23 +384,9 @@ impl Rotor {
         let [mass, gyroscopic, shaft] = &*self.bands;
         let mut stiffness = shaft.clone();
         let mut damping = gyroscopic.scaled(speed_rad_s);
-        for ((_, bearing), &node) in self.definition.bearings.iter().zip(&self.bearing_nodes) {
-            let BearingCoefficients {
-                stiffness_n_m: kb,
-                damping_ns_m: cb,
-            } = bearing.at(speed_rad_s)?;
-            for a in 0..2 {
-                let Some(ra) = self.reduced(node, a) else {
-                    continue;
-                };
-                for b in 0..2 {
-                    let Some(rb) = self.reduced(node, b) else {
-                        continue;
-                    };
-                    stiffness.add(ra, rb, kb[(a, b)])?;
-                    damping.add(ra, rb, cb[(a, b)])?;
-                }
-            }
+        for (ra, rb, k, c) in self.bearing_entries(speed_rad_s)? {
+            stiffness.add(ra, rb, k)?;
+            damping.add(ra, rb, c)?;
         }
         QuadraticBand::new(mass.clone(), damping, stiffness)
     }
