@@ -160,6 +160,47 @@ pub fn integrate_adaptive(
     ))
 }
 
+/// Chebyshev points of the second kind on `[a, b]` (`n ≥ 2`, ascending) and their barycentric
+/// weights (Berrut & Trefethen 2004, Eq. 5.4): the interpolation nodes of [`barycentric`].
+pub fn chebyshev_points(n: usize, a: f64, b: f64) -> (Vec<f64>, Vec<f64>) {
+    let nodes = (0..n)
+        .map(|j| {
+            a + (b - a) * 0.5 * (1.0 - (std::f64::consts::PI * j as f64 / (n - 1) as f64).cos())
+        })
+        .collect();
+    let weights = (0..n)
+        .map(|j| {
+            let w = if j % 2 == 0 { 1.0 } else { -1.0 };
+            if j == 0 || j == n - 1 { 0.5 * w } else { w }
+        })
+        .collect();
+    (nodes, weights)
+}
+
+/// Barycentric polynomial interpolation of vector values `values[j]` given at `nodes[j]` with
+/// weights `weights[j]` (from [`chebyshev_points`]), evaluated at `x`.
+pub fn barycentric<const K: usize>(
+    nodes: &[f64],
+    weights: &[f64],
+    values: &[[f64; K]],
+    x: f64,
+) -> [f64; K] {
+    let mut num = [0.0; K];
+    let mut den = 0.0;
+    for ((&xj, &wj), v) in nodes.iter().zip(weights).zip(values) {
+        let d = x - xj;
+        if d == 0.0 {
+            return *v;
+        }
+        let t = wj / d;
+        den += t;
+        for k in 0..K {
+            num[k] += t * v[k];
+        }
+    }
+    num.map(|v| v / den)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

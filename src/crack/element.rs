@@ -51,8 +51,9 @@ fn cantilever_flexibility(el: &ShaftElement) -> Matrix4<f64> {
     c0
 }
 
-/// Stiffness matrix of `el` with the given cracks (none gives Nelson's stiffness).
-pub fn cracked_stiffness(el: &ShaftElement, cracks: &[CrackInElement]) -> Result<ElementMatrix> {
+/// Flexibility $C_e = C_0 + \sum_c B(d_c)^T C_c B(d_c)$ of `el` as a cantilever from node 1,
+/// on the node-2 loads $(F_v, F_w, M_\beta, M_\Gamma)$.
+pub fn cracked_flexibility(el: &ShaftElement, cracks: &[CrackInElement]) -> Result<Matrix4<f64>> {
     let l = el.length_m;
     let mut flex = cantilever_flexibility(el);
     for c in cracks {
@@ -67,9 +68,14 @@ pub fn cracked_stiffness(el: &ShaftElement, cracks: &[CrackInElement]) -> Result
         let b = transfer(d.clamp(0.0, l));
         flex += b.transpose() * c.compliance * b;
     }
-    let stiff = flex
-        .try_inverse()
-        .ok_or_else(|| Error::numerical("cracked element", "element flexibility is singular"))?;
+    Ok(flex)
+}
+
+/// The equilibrium matrix $\mathcal T$ (8×4) with $[P_1; P_2] = \mathcal T P_2$: every element
+/// stiffness of the flexibility method is $\mathcal T X \mathcal T^T$ with a 4×4 kernel $X$
+/// ($X = C_e^{-1}$ for one flexibility), so a change of the crack state is a rank-4 change of $K$.
+pub fn equilibrium_matrix(length_m: f64) -> SMatrix<f64, 8, 4> {
+    let l = length_m;
     #[rustfmt::skip]
     let t = SMatrix::<f64, 8, 4>::from_row_slice(&[
         -1.0, 0.0, 0.0, 0.0,
@@ -81,7 +87,20 @@ pub fn cracked_stiffness(el: &ShaftElement, cracks: &[CrackInElement]) -> Result
         0.0, 0.0, 1.0, 0.0,
         0.0, 0.0, 0.0, 1.0,
     ]);
-    let k = t * stiff * t.transpose();
+    t
+}
+
+/// Stiffness kernel $X = C_e^{-1}$ (4×4) of `el` with the given cracks.
+pub fn cracked_kernel(el: &ShaftElement, cracks: &[CrackInElement]) -> Result<Matrix4<f64>> {
+    cracked_flexibility(el, cracks)?
+        .try_inverse()
+        .ok_or_else(|| Error::numerical("cracked element", "element flexibility is singular"))
+}
+
+/// Stiffness matrix of `el` with the given cracks (none gives Nelson's stiffness).
+pub fn cracked_stiffness(el: &ShaftElement, cracks: &[CrackInElement]) -> Result<ElementMatrix> {
+    let t = equilibrium_matrix(el.length_m);
+    let k = t * cracked_kernel(el, cracks)? * t.transpose();
     // exact symmetry (the product is symmetric up to rounding)
     Ok(0.5 * (k + k.transpose()))
 }

@@ -4,5 +4,6 @@
 pub mod breathing;
 pub mod element;
 pub mod flexibility;
+pub mod orientation;
 pub mod sif;
 pub mod table;

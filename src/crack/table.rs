@@ -11,6 +11,7 @@
 
 use super::flexibility::{CrackCompliance, FlexibilityOptions, Opening, crack_compliance};
 use crate::error::{Error, Result};
+use crate::quadrature::{barycentric, chebyshev_points};
 use crate::section::ShaftMaterial;
 
 /// Compliance of a fully open crack in one material, tabulated over α/R ∈ [0, 1].
@@ -34,17 +35,8 @@ impl ComplianceTable {
         if !(4..=200).contains(&points) {
             return Err(Error::invalid("table points", points, "must be in 4..=200"));
         }
-        let n = points;
         // Chebyshev points of the second kind on u ∈ [0, 1], with barycentric weights
-        let nodes: Vec<f64> = (0..n)
-            .map(|j| 0.5 * (1.0 - (std::f64::consts::PI * j as f64 / (n - 1) as f64).cos()))
-            .collect();
-        let weights: Vec<f64> = (0..n)
-            .map(|j| {
-                let w = if j % 2 == 0 { 1.0 } else { -1.0 };
-                if j == 0 || j == n - 1 { 0.5 * w } else { w }
-            })
-            .collect();
+        let (nodes, weights) = chebyshev_points(points, 0.0, 1.0);
         let values = nodes
             .iter()
             .map(|&u| {
@@ -74,24 +66,9 @@ impl ComplianceTable {
         if depth_ratio == 0.0 {
             return Ok(CrackCompliance::default());
         }
-        let u = depth_ratio.sqrt();
-        let mut num = [0.0; 5];
-        let mut den = 0.0;
-        for ((&x, &w), v) in self.nodes.iter().zip(&self.weights).zip(&self.values) {
-            let d = u - x;
-            if d == 0.0 {
-                num = *v;
-                den = 1.0;
-                break;
-            }
-            let t = w / d;
-            den += t;
-            for k in 0..5 {
-                num[k] += t * v[k];
-            }
-        }
+        let v = barycentric(&self.nodes, &self.weights, &self.values, depth_ratio.sqrt());
         let a2 = depth_ratio * depth_ratio;
-        let f = |k: usize| num[k] / den * a2;
+        let f = |k: usize| v[k] * a2;
         Ok(CrackCompliance {
             c11: f(0),
             c22: f(1),

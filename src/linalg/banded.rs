@@ -119,6 +119,53 @@ impl Banded {
         Ok(())
     }
 
+    /// Entry (`i`, `j`); zero outside the band.
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        let inside =
+            i < self.n && j < self.n && i <= j + self.band.lower && j <= i + self.band.upper;
+        if inside {
+            let w = self.band.lower + self.band.upper + 1;
+            self.data[i * w + j + self.band.lower - i]
+        } else {
+            0.0
+        }
+    }
+
+    /// Zero matrix of size `n` with room for `band`.
+    pub fn zeros(n: usize, band: Band) -> Self {
+        Self::new(n, band, vec![0.0; n * (band.lower + band.upper + 1)])
+    }
+
+    /// $\sum_i c_i A_i$ of band matrices of one size, stored in the union of their bands.
+    pub fn combination(terms: &[(f64, &Banded)]) -> Result<Self> {
+        let Some(first) = terms.first() else {
+            return Err(Error::numerical("band matrix", "empty combination"));
+        };
+        let n = first.1.n;
+        let band = terms
+            .iter()
+            .fold(first.1.band, |b, (_, a)| b.union(a.band));
+        if terms.iter().any(|(_, a)| a.n != n) {
+            return Err(Error::numerical("band matrix", "terms differ in size"));
+        }
+        let w = band.lower + band.upper + 1;
+        let mut data = vec![0.0; n * w];
+        for (c, a) in terms {
+            if *c == 0.0 {
+                continue;
+            }
+            let wa = a.band.lower + a.band.upper + 1;
+            for i in 0..n {
+                let lo = i.saturating_sub(a.band.lower);
+                let hi = (i + a.band.upper + 1).min(n);
+                for j in lo..hi {
+                    data[i * w + j + band.lower - i] += c * a.data[i * wa + j + a.band.lower - i];
+                }
+            }
+        }
+        Ok(Self::new(n, band, data))
+    }
+
     /// Largest absolute entry.
     pub fn max_abs(&self) -> f64 {
         self.data.iter().fold(0.0, |m, v| m.max(v.abs()))
@@ -198,29 +245,56 @@ impl BandedLu {
     /// lie inside `band`.
     pub fn factor_combination(terms: &[(f64, &Mat<f64>)], band: Band) -> Result<Self> {
         let n = terms.first().map(|t| t.1.nrows()).unwrap_or(0);
+        let mut lu = Self::empty(n, band);
+        for (c, a) in terms {
+            if *c == 0.0 {
+                continue;
+            }
+            for i in 0..n {
+                for j in i.saturating_sub(band.lower)..(i + band.upper + 1).min(n) {
+                    let idx = lu.at(i, j);
+                    lu.data[idx] += c * a[(i, j)];
+                }
+            }
+        }
+        lu.eliminate()?;
+        Ok(lu)
+    }
+
+    /// Factorise a band matrix given in band storage.
+    pub fn factor(a: &Banded) -> Result<Self> {
+        let (n, band) = (a.n, a.band);
+        let mut lu = Self::empty(n, band);
+        for i in 0..n {
+            let (lo, row) = a.row(i);
+            for (t, v) in row.iter().enumerate() {
+                let idx = lu.at(i, lo + t);
+                lu.data[idx] = *v;
+            }
+        }
+        lu.eliminate()?;
+        Ok(lu)
+    }
+
+    fn empty(n: usize, band: Band) -> Self {
         let kl = band.lower;
         let ku_fill = (band.upper + kl).min(n.saturating_sub(1));
         let width = kl + ku_fill + 1;
-        let mut lu = Self {
+        Self {
             n,
             kl,
             ku_fill,
             width,
             data: vec![0.0; n * width],
             pivots: vec![0; n],
-        };
-        let mut norm: f64 = 0.0;
-        for (c, a) in terms {
-            if *c == 0.0 {
-                continue;
-            }
-            for i in 0..n {
-                for j in i.saturating_sub(kl)..(i + band.upper + 1).min(n) {
-                    let idx = lu.at(i, j);
-                    lu.data[idx] += c * a[(i, j)];
-                }
-            }
         }
+    }
+
+    /// Gaussian elimination with partial pivoting on the filled band.
+    fn eliminate(&mut self) -> Result<()> {
+        let (n, kl, ku_fill) = (self.n, self.kl, self.ku_fill);
+        let lu = self;
+        let mut norm: f64 = 0.0;
         for v in &lu.data {
             norm = norm.max(v.abs());
         }
@@ -267,7 +341,7 @@ impl BandedLu {
                 }
             }
         }
-        Ok(lu)
+        Ok(())
     }
 
     /// Solve $A x = b$ in place.

@@ -1,0 +1,218 @@
+//! Compliance of a partly open crack as a function of its orientation θ, tabulated once per
+//! crack for loops that evaluate it at every time step (breathing in the time domain) or at every
+//! iterate (identification).
+//!
+//! With the closure line on the neutral axis $Y = 0$ (see [`super::flexibility`]) and
+//! $\varphi_c = \arccos(1 - \bar\alpha)$ the half-angle under which the crack front is seen from the
+//! centre, the open part of the face changes its shape only where the closure line passes through
+//! an end of the crack front, at $\theta = \pi/2 \mp \varphi_c$ and $3\pi/2 \pm \varphi_c$. Between
+//! these four kinks the compliance is smooth in θ:
+//!
+//! | θ | state |
+//! |---|---|
+//! | $[0, \pi/2 - \varphi_c]$ and $[3\pi/2 + \varphi_c, 2\pi)$ | closed: zero compliance |
+//! | $(\pi/2 - \varphi_c, \pi/2 + \varphi_c)$ | partly open: Chebyshev interpolant |
+//! | $[\pi/2 + \varphi_c, 3\pi/2 - \varphi_c]$ | fully open: constant |
+//! | $(3\pi/2 - \varphi_c, 3\pi/2 + \varphi_c)$ | partly open: mirror image of the first piece |
+//!
+//! The mirror image follows from the reflection $\bar x \to -\bar x$ of the strip coordinate,
+//! which maps θ to −θ: every compliance is even in $\bar x$ except the moment coupling $C_{34}$,
+//! which changes sign. Interpolating on each smooth piece, with the kinks as end points, is what
+//! makes a modest number of points accurate to 1e-7 (tested against the direct quadrature).
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+use super::flexibility::{CrackCompliance, FlexibilityOptions, Opening, crack_compliance};
+use crate::error::{Error, Result};
+use crate::quadrature::{barycentric, chebyshev_points};
+use crate::section::ShaftMaterial;
+
+/// Chebyshev points on the partly open piece for a crack of depth `depth_ratio`: deeper cracks
+/// have a wider piece and need more (tested: error < 1e-7 of the open value up to α/R = 0.95;
+/// measured on the graded k = 0.5 shaft, α/R = 0.8: 28 points 1.3e-5, 40 points 1.0e-6,
+/// 60 points 2.9e-8, 72 points 3.0e-9).
+pub fn default_points(depth_ratio: f64) -> usize {
+    24 + (84.0 * depth_ratio.clamp(0.0, 1.0)).round() as usize
+}
+
+/// Compliance of one crack (given depth) against its orientation.
+#[derive(Debug, Clone)]
+pub struct OrientationTable {
+    /// Half-angle $\varphi_c$ [rad].
+    half_angle_rad: f64,
+    open: CrackCompliance,
+    nodes: Vec<f64>,
+    weights: Vec<f64>,
+    /// crack-frame compliance (c11, c22, c33, c34, c44) at the nodes of the first partly open piece
+    values: Vec<[f64; 5]>,
+}
+
+fn to_array(c: &CrackCompliance) -> [f64; 5] {
+    [c.c11, c.c22, c.c33, c.c34, c.c44]
+}
+
+fn from_array(v: [f64; 5]) -> CrackCompliance {
+    CrackCompliance {
+        c11: v[0],
+        c22: v[1],
+        c33: v[2],
+        c34: v[3],
+        c44: v[4],
+    }
+}
+
+impl OrientationTable {
+    /// Tabulate the crack of depth `depth_ratio` (α/R ∈ [0, 1]) with `points` Chebyshev points
+    /// on the partly open piece (costs `points` + 1 direct compliance evaluations).
+    pub fn new(
+        material: &ShaftMaterial,
+        radius_m: f64,
+        depth_ratio: f64,
+        options: &FlexibilityOptions,
+        points: usize,
+    ) -> Result<Self> {
+        if !(4..=200).contains(&points) {
+            return Err(Error::invalid("table points", points, "must be in 4..=200"));
+        }
+        let at = |theta: f64| {
+            crack_compliance(
+                material,
+                radius_m,
+                depth_ratio,
+                Opening::Partial {
+                    orientation_rad: theta,
+                },
+                options,
+            )
+        };
+        let open = at(PI)?;
+        let half_angle_rad = (1.0 - depth_ratio).clamp(-1.0, 1.0).acos();
+        let (nodes, weights) = chebyshev_points(
+            points,
+            FRAC_PI_2 - half_angle_rad,
+            FRAC_PI_2 + half_angle_rad,
+        );
+        let values = if half_angle_rad > 0.0 {
+            nodes
+                .iter()
+                .map(|&t| at(t).map(|c| to_array(&c)))
+                .collect::<Result<Vec<_>>>()?
+        } else {
+            vec![[0.0; 5]; points]
+        };
+        Ok(Self {
+            half_angle_rad,
+            open,
+            nodes,
+            weights,
+            values,
+        })
+    }
+
+    /// Fully open compliance (crack frame).
+    pub fn open(&self) -> CrackCompliance {
+        self.open
+    }
+
+    /// Crack-frame compliance at orientation `orientation_rad` (any real angle).
+    pub fn at(&self, orientation_rad: f64) -> CrackCompliance {
+        let t = orientation_rad.rem_euclid(TAU);
+        let h = self.half_angle_rad;
+        if t <= FRAC_PI_2 - h || t >= 1.5 * PI + h {
+            CrackCompliance::default()
+        } else if t < FRAC_PI_2 + h {
+            from_array(barycentric(&self.nodes, &self.weights, &self.values, t))
+        } else if t <= 1.5 * PI - h {
+            self.open
+        } else {
+            let mut c = from_array(barycentric(&self.nodes, &self.weights, &self.values, TAU - t));
+            c.c34 = -c.c34;
+            c
+        }
+    }
+
+    /// Opening fraction in [0, 1]: the mode-I (opening-moment) compliance relative to the fully
+    /// open crack; 0 for a crack of zero depth.
+    pub fn opening(&self, orientation_rad: f64) -> f64 {
+        if self.open.c44 > 0.0 {
+            (self.at(orientation_rad).c44 / self.open.c44).clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::Constituent;
+    use crate::section::{CeramicAt, GradationLaw, GradedMaterial};
+
+    fn graded() -> ShaftMaterial {
+        ShaftMaterial::Graded(Box::new(GradedMaterial {
+            metal: Constituent::sus304(),
+            ceramic: Constituent::zro2(),
+            law: GradationLaw::Power,
+            gradient_index: 0.5,
+            ceramic_at: CeramicAt::Core,
+            temperature_k: 300.0,
+        }))
+    }
+
+    /// The table against the direct quadrature at angles all round, for shallow to deep cracks;
+    /// the error is measured relative to the fully open value of each component.
+    #[test]
+    fn table_matches_direct_quadrature_all_round() {
+        let m = graded();
+        let o = FlexibilityOptions {
+            quadrature_points: 16,
+            ..FlexibilityOptions::default()
+        };
+        for depth in [0.1, 0.45, 0.8, 0.95] {
+            let table = OrientationTable::new(&m, 0.05, depth, &o, default_points(depth)).unwrap();
+            let open = to_array(&table.open());
+            let scale = [open[0], open[1], open[2], open[4], open[4]];
+            let mut worst: f64 = 0.0;
+            for i in 0..181 {
+                let theta = -PI + TAU * (i as f64 + 0.37) / 181.0;
+                let direct = crack_compliance(
+                    &m,
+                    0.05,
+                    depth,
+                    Opening::Partial {
+                        orientation_rad: theta,
+                    },
+                    &o,
+                )
+                .unwrap();
+                let t = to_array(&table.at(theta));
+                for (k, d) in to_array(&direct).iter().enumerate() {
+                    worst = worst.max((t[k] - d).abs() / scale[k]);
+                }
+            }
+            assert!(worst < 1e-7, "α/R = {depth}: worst error {worst:e}");
+        }
+    }
+
+    #[test]
+    fn closed_open_and_opening_fraction() {
+        let table = OrientationTable::new(
+            &graded(),
+            0.05,
+            0.5,
+            &FlexibilityOptions::default(),
+            default_points(0.5),
+        )
+        .unwrap();
+        assert_eq!(table.at(0.0), CrackCompliance::default());
+        assert_eq!(table.opening(0.1), 0.0);
+        assert_eq!(table.opening(PI), 1.0);
+        assert_eq!(table.at(3.0 * PI), table.open());
+        let half = table.opening(FRAC_PI_2);
+        assert!(half > 0.05 && half < 0.95, "{half}");
+        // symmetric opening: θ and −θ open equally, the coupling changes sign
+        let (a, b) = (table.at(1.4), table.at(-1.4));
+        assert!((a.c44 - b.c44).abs() <= 1e-12 * a.c44.abs());
+        assert!((a.c34 + b.c34).abs() <= 1e-12 * a.c34.abs());
+    }
+}
