@@ -32,6 +32,7 @@
 
 pub mod campbell;
 pub mod crack;
+pub mod damping;
 pub mod element;
 pub mod error;
 pub mod linalg;
@@ -44,5 +45,7 @@ pub mod plot;
 pub mod quadrature;
 pub mod rotor;
 pub mod section;
+pub mod transient;
+pub mod unbalance;
 
 pub use error::{Error, Result};

@@ -10,10 +10,10 @@ use std::sync::Arc;
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
-use crate::crack::breathing::{BreathingLaw, blend};
-use crate::crack::element::{CrackInElement, cracked_stiffness};
+use crate::crack::breathing::{BreathingLaw, CrackState, element_kernel};
+use crate::crack::element::equilibrium_matrix;
 use crate::crack::flexibility::{
-    CrackCompliance, FlexibilityOptions, Opening, crack_compliance_cached, fixed_frame,
+    CrackCompliance, FlexibilityOptions, Opening, crack_compliance_cached,
 };
 use crate::element::DOF_PER_NODE;
 use crate::element::bearing::{Bearing, BearingCoefficients};
@@ -333,6 +333,31 @@ impl Rotor {
         &self.gyroscopic
     }
 
+    /// Mass matrix in band storage.
+    pub fn mass_band(&self) -> &Banded {
+        &self.bands[0]
+    }
+
+    /// Gyroscopic matrix in band storage (multiply by Ω).
+    pub fn gyroscopic_band(&self) -> &Banded {
+        &self.bands[1]
+    }
+
+    /// Stiffness $K$ (shaft with cracks at their orientation, plus bearings) and bearing damping
+    /// $C$ at `speed_rad_s`, in band storage.
+    pub fn stiffness_damping_band(&self, speed_rad_s: f64) -> Result<(Banded, Banded)> {
+        if !speed_rad_s.is_finite() {
+            return Err(Error::invalid("speed", speed_rad_s, "must be finite"));
+        }
+        let mut stiffness = self.bands[2].clone();
+        let mut damping = Banded::zeros(self.dof_count(), self.band);
+        for (ra, rb, k, c) in self.bearing_entries(speed_rad_s)? {
+            stiffness.add(ra, rb, k)?;
+            damping.add(ra, rb, c)?;
+        }
+        Ok((stiffness, damping))
+    }
+
     /// The bearings' contributions at `speed_rad_s`: (row, column, stiffness [N/m], damping
     /// [N s/m]) on the free DOFs (v, w of each bearing node that is not constrained).
     fn bearing_entries(&self, speed_rad_s: f64) -> Result<Vec<(usize, usize, f64, f64)>> {
@@ -381,14 +406,12 @@ impl Rotor {
         if !speed_rad_s.is_finite() {
             return Err(Error::invalid("speed", speed_rad_s, "must be finite"));
         }
-        let [mass, gyroscopic, shaft] = &*self.bands;
-        let mut stiffness = shaft.clone();
-        let mut damping = gyroscopic.scaled(speed_rad_s);
-        for (ra, rb, k, c) in self.bearing_entries(speed_rad_s)? {
-            stiffness.add(ra, rb, k)?;
-            damping.add(ra, rb, c)?;
-        }
-        QuadraticBand::new(mass.clone(), damping, stiffness)
+        let (stiffness, bearing_damping) = self.stiffness_damping_band(speed_rad_s)?;
+        let damping = Banded::combination(&[
+            (1.0, &bearing_damping),
+            (speed_rad_s, self.gyroscopic_band()),
+        ])?;
+        QuadraticBand::new(self.mass_band().clone(), damping, stiffness)
     }
 
     /// System matrices with the shaft turned by `rotation_rad` from its reference position:
@@ -565,52 +588,33 @@ fn cracked_element_stiffness(
     section: &SectionProperties,
 ) -> Result<ElementMatrix> {
     let law = d.crack_model.breathing;
-    let open_in_element = |c: &PlacedCrack| CrackInElement {
-        compliance: fixed_frame(&c.open_compliance, c.definition.orientation_rad),
-        distance_from_node2_m: c.distance_from_node2_m,
-    };
-    match law {
-        BreathingLaw::Open => cracked_stiffness(
-            el,
-            &cracks
-                .iter()
-                .map(|c| open_in_element(c))
-                .collect::<Vec<_>>(),
-        ),
-        BreathingLaw::Partial => {
-            let parts = cracks
-                .iter()
-                .map(|c| {
-                    let theta = c.definition.orientation_rad;
-                    let cc = crack_compliance_cached(
-                        &d.material,
-                        section.radius_m,
-                        c.definition.depth_ratio,
-                        Opening::Partial {
-                            orientation_rad: theta,
-                        },
-                        &d.crack_model.flexibility,
-                    )?;
-                    Ok(CrackInElement {
-                        compliance: fixed_frame(&cc, theta),
-                        distance_from_node2_m: c.distance_from_node2_m,
-                    })
-                })
-                .collect::<Result<Vec<_>>>()?;
-            cracked_stiffness(el, &parts)
-        }
-        BreathingLaw::Mayes | BreathingLaw::Switching => {
-            // K = K_uc − Σ_c f_c (K_uc − K_open,c): paper Eq. 7 per crack
-            let k_uc = el.stiffness();
-            let mut k = k_uc;
-            for c in cracks {
-                let f = law
-                    .opening_fraction(c.definition.orientation_rad)
-                    .unwrap_or(1.0);
-                let k_open = cracked_stiffness(el, &[open_in_element(c)])?;
-                k -= k_uc - blend(&k_uc, &k_open, f);
-            }
-            Ok(k)
-        }
-    }
+    let states = cracks
+        .iter()
+        .map(|c| {
+            let theta = c.definition.orientation_rad;
+            let partial = if law == BreathingLaw::Partial {
+                crack_compliance_cached(
+                    &d.material,
+                    section.radius_m,
+                    c.definition.depth_ratio,
+                    Opening::Partial {
+                        orientation_rad: theta,
+                    },
+                    &d.crack_model.flexibility,
+                )?
+            } else {
+                c.open_compliance
+            };
+            Ok(CrackState {
+                orientation_rad: theta,
+                distance_from_node2_m: c.distance_from_node2_m,
+                open: c.open_compliance,
+                partial,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let t = equilibrium_matrix(el.length_m);
+    let k = t * element_kernel(el, law, &states)? * t.transpose();
+    // exact symmetry (the product is symmetric up to rounding)
+    Ok(0.5 * (k + k.transpose()))
 }

@@ -5,7 +5,13 @@
 //! instant. Paper Eq. 7 reads $K(t) = K_{uc} - f(t)K^c$; the $K^c$ there must be the stiffness
 //! *loss* $\Delta K_c = K_{uc} - K_{open}$ (PHYSICS.md §4), which is what [`blend`] implements.
 
+use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
+
+use super::element::{CrackInElement, cracked_kernel};
+use super::flexibility::{CrackCompliance, fixed_frame};
+use crate::element::shaft::ShaftElement;
+use crate::error::Result;
 
 /// How much of the crack is open at a given angle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -32,6 +38,63 @@ impl BreathingLaw {
             BreathingLaw::Mayes => Some(0.5 * (1.0 - angle_rad.cos())),
             BreathingLaw::Switching => Some(if angle_rad.cos() < 0.0 { 1.0 } else { 0.0 }),
             BreathingLaw::Open => Some(1.0),
+        }
+    }
+}
+
+/// One crack of an element at its current orientation, as the breathing laws need it.
+#[derive(Debug, Clone, Copy)]
+pub struct CrackState {
+    /// Current orientation θ [rad] (θ₀ plus the shaft's rotation).
+    pub orientation_rad: f64,
+    /// Distance from the element's right node [m].
+    pub distance_from_node2_m: f64,
+    /// Fully open compliance, crack frame.
+    pub open: CrackCompliance,
+    /// Compliance of the part open at `orientation_rad`, crack frame (read by
+    /// [`BreathingLaw::Partial`] only).
+    pub partial: CrackCompliance,
+}
+
+/// Stiffness kernel $X$ (4×4, element stiffness $\mathcal T X \mathcal T^T$, see
+/// [`super::element::equilibrium_matrix`]) of `el` with `cracks` under `law`:
+/// * `Partial` and `Open`: $X = C_e^{-1}$ with each crack's compliance (partial or open) turned
+///   into the fixed frame by θ;
+/// * `Mayes` and `Switching` (paper Eq. 7 per crack): $X = X_{uc} - \sum_c f(\theta_c)(X_{uc} - X_{open,c})$.
+pub fn element_kernel(
+    el: &ShaftElement,
+    law: BreathingLaw,
+    cracks: &[CrackState],
+) -> Result<Matrix4<f64>> {
+    let in_element = |c: &CrackState, cc: &CrackCompliance| CrackInElement {
+        compliance: fixed_frame(cc, c.orientation_rad),
+        distance_from_node2_m: c.distance_from_node2_m,
+    };
+    match law {
+        BreathingLaw::Open => cracked_kernel(
+            el,
+            &cracks
+                .iter()
+                .map(|c| in_element(c, &c.open))
+                .collect::<Vec<_>>(),
+        ),
+        BreathingLaw::Partial => cracked_kernel(
+            el,
+            &cracks
+                .iter()
+                .map(|c| in_element(c, &c.partial))
+                .collect::<Vec<_>>(),
+        ),
+        BreathingLaw::Mayes | BreathingLaw::Switching => {
+            let x_uc = cracked_kernel(el, &[])?;
+            let mut x = x_uc;
+            for c in cracks {
+                let f = law.opening_fraction(c.orientation_rad).unwrap_or(1.0);
+                if f != 0.0 {
+                    x -= (x_uc - cracked_kernel(el, &[in_element(c, &c.open)])?) * f;
+                }
+            }
+            Ok(x)
         }
     }
 }

@@ -125,7 +125,12 @@ impl OrientationTable {
         } else if t <= 1.5 * PI - h {
             self.open
         } else {
-            let mut c = from_array(barycentric(&self.nodes, &self.weights, &self.values, TAU - t));
+            let mut c = from_array(barycentric(
+                &self.nodes,
+                &self.weights,
+                &self.values,
+                TAU - t,
+            ));
             c.c34 = -c.c34;
             c
         }

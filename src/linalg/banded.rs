@@ -142,9 +142,7 @@ impl Banded {
             return Err(Error::numerical("band matrix", "empty combination"));
         };
         let n = first.1.n;
-        let band = terms
-            .iter()
-            .fold(first.1.band, |b, (_, a)| b.union(a.band));
+        let band = terms.iter().fold(first.1.band, |b, (_, a)| b.union(a.band));
         if terms.iter().any(|(_, a)| a.n != n) {
             return Err(Error::numerical("band matrix", "terms differ in size"));
         }

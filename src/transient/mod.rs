@@ -1,0 +1,711 @@
+//! Time response of a rotor whose spin speed may change and whose cracks breathe as it turns.
+//!
+//! Equation of motion on the free DOFs (our sign convention, see the crate docs):
+//! $$M\ddot q + (C + C_s + \Omega G)\dot q + (K(\varphi) + \dot\Omega K_{st})q = F_u + F_g + F_{ext},$$
+//! * $\varphi(t) = \int\Omega\,dt$, the shaft angle; every crack's orientation is $\theta_0 + \varphi$
+//!   and $K(\varphi)$ follows the rotor's breathing law ([`breathing`]);
+//! * $K_{st}$: the gyroscopic term comes from the kinetic energy $-\Omega\int\rho I_p\dot\Gamma\beta\,dx$
+//!   (plus $-\Omega I_p\dot\Gamma\beta$ per disk); Lagrange's equations of the V-plane DOFs
+//!   $(v, \Gamma)$ get $\frac{d}{dt}(-\Omega\,\cdot\,\beta) = -\Omega\dot\beta - \dot\Omega\beta$, so $K_{st}$ is the
+//!   V-plane rows of $G$ (Lalanne & Ferraris, *Rotordynamics Prediction in Engineering*, ch. 2);
+//! * unbalance $u = me$ at angle $\varphi + \varphi_u$ from +Y towards +Z:
+//!   $F_v = u(\Omega^2\cos\phi + \dot\Omega\sin\phi)$, $F_w = u(\Omega^2\sin\phi - \dot\Omega\cos\phi)$
+//!   (the eccentric mass's acceleration);
+//! * gravity along −Y: $F_g = -g\,M\,\mathbf 1_v$ (consistent mass times g on every v DOF);
+//! * $C_s$: optional Rayleigh damping ([`crate::damping`]).
+//!
+//! **Integrator**: Newmark's average acceleration ($\beta = 1/4$, $\gamma = 1/2$), chosen because it
+//! is unconditionally stable, second order and adds no numerical damping: with $C = 0$ and
+//! constant Ω and K the energy $\frac12\dot q^TM\dot q + \frac12 q^TKq$ is conserved to round-off
+//! ($\dot q^T G\dot q = 0$), which a test checks over 10⁵ steps. Its price, high mesh modes that
+//! ring undamped, is paid by the optional Rayleigh damping (which grows with frequency).
+//! Generalised-α would damp them numerically but would also make the energy test meaningless.
+//!
+//! **Linear algebra**: the effective matrix $S = K + \dot\Omega K_{st} + \frac{2}{h}D + \frac{4}{h^2}M$
+//! is banded and factorised (band LU) only when Ω, $\dot\Omega$ or h change. Breathing changes
+//! $K$ by $U\Delta X(\varphi)U^T$ (rank 4 per cracked element), which each step applies by the
+//! Woodbury identity on top of the one factorisation: with $y = S_0^{-1}b$, $W = S_0^{-1}U$,
+//! $Z = U^TW$: $(I + \Delta X Z)c = \Delta X U^Ty$, $x = y - Wc$.
+
+pub mod breathing;
+
+use nalgebra::Matrix4;
+use serde::{Deserialize, Serialize};
+
+use crate::damping::RayleighDamping;
+use crate::element::DOF_PER_NODE;
+use crate::element::bearing::BearingCoefficients;
+use crate::error::{Error, Result};
+use crate::linalg::banded::{Banded, BandedLu};
+use crate::mesh;
+use crate::rotor::Rotor;
+pub use crate::unbalance::Unbalance;
+use breathing::Breathing;
+
+/// Standard gravity [m/s²].
+pub const GRAVITY_M_S2: f64 = 9.80665;
+
+/// How the simulation starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum InitialState {
+    /// Static equilibrium under gravity (if on) at zero shaft angle, at rest: no drop transient.
+    #[default]
+    Static,
+    /// Zero displacement and velocity.
+    Rest,
+}
+
+/// Options of a time simulation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulationOptions {
+    /// Gravity along −Y on or off.
+    pub gravity: bool,
+    /// Unbalances.
+    pub unbalance: Vec<Unbalance>,
+    /// Rayleigh damping ratio (0: only the bearings' damping).
+    pub damping_ratio: f64,
+    /// Initial state.
+    pub initial: InitialState,
+    /// Spin speed at t = 0 [rad/s].
+    pub initial_speed_rad_s: f64,
+}
+
+impl Default for SimulationOptions {
+    fn default() -> Self {
+        Self {
+            gravity: true,
+            unbalance: Vec::new(),
+            damping_ratio: 0.0,
+            initial: InitialState::Static,
+            initial_speed_rad_s: 0.0,
+        }
+    }
+}
+
+/// The integrator's state: everything a rollback needs (the factorisation is derived from it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    /// Time [s].
+    pub time_s: f64,
+    /// Shaft angle φ [rad].
+    pub angle_rad: f64,
+    /// Spin speed at `time_s` [rad/s].
+    pub speed_rad_s: f64,
+    /// Displacements on the free DOFs [m, rad].
+    pub displacement: Vec<f64>,
+    /// Velocities [m/s, rad/s].
+    pub velocity: Vec<f64>,
+    /// Accelerations [m/s², rad/s²].
+    pub acceleration: Vec<f64>,
+}
+
+/// Speed over one interval: $\Omega(t) = \Omega_0 + \dot\Omega (t - t_0)$.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedSegment {
+    /// Speed at the start of the interval [rad/s].
+    pub start_rad_s: f64,
+    /// Angular acceleration [rad/s²] (0: speed held).
+    pub acceleration_rad_s2: f64,
+}
+
+impl SpeedSegment {
+    /// Constant speed.
+    pub fn constant(speed_rad_s: f64) -> Self {
+        Self {
+            start_rad_s: speed_rad_s,
+            acceleration_rad_s2: 0.0,
+        }
+    }
+}
+
+/// What the simulator reports at one instant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Outputs {
+    /// Time [s].
+    pub time_s: f64,
+    /// Shaft angle [rad].
+    pub angle_rad: f64,
+    /// Spin speed [rad/s].
+    pub speed_rad_s: f64,
+    /// Probe node (the first disk, else the node nearest midspan): $v, w$ [m].
+    pub probe_displacement_m: [f64; 2],
+    /// Probe node: $\dot v, \dot w$ [m/s].
+    pub probe_velocity_m_s: [f64; 2],
+    /// Force each bearing transmits to its support along Y and Z, $K_b q + C_b\dot q$ [N]
+    /// (positive along +Y/+Z when the journal moves that way).
+    pub bearing_force_n: Vec<[f64; 2]>,
+    /// Opening of each crack in [0, 1] (rotor order).
+    pub crack_opening: Vec<f64>,
+}
+
+/// Factorised effective matrix at one (Ω, Ω̇, h).
+#[derive(Debug, Clone)]
+struct Effective {
+    key: [f64; 3],
+    lu: BandedLu,
+    /// $D = C + C_s + \Omega G$
+    damping: Banded,
+    /// $W = S^{-1}U$ (columns)
+    w: Vec<Vec<f64>>,
+    /// $Z = U^TW$, row-major 4m × 4m
+    z: Vec<f64>,
+    bearings: Vec<BearingCoefficients>,
+}
+
+/// Time integrator for one rotor.
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    rotor: Rotor,
+    options: SimulationOptions,
+    mass: Banded,
+    gyroscopic: Banded,
+    /// V-plane rows of G
+    k_st: Banded,
+    structural: Option<Banded>,
+    breathing: Breathing,
+    basis: Vec<Vec<f64>>,
+    gravity_force: Vec<f64>,
+    probe_node: usize,
+    probe_dofs: [Option<usize>; 2],
+    bearing_dofs: Vec<[Option<usize>; 2]>,
+    state: State,
+    effective: Option<Effective>,
+    // work space
+    rhs: Vec<f64>,
+    tmp: Vec<f64>,
+    kernels: Vec<Matrix4<f64>>,
+    small: Vec<f64>,
+}
+
+fn finite(name: &str, v: f64) -> Result<()> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::invalid(name, v, "must be finite"))
+    }
+}
+
+impl Simulator {
+    /// Prepare a simulation of `rotor` (tabulates the breathing cracks, fits the damping,
+    /// computes the initial state).
+    pub fn new(rotor: &Rotor, options: SimulationOptions) -> Result<Self> {
+        finite("initial_speed_rad_s", options.initial_speed_rad_s)?;
+        for (i, u) in options.unbalance.iter().enumerate() {
+            if u.node >= rotor.node_count() {
+                return Err(Error::invalid(
+                    format!("unbalance[{i}].node"),
+                    u.node,
+                    format!("the mesh has nodes 0..{}", rotor.node_count() - 1),
+                ));
+            }
+            finite(&format!("unbalance[{i}].amount_kg_m"), u.amount_kg_m)?;
+            finite(&format!("unbalance[{i}].phase_rad"), u.phase_rad)?;
+        }
+        let n = rotor.dof_count();
+        let structural = if options.damping_ratio != 0.0 || !options.damping_ratio.is_finite() {
+            Some(RayleighDamping::fit(rotor, options.damping_ratio)?.matrix(rotor)?)
+        } else {
+            None
+        };
+        let mass = rotor.mass_band().clone();
+        let gyroscopic = rotor.gyroscopic_band().clone();
+        let mut k_st = Banded::zeros(n, gyroscopic.band());
+        for (r, &g) in rotor.free_dofs.iter().enumerate() {
+            if matches!(g % DOF_PER_NODE, 0 | 3) {
+                let (lo, row) = gyroscopic.row(r);
+                for (t, v) in row.iter().enumerate() {
+                    if *v != 0.0 {
+                        k_st.add(r, lo + t, *v)?;
+                    }
+                }
+            }
+        }
+        let mut gravity_force = vec![0.0; n];
+        if options.gravity {
+            let ones: Vec<f64> = rotor
+                .free_dofs
+                .iter()
+                .map(|&g| if g % DOF_PER_NODE == 0 { 1.0 } else { 0.0 })
+                .collect();
+            mass.mul_add(-GRAVITY_M_S2, &ones, &mut gravity_force);
+        }
+        let probe_node = match rotor.disk_nodes.first() {
+            Some(&node) => node,
+            None => mesh::nearest_node(&rotor.nodes_m, 0.5 * rotor.definition.length_m),
+        };
+        let breathing = Breathing::new(rotor)?;
+        let basis = breathing.basis(n);
+        let m4 = 4 * breathing.element_count();
+        let mut sim = Self {
+            options,
+            mass,
+            gyroscopic,
+            k_st,
+            structural,
+            basis,
+            gravity_force,
+            probe_node,
+            probe_dofs: [rotor.reduced(probe_node, 0), rotor.reduced(probe_node, 1)],
+            bearing_dofs: rotor
+                .bearing_nodes
+                .iter()
+                .map(|&b| [rotor.reduced(b, 0), rotor.reduced(b, 1)])
+                .collect(),
+            kernels: vec![Matrix4::zeros(); breathing.element_count()],
+            breathing,
+            state: State {
+                time_s: 0.0,
+                angle_rad: 0.0,
+                speed_rad_s: 0.0,
+                displacement: vec![0.0; n],
+                velocity: vec![0.0; n],
+                acceleration: vec![0.0; n],
+            },
+            effective: None,
+            rhs: vec![0.0; n],
+            tmp: vec![0.0; n],
+            small: vec![0.0; m4 * (m4 + 2)],
+            rotor: rotor.clone(),
+        };
+        sim.initialise()?;
+        Ok(sim)
+    }
+
+    fn initialise(&mut self) -> Result<()> {
+        let n = self.rotor.dof_count();
+        let speed = self.options.initial_speed_rad_s;
+        self.state = State {
+            time_s: 0.0,
+            angle_rad: 0.0,
+            speed_rad_s: speed,
+            displacement: vec![0.0; n],
+            velocity: vec![0.0; n],
+            acceleration: vec![0.0; n],
+        };
+        if self.options.initial == InitialState::Static && self.options.gravity {
+            let (k, _) = self.rotor.stiffness_damping_band(speed)?;
+            let lu = BandedLu::factor(&k).map_err(|_| {
+                Error::Unsolvable(
+                    "no static equilibrium under gravity: nothing supports the shaft \
+                     (start from rest instead)"
+                        .into(),
+                )
+            })?;
+            let mut u = self.gravity_force.clone();
+            lu.solve_in_place(&mut u);
+            self.state.displacement = u;
+        }
+        // M a₀ = f(0) − D v₀ − K u₀
+        let mut f = vec![0.0; n];
+        self.load(0.0, speed, 0.0, [0.0, 0.0], &mut f);
+        let (k, _) = self.rotor.stiffness_damping_band(speed)?;
+        k.mul_add(-1.0, &self.state.displacement, &mut f);
+        let lu = BandedLu::factor(&self.mass)?;
+        lu.solve_in_place(&mut f);
+        self.state.acceleration = f;
+        Ok(())
+    }
+
+    /// The rotor being simulated.
+    pub fn rotor(&self) -> &Rotor {
+        &self.rotor
+    }
+
+    /// The options.
+    pub fn options(&self) -> &SimulationOptions {
+        &self.options
+    }
+
+    /// Current state.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// Restore a state (from [`Simulator::state`] of this simulator or one built alike).
+    pub fn set_state(&mut self, state: State) -> Result<()> {
+        let n = self.rotor.dof_count();
+        if [&state.displacement, &state.velocity, &state.acceleration]
+            .iter()
+            .any(|v| v.len() != n)
+        {
+            return Err(Error::invalid(
+                "state",
+                "vectors of the wrong length",
+                format!("this rotor has {n} free DOFs"),
+            ));
+        }
+        let all = [state.time_s, state.angle_rad, state.speed_rad_s];
+        if all
+            .iter()
+            .chain(&state.displacement)
+            .chain(&state.velocity)
+            .chain(&state.acceleration)
+            .any(|v| !v.is_finite())
+        {
+            return Err(Error::invalid("state", "non-finite", "must be finite"));
+        }
+        self.state = state;
+        Ok(())
+    }
+
+    /// Back to the initial state.
+    pub fn reset(&mut self) -> Result<()> {
+        self.initialise()
+    }
+
+    /// The probe node (first disk, else midspan).
+    pub fn probe_node(&self) -> usize {
+        self.probe_node
+    }
+
+    /// Unbalance, gravity and external probe force at angle `angle`, speed `speed`,
+    /// acceleration `accel`, written into `f`.
+    fn load(&self, angle: f64, speed: f64, accel: f64, probe_force_n: [f64; 2], f: &mut [f64]) {
+        f.copy_from_slice(&self.gravity_force);
+        for u in &self.options.unbalance {
+            let (s, c) = (angle + u.phase_rad).sin_cos();
+            let fv = u.amount_kg_m * (speed * speed * c + accel * s);
+            let fw = u.amount_kg_m * (speed * speed * s - accel * c);
+            if let Some(r) = self.rotor.reduced(u.node, 0) {
+                f[r] += fv;
+            }
+            if let Some(r) = self.rotor.reduced(u.node, 1) {
+                f[r] += fw;
+            }
+        }
+        for (d, v) in self.probe_dofs.iter().zip(probe_force_n) {
+            if let Some(r) = d {
+                f[*r] += v;
+            }
+        }
+    }
+
+    fn effective(&mut self, speed: f64, accel: f64, h: f64) -> Result<()> {
+        let key = [speed, accel, h];
+        if self.effective.as_ref().is_some_and(|e| e.key == key) {
+            return Ok(());
+        }
+        let (k, c) = self.rotor.stiffness_damping_band(speed)?;
+        let mut terms = vec![(1.0, &c), (speed, &self.gyroscopic)];
+        if let Some(s) = &self.structural {
+            terms.push((1.0, s));
+        }
+        let damping = Banded::combination(&terms)?;
+        let stiffness = Banded::combination(&[(1.0, &k), (accel, &self.k_st)])?;
+        let s = Banded::combination(&[
+            (1.0, &stiffness),
+            (2.0 / h, &damping),
+            (4.0 / (h * h), &self.mass),
+        ])?;
+        let lu = BandedLu::factor(&s)?;
+        let w: Vec<Vec<f64>> = self
+            .basis
+            .iter()
+            .map(|u| {
+                let mut x = u.clone();
+                lu.solve_in_place(&mut x);
+                x
+            })
+            .collect();
+        let m4 = w.len();
+        let mut z = vec![0.0; m4 * m4];
+        let mut col = vec![0.0; m4];
+        for (j, wj) in w.iter().enumerate() {
+            self.breathing.project(wj, &mut col);
+            for i in 0..m4 {
+                z[i * m4 + j] = col[i];
+            }
+        }
+        let bearings = self
+            .rotor
+            .definition
+            .bearings
+            .iter()
+            .map(|(_, b)| b.at(speed))
+            .collect::<Result<Vec<_>>>()?;
+        self.effective = Some(Effective {
+            key,
+            lu,
+            damping,
+            w,
+            z,
+            bearings,
+        });
+        Ok(())
+    }
+
+    /// One internal step of length `h_s` with the speed `segment` over it and an external force
+    /// at the probe node held over the step.
+    pub fn step(&mut self, h_s: f64, segment: SpeedSegment, probe_force_n: [f64; 2]) -> Result<()> {
+        if !(h_s.is_finite() && h_s > 0.0) {
+            return Err(Error::invalid(
+                "time step",
+                h_s,
+                "must be positive and finite",
+            ));
+        }
+        finite("speed_rad_s", segment.start_rad_s)?;
+        finite("acceleration_rad_s2", segment.acceleration_rad_s2)?;
+        finite("force_v_n", probe_force_n[0])?;
+        finite("force_w_n", probe_force_n[1])?;
+        let h = h_s;
+        let accel = segment.acceleration_rad_s2;
+        let speed1 = segment.start_rad_s + accel * h;
+        let angle1 = self.state.angle_rad + segment.start_rad_s * h + 0.5 * accel * h * h;
+        self.effective(speed1, accel, h)?;
+        let (a0, a1) = (4.0 / (h * h), 2.0 / h);
+        let mut rhs = std::mem::take(&mut self.rhs);
+        let mut tmp = std::mem::take(&mut self.tmp);
+        self.load(angle1, speed1, accel, probe_force_n, &mut rhs);
+        let st = &self.state;
+        // M (a0 u + (4/h) v + a) + D (a1 u + v)
+        for i in 0..tmp.len() {
+            tmp[i] = a0 * st.displacement[i] + 2.0 * a1 * st.velocity[i] + st.acceleration[i];
+        }
+        self.mass.mul_add(1.0, &tmp, &mut rhs);
+        for i in 0..tmp.len() {
+            tmp[i] = a1 * st.displacement[i] + st.velocity[i];
+        }
+        let eff = self.effective.as_ref().expect("factorised above");
+        eff.damping.mul_add(1.0, &tmp, &mut rhs);
+        eff.lu.solve_in_place(&mut rhs);
+        if !self.breathing.is_empty() {
+            self.breathing.kernel_changes(angle1, &mut self.kernels)?;
+            woodbury(
+                &self.breathing,
+                &self.kernels,
+                &eff.w,
+                &eff.z,
+                &mut self.small,
+                &mut rhs,
+            )?;
+        }
+        if rhs.iter().any(|v| !v.is_finite()) {
+            self.rhs = rhs;
+            self.tmp = tmp;
+            return Err(Error::numerical(
+                "time step",
+                "the response is no longer finite",
+            ));
+        }
+        let st = &mut self.state;
+        for i in 0..rhs.len() {
+            let a_new =
+                a0 * (rhs[i] - st.displacement[i]) - 2.0 * a1 * st.velocity[i] - st.acceleration[i];
+            st.velocity[i] += 0.5 * h * (st.acceleration[i] + a_new);
+            st.acceleration[i] = a_new;
+            st.displacement[i] = rhs[i];
+        }
+        st.time_s += h;
+        st.angle_rad = angle1;
+        st.speed_rad_s = speed1;
+        self.rhs = rhs;
+        self.tmp = tmp;
+        Ok(())
+    }
+
+    /// Advance by `duration_s` in equal internal steps no longer than `max_step_s` (exactly
+    /// `max_step_s` when the duration is a multiple of it, so that results do not depend on
+    /// how a run is cut into intervals), with the speed `segment` and the probe force held.
+    pub fn advance(
+        &mut self,
+        duration_s: f64,
+        max_step_s: f64,
+        segment: SpeedSegment,
+        probe_force_n: [f64; 2],
+    ) -> Result<()> {
+        if !(duration_s.is_finite() && duration_s > 0.0) {
+            return Err(Error::invalid(
+                "step size",
+                duration_s,
+                "must be positive and finite",
+            ));
+        }
+        if !(max_step_s.is_finite() && max_step_s > 0.0) {
+            return Err(Error::invalid(
+                "max_internal_step_s",
+                max_step_s,
+                "must be positive and finite",
+            ));
+        }
+        let steps = (duration_s / max_step_s * (1.0 - 1e-9)).ceil().max(1.0);
+        if steps > 1e9 {
+            return Err(Error::invalid(
+                "step size",
+                duration_s,
+                format!("needs {steps:e} internal steps of {max_step_s} s"),
+            ));
+        }
+        let steps = steps as usize;
+        let mut h = duration_s / steps as f64;
+        if (h - max_step_s).abs() <= 1e-9 * max_step_s {
+            h = max_step_s;
+        }
+        let t_end = self.state.time_s + duration_s;
+        for k in 0..steps {
+            let seg = SpeedSegment {
+                start_rad_s: segment.start_rad_s + segment.acceleration_rad_s2 * (k as f64 * h),
+                acceleration_rad_s2: segment.acceleration_rad_s2,
+            };
+            self.step(h, seg, probe_force_n)?;
+        }
+        self.state.time_s = t_end;
+        Ok(())
+    }
+
+    /// Outputs at the current state.
+    pub fn outputs(&self) -> Outputs {
+        let st = &self.state;
+        let get = |v: &[f64], d: Option<usize>| d.map_or(0.0, |r| v[r]);
+        let bearings: Vec<BearingCoefficients> = match &self.effective {
+            Some(e) if e.key[0] == st.speed_rad_s => e.bearings.clone(),
+            _ => self
+                .rotor
+                .definition
+                .bearings
+                .iter()
+                .map(|(_, b)| b.at(st.speed_rad_s).unwrap_or(b.coefficients[0]))
+                .collect(),
+        };
+        let bearing_force_n = self
+            .bearing_dofs
+            .iter()
+            .zip(&bearings)
+            .map(|(dofs, b)| {
+                let q = [
+                    get(&st.displacement, dofs[0]),
+                    get(&st.displacement, dofs[1]),
+                ];
+                let qd = [get(&st.velocity, dofs[0]), get(&st.velocity, dofs[1])];
+                let mut f = [0.0; 2];
+                for (a, fa) in f.iter_mut().enumerate() {
+                    for b2 in 0..2 {
+                        *fa += b.stiffness_n_m[(a, b2)] * q[b2] + b.damping_ns_m[(a, b2)] * qd[b2];
+                    }
+                }
+                f
+            })
+            .collect();
+        Outputs {
+            time_s: st.time_s,
+            angle_rad: st.angle_rad,
+            speed_rad_s: st.speed_rad_s,
+            probe_displacement_m: [
+                get(&st.displacement, self.probe_dofs[0]),
+                get(&st.displacement, self.probe_dofs[1]),
+            ],
+            probe_velocity_m_s: [
+                get(&st.velocity, self.probe_dofs[0]),
+                get(&st.velocity, self.probe_dofs[1]),
+            ],
+            bearing_force_n,
+            crack_opening: self.breathing.openings(st.angle_rad),
+        }
+    }
+
+    /// $K(\varphi)x$ at the current angle and speed (without $\dot\Omega K_{st}$).
+    pub fn stiffness_product(&self, x: &[f64]) -> Result<Vec<f64>> {
+        let (k, _) = self.rotor.stiffness_damping_band(self.state.speed_rad_s)?;
+        let mut y = vec![0.0; x.len()];
+        k.mul_add(1.0, x, &mut y);
+        if !self.breathing.is_empty() {
+            let mut kernels = vec![Matrix4::zeros(); self.breathing.element_count()];
+            self.breathing
+                .kernel_changes(self.state.angle_rad, &mut kernels)?;
+            let m4 = 4 * kernels.len();
+            let mut p = vec![0.0; m4];
+            self.breathing.project(x, &mut p);
+            let mut c = vec![0.0; m4];
+            for (e, x4) in kernels.iter().enumerate() {
+                for i in 0..4 {
+                    c[4 * e + i] = (0..4).map(|j| x4[(i, j)] * p[4 * e + j]).sum();
+                }
+            }
+            self.breathing.lift_add(&c, &mut y);
+        }
+        Ok(y)
+    }
+
+    /// Mechanical energy $\frac12\dot q^TM\dot q + \frac12 q^TK(\varphi)q$ [J] (gravity's work excluded).
+    pub fn energy(&self) -> Result<f64> {
+        let st = &self.state;
+        let mut mv = vec![0.0; st.velocity.len()];
+        self.mass.mul_add(1.0, &st.velocity, &mut mv);
+        let ku = self.stiffness_product(&st.displacement)?;
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        Ok(0.5 * dot(&st.velocity, &mv) + 0.5 * dot(&st.displacement, &ku))
+    }
+}
+
+/// $x \leftarrow x - Wc$ with $(I + \Delta X Z)c = \Delta X U^T x$ ($\Delta X$ block diagonal).
+fn woodbury(
+    breathing: &Breathing,
+    kernels: &[Matrix4<f64>],
+    w: &[Vec<f64>],
+    z: &[f64],
+    work: &mut [f64],
+    x: &mut [f64],
+) -> Result<()> {
+    let m4 = w.len();
+    if kernels.iter().all(|k| k.iter().all(|v| *v == 0.0)) {
+        return Ok(());
+    }
+    let (a, rest) = work.split_at_mut(m4 * m4);
+    let (p, c) = rest.split_at_mut(m4);
+    breathing.project(x, p);
+    // A = I + ΔX Z, c = ΔX p
+    for i in 0..m4 {
+        let (e, li) = (i / 4, i % 4);
+        let k = &kernels[e];
+        c[i] = (0..4).map(|j| k[(li, j)] * p[4 * e + j]).sum();
+        for j in 0..m4 {
+            let s: f64 = (0..4).map(|t| k[(li, t)] * z[(4 * e + t) * m4 + j]).sum();
+            a[i * m4 + j] = s + if i == j { 1.0 } else { 0.0 };
+        }
+    }
+    solve_small(a, c, m4)?;
+    for (wj, cj) in w.iter().zip(c.iter()) {
+        if *cj != 0.0 {
+            for (xi, wi) in x.iter_mut().zip(wj) {
+                *xi -= cj * wi;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Gaussian elimination with partial pivoting on a small dense row-major system (in place).
+fn solve_small(a: &mut [f64], b: &mut [f64], n: usize) -> Result<()> {
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&i, &j| a[i * n + k].abs().total_cmp(&a[j * n + k].abs()))
+            .unwrap_or(k);
+        if a[p * n + k] == 0.0 || !a[p * n + k].is_finite() {
+            return Err(Error::numerical(
+                "breathing update",
+                "the low-rank correction is singular",
+            ));
+        }
+        if p != k {
+            for j in 0..n {
+                a.swap(k * n + j, p * n + j);
+            }
+            b.swap(k, p);
+        }
+        for i in k + 1..n {
+            let l = a[i * n + k] / a[k * n + k];
+            if l != 0.0 {
+                for j in k..n {
+                    a[i * n + j] -= l * a[k * n + j];
+                }
+                b[i] -= l * b[k];
+            }
+        }
+    }
+    for k in (0..n).rev() {
+        let s: f64 = (k + 1..n).map(|j| a[k * n + j] * b[j]).sum();
+        b[k] = (b[k] - s) / a[k * n + k];
+    }
+    Ok(())
+}
