@@ -45,6 +45,7 @@ pub mod plot;
 pub mod quadrature;
 pub mod rotor;
 pub mod section;
+pub mod signal;
 pub mod transient;
 pub mod unbalance;
 

@@ -219,6 +219,49 @@ impl Banded {
     }
 }
 
+/// `y += A x + B z` in one sweep over the diagonals (falls back to two products when the
+/// bands or sizes differ).
+pub fn mul_add_pair(a: &Banded, x: &[f64], b: &Banded, z: &[f64], y: &mut [f64]) {
+    if a.n != b.n || a.band != b.band {
+        a.mul_add(1.0, x, y);
+        b.mul_add(1.0, z, y);
+        return;
+    }
+    let n = a.n;
+    let lower = a.band.lower as isize;
+    for (k, (da, db)) in a
+        .diagonals
+        .chunks_exact(n)
+        .zip(b.diagonals.chunks_exact(n))
+        .enumerate()
+    {
+        let d = k as isize - lower;
+        let (i0, i1) = (
+            (-d).max(0) as usize,
+            (n as isize - d.max(0)).max(0) as usize,
+        );
+        if i1 <= i0 {
+            continue;
+        }
+        let (j0, j1) = ((i0 as isize + d) as usize, (i1 as isize + d) as usize);
+        for ((((yi, av), bv), xv), zv) in y[i0..i1]
+            .iter_mut()
+            .zip(&da[i0..i1])
+            .zip(&db[i0..i1])
+            .zip(&x[j0..j1])
+            .zip(&z[j0..j1])
+        {
+            *yi += av * xv + bv * zv;
+        }
+    }
+}
+
+/// Threshold of [`BandedLu::factor`]: the diagonal stays the pivot while it is at least this
+/// fraction of the largest candidate (the usual choice of sparse direct solvers; the growth of
+/// the factors stays bounded by $(1 + 1/\tau)$ per step, and the solve's accuracy is tested
+/// against dense partial pivoting).
+pub const PIVOT_THRESHOLD: f64 = 0.1;
+
 /// LU factorisation $PA = LU$ of a band matrix with partial pivoting (LAPACK `gbtrf` layout:
 /// row pivoting widens the upper band of $U$ to `lower + upper`).
 #[derive(Debug, Clone)]
@@ -231,6 +274,18 @@ pub struct BandedLu {
     width: usize,
     data: Vec<f64>,
     pivots: Vec<usize>,
+    /// the multipliers of L by column, contiguous: `lower[k·kl + t]` = L[k + 1 + t, k]
+    lower: Vec<f64>,
+    /// U's actual upper bandwidth (≤ `ku_fill`; the original upper band if no row was swapped)
+    ku_used: usize,
+    /// true when some pivot row differs from the diagonal row
+    swapped: bool,
+    /// symmetric scaling $D$: the factors are those of $DAD$ (empty: none)
+    scale: Vec<f64>,
+    /// L by rows when no row was swapped: `lower_rows[i·kl + t]` = L[i, i − kl + t]
+    lower_rows: Vec<f64>,
+    /// 1 / U[i, i]
+    inv_diag: Vec<f64>,
 }
 
 impl BandedLu {
@@ -255,22 +310,53 @@ impl BandedLu {
                 }
             }
         }
-        lu.eliminate()?;
+        lu.eliminate(1.0)?;
         Ok(lu)
     }
 
-    /// Factorise a band matrix given in band storage.
+    /// Factorise a band matrix given in band storage, with threshold pivoting
+    /// ([`PIVOT_THRESHOLD`]) after the symmetric scaling
+    /// $D = \mathrm{diag}(|a_{ii}|^{-1/2})$ (rotor matrices mix translations and rotations, whose
+    /// entries differ by orders of magnitude: unscaled, partial pivoting swaps most rows and
+    /// doubles U's bandwidth; scaled, it rarely swaps). A zero diagonal entry is left unscaled.
     pub fn factor(a: &Banded) -> Result<Self> {
         let (n, band) = (a.n, a.band);
+        let scale: Vec<f64> = (0..n)
+            .map(|i| {
+                let d = a.get(i, i).abs();
+                if d > 0.0 && d.is_finite() {
+                    1.0 / d.sqrt()
+                } else {
+                    1.0
+                }
+            })
+            .collect();
         let mut lu = Self::empty(n, band);
         for i in 0..n {
             let (lo, row) = a.row(i);
             for (t, v) in row.iter().enumerate() {
-                let idx = lu.at(i, lo + t);
-                lu.data[idx] = *v;
+                let j = lo + t;
+                let idx = lu.at(i, j);
+                lu.data[idx] = scale[i] * v * scale[j];
             }
         }
-        lu.eliminate()?;
+        lu.eliminate(PIVOT_THRESHOLD)?;
+        if lu.swapped {
+            lu.scale = scale;
+        } else {
+            // DAD = LU  ⇔  A = (D⁻¹LD)(D⁻¹UD⁻¹): fold the scaling into the factors
+            let d = &scale;
+            for i in 0..n {
+                for j in i.saturating_sub(lu.kl)..i {
+                    lu.lower_rows[i * lu.kl + j + lu.kl - i] *= d[j] / d[i];
+                }
+                for j in i..=(i + lu.ku_used).min(n - 1) {
+                    let idx = lu.at(i, j);
+                    lu.data[idx] /= d[i] * d[j];
+                }
+                lu.inv_diag[i] = 1.0 / lu.data[lu.at(i, i)];
+            }
+        }
         Ok(lu)
     }
 
@@ -285,11 +371,17 @@ impl BandedLu {
             width,
             data: vec![0.0; n * width],
             pivots: vec![0; n],
+            lower: Vec::new(),
+            ku_used: ku_fill,
+            swapped: false,
+            scale: Vec::new(),
+            lower_rows: Vec::new(),
+            inv_diag: Vec::new(),
         }
     }
 
     /// Gaussian elimination with partial pivoting on the filled band.
-    fn eliminate(&mut self) -> Result<()> {
+    fn eliminate(&mut self, threshold: f64) -> Result<()> {
         let (n, kl, ku_fill) = (self.n, self.kl, self.ku_fill);
         let lu = self;
         let mut norm: f64 = 0.0;
@@ -311,6 +403,12 @@ impl BandedLu {
                     best = v;
                     p = i;
                 }
+            }
+            // threshold pivoting: keep the diagonal while it is within the threshold of the largest
+            let diag = lu.data[lu.at(k, k)].abs();
+            if p != k && diag > 0.0 && diag >= threshold * best {
+                p = k;
+                best = diag;
             }
             if best <= 1e-14 * norm || best == 0.0 {
                 return Err(Error::numerical(
@@ -339,35 +437,107 @@ impl BandedLu {
                 }
             }
         }
+        // solve-friendly copies: L by column, and U's real width
+        lu.lower = vec![0.0; n * kl];
+        let mut ku_used = 0;
+        for k in 0..n {
+            for t in 0..kl.min(n - 1 - k) {
+                lu.lower[k * kl + t] = lu.data[lu.at(k + 1 + t, k)];
+            }
+            for j in (k + 1..=(k + ku_fill).min(n - 1)).rev() {
+                if lu.data[lu.at(k, j)] != 0.0 {
+                    ku_used = ku_used.max(j - k);
+                    break;
+                }
+            }
+        }
+        lu.ku_used = ku_used;
+        lu.swapped = lu.pivots.iter().enumerate().any(|(k, &p)| p != k);
+        if !lu.swapped {
+            lu.lower_rows = vec![0.0; n * kl];
+            for i in 0..n {
+                for j in i.saturating_sub(kl)..i {
+                    lu.lower_rows[i * kl + j + kl - i] = lu.data[lu.at(i, j)];
+                }
+            }
+        }
+        lu.inv_diag = (0..n).map(|k| 1.0 / lu.data[lu.at(k, k)]).collect();
         Ok(())
     }
 
     /// Solve $A x = b$ in place.
     pub fn solve_in_place(&self, b: &mut [f64]) {
-        let n = self.n;
-        for k in 0..n {
-            let p = self.pivots[k];
-            if p != k {
-                b.swap(k, p);
-            }
-            let bk = b[k];
-            if bk != 0.0 {
-                let last = (k + self.kl).min(n.saturating_sub(1));
-                for (i, bi) in b.iter_mut().enumerate().take(last + 1).skip(k + 1) {
-                    *bi -= self.data[self.at(i, k)] * bk;
+        let (n, kl) = (self.n, self.kl);
+        for (bi, d) in b.iter_mut().zip(&self.scale) {
+            *bi *= d;
+        }
+        if self.swapped {
+            for k in 0..n {
+                let p = self.pivots[k];
+                if p != k {
+                    b.swap(k, p);
                 }
+                let bk = b[k];
+                if bk != 0.0 {
+                    let m = kl.min(n - 1 - k);
+                    let l = &self.lower[k * kl..k * kl + m];
+                    for (bi, li) in b[k + 1..k + 1 + m].iter_mut().zip(l) {
+                        *bi -= li * bk;
+                    }
+                }
+            }
+        } else {
+            // row-oriented, two partial sums: only the last term waits for b[i − 1]
+            for i in 1..n {
+                let k0 = i.saturating_sub(kl);
+                let row = &self.lower_rows[i * kl + k0 + kl - i..(i + 1) * kl];
+                b[i] -= split_dot(row, &b[k0..i]);
             }
         }
         for k in (0..n).rev() {
-            let jmax = (k + self.ku_fill).min(n - 1);
+            let jmax = (k + self.ku_used).min(n - 1);
             let row = self.at(k, k);
-            let mut s = b[k];
-            for (t, bj) in b[k + 1..=jmax].iter().enumerate() {
-                s -= self.data[row + 1 + t] * bj;
-            }
-            b[k] = s / self.data[row];
+            let s =
+                b[k] - split_dot_last_first(&self.data[row + 1..=row + jmax - k], &b[k + 1..=jmax]);
+            b[k] = s * self.inv_diag[k];
+        }
+        for (bi, d) in b.iter_mut().zip(&self.scale) {
+            *bi *= d;
         }
     }
+}
+
+/// $\sum_t a_t b_t$ with two interleaved partial sums (halves the dependency chain).
+#[inline]
+fn split_dot(a: &[f64], b: &[f64]) -> f64 {
+    let (mut s0, mut s1) = (0.0, 0.0);
+    let mut pairs = a.chunks_exact(2).zip(b.chunks_exact(2));
+    for (x, y) in &mut pairs {
+        s0 += x[0] * y[0];
+        s1 += x[1] * y[1];
+    }
+    if a.len() % 2 == 1 {
+        s0 += a[a.len() - 1] * b[a.len() - 1];
+    }
+    s0 + s1
+}
+
+/// As [`split_dot`], summing from the end so that the first term (the one that waits for the
+/// value just computed in a back substitution) enters last.
+#[inline]
+fn split_dot_last_first(a: &[f64], b: &[f64]) -> f64 {
+    let m = a.len();
+    let (mut s0, mut s1) = (0.0, 0.0);
+    let mut t = m;
+    while t >= 2 {
+        s0 += a[t - 1] * b[t - 1];
+        s1 += a[t - 2] * b[t - 2];
+        t -= 2;
+    }
+    if t == 1 {
+        s1 += a[0] * b[0];
+    }
+    s0 + s1
 }
 
 /// Cholesky factorisation $A = LL^T$ of a symmetric positive definite band matrix (half-bandwidth
@@ -522,6 +692,53 @@ mod tests {
         lu.solve_in_place(&mut b);
         for i in 0..n {
             assert!((b[i] - x[i]).abs() < 1e-9, "{i}: {} vs {}", b[i], x[i]);
+        }
+    }
+
+    /// The scaled, threshold-pivoted factorisation from band storage solves badly scaled
+    /// nonsymmetric systems (entries over 12 decades, like translations and rotations) to the
+    /// accuracy of dense partial pivoting, with and without row swaps.
+    #[test]
+    fn scaled_band_lu_solves_badly_scaled_systems() {
+        use faer::linalg::solvers::Solve;
+        let n = 40;
+        for weak_diagonal in [false, true] {
+            let a = Mat::<f64>::from_fn(n, n, |i, j| {
+                let d = j as i64 - i as i64;
+                if !(-4..=3).contains(&d) {
+                    return 0.0;
+                }
+                let si = if i % 4 < 2 { 1e6 } else { 1e-3 };
+                let sj = if j % 4 < 2 { 1e6 } else { 1e-3 };
+                let base = ((i * 7 + j * 3) % 13) as f64 - 6.0;
+                let diag = if d == 0 {
+                    if weak_diagonal && i % 5 == 0 {
+                        1e-3
+                    } else {
+                        40.0
+                    }
+                } else {
+                    0.0
+                };
+                (base + diag) * si * sj
+            });
+            let band = Band::of(&a);
+            let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+            let mut b = vec![0.0; n];
+            let banded = Banded::from_dense(&a, band);
+            banded.mul_into(&x, &mut b);
+            let lu = BandedLu::factor(&banded).unwrap();
+            let mut y = b.clone();
+            lu.solve_in_place(&mut y);
+            let bm = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);
+            let dense = a.partial_piv_lu().solve(&bm);
+            let err =
+                |v: &dyn Fn(usize) -> f64| (0..n).map(|i| (v(i) - x[i]).abs()).fold(0.0, f64::max);
+            let (ours, reference) = (err(&|i| y[i]), err(&|i| dense[(i, 0)]));
+            assert!(
+                ours <= 10.0 * reference.max(1e-14),
+                "weak diagonal {weak_diagonal}: {ours:e} vs dense {reference:e}"
+            );
         }
     }
 

@@ -36,7 +36,7 @@ use crate::damping::RayleighDamping;
 use crate::element::DOF_PER_NODE;
 use crate::element::bearing::BearingCoefficients;
 use crate::error::{Error, Result};
-use crate::linalg::banded::{Banded, BandedLu};
+use crate::linalg::banded::{Banded, BandedLu, mul_add_pair};
 use crate::mesh;
 use crate::rotor::Rotor;
 pub use crate::unbalance::Unbalance;
@@ -264,7 +264,7 @@ impl Simulator {
             },
             effective: None,
             rhs: vec![0.0; n],
-            tmp: vec![0.0; n],
+            tmp: vec![0.0; 2 * n],
             small: vec![0.0; m4 * (m4 + 2)],
             rotor: rotor.clone(),
         };
@@ -454,22 +454,62 @@ impl Simulator {
         let speed1 = segment.start_rad_s + accel * h;
         let angle1 = self.state.angle_rad + segment.start_rad_s * h + 0.5 * accel * h * h;
         self.effective(speed1, accel, h)?;
-        let (a0, a1) = (4.0 / (h * h), 2.0 / h);
         let mut rhs = std::mem::take(&mut self.rhs);
         let mut tmp = std::mem::take(&mut self.tmp);
-        self.load(angle1, speed1, accel, probe_force_n, &mut rhs);
+        let solved = self.solve_step(h, angle1, speed1, accel, probe_force_n, &mut rhs, &mut tmp);
+        if solved.is_ok() {
+            let (a0, a1) = (4.0 / (h * h), 2.0 / h);
+            let st = &mut self.state;
+            let current = st
+                .displacement
+                .iter_mut()
+                .zip(st.velocity.iter_mut())
+                .zip(st.acceleration.iter_mut());
+            for (x, ((u, v), a)) in rhs.iter().zip(current) {
+                let a_new = a0 * (x - *u) - 2.0 * a1 * *v - *a;
+                *v += 0.5 * h * (*a + a_new);
+                *a = a_new;
+                *u = *x;
+            }
+            st.time_s += h;
+            st.angle_rad = angle1;
+            st.speed_rad_s = speed1;
+        }
+        self.rhs = rhs;
+        self.tmp = tmp;
+        solved
+    }
+
+    /// Displacement at the end of the step into `rhs` (`tmp` is work space); the state is
+    /// left untouched, so a failed step changes nothing.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_step(
+        &mut self,
+        h: f64,
+        angle1: f64,
+        speed1: f64,
+        accel: f64,
+        probe_force_n: [f64; 2],
+        rhs: &mut [f64],
+        tmp: &mut [f64],
+    ) -> Result<()> {
+        let (a0, a1) = (4.0 / (h * h), 2.0 / h);
+        self.load(angle1, speed1, accel, probe_force_n, rhs);
         let st = &self.state;
         // M (a0 u + (4/h) v + a) + D (a1 u + v)
-        for i in 0..tmp.len() {
-            tmp[i] = a0 * st.displacement[i] + 2.0 * a1 * st.velocity[i] + st.acceleration[i];
-        }
-        self.mass.mul_add(1.0, &tmp, &mut rhs);
-        for i in 0..tmp.len() {
-            tmp[i] = a1 * st.displacement[i] + st.velocity[i];
+        let current = st
+            .displacement
+            .iter()
+            .zip(&st.velocity)
+            .zip(&st.acceleration);
+        let (x1, x2) = tmp.split_at_mut(st.displacement.len());
+        for ((t1, t2), ((u, v), a)) in x1.iter_mut().zip(x2.iter_mut()).zip(current) {
+            *t1 = a0 * u + 2.0 * a1 * v + a;
+            *t2 = a1 * u + v;
         }
         let eff = self.effective.as_ref().expect("factorised above");
-        eff.damping.mul_add(1.0, &tmp, &mut rhs);
-        eff.lu.solve_in_place(&mut rhs);
+        mul_add_pair(&self.mass, x1, &eff.damping, x2, rhs);
+        eff.lu.solve_in_place(rhs);
         if !self.breathing.is_empty() {
             self.breathing.kernel_changes(angle1, &mut self.kernels)?;
             woodbury(
@@ -478,30 +518,15 @@ impl Simulator {
                 &eff.w,
                 &eff.z,
                 &mut self.small,
-                &mut rhs,
+                rhs,
             )?;
         }
         if rhs.iter().any(|v| !v.is_finite()) {
-            self.rhs = rhs;
-            self.tmp = tmp;
             return Err(Error::numerical(
                 "time step",
                 "the response is no longer finite",
             ));
         }
-        let st = &mut self.state;
-        for i in 0..rhs.len() {
-            let a_new =
-                a0 * (rhs[i] - st.displacement[i]) - 2.0 * a1 * st.velocity[i] - st.acceleration[i];
-            st.velocity[i] += 0.5 * h * (st.acceleration[i] + a_new);
-            st.acceleration[i] = a_new;
-            st.displacement[i] = rhs[i];
-        }
-        st.time_s += h;
-        st.angle_rad = angle1;
-        st.speed_rad_s = speed1;
-        self.rhs = rhs;
-        self.tmp = tmp;
         Ok(())
     }
 

@@ -1,0 +1,175 @@
+//! `rotorcrack bench`: timings of the solvers on a model.
+
+use clap::Args;
+
+use rotorcrack::Result;
+use rotorcrack::campbell::{CampbellOptions, campbell};
+use rotorcrack::modal::{Solver, analyse};
+use rotorcrack::rotor::Rotor;
+
+use super::common::*;
+
+#[derive(Args)]
+pub struct BenchArgs {
+    #[command(flatten)]
+    model: ModelArg,
+    /// Repetitions of each timed job.
+    #[arg(long, default_value_t = 30)]
+    repeat: usize,
+}
+
+pub fn run(a: BenchArgs) -> Result<()> {
+    let (file, label) = load(&a.model)?;
+    let rotor: Rotor = file.build()?;
+    println!(
+        "model: {label}; {} free DOFs; {} repetitions; times are median [min]",
+        rotor.dof_count(),
+        a.repeat
+    );
+    let speed = 3000.0 * RAD_S_PER_RPM;
+    let report = |name: &str, target: &str, (med, min): (f64, f64)| {
+        println!(
+            "{name:<52} {:>10.1} µs [{:>9.1}]  target {target}",
+            med * 1e6,
+            min * 1e6
+        )
+    };
+    // (name, target, rotor, speed [rad/s], solver) of the modal jobs, run after the crack jobs
+    let mut modal_jobs: Vec<(&str, &str, Rotor, f64, Solver)> = Vec::new();
+    {
+        use rotorcrack::crack::flexibility::{FlexibilityOptions, Opening, crack_compliance};
+        let m = rotorcrack::paper::graded_material(5.0, 0.0);
+        let o = FlexibilityOptions::default();
+        let partial = Opening::Partial {
+            orientation_rad: 120f64.to_radians(),
+        };
+        report(
+            "crack LFC matrix, fully open (graded, 16×16 Gauss)",
+            "≤ 50 µs",
+            time_it(a.repeat, || {
+                crack_compliance(&m, 0.05, 0.6, Opening::Full, &o).map(|_| ())
+            })?,
+        );
+        report(
+            "crack LFC matrix, partial opening, repeated (memo hit)",
+            "≤ 50 µs",
+            time_it(a.repeat, || {
+                rotorcrack::crack::flexibility::crack_compliance_cached(&m, 0.05, 0.6, partial, &o)
+                    .map(|_| ())
+            })?,
+        );
+        let table = rotorcrack::crack::table::ComplianceTable::open(&m, 0.05, &o, 48)?;
+        report(
+            "crack LFC matrix, fully open, from the 48-point depth table",
+            "≤ 50 µs",
+            time_it(a.repeat, || table.at(0.6).map(|_| ()))?,
+        );
+        report(
+            "building that table (48 quadratures)",
+            "-",
+            time_it(a.repeat.min(5), || {
+                rotorcrack::crack::table::ComplianceTable::open(&m, 0.05, &o, 48).map(|_| ())
+            })?,
+        );
+        report(
+            "crack LFC matrix, partial opening θ = 120°",
+            "≤ 50 µs",
+            time_it(a.repeat, || {
+                crack_compliance(&m, 0.05, 0.6, partial, &o).map(|_| ())
+            })?,
+        );
+        let mut cracked_def = file.definition()?;
+        cracked_def.cracks = vec![
+            rotorcrack::rotor::CrackDefinition {
+                position_m: 0.34 * 1.25,
+                depth_ratio: 0.8,
+                orientation_rad: std::f64::consts::PI,
+            },
+            rotorcrack::rotor::CrackDefinition {
+                position_m: 0.5 * 1.25,
+                depth_ratio: 0.8,
+                orientation_rad: 2.0,
+            },
+        ];
+        report(
+            "build rotor with 2 cracks (mesh, LFCs, assembly)",
+            "-",
+            time_it(a.repeat, || Rotor::new(cracked_def.clone()).map(|_| ()))?,
+        );
+        let cracked = Rotor::new(cracked_def)?;
+        modal_jobs.push((
+            "cracked rotor (planes coupled): lowest 8 undamped (Lanczos)",
+            "≈ uncracked",
+            cracked.clone(),
+            0.0,
+            Solver::Krylov,
+        ));
+        modal_jobs.push((
+            "cracked rotor: lowest 8 damped pairs at 3000 rpm",
+            "≈ uncracked",
+            cracked,
+            speed,
+            Solver::Krylov,
+        ));
+    }
+    // the paper rotor's jobs first, the dense references last
+    modal_jobs.splice(
+        0..0,
+        [
+            (
+                "lowest 8 undamped frequencies (Lanczos)",
+                "≤ 200 µs",
+                rotor.clone(),
+                0.0,
+                Solver::Krylov,
+            ),
+            (
+                "lowest 8 damped gyroscopic pairs at 3000 rpm (Arnoldi)",
+                "≤ 1 ms",
+                rotor.clone(),
+                speed,
+                Solver::Krylov,
+            ),
+        ],
+    );
+    for (name, target, r, omega, solver) in &modal_jobs {
+        report(
+            name,
+            target,
+            time_it(a.repeat, || analyse(r, *omega, 8, *solver).map(|_| ()))?,
+        );
+    }
+    for n in [50usize, 200] {
+        let speeds: Vec<f64> = (0..n)
+            .map(|i| 30000.0 * RAD_S_PER_RPM * i as f64 / (n - 1) as f64)
+            .collect();
+        let opts = CampbellOptions {
+            modes: 8,
+            orders: vec![1.0],
+            solver: Solver::Krylov,
+        };
+        let full = campbell(&rotor, &speeds, &opts)?.full_solves;
+        let target = if n == 50 { "≤ 25 ms" } else { "-" };
+        report(
+            &format!("Campbell diagram, {n} speeds, 8 modes ({full} solved in full)"),
+            target,
+            time_it(a.repeat.min(10), || {
+                campbell(&rotor, &speeds, &opts).map(|_| ())
+            })?,
+        );
+    }
+    let dense_jobs = [
+        ("lowest 8 undamped frequencies (dense reference)", 0.0),
+        ("lowest 8 damped pairs at 3000 rpm (dense, balanced)", speed),
+    ];
+    for (name, omega) in dense_jobs {
+        report(
+            name,
+            "-",
+            time_it(a.repeat.min(10), || {
+                analyse(&rotor, omega, 8, Solver::Dense).map(|_| ())
+            })?,
+        );
+    }
+    Ok(())
+}

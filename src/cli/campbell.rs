@@ -1,0 +1,200 @@
+//! `rotorcrack campbell`: speed sweep, critical speeds, stability threshold.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use serde_json::json;
+
+use rotorcrack::campbell::{CampbellOptions, campbell};
+use rotorcrack::plot;
+use rotorcrack::{Error, Result};
+
+use super::common::*;
+
+#[derive(Args)]
+pub struct CampbellArgs {
+    #[command(flatten)]
+    model: ModelArg,
+    /// Speed grid START:STOP:COUNT [rpm].
+    #[arg(long, default_value = "0:30000:61")]
+    speeds_rpm: String,
+    /// Number of modes to track.
+    #[arg(long, default_value_t = 8)]
+    modes: usize,
+    /// Excitation orders for critical speeds, comma separated (1 = synchronous 1X).
+    #[arg(long, default_value = "1", value_delimiter = ',')]
+    orders: Vec<f64>,
+    /// Write the diagram as CSV to this file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Draw the diagram to this .png or .svg file.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Print one JSON document instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Eigen-solver.
+    #[arg(long, value_enum, default_value_t = SolverArg::Krylov)]
+    solver: SolverArg,
+}
+
+fn whirl_name(w: rotorcrack::modal::Whirl) -> String {
+    format!("{w:?}").to_lowercase()
+}
+
+pub fn run(a: CampbellArgs) -> Result<()> {
+    let speeds_rpm = parse_grid(&a.speeds_rpm)?;
+    if a.orders.iter().any(|o| !(o.is_finite() && *o > 0.0)) {
+        return Err(Error::invalid(
+            "--orders",
+            format!("{:?}", a.orders),
+            "orders must be positive",
+        ));
+    }
+    let (file, label) = load(&a.model)?;
+    let rotor = file.build()?;
+    let speeds: Vec<f64> = speeds_rpm.iter().map(|s| s * RAD_S_PER_RPM).collect();
+    let opts = CampbellOptions {
+        modes: a.modes,
+        orders: a.orders.clone(),
+        solver: a.solver.into(),
+    };
+    let res = campbell(&rotor, &speeds, &opts)?;
+    let to_rpm = |v: f64| v / RAD_S_PER_RPM;
+    if let Some(path) = &a.csv {
+        write_campbell_csv(path, &speeds_rpm, &res)?;
+    }
+    if let Some(path) = &a.plot {
+        plot::campbell(
+            &res,
+            &a.orders,
+            &format!("Campbell diagram: {}", short_label(&label)),
+            path,
+        )?;
+    }
+    if a.json {
+        let modes: Vec<_> = res
+            .modes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                json!({
+                    "index": i + 1,
+                    "frequency_hz": m.frequency_rad_s.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect::<Vec<_>>(),
+                    "log_dec": m.log_dec,
+                    "whirl": m.whirl,
+                    "plane": m.plane,
+                    "tracking_mac": m.tracking_mac,
+                })
+            })
+            .collect();
+        let crossings: Vec<_> = res
+            .crossings
+            .iter()
+            .map(|c| json!({"speed_rpm": to_rpm(c.speed_rad_s), "mode": c.mode + 1, "order": c.order, "whirl": c.whirl}))
+            .collect();
+        let doc = json!({
+            "model": label,
+            "speeds_rpm": speeds_rpm,
+            "modes": modes,
+            "critical_speeds_rpm": res.critical_speeds_rad_s().into_iter().map(to_rpm).collect::<Vec<_>>(),
+            "crossings": crossings,
+            "stability_threshold_rpm": res.stability_threshold_rad_s.map(to_rpm),
+            "unstable_at_start": res.unstable_at_start,
+            "warnings": res.warnings,
+        });
+        print_json(&doc);
+        return Ok(());
+    }
+    println!("model: {label}");
+    println!(
+        "{} speeds from {} to {} rpm, {} tracked modes",
+        speeds.len(),
+        speeds_rpm[0],
+        speeds_rpm[speeds_rpm.len() - 1],
+        res.modes.len()
+    );
+    print!("{:>10}", "rpm");
+    for i in 0..res.modes.len() {
+        print!(" {:>13}", format!("mode {} [Hz]", i + 1));
+    }
+    println!();
+    for (k, s) in speeds_rpm.iter().enumerate() {
+        print!("{s:>10.1}");
+        for m in &res.modes {
+            let tag = match m.whirl[k] {
+                rotorcrack::modal::Whirl::Forward => "F",
+                rotorcrack::modal::Whirl::Backward => "B",
+                rotorcrack::modal::Whirl::None => " ",
+            };
+            print!(
+                " {:>12.3}{tag}",
+                m.frequency_rad_s[k] / (2.0 * std::f64::consts::PI)
+            );
+        }
+        println!();
+    }
+    println!("(F forward, B backward whirl)");
+    if res.crossings.is_empty() {
+        println!(
+            "no crossing with the excitation orders {:?} in the range",
+            a.orders
+        );
+    }
+    for c in &res.crossings {
+        println!(
+            "crossing: mode {} ({}) with {}X at {:.2} rpm",
+            c.mode + 1,
+            whirl_name(c.whirl),
+            c.order,
+            to_rpm(c.speed_rad_s)
+        );
+    }
+    match res.stability_threshold_rad_s {
+        Some(s) if res.unstable_at_start => {
+            println!("stability: already unstable at {:.2} rpm", to_rpm(s))
+        }
+        Some(s) => println!("stability threshold: {:.2} rpm", to_rpm(s)),
+        None => println!("stability: no negative log decrement in the range"),
+    }
+    for w in &res.warnings {
+        println!("warning: {w}");
+    }
+    Ok(())
+}
+
+fn short_label(label: &str) -> String {
+    Path::new(label)
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .filter(|_| !label.starts_with("embedded"))
+        .unwrap_or_else(|| "paper rotor (k = 5, ΔT = 0 K)".into())
+}
+
+fn write_campbell_csv(
+    path: &Path,
+    speeds_rpm: &[f64],
+    res: &rotorcrack::campbell::Campbell,
+) -> Result<()> {
+    let mut out = String::from("speed_rpm");
+    for i in 0..res.modes.len() {
+        out.push_str(&format!(",mode{0}_hz,mode{0}_log_dec,mode{0}_whirl", i + 1));
+    }
+    out.push('\n');
+    for (k, s) in speeds_rpm.iter().enumerate() {
+        out.push_str(&format!("{s}"));
+        for m in &res.modes {
+            out.push_str(&format!(
+                ",{},{},{}",
+                m.frequency_rad_s[k] / (2.0 * std::f64::consts::PI),
+                m.log_dec[k],
+                whirl_name(m.whirl[k])
+            ));
+        }
+        out.push('\n');
+    }
+    std::fs::write(path, out).map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}

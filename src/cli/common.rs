@@ -1,0 +1,114 @@
+//! Pieces every command shares: the model argument, the solver choice, number grids, JSON.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+
+use rotorcrack::modal::Solver;
+use rotorcrack::model::ModelFile;
+use rotorcrack::{Error, Result};
+
+/// rad/s per rpm.
+pub const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
+
+#[derive(Args)]
+pub struct ModelArg {
+    /// Model file (.toml or .json). Without it, the embedded paper rotor is used.
+    model: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum SolverArg {
+    Krylov,
+    Dense,
+}
+
+impl From<SolverArg> for Solver {
+    fn from(s: SolverArg) -> Self {
+        match s {
+            SolverArg::Krylov => Solver::Krylov,
+            SolverArg::Dense => Solver::Dense,
+        }
+    }
+}
+
+pub fn print_json(doc: &serde_json::Value) {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(doc).expect("JSON of plain values")
+    );
+}
+
+pub fn load(arg: &ModelArg) -> Result<(ModelFile, String)> {
+    match &arg.model {
+        Some(p) => Ok((ModelFile::from_path(p)?, p.display().to_string())),
+        None => Ok((
+            ModelFile::default_model(),
+            "embedded default (paper §4.4 rotor, k = 5, ΔT = 0 K)".into(),
+        )),
+    }
+}
+
+pub fn check_speed_rpm(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            v,
+            "speed must be finite and >= 0 rpm",
+        ))
+    }
+}
+
+pub fn parse_grid(text: &str) -> Result<Vec<f64>> {
+    parse_range("--speeds-rpm", text, 0.0)
+}
+
+pub fn parse_range(flag: &str, text: &str, min: f64) -> Result<Vec<f64>> {
+    let bad = |why: &str| Error::invalid(flag, text, why.to_string());
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() != 3 {
+        return Err(bad("expected START:STOP:COUNT, e.g. 0:30000:61"));
+    }
+    let start: f64 = parts[0]
+        .trim()
+        .parse()
+        .map_err(|_| bad("START is not a number"))?;
+    let stop: f64 = parts[1]
+        .trim()
+        .parse()
+        .map_err(|_| bad("STOP is not a number"))?;
+    let count: usize = parts[2]
+        .trim()
+        .parse()
+        .map_err(|_| bad("COUNT is not a whole number"))?;
+    if count < 2 {
+        return Err(bad("COUNT must be at least 2"));
+    }
+    if !(start.is_finite() && stop.is_finite() && start >= min && stop > start) {
+        return Err(bad(&format!("need {min} <= START < STOP")));
+    }
+    Ok((0..count)
+        .map(|i| start + (stop - start) * i as f64 / (count - 1) as f64)
+        .collect())
+}
+/// Median and minimum time of one call of `f` [s]: each sample runs `f` as often as fits in
+/// about 2 ms, so that short jobs are not dominated by timer resolution.
+pub fn time_it(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Result<(f64, f64)> {
+    let start = Instant::now();
+    f()?; // warm-up, and a first estimate of the cost
+    let once = start.elapsed().as_secs_f64();
+    let batch = ((2e-3 / once.max(1e-9)) as usize).clamp(1, 10_000);
+    let mut t = Vec::with_capacity(repeat);
+    for _ in 0..repeat.max(1) {
+        let start = Instant::now();
+        for _ in 0..batch {
+            f()?;
+        }
+        t.push(start.elapsed().as_secs_f64() / batch as f64);
+    }
+    t.sort_by(f64::total_cmp);
+    Ok((t[t.len() / 2], t[0]))
+}

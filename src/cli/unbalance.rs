@@ -1,0 +1,296 @@
+//! `rotorcrack unbalance`: steady unbalance response against speed (frequency domain), a Bode
+//! plot of the disk and bearing amplitudes.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::Args;
+use serde_json::json;
+
+use rotorcrack::damping::RayleighDamping;
+use rotorcrack::plot::{self, Panel, Profile};
+use rotorcrack::rotor::Rotor;
+use rotorcrack::unbalance::{Phasor, Unbalance, steady_state};
+use rotorcrack::{Error, Result, mesh};
+
+use super::common::*;
+
+#[derive(Args)]
+pub struct UnbalanceArgs {
+    #[command(flatten)]
+    model: ModelArg,
+    /// Speed grid START:STOP:COUNT [rpm].
+    #[arg(long, default_value = "500:15000:146")]
+    speeds_rpm: String,
+    /// Unbalance m·e at the first disk (midspan without disks) [kg m].
+    #[arg(long, default_value_t = 1e-4)]
+    unbalance_kg_m: f64,
+    /// Rayleigh damping ratio fitted at the first two bending frequencies (0: bearings only).
+    #[arg(long, default_value_t = 0.0)]
+    damping_ratio: f64,
+    /// Write the response as CSV.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Draw a Bode plot (amplitude and phase against speed) to this .png or .svg file.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Print one JSON document instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Node where the unbalance sits and the response is reported: the first disk, else midspan.
+pub fn unbalance_node(rotor: &Rotor) -> usize {
+    match rotor.disk_nodes.first() {
+        Some(&n) => n,
+        None => mesh::nearest_node(&rotor.nodes_m, 0.5 * rotor.definition.length_m),
+    }
+}
+
+/// Named stations: the disks (or the midspan node) and the bearings.
+pub fn stations(rotor: &Rotor) -> Vec<(String, usize, Option<usize>)> {
+    let mut out: Vec<(String, usize, Option<usize>)> = if rotor.disk_nodes.is_empty() {
+        vec![("midspan".into(), unbalance_node(rotor), None)]
+    } else {
+        rotor
+            .disk_nodes
+            .iter()
+            .enumerate()
+            .map(|(i, &n)| (format!("disk{}", i + 1), n, None))
+            .collect()
+    };
+    for (i, &n) in rotor.bearing_nodes.iter().enumerate() {
+        out.push((format!("bearing{}", i + 1), n, Some(i)));
+    }
+    out
+}
+
+pub fn run(a: UnbalanceArgs) -> Result<()> {
+    let speeds_rpm = parse_grid(&a.speeds_rpm)?;
+    if !a.unbalance_kg_m.is_finite() {
+        return Err(Error::invalid(
+            "--unbalance-kg-m",
+            a.unbalance_kg_m,
+            "must be finite",
+        ));
+    }
+    let (file, label) = load(&a.model)?;
+    let rotor = file.build()?;
+    let structural = if a.damping_ratio != 0.0 {
+        Some(RayleighDamping::fit(&rotor, a.damping_ratio)?.matrix(&rotor)?)
+    } else {
+        None
+    };
+    let node = unbalance_node(&rotor);
+    let unbalance = [Unbalance {
+        node,
+        amount_kg_m: a.unbalance_kg_m,
+        phase_rad: 0.0,
+    }];
+    let stations = stations(&rotor);
+    let mut warnings = rotor.warnings.clone();
+    // rows[speed][station] = (v, w, force v, force w)
+    let mut rows = Vec::with_capacity(speeds_rpm.len());
+    for &rpm in &speeds_rpm {
+        let speed = rpm * RAD_S_PER_RPM;
+        let res = steady_state(&rotor, &unbalance, structural.as_ref(), speed)?;
+        for w in res.warnings {
+            if !warnings.contains(&w) {
+                warnings.push(w);
+            }
+        }
+        let bearings = rotor
+            .definition
+            .bearings
+            .iter()
+            .map(|(_, b)| b.at(speed))
+            .collect::<Result<Vec<_>>>()?;
+        let at = |n: usize, d: usize| {
+            rotor
+                .reduced(n, d)
+                .map_or(faer::c64::new(0.0, 0.0), |r| res.displacement[r])
+        };
+        let row: Vec<[Phasor; 4]> = stations
+            .iter()
+            .map(|(_, n, b)| {
+                let q = [at(*n, 0), at(*n, 1)];
+                let f = b.map(|i| {
+                    let c = &bearings[i];
+                    [0, 1].map(|r| {
+                        (0..2)
+                            .map(|s| {
+                                q[s] * faer::c64::new(
+                                    c.stiffness_n_m[(r, s)],
+                                    speed * c.damping_ns_m[(r, s)],
+                                )
+                            })
+                            .sum::<faer::c64>()
+                    })
+                });
+                let f = f.unwrap_or([faer::c64::new(0.0, 0.0); 2]);
+                [
+                    Phasor::of(q[0]),
+                    Phasor::of(q[1]),
+                    Phasor::of(f[0]),
+                    Phasor::of(f[1]),
+                ]
+            })
+            .collect();
+        rows.push(row);
+    }
+    if a.damping_ratio == 0.0
+        && rotor.definition.bearings.iter().all(|(_, b)| {
+            b.coefficients
+                .iter()
+                .all(|c| c.damping_ns_m.iter().all(|v| *v == 0.0))
+        })
+    {
+        warnings.push(
+            "the model has no damping: amplitudes near critical speeds are unbounded \
+             (use --damping-ratio)"
+                .into(),
+        );
+    }
+    if let Some(path) = &a.csv {
+        let mut text = String::from("speed_rpm");
+        for (name, _, b) in &stations {
+            text.push_str(&format!(
+                ",{name}_v_amplitude_m,{name}_v_phase_deg,{name}_w_amplitude_m,{name}_w_phase_deg"
+            ));
+            if b.is_some() {
+                text.push_str(&format!(
+                    ",{name}_force_v_amplitude_n,{name}_force_w_amplitude_n"
+                ));
+            }
+        }
+        text.push('\n');
+        for (rpm, row) in speeds_rpm.iter().zip(&rows) {
+            text.push_str(&format!("{rpm}"));
+            for ((_, _, b), p) in stations.iter().zip(row) {
+                text.push_str(&format!(
+                    ",{:e},{},{:e},{}",
+                    p[0].amplitude, p[0].phase_deg, p[1].amplitude, p[1].phase_deg
+                ));
+                if b.is_some() {
+                    text.push_str(&format!(",{:e},{:e}", p[2].amplitude, p[3].amplitude));
+                }
+            }
+            text.push('\n');
+        }
+        std::fs::write(path, text).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+    }
+    if let Some(path) = &a.plot {
+        let curve = |k: usize, which: usize, f: &dyn Fn(&Phasor) -> f64| Profile {
+            label: format!("{} {}", stations[k].0, ["v", "w"][which]),
+            points: speeds_rpm
+                .iter()
+                .zip(&rows)
+                .map(|(s, r)| (*s, f(&r[k][which])))
+                .collect(),
+        };
+        let amp = |p: &Phasor| p.amplitude.max(1e-30).log10();
+        let phase = |p: &Phasor| p.phase_deg;
+        let mut amplitude_curves = Vec::new();
+        let mut phase_curves = Vec::new();
+        for k in 0..stations.len() {
+            for which in 0..2 {
+                amplitude_curves.push(curve(k, which, &amp));
+                if k == 0 {
+                    phase_curves.push(curve(k, which, &phase));
+                }
+            }
+        }
+        plot::panels(
+            vec![
+                Panel {
+                    title: format!(
+                        "Unbalance response, {} kg·m at node {node}",
+                        a.unbalance_kg_m
+                    ),
+                    x_label: "speed [rpm]".into(),
+                    y_label: "log10 amplitude [m]".into(),
+                    curves: amplitude_curves,
+                },
+                Panel {
+                    title: format!("Phase at {}", stations[0].0),
+                    x_label: "speed [rpm]".into(),
+                    y_label: "phase [deg]".into(),
+                    curves: phase_curves,
+                },
+            ],
+            path,
+        )?;
+    }
+    if a.json {
+        let points: Vec<_> = speeds_rpm
+            .iter()
+            .zip(&rows)
+            .map(|(rpm, row)| {
+                let st: Vec<_> = stations
+                    .iter()
+                    .zip(row)
+                    .map(|((name, n, b), p)| {
+                        let mut o = json!({"name": name, "node": n,
+                            "v": {"amplitude_m": p[0].amplitude, "phase_deg": p[0].phase_deg},
+                            "w": {"amplitude_m": p[1].amplitude, "phase_deg": p[1].phase_deg}});
+                        if b.is_some() {
+                            o["force_v"] =
+                                json!({"amplitude_n": p[2].amplitude, "phase_deg": p[2].phase_deg});
+                            o["force_w"] =
+                                json!({"amplitude_n": p[3].amplitude, "phase_deg": p[3].phase_deg});
+                        }
+                        o
+                    })
+                    .collect();
+                json!({"speed_rpm": rpm, "stations": st})
+            })
+            .collect();
+        print_json(&json!({
+            "model": label, "unbalance_kg_m": a.unbalance_kg_m, "unbalance_node": node,
+            "damping_ratio": a.damping_ratio, "points": points, "warnings": warnings,
+        }));
+        return Ok(());
+    }
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(
+        out,
+        "model: {label}\nunbalance {} kg·m at node {node}; damping ratio {}; amplitude [m] and phase [deg]; \
+         v(t) = A cos(Ωt + φ)",
+        a.unbalance_kg_m, a.damping_ratio
+    );
+    let name0 = &stations[0].0;
+    let _ = writeln!(
+        out,
+        "{:>10} {:>12} {:>9} {:>12} {:>9} {:>14}",
+        "speed_rpm",
+        format!("{name0}_v"),
+        "phase",
+        format!("{name0}_w"),
+        "phase",
+        "max bearing F"
+    );
+    for (rpm, row) in speeds_rpm.iter().zip(&rows) {
+        let fmax = stations
+            .iter()
+            .zip(row)
+            .filter(|((_, _, b), _)| b.is_some())
+            .map(|(_, p)| p[2].amplitude.max(p[3].amplitude))
+            .fold(0.0, f64::max);
+        let _ = writeln!(
+            out,
+            "{rpm:>10.1} {:>12.4e} {:>9.2} {:>12.4e} {:>9.2} {:>12.4e} N",
+            row[0][0].amplitude,
+            row[0][0].phase_deg,
+            row[0][1].amplitude,
+            row[0][1].phase_deg,
+            fmax
+        );
+    }
+    for w in &warnings {
+        let _ = writeln!(out, "warning: {w}");
+    }
+    Ok(())
+}
