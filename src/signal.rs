@@ -58,7 +58,7 @@ pub fn amplitude_spectrum(samples: &[f64], sample_interval_s: f64) -> Result<Spe
         .iter()
         .enumerate()
         .map(|(k, c)| {
-            let one_sided = if k == 0 || (n % 2 == 0 && k == n / 2) {
+            let one_sided = if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
                 1.0
             } else {
                 2.0
