@@ -1,0 +1,713 @@
+//! One FMU instance in safe Rust: the FMI 2.0 state machine, parameters and inputs by value
+//! reference, the model built from them, stepping, and FMU states. The C entry points in
+//! [`crate::ffi`] only translate pointers and statuses to and from this.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use rotorcrack::mesh;
+use rotorcrack::model::ModelFile;
+use rotorcrack::rotor::{CrackDefinition, Rotor};
+use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment, State};
+use rotorcrack::unbalance::Unbalance;
+
+use crate::variables::{self, Causality, Kind, Start, vr};
+
+/// FMI 2.0 status codes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[repr(i32)]
+pub enum Status {
+    /// `fmi2OK`.
+    Ok = 0,
+    /// `fmi2Warning`.
+    Warning = 1,
+    /// `fmi2Discard`.
+    Discard = 2,
+    /// `fmi2Error`.
+    Error = 3,
+    /// `fmi2Fatal`.
+    Fatal = 4,
+}
+
+/// A failed call: the status to return and the message to log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// Status (Error or Discard).
+    pub status: Status,
+    /// What went wrong, for the master's logger.
+    pub message: String,
+}
+
+impl Failure {
+    /// An `fmi2Error`.
+    pub fn error(message: impl Into<String>) -> Self {
+        Self {
+            status: Status::Error,
+            message: message.into(),
+        }
+    }
+}
+
+/// Result of an instance call.
+pub type CallResult<T = ()> = Result<T, Failure>;
+
+/// The FMI 2.0 co-simulation state machine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Mode {
+    /// After `fmi2Instantiate` or `fmi2Reset`.
+    Instantiated,
+    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
+    Initialization,
+    /// Stepping (`fmi2DoStep`).
+    StepMode,
+    /// After `fmi2Terminate`.
+    Terminated,
+    /// After a call returned `fmi2Error`: only reset, free or a state restore.
+    Error,
+}
+
+/// One crack given by parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CrackParameters {
+    /// α/R (0: no crack).
+    pub depth_ratio: f64,
+    /// Fraction of the shaft length.
+    pub position: f64,
+    /// θ₀ [deg].
+    pub orientation_deg: f64,
+}
+
+/// The fixed parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Parameters {
+    /// Model file ("" = embedded default).
+    pub model_file: String,
+    /// Cracks 1 and 2.
+    pub cracks: [CrackParameters; 2],
+    /// Gradient index override (None: the model file's).
+    pub gradient_index: Option<f64>,
+    /// Temperature rise override [K] (None: the model file's).
+    pub temperature_rise_k: Option<f64>,
+    /// Unbalance [kg m].
+    pub unbalance_kg_m: f64,
+    /// Gravity on.
+    pub gravity: bool,
+    /// Rayleigh damping ratio.
+    pub damping_ratio: f64,
+    /// Longest internal step [s].
+    pub max_internal_step_s: f64,
+    /// Start from rest instead of the static equilibrium.
+    pub start_at_rest: bool,
+}
+
+fn start_real(v: u32) -> f64 {
+    match variables::by_vr(v).and_then(|v| v.start) {
+        Some(Start::Real(x)) => x,
+        _ => f64::NAN,
+    }
+}
+
+fn start_bool(v: u32) -> bool {
+    matches!(
+        variables::by_vr(v).and_then(|v| v.start),
+        Some(Start::Boolean(true))
+    )
+}
+
+impl Default for Parameters {
+    /// The start values of the variable table.
+    fn default() -> Self {
+        let crack = |d, p, o| CrackParameters {
+            depth_ratio: start_real(d),
+            position: start_real(p),
+            orientation_deg: start_real(o),
+        };
+        Self {
+            model_file: String::new(),
+            cracks: [
+                crack(
+                    vr::CRACK1_DEPTH,
+                    vr::CRACK1_POSITION,
+                    vr::CRACK1_ORIENTATION,
+                ),
+                crack(
+                    vr::CRACK2_DEPTH,
+                    vr::CRACK2_POSITION,
+                    vr::CRACK2_ORIENTATION,
+                ),
+            ],
+            gradient_index: None,
+            temperature_rise_k: None,
+            unbalance_kg_m: start_real(vr::UNBALANCE),
+            gravity: start_bool(vr::GRAVITY),
+            damping_ratio: start_real(vr::DAMPING_RATIO),
+            max_internal_step_s: start_real(vr::MAX_STEP),
+            start_at_rest: start_bool(vr::START_AT_REST),
+        }
+    }
+}
+
+/// Everything a rollback restores.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    /// The parameters the state belongs to (a state of another model is refused).
+    pub parameters: Parameters,
+    /// Mode at the time of the snapshot.
+    pub mode: Mode,
+    /// Communication time [s].
+    pub time_s: f64,
+    /// Inputs (speed, force v, force w).
+    pub inputs: [f64; 3],
+    /// First derivative of the speed input [rad/s²].
+    pub speed_derivative: f64,
+    /// Integrator state.
+    pub state: State,
+}
+
+/// The model built at initialisation.
+#[derive(Debug, Clone)]
+struct Model {
+    sim: Simulator,
+    /// index in the rotor's crack list of the FMU's crack 1 and 2 (None: depth 0)
+    crack_index: [Option<usize>; 2],
+    /// the parameters it was built from
+    built_from: Parameters,
+    /// the effective gradient index and temperature rise (model file or override)
+    material: (Option<f64>, Option<f64>),
+}
+
+/// A log line for the master: status, category, text.
+pub type LogLine = (Status, &'static str, String);
+
+/// One FMU instance.
+#[derive(Debug)]
+pub struct Instance {
+    /// Instance name given by the master.
+    pub name: String,
+    resources: Option<PathBuf>,
+    mode: Mode,
+    params: Parameters,
+    inputs: [f64; 3],
+    speed_derivative: f64,
+    model: Option<Model>,
+    time_s: f64,
+    stop_time_s: Option<f64>,
+    /// Messages for the master's logger, collected during a call.
+    pub log: Vec<LogLine>,
+}
+
+/// Start-time tolerance of `fmi2DoStep` and stop-time overshoot allowance (relative).
+const TIME_TOLERANCE: f64 = 1e-9;
+
+impl Instance {
+    /// A new instance in the Instantiated mode; `resources` is the unpacked `resources/` folder.
+    pub fn new(name: &str, resources: Option<PathBuf>) -> Self {
+        Self {
+            name: name.to_string(),
+            resources,
+            mode: Mode::Instantiated,
+            params: Parameters::default(),
+            inputs: [0.0; 3],
+            speed_derivative: 0.0,
+            model: None,
+            time_s: 0.0,
+            stop_time_s: None,
+            log: Vec::new(),
+        }
+    }
+
+    /// Current mode.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// Enter the error mode with `message` (every later call but reset, free and a state
+    /// restore is refused with it).
+    pub fn fail(&mut self, message: impl Into<String>) -> Failure {
+        self.mode = Mode::Error;
+        Failure::error(message)
+    }
+
+    fn require(&mut self, allowed: &[Mode], call: &str) -> CallResult {
+        if allowed.contains(&self.mode) {
+            return Ok(());
+        }
+        let why = if self.mode == Mode::Error {
+            format!(
+                "{call} refused: the instance is in the error state after an earlier error; \
+                 call fmi2Reset or restore a saved FMU state"
+            )
+        } else {
+            format!("{call} is not allowed in mode {:?}", self.mode)
+        };
+        Err(self.fail(why))
+    }
+
+    /// `fmi2SetupExperiment`.
+    pub fn setup_experiment(&mut self, start_s: f64, stop_s: Option<f64>) -> CallResult {
+        self.require(&[Mode::Instantiated], "fmi2SetupExperiment")?;
+        if !start_s.is_finite() {
+            return Err(self.fail(format!("startTime {start_s} is not finite")));
+        }
+        if let Some(stop) = stop_s
+            && !(stop.is_finite() && stop >= start_s)
+        {
+            return Err(self.fail(format!(
+                "stopTime {stop} must be finite and not before startTime {start_s}"
+            )));
+        }
+        self.time_s = start_s;
+        self.stop_time_s = stop_s;
+        Ok(())
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization(&mut self) -> CallResult {
+        self.require(&[Mode::Instantiated], "fmi2EnterInitializationMode")?;
+        self.mode = Mode::Initialization;
+        Ok(())
+    }
+
+    /// `fmi2ExitInitializationMode`: builds the model (parameters are fixed from here on).
+    pub fn exit_initialization(&mut self) -> CallResult {
+        self.require(&[Mode::Initialization], "fmi2ExitInitializationMode")?;
+        self.ensure_model()?;
+        self.mode = Mode::StepMode;
+        self.log.push((
+            Status::Ok,
+            "logEvents",
+            format!(
+                "{}: initialised with {} free DOFs",
+                self.name,
+                self.model.as_ref().map_or(0, |m| m.sim.rotor().dof_count())
+            ),
+        ));
+        Ok(())
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> CallResult {
+        self.require(&[Mode::StepMode], "fmi2Terminate")?;
+        self.mode = Mode::Terminated;
+        Ok(())
+    }
+
+    /// `fmi2Reset`: back to Instantiated with the start values.
+    pub fn reset(&mut self) {
+        let name = std::mem::take(&mut self.name);
+        let resources = self.resources.take();
+        *self = Self::new(&name, resources);
+    }
+
+    /// Build (or rebuild after a parameter change) the model.
+    fn ensure_model(&mut self) -> CallResult {
+        if self
+            .model
+            .as_ref()
+            .is_some_and(|m| m.built_from == self.params)
+        {
+            return Ok(());
+        }
+        match self.build_model() {
+            Ok(m) => {
+                self.model = Some(m);
+                Ok(())
+            }
+            Err(e) => Err(self.fail(e)),
+        }
+    }
+
+    fn build_model(&mut self) -> Result<Model, String> {
+        let p = &self.params;
+        let mut file = if p.model_file.is_empty() {
+            ModelFile::default_model()
+        } else {
+            let path = PathBuf::from(&p.model_file);
+            let path = match (&self.resources, path.is_absolute()) {
+                (Some(dir), false) => dir.join(path),
+                _ => path,
+            };
+            ModelFile::from_path(&path).map_err(|e| format!("model_file: {e}"))?
+        };
+        if let Some(k) = p.gradient_index {
+            file.material.gradient_index = Some(k);
+        }
+        if let Some(t) = p.temperature_rise_k {
+            file.material.temperature_rise_k = Some(t);
+        }
+        let material = (
+            file.material.gradient_index,
+            file.material.temperature_rise_k,
+        );
+        let mut def = file.definition().map_err(|e| e.to_string())?;
+        let mut crack_index = [None, None];
+        for (i, c) in p.cracks.iter().enumerate() {
+            if c.depth_ratio > 0.0 {
+                crack_index[i] = Some(def.cracks.len());
+                def.cracks.push(CrackDefinition {
+                    position_m: c.position * def.length_m,
+                    depth_ratio: c.depth_ratio,
+                    orientation_rad: c.orientation_deg.to_radians(),
+                });
+            }
+        }
+        let rotor = Rotor::new(def).map_err(|e| e.to_string())?;
+        let node = match rotor.disk_nodes.first() {
+            Some(&n) => n,
+            None => mesh::nearest_node(&rotor.nodes_m, 0.5 * rotor.definition.length_m),
+        };
+        let options = SimulationOptions {
+            gravity: p.gravity,
+            unbalance: vec![Unbalance {
+                node,
+                amount_kg_m: p.unbalance_kg_m,
+                phase_rad: 0.0,
+            }],
+            damping_ratio: p.damping_ratio,
+            initial: if p.start_at_rest {
+                InitialState::Rest
+            } else {
+                InitialState::Static
+            },
+            initial_speed_rad_s: self.inputs[0],
+        };
+        let sim = Simulator::new(&rotor, options).map_err(|e| e.to_string())?;
+        for w in &rotor.warnings {
+            self.log
+                .push((Status::Warning, "logStatusWarning", w.clone()));
+        }
+        if rotor.bearing_nodes.len() < 2 {
+            self.log.push((
+                Status::Warning,
+                "logStatusWarning",
+                format!(
+                    "the model has {} bearing(s): the outputs of the missing ones stay 0",
+                    rotor.bearing_nodes.len()
+                ),
+            ));
+        }
+        Ok(Model {
+            sim,
+            crack_index,
+            built_from: self.params.clone(),
+            material,
+        })
+    }
+
+    fn variable(&mut self, v: u32, kind: Kind) -> CallResult<&'static variables::Variable> {
+        match variables::by_vr(v) {
+            Some(var) if var.kind == kind => Ok(var),
+            Some(var) => Err(self.fail(format!(
+                "value reference {v} ({}) is not a {kind:?} variable",
+                var.name
+            ))),
+            None => Err(self.fail(format!("no variable has value reference {v}"))),
+        }
+    }
+
+    fn check_settable(&mut self, var: &variables::Variable) -> CallResult {
+        match var.causality {
+            Causality::Output => {
+                Err(self.fail(format!("{} is an output: it cannot be set", var.name)))
+            }
+            Causality::Parameter => {
+                if matches!(self.mode, Mode::Instantiated | Mode::Initialization) {
+                    Ok(())
+                } else if self.mode == Mode::Error {
+                    self.require(&[], "setting a variable")
+                } else {
+                    Err(self.fail(format!(
+                        "{} is a fixed parameter: it can only be set before the end of \
+                         initialisation (mode is {:?})",
+                        var.name, self.mode
+                    )))
+                }
+            }
+            Causality::Input => self.require(
+                &[Mode::Instantiated, Mode::Initialization, Mode::StepMode],
+                "setting an input",
+            ),
+        }
+    }
+
+    /// `fmi2SetReal`.
+    pub fn set_real(&mut self, v: u32, value: f64) -> CallResult {
+        let var = self.variable(v, Kind::Real)?;
+        self.check_settable(var)?;
+        if !value.is_finite() {
+            return Err(self.fail(format!("{} = {value}: must be finite", var.name)));
+        }
+        let out_of = |lo: Option<f64>, hi: Option<f64>| {
+            lo.is_some_and(|l| value < l) || hi.is_some_and(|h| value > h)
+        };
+        if out_of(var.min, var.max) {
+            return Err(self.fail(format!(
+                "{} = {value} is outside [{}, {}]",
+                var.name,
+                var.min.map_or("-inf".into(), |m| m.to_string()),
+                var.max.map_or("inf".into(), |m| m.to_string())
+            )));
+        }
+        let p = &mut self.params;
+        match v {
+            vr::CRACK1_DEPTH => p.cracks[0].depth_ratio = value,
+            vr::CRACK1_POSITION => p.cracks[0].position = value,
+            vr::CRACK1_ORIENTATION => p.cracks[0].orientation_deg = value,
+            vr::CRACK2_DEPTH => p.cracks[1].depth_ratio = value,
+            vr::CRACK2_POSITION => p.cracks[1].position = value,
+            vr::CRACK2_ORIENTATION => p.cracks[1].orientation_deg = value,
+            vr::GRADIENT_INDEX => p.gradient_index = Some(value),
+            vr::TEMPERATURE_RISE => p.temperature_rise_k = Some(value),
+            vr::UNBALANCE => p.unbalance_kg_m = value,
+            vr::DAMPING_RATIO => p.damping_ratio = value,
+            vr::MAX_STEP => p.max_internal_step_s = value,
+            vr::SPEED => self.inputs[0] = value,
+            vr::FORCE_V => self.inputs[1] = value,
+            vr::FORCE_W => self.inputs[2] = value,
+            _ => return Err(self.fail(format!("{} cannot be set", var.name))),
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetBoolean`.
+    pub fn set_boolean(&mut self, v: u32, value: bool) -> CallResult {
+        let var = self.variable(v, Kind::Boolean)?;
+        self.check_settable(var)?;
+        match v {
+            vr::GRAVITY => self.params.gravity = value,
+            vr::START_AT_REST => self.params.start_at_rest = value,
+            _ => return Err(self.fail(format!("{} cannot be set", var.name))),
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetString`.
+    pub fn set_string(&mut self, v: u32, value: &str) -> CallResult {
+        let var = self.variable(v, Kind::String)?;
+        self.check_settable(var)?;
+        self.params.model_file = value.to_string();
+        Ok(())
+    }
+
+    /// `fmi2SetRealInputDerivatives`: order 1 of `speed_rad_s` makes the next step a ramp.
+    pub fn set_input_derivative(&mut self, v: u32, order: i32, value: f64) -> CallResult {
+        self.require(
+            &[Mode::Instantiated, Mode::Initialization, Mode::StepMode],
+            "fmi2SetRealInputDerivatives",
+        )?;
+        if v != vr::SPEED || order != 1 {
+            return Err(self.fail(format!(
+                "input derivatives are supported for speed_rad_s (vr {}) of order 1 only, \
+                 not vr {v} order {order}",
+                vr::SPEED
+            )));
+        }
+        if !value.is_finite() {
+            return Err(self.fail(format!("speed derivative {value} must be finite")));
+        }
+        self.speed_derivative = value;
+        Ok(())
+    }
+
+    /// `fmi2GetReal`.
+    pub fn get_real(&mut self, v: u32) -> CallResult<f64> {
+        let var = self.variable(v, Kind::Real)?;
+        self.require(
+            &[
+                Mode::Instantiated,
+                Mode::Initialization,
+                Mode::StepMode,
+                Mode::Terminated,
+            ],
+            "fmi2GetReal",
+        )?;
+        let p = &self.params;
+        let param = match v {
+            vr::CRACK1_DEPTH => Some(p.cracks[0].depth_ratio),
+            vr::CRACK1_POSITION => Some(p.cracks[0].position),
+            vr::CRACK1_ORIENTATION => Some(p.cracks[0].orientation_deg),
+            vr::CRACK2_DEPTH => Some(p.cracks[1].depth_ratio),
+            vr::CRACK2_POSITION => Some(p.cracks[1].position),
+            vr::CRACK2_ORIENTATION => Some(p.cracks[1].orientation_deg),
+            vr::GRADIENT_INDEX => Some(
+                p.gradient_index
+                    .or(self.model.as_ref().and_then(|m| m.material.0))
+                    .unwrap_or(start_real(vr::GRADIENT_INDEX)),
+            ),
+            vr::TEMPERATURE_RISE => Some(
+                p.temperature_rise_k
+                    .or(self.model.as_ref().and_then(|m| m.material.1))
+                    .unwrap_or(start_real(vr::TEMPERATURE_RISE)),
+            ),
+            vr::UNBALANCE => Some(p.unbalance_kg_m),
+            vr::DAMPING_RATIO => Some(p.damping_ratio),
+            vr::MAX_STEP => Some(p.max_internal_step_s),
+            vr::SPEED => Some(self.inputs[0]),
+            vr::FORCE_V => Some(self.inputs[1]),
+            vr::FORCE_W => Some(self.inputs[2]),
+            _ => None,
+        };
+        if let Some(x) = param {
+            return Ok(x);
+        }
+        if self.mode == Mode::Instantiated {
+            return Err(self.fail(format!(
+                "{} is an output: it is available from initialisation mode on",
+                var.name
+            )));
+        }
+        self.ensure_model()?;
+        let m = self.model.as_ref().expect("built above");
+        let o = m.sim.outputs();
+        let bearing = |i: usize, k: usize| o.bearing_force_n.get(i).map_or(0.0, |f| f[k]);
+        let opening = |i: usize| m.crack_index[i].map_or(0.0, |c| o.crack_opening[c]);
+        Ok(match v {
+            vr::DISK_V => o.probe_displacement_m[0],
+            vr::DISK_W => o.probe_displacement_m[1],
+            vr::DISK_VDOT => o.probe_velocity_m_s[0],
+            vr::DISK_WDOT => o.probe_velocity_m_s[1],
+            vr::BEARING1_FV => bearing(0, 0),
+            vr::BEARING1_FW => bearing(0, 1),
+            vr::BEARING2_FV => bearing(1, 0),
+            vr::BEARING2_FW => bearing(1, 1),
+            vr::ANGLE => o.angle_rad,
+            vr::CRACK1_OPENING => opening(0),
+            vr::CRACK2_OPENING => opening(1),
+            _ => return Err(self.fail(format!("{} cannot be read", var.name))),
+        })
+    }
+
+    /// `fmi2GetBoolean`.
+    pub fn get_boolean(&mut self, v: u32) -> CallResult<bool> {
+        self.variable(v, Kind::Boolean)?;
+        self.require(
+            &[
+                Mode::Instantiated,
+                Mode::Initialization,
+                Mode::StepMode,
+                Mode::Terminated,
+            ],
+            "fmi2GetBoolean",
+        )?;
+        Ok(if v == vr::GRAVITY {
+            self.params.gravity
+        } else {
+            self.params.start_at_rest
+        })
+    }
+
+    /// `fmi2GetString`.
+    pub fn get_string(&mut self, v: u32) -> CallResult<String> {
+        self.variable(v, Kind::String)?;
+        self.require(
+            &[
+                Mode::Instantiated,
+                Mode::Initialization,
+                Mode::StepMode,
+                Mode::Terminated,
+            ],
+            "fmi2GetString",
+        )?;
+        Ok(self.params.model_file.clone())
+    }
+
+    /// `fmi2DoStep` from `t_s` over `h_s`.
+    pub fn do_step(&mut self, t_s: f64, h_s: f64) -> CallResult {
+        self.require(&[Mode::StepMode], "fmi2DoStep")?;
+        if !(h_s.is_finite() && h_s > 0.0) {
+            return Err(self.fail(format!(
+                "communicationStepSize {h_s} must be positive and finite"
+            )));
+        }
+        let tol = TIME_TOLERANCE * self.time_s.abs().max(1.0);
+        if !t_s.is_finite() || (t_s - self.time_s).abs() > tol {
+            return Err(self.fail(format!(
+                "currentCommunicationPoint {t_s} is not the end of the last step ({})",
+                self.time_s
+            )));
+        }
+        if let Some(stop) = self.stop_time_s
+            && t_s + h_s > stop + TIME_TOLERANCE * stop.abs().max(1.0)
+        {
+            return Err(self.fail(format!(
+                "the step to {} goes past stopTime {stop}",
+                t_s + h_s
+            )));
+        }
+        let segment = SpeedSegment {
+            start_rad_s: self.inputs[0],
+            acceleration_rad_s2: self.speed_derivative,
+        };
+        let force = [self.inputs[1], self.inputs[2]];
+        let max_step = self.params.max_internal_step_s;
+        let m = self.model.as_mut().expect("built at initialisation");
+        if let Err(e) = m.sim.advance(h_s, max_step, segment, force) {
+            return Err(self.fail(format!("step from t = {t_s} s failed: {e}")));
+        }
+        // the speed input is continuous: after a ramp it holds the value reached
+        if self.speed_derivative != 0.0 {
+            self.inputs[0] = m.sim.state().speed_rad_s;
+        }
+        self.time_s = t_s + h_s;
+        Ok(())
+    }
+
+    /// Communication time [s].
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    /// `fmi2GetFMUstate`.
+    pub fn snapshot(&mut self) -> CallResult<Snapshot> {
+        self.require(
+            &[Mode::Initialization, Mode::StepMode, Mode::Terminated],
+            "fmi2GetFMUstate",
+        )?;
+        self.ensure_model()?;
+        let m = self.model.as_ref().expect("built above");
+        Ok(Snapshot {
+            parameters: self.params.clone(),
+            mode: self.mode,
+            time_s: self.time_s,
+            inputs: self.inputs,
+            speed_derivative: self.speed_derivative,
+            state: m.sim.state().clone(),
+        })
+    }
+
+    /// `fmi2SetFMUstate`.
+    pub fn restore(&mut self, s: &Snapshot) -> CallResult {
+        if self.mode == Mode::Instantiated {
+            return Err(self.fail(
+                "fmi2SetFMUstate needs an initialised instance (enter initialisation mode first)",
+            ));
+        }
+        if s.parameters != self.params {
+            return Err(self
+                .fail("fmi2SetFMUstate: the state belongs to an instance with other parameters"));
+        }
+        self.ensure_model()?;
+        let m = self.model.as_mut().expect("built above");
+        if let Err(e) = m.sim.set_state(s.state.clone()) {
+            return Err(self.fail(format!("fmi2SetFMUstate: {e}")));
+        }
+        self.mode = s.mode;
+        self.time_s = s.time_s;
+        self.inputs = s.inputs;
+        self.speed_derivative = s.speed_derivative;
+        Ok(())
+    }
+}
+
+impl Snapshot {
+    /// Serialised form (JSON; floats round-trip exactly).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        serde_json::to_vec(self).expect("plain data serialises")
+    }
+
+    /// Parse a serialised state.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
+        serde_json::from_slice(bytes).map_err(|e| format!("not a serialised RotorCrack state: {e}"))
+    }
+}

@@ -1,0 +1,22 @@
+//! # rotorcrack-fmu
+//!
+//! The `rotorcrack` time-domain model ([`rotorcrack::transient`]) as an FMI 2.0 Co-Simulation
+//! FMU. Layers, from the master down:
+//!
+//! 1. [`ffi`]: the C entry points (`fmi2Instantiate`, `fmi2DoStep`, …). Pointer checks, the
+//!    registry of live handles, `catch_unwind`, status codes, the master's logger. The only
+//!    module of the project with `unsafe`.
+//! 2. [`instance`]: one instance in safe Rust: the FMI state machine (Instantiated →
+//!    Initialization → StepMode → Terminated, and Error), parameters and inputs by value
+//!    reference, the model built at the end of initialisation, `doStep`, FMU states.
+//! 3. [`variables`]: the table of variables, the single source of value references, and the
+//!    `modelDescription.xml` written from it (by `cargo xtask fmu`).
+//!
+//! A call flows `fmi2SetReal(c, vr, n, v)` → registry lookup → `Instance::set_real(vr, v)` →
+//! the table's bounds → the parameter; at `fmi2ExitInitializationMode` the parameters become a
+//! [`rotorcrack::rotor::Rotor`] and a [`rotorcrack::transient::Simulator`]; `fmi2DoStep(t, h)`
+//! → `Simulator::advance(h, max_internal_step_s, …)`.
+
+pub mod ffi;
+pub mod instance;
+pub mod variables;

@@ -1,0 +1,628 @@
+//! The FMU's variables: one table that the instance reads and writes by value reference and
+//! that [`model_description`] turns into `modelDescription.xml`, so the two can never drift.
+
+use std::fmt::Write;
+
+/// Model identifier: the binary is `binaries/linux64/RotorCrack.so`.
+pub const MODEL_IDENTIFIER: &str = "RotorCrack";
+
+/// Value type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// `fmi2Real`.
+    Real,
+    /// `fmi2Boolean`.
+    Boolean,
+    /// `fmi2String`.
+    String,
+}
+
+/// FMI causality.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// Fixed parameter (settable until the end of initialisation).
+    Parameter,
+    /// Continuous input (settable at any time; start 0).
+    Input,
+    /// Continuous output (calculated).
+    Output,
+}
+
+/// Start value of a parameter or input.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Start {
+    /// Real start.
+    Real(f64),
+    /// Boolean start.
+    Boolean(bool),
+    /// String start.
+    String(&'static str),
+}
+
+/// One scalar variable.
+#[derive(Debug, Clone, Copy)]
+pub struct Variable {
+    /// Structured name.
+    pub name: &'static str,
+    /// Value reference (unique over all variables).
+    pub vr: u32,
+    /// Type.
+    pub kind: Kind,
+    /// Causality.
+    pub causality: Causality,
+    /// Unit (a name from [`UNITS`]), if any.
+    pub unit: Option<&'static str>,
+    /// Start value (parameters and inputs).
+    pub start: Option<Start>,
+    /// Inclusive bounds (Real only).
+    pub min: Option<f64>,
+    /// Inclusive bounds (Real only).
+    pub max: Option<f64>,
+    /// A temperature difference or similar (`relativeQuantity`).
+    pub relative: bool,
+    /// Description with conventions.
+    pub description: &'static str,
+}
+
+/// Value references, by name (the table below is the one source of their numbers).
+pub mod vr {
+    #![allow(missing_docs)]
+    pub const MODEL_FILE: u32 = 0;
+    pub const CRACK1_DEPTH: u32 = 1;
+    pub const CRACK1_POSITION: u32 = 2;
+    pub const CRACK1_ORIENTATION: u32 = 3;
+    pub const CRACK2_DEPTH: u32 = 4;
+    pub const CRACK2_POSITION: u32 = 5;
+    pub const CRACK2_ORIENTATION: u32 = 6;
+    pub const GRADIENT_INDEX: u32 = 7;
+    pub const TEMPERATURE_RISE: u32 = 8;
+    pub const UNBALANCE: u32 = 9;
+    pub const GRAVITY: u32 = 10;
+    pub const DAMPING_RATIO: u32 = 11;
+    pub const MAX_STEP: u32 = 12;
+    pub const START_AT_REST: u32 = 13;
+    pub const SPEED: u32 = 20;
+    pub const FORCE_V: u32 = 21;
+    pub const FORCE_W: u32 = 22;
+    pub const DISK_V: u32 = 30;
+    pub const DISK_W: u32 = 31;
+    pub const DISK_VDOT: u32 = 32;
+    pub const DISK_WDOT: u32 = 33;
+    pub const BEARING1_FV: u32 = 34;
+    pub const BEARING1_FW: u32 = 35;
+    pub const BEARING2_FV: u32 = 36;
+    pub const BEARING2_FW: u32 = 37;
+    pub const ANGLE: u32 = 38;
+    pub const CRACK1_OPENING: u32 = 39;
+    pub const CRACK2_OPENING: u32 = 40;
+}
+
+const fn real(
+    name: &'static str,
+    vr: u32,
+    causality: Causality,
+    unit: Option<&'static str>,
+    start: Option<f64>,
+    bounds: (Option<f64>, Option<f64>),
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        kind: Kind::Real,
+        causality,
+        unit,
+        start: match start {
+            Some(v) => Some(Start::Real(v)),
+            None => None,
+        },
+        min: bounds.0,
+        max: bounds.1,
+        relative: false,
+        description,
+    }
+}
+
+const P: Causality = Causality::Parameter;
+const I: Causality = Causality::Input;
+const O: Causality = Causality::Output;
+const NONE: (Option<f64>, Option<f64>) = (None, None);
+
+/// Every variable of the FMU.
+pub const VARIABLES: &[Variable] = &[
+    Variable {
+        name: "model_file",
+        vr: vr::MODEL_FILE,
+        kind: Kind::String,
+        causality: P,
+        unit: None,
+        start: Some(Start::String("")),
+        min: None,
+        max: None,
+        relative: false,
+        description: "Rotor model file (TOML, or JSON by the .json extension); a relative path is taken in the FMU's resources folder; empty: the embedded default rotor (resources/paper_rotor.toml)",
+    },
+    real(
+        "crack1.depth_ratio",
+        vr::CRACK1_DEPTH,
+        P,
+        Some("1"),
+        Some(0.0),
+        (Some(0.0), Some(0.95)),
+        "Depth α/R of crack 1 (0: no crack); added to the model file's cracks",
+    ),
+    real(
+        "crack1.position",
+        vr::CRACK1_POSITION,
+        P,
+        Some("1"),
+        Some(0.35),
+        (Some(0.0), Some(1.0)),
+        "Position of crack 1 as a fraction of the shaft length, strictly inside (0, 1)",
+    ),
+    real(
+        "crack1.orientation_deg",
+        vr::CRACK1_ORIENTATION,
+        P,
+        Some("deg"),
+        Some(0.0),
+        NONE,
+        "Angle θ0 of crack 1's mouth at t = 0, from +Y towards +Z: 0 = closed by gravity, 180 = fully open",
+    ),
+    real(
+        "crack2.depth_ratio",
+        vr::CRACK2_DEPTH,
+        P,
+        Some("1"),
+        Some(0.0),
+        (Some(0.0), Some(0.95)),
+        "Depth α/R of crack 2 (0: no crack)",
+    ),
+    real(
+        "crack2.position",
+        vr::CRACK2_POSITION,
+        P,
+        Some("1"),
+        Some(0.65),
+        (Some(0.0), Some(1.0)),
+        "Position of crack 2 as a fraction of the shaft length, strictly inside (0, 1)",
+    ),
+    real(
+        "crack2.orientation_deg",
+        vr::CRACK2_ORIENTATION,
+        P,
+        Some("deg"),
+        Some(0.0),
+        NONE,
+        "Angle θ0 of crack 2's mouth at t = 0",
+    ),
+    real(
+        "gradient_index",
+        vr::GRADIENT_INDEX,
+        P,
+        Some("1"),
+        Some(5.0),
+        (Some(0.0), None),
+        "Gradient index k of a graded shaft; overrides the model file's value only when set (the start value is the embedded rotor's)",
+    ),
+    Variable {
+        relative: true,
+        ..real(
+            "temperature_rise_k",
+            vr::TEMPERATURE_RISE,
+            P,
+            Some("K"),
+            Some(0.0),
+            (Some(-299.0), None),
+            "Uniform temperature rise above 300 K of a graded shaft; overrides the model file's value only when set",
+        )
+    },
+    real(
+        "unbalance_kg_m",
+        vr::UNBALANCE,
+        P,
+        Some("kg.m"),
+        Some(0.0),
+        (Some(0.0), None),
+        "Unbalance m·e at the disk (the first disk; midspan without disks), at angle 0 from +Y at t = 0",
+    ),
+    Variable {
+        name: "gravity",
+        vr: vr::GRAVITY,
+        kind: Kind::Boolean,
+        causality: P,
+        unit: None,
+        start: Some(Start::Boolean(true)),
+        min: None,
+        max: None,
+        relative: false,
+        description: "Gravity along −Y (what makes a crack breathe)",
+    },
+    real(
+        "damping_ratio",
+        vr::DAMPING_RATIO,
+        P,
+        Some("1"),
+        Some(0.0),
+        (Some(0.0), Some(1.0)),
+        "Rayleigh damping ratio at the first two bending frequencies (0: the bearings' damping only)",
+    ),
+    real(
+        "max_internal_step_s",
+        vr::MAX_STEP,
+        P,
+        Some("s"),
+        Some(1e-4),
+        (Some(1e-7), Some(1.0)),
+        "Longest internal (Newmark) step; each communication step is cut into equal steps no longer than this (exactly this when it is a multiple)",
+    ),
+    Variable {
+        name: "start_at_rest",
+        vr: vr::START_AT_REST,
+        kind: Kind::Boolean,
+        causality: P,
+        unit: None,
+        start: Some(Start::Boolean(false)),
+        min: None,
+        max: None,
+        relative: false,
+        description: "Start from zero displacement (true) or from the static equilibrium under gravity (false)",
+    },
+    real(
+        "speed_rad_s",
+        vr::SPEED,
+        I,
+        Some("rad/s"),
+        Some(0.0),
+        NONE,
+        "Spin speed Ω about +X, held over a communication step unless its first derivative is set (then a ramp)",
+    ),
+    real(
+        "disk.force_v_n",
+        vr::FORCE_V,
+        I,
+        Some("N"),
+        Some(0.0),
+        NONE,
+        "External force on the disk along +Y, held over a communication step",
+    ),
+    real(
+        "disk.force_w_n",
+        vr::FORCE_W,
+        I,
+        Some("N"),
+        Some(0.0),
+        NONE,
+        "External force on the disk along +Z, held over a communication step",
+    ),
+    real(
+        "disk.v_m",
+        vr::DISK_V,
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Disk displacement along Y",
+    ),
+    real(
+        "disk.w_m",
+        vr::DISK_W,
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Disk displacement along Z",
+    ),
+    real(
+        "disk.vdot_m_s",
+        vr::DISK_VDOT,
+        O,
+        Some("m/s"),
+        None,
+        NONE,
+        "Disk velocity along Y",
+    ),
+    real(
+        "disk.wdot_m_s",
+        vr::DISK_WDOT,
+        O,
+        Some("m/s"),
+        None,
+        NONE,
+        "Disk velocity along Z",
+    ),
+    real(
+        "bearing1.force_v_n",
+        vr::BEARING1_FV,
+        O,
+        Some("N"),
+        None,
+        NONE,
+        "Force bearing 1 transmits to its support along Y (K q + C q')",
+    ),
+    real(
+        "bearing1.force_w_n",
+        vr::BEARING1_FW,
+        O,
+        Some("N"),
+        None,
+        NONE,
+        "Force bearing 1 transmits to its support along Z",
+    ),
+    real(
+        "bearing2.force_v_n",
+        vr::BEARING2_FV,
+        O,
+        Some("N"),
+        None,
+        NONE,
+        "Force bearing 2 transmits to its support along Y",
+    ),
+    real(
+        "bearing2.force_w_n",
+        vr::BEARING2_FW,
+        O,
+        Some("N"),
+        None,
+        NONE,
+        "Force bearing 2 transmits to its support along Z",
+    ),
+    real(
+        "angle_rad",
+        vr::ANGLE,
+        O,
+        Some("rad"),
+        None,
+        NONE,
+        "Shaft angle φ = ∫Ω dt",
+    ),
+    real(
+        "crack1.opening",
+        vr::CRACK1_OPENING,
+        O,
+        Some("1"),
+        None,
+        (Some(0.0), Some(1.0)),
+        "Breathing state of crack 1 in [0, 1] (0 closed, 1 fully open; 0 without crack)",
+    ),
+    real(
+        "crack2.opening",
+        vr::CRACK2_OPENING,
+        O,
+        Some("1"),
+        None,
+        (Some(0.0), Some(1.0)),
+        "Breathing state of crack 2 in [0, 1]",
+    ),
+];
+
+/// Units: name and SI base-unit exponents (kg, m, s, K, rad).
+pub const UNITS: &[(&str, [i32; 5], f64)] = &[
+    ("1", [0, 0, 0, 0, 0], 1.0),
+    ("m", [0, 1, 0, 0, 0], 1.0),
+    ("m/s", [0, 1, -1, 0, 0], 1.0),
+    ("N", [1, 1, -2, 0, 0], 1.0),
+    ("rad", [0, 0, 0, 0, 1], 1.0),
+    ("rad/s", [0, 0, -1, 0, 1], 1.0),
+    ("deg", [0, 0, 0, 0, 1], std::f64::consts::PI / 180.0),
+    ("K", [0, 0, 0, 1, 0], 1.0),
+    ("kg.m", [1, 1, 0, 0, 0], 1.0),
+    ("s", [0, 0, 1, 0, 0], 1.0),
+];
+
+/// Log categories the FMU declares.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logStatusError",
+        "Errors: invalid arguments, illegal call sequences, failed steps",
+    ),
+    (
+        "logStatusWarning",
+        "Warnings about the model (cracks close together, missing bearings)",
+    ),
+    (
+        "logEvents",
+        "Instantiation, initialisation, reset and termination",
+    ),
+];
+
+/// Default experiment: (start, stop, step) [s].
+pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 1.0, 1e-3);
+
+/// The variable with value reference `vr`.
+pub fn by_vr(vr: u32) -> Option<&'static Variable> {
+    VARIABLES.iter().find(|v| v.vr == vr)
+}
+
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn num(v: f64) -> String {
+    format!("{v:?}")
+}
+
+/// `modelDescription.xml` without the GUID (the GUID is a hash of this text).
+fn description_body(guid: &str) -> String {
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Cracked functionally graded rotor-bearing system (Timoshenko FE, breathing cracks, gravity, unbalance, speed ramps), Newmark average acceleration on band matrices" generationTool="rotorcrack-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
+    );
+    let _ = writeln!(x, "  <UnitDefinitions>");
+    let names = ["kg", "m", "s", "K", "rad"];
+    for (name, exps, factor) in UNITS {
+        let mut attrs = String::new();
+        for (n, e) in names.iter().zip(exps) {
+            if *e != 0 {
+                let _ = write!(attrs, r#" {n}="{e}""#);
+            }
+        }
+        if *factor != 1.0 {
+            let _ = write!(attrs, r#" factor="{}""#, num(*factor));
+        }
+        let _ = writeln!(
+            x,
+            r#"    <Unit name="{}"><BaseUnit{attrs}/></Unit>"#,
+            xml_escape(name)
+        );
+    }
+    let _ = writeln!(x, "  </UnitDefinitions>");
+    let _ = writeln!(x, "  <LogCategories>");
+    for (name, d) in LOG_CATEGORIES {
+        let _ = writeln!(
+            x,
+            r#"    <Category name="{name}" description="{}"/>"#,
+            xml_escape(d)
+        );
+    }
+    let _ = writeln!(x, "  </LogCategories>");
+    let (t0, t1, h) = DEFAULT_EXPERIMENT;
+    let _ = writeln!(
+        x,
+        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+        num(t0),
+        num(t1),
+        num(h)
+    );
+    let _ = writeln!(x, "  <ModelVariables>");
+    for (i, v) in VARIABLES.iter().enumerate() {
+        let (causality, variability, initial) = match v.causality {
+            Causality::Parameter => ("parameter", "fixed", Some("exact")),
+            Causality::Input => ("input", "continuous", None),
+            Causality::Output => ("output", "continuous", Some("calculated")),
+        };
+        let initial = initial.map_or(String::new(), |i| format!(r#" initial="{i}""#));
+        let _ = writeln!(
+            x,
+            r#"    <!-- index {} -->
+    <ScalarVariable name="{}" valueReference="{}" causality="{causality}" variability="{variability}"{initial} description="{}">"#,
+            i + 1,
+            v.name,
+            v.vr,
+            xml_escape(v.description)
+        );
+        let mut attrs = String::new();
+        if let Some(u) = v.unit {
+            let _ = write!(attrs, r#" unit="{}""#, xml_escape(u));
+        }
+        if v.relative {
+            attrs.push_str(r#" relativeQuantity="true""#);
+        }
+        if let Some(m) = v.min {
+            let _ = write!(attrs, r#" min="{}""#, num(m));
+        }
+        if let Some(m) = v.max {
+            let _ = write!(attrs, r#" max="{}""#, num(m));
+        }
+        match v.start {
+            Some(Start::Real(s)) => {
+                let _ = write!(attrs, r#" start="{}""#, num(s));
+            }
+            Some(Start::Boolean(b)) => {
+                let _ = write!(attrs, r#" start="{b}""#);
+            }
+            Some(Start::String(s)) => {
+                let _ = write!(attrs, r#" start="{}""#, xml_escape(s));
+            }
+            None => {}
+        }
+        let tag = match v.kind {
+            Kind::Real => "Real",
+            Kind::Boolean => "Boolean",
+            Kind::String => "String",
+        };
+        let _ = writeln!(x, "      <{tag}{attrs}/>\n    </ScalarVariable>");
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "  <ModelStructure>");
+    let outputs: Vec<usize> = VARIABLES
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| i + 1)
+        .collect();
+    for section in ["Outputs", "InitialUnknowns"] {
+        let _ = writeln!(x, "    <{section}>");
+        for i in &outputs {
+            let _ = writeln!(x, r#"      <Unknown index="{i}"/>"#);
+        }
+        let _ = writeln!(x, "    </{section}>");
+    }
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}
+
+/// GUID of this build: FNV-1a hash of the description (without its GUID), so any change of the
+/// variable table changes it and an FMU never loads a binary built for other variables.
+pub fn guid() -> String {
+    let text = description_body("");
+    let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
+    for b in text.bytes() {
+        h ^= b as u128;
+        h = h.wrapping_mul(0x0000000001000000000000000000013B);
+    }
+    let hex = format!("{h:032x}");
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    )
+}
+
+/// The complete `modelDescription.xml`.
+pub fn model_description() -> String {
+    description_body(&guid())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn value_references_are_unique_and_units_declared() {
+        for (i, a) in VARIABLES.iter().enumerate() {
+            for b in &VARIABLES[i + 1..] {
+                assert_ne!(a.vr, b.vr, "{} and {}", a.name, b.name);
+                assert_ne!(a.name, b.name);
+            }
+            if let Some(u) = a.unit {
+                assert!(UNITS.iter().any(|(n, _, _)| *n == u), "unit {u}");
+            }
+            assert_eq!(
+                a.start.is_some(),
+                a.causality != Causality::Output,
+                "{}",
+                a.name
+            );
+        }
+    }
+
+    #[test]
+    fn description_lists_every_variable_once() {
+        let xml = model_description();
+        for v in VARIABLES {
+            assert_eq!(
+                xml.matches(&format!(r#"name="{}""#, v.name)).count(),
+                1,
+                "{}",
+                v.name
+            );
+            assert!(xml.contains(&format!(r#"valueReference="{}""#, v.vr)));
+        }
+        assert!(xml.contains(&guid()));
+    }
+}
