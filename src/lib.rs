@@ -3,7 +3,7 @@
 //! Finite-element model of a rotor-bearing system whose shaft is functionally graded through
 //! the radius and may carry transverse breathing cracks.
 //!
-//! Equation of motion (PHYSICS.md §3, paper Eq. 9–10 with $G = -G_{paper}$):
+//! Equation of motion (docs/physics.md §3, paper Eq. 9–10 with $G = -G_{paper}$):
 //! $$M\ddot q + (C + \Omega G)\dot q + K q = 0,$$
 //! with four DOFs per node in the order $(v, w, \beta, \Gamma)$: translations along Y and Z,
 //! rotations about Y and Z. SI units throughout; spin $\Omega$ in rad/s about $+X$.

@@ -2,7 +2,7 @@
 //!
 //! $C(T) = C_0\,(C_{-1}T^{-1} + 1 + C_1T + C_2T^2 + C_3T^3)$ with $T$ in kelvin. The SUS304 and ZrO2
 //! coefficient sets are those of the paper's reference [20] (Reddy & Chin) as listed in
-//! `shared/PHYSICS.md` §1; the densities are the paper's (8166 and 5700 kg/m³).
+//! [docs/physics.md](docs/physics.md) §1; the densities are the paper's (8166 and 5700 kg/m³).
 
 use serde::{Deserialize, Serialize};
 
@@ -139,7 +139,7 @@ impl Constituent {
         Ok(p)
     }
 
-    /// Stainless steel SUS304 (PHYSICS.md §1; density 8166 kg/m³ as in the paper).
+    /// Stainless steel SUS304 (docs/physics.md §1; density 8166 kg/m³ as in the paper).
     pub fn sus304() -> Self {
         Self {
             name: "SUS304".into(),
@@ -175,7 +175,7 @@ impl Constituent {
         }
     }
 
-    /// Zirconia ZrO2 (PHYSICS.md §1, the 244.27 GPa set; density 5700 kg/m³ as in the paper).
+    /// Zirconia ZrO2 (docs/physics.md §1, the 244.27 GPa set; density 5700 kg/m³ as in the paper).
     pub fn zro2() -> Self {
         Self {
             name: "ZrO2".into(),
@@ -225,7 +225,7 @@ impl Constituent {
 mod tests {
     use super::*;
 
-    /// Check values of PHYSICS.md §1 (re-derived from Eq. 1 with the tabulated coefficients).
+    /// Check values of docs/physics.md §1 (re-derived from Eq. 1 with the tabulated coefficients).
     #[test]
     fn property_tables_reproduce_check_values() {
         let ss = Constituent::sus304();

@@ -1,7 +1,7 @@
 //! Data behind the seed paper's figures and tables (Gayen, Tiwari & Chakraborty), computed with
 //! this crate's models; `examples/paper.rs` writes them as CSV, PNG and a Markdown report.
 //!
-//! All configurations follow the paper where it is explicit and PHYSICS.md where it is not:
+//! All configurations follow the paper where it is explicit and docs/physics.md where it is not:
 //! SS/ZrO2 power law with the ceramic at the core (Eq. 3 as printed), uniform T = 300 K + ΔT,
 //! D = 0.1 m, 25 elements, standard LEFM crack flexibility (plane stress, k_s = 1).
 
@@ -29,7 +29,7 @@ pub fn graded_material(gradient_index: f64, rise_k: f64) -> ShaftMaterial {
     }))
 }
 
-/// Nondimensional LFCs (paper §4.2, read as PHYSICS.md §4) for a crack of depth ratio `depth`
+/// Nondimensional LFCs (paper §4.2, read as docs/physics.md §4) for a crack of depth ratio `depth`
 /// at orientation `theta_deg` (180 = fully open) with the partial-opening model.
 pub fn lfc(
     gradient_index: f64,
@@ -88,7 +88,7 @@ pub struct Table3Column {
     pub paper: [f64; 3],
     /// This model, standard LEFM flexibility.
     pub standard: [f64; 3],
-    /// This model with every crack compliance × 9.87 (≈ π², PHYSICS.md §6).
+    /// This model with every crack compliance × 9.87 (≈ π², docs/physics.md §6).
     pub scaled: [f64; 3],
     /// This model without the crack.
     pub healthy: [f64; 3],
@@ -114,7 +114,7 @@ pub const TABLE3_PAPER: [(f64, [[f64; 3]; 3]); 2] = [
     ),
 ];
 
-/// Compliance scale that reproduces Table 3 (PHYSICS.md §6).
+/// Compliance scale that reproduces Table 3 (docs/physics.md §6).
 pub const TABLE3_SCALE: f64 = 9.87;
 
 fn v_plane_varpi(rotor: &Rotor, modes: &[Mode]) -> Result<[f64; 3]> {

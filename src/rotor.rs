@@ -614,7 +614,7 @@ fn cracked_element_stiffness(
         })
         .collect::<Result<Vec<_>>>()?;
     let t = equilibrium_matrix(el.length_m);
-    let k = t * element_kernel(el, law, &states)? * t.transpose();
+    let k = t * element_kernel(el, law, states)? * t.transpose();
     // exact symmetry (the product is symmetric up to rounding)
     Ok(0.5 * (k + k.transpose()))
 }

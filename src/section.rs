@@ -2,7 +2,7 @@
 //!
 //! A property $P$ (E, ν or ρ) varies with the radius as $P(r,T) = P_m(T) + [P_c(T) - P_m(T)]\,V_c(r)$
 //! (power and sigmoid laws) or geometrically between the core and surface values (exponential law).
-//! Effective section properties are radial integrals (PHYSICS.md §2), evaluated with adaptive
+//! Effective section properties are radial integrals (docs/physics.md §2), evaluated with adaptive
 //! Gauss–Kronrod quadrature to a relative tolerance of 1e-13.
 
 use serde::{Deserialize, Serialize};
@@ -27,7 +27,7 @@ pub enum GradationLaw {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CeramicAt {
-    /// Ceramic at the axis, metal at the surface: the paper's Eq. 3 as printed (PHYSICS.md §2, convention A). Default.
+    /// Ceramic at the axis, metal at the surface: the paper's Eq. 3 as printed (docs/physics.md §2, convention A). Default.
     Core,
     /// Ceramic at the surface, metal at the axis (usual thermal-barrier layout, convention B).
     Surface,
@@ -309,7 +309,7 @@ impl ShaftMaterial {
     }
 }
 
-/// Effective properties of a solid circular section (PHYSICS.md §2).
+/// Effective properties of a solid circular section (docs/physics.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SectionProperties {
     /// Outer radius [m].
@@ -468,7 +468,7 @@ mod tests {
         }
     }
 
-    /// Ratios EI/(E_SS(300) I) and ρA/(ρ_SS A) of PHYSICS.md §2 (independent prototype, 4 digits).
+    /// Ratios EI/(E_SS(300) I) and ρA/(ρ_SS A) of docs/physics.md §2 (independent prototype, 4 digits).
     #[test]
     fn graded_section_ratios_match_physics_table() {
         let r: f64 = 0.05;

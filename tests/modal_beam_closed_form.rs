@@ -3,7 +3,7 @@
 //! * Euler–Bernoulli closed form $\omega_n = (\beta_nL)^2\sqrt{EI/(\rho AL^4)}$ with the classical
 //!   $\beta_nL$ (Blevins, *Formulas for natural frequency and mode shape*, Table 8-1), on a very
 //!   slender beam where shear and rotary inertia vanish.
-//! * Timoshenko: the exact SS frequency equation (PHYSICS.md §6), and for clamped–clamped and
+//! * Timoshenko: the exact SS frequency equation (docs/physics.md §6), and for clamped–clamped and
 //!   clamped–free beams the exact solution of the Timoshenko ODEs by a transfer matrix
 //!   (matrix exponential of the first-order system) written here independently of the FE code.
 //!
@@ -59,7 +59,7 @@ fn steel_beam(diameter: f64) -> Beam {
     }
 }
 
-/// Exact SS Timoshenko frequency (lower root of the quadratic in ω²), PHYSICS.md §6.
+/// Exact SS Timoshenko frequency (lower root of the quadratic in ω²), docs/physics.md §6.
 fn timoshenko_ss(n: usize) -> f64 {
     let b = steel_beam(D);
     let k = n as f64 * std::f64::consts::PI / L;
@@ -172,7 +172,7 @@ fn simply_supported_matches_exact_timoshenko() {
         let exact = timoshenko_ss(n + 1);
         assert!(rel(*f, exact) < 1e-3, "mode {}: FE {f} vs {exact}", n + 1);
     }
-    // PHYSICS.md §6 quotes 813.103 / 3181.249 / 6917.37 rad/s for 50 elements, which are the exact
+    // docs/physics.md §6 quotes 813.103 / 3181.249 / 6917.37 rad/s for 50 elements, which are the exact
     // values themselves. This element gets 813.1048 / 3181.346 / 6917.85 (2.2e-6, 3.0e-5, 7.0e-5
     // high): its shear strain is constant per element, so the shear-energy part of the frequency
     // error falls only as h^2 (see `convergence_orders`). The bound is 0.1 %.
@@ -255,7 +255,7 @@ fn convergence_orders() {
     }
 }
 
-/// Timoshenko / Euler–Bernoulli ratios of PHYSICS.md §6 (independent prototype) for L/D = 12.5.
+/// Timoshenko / Euler–Bernoulli ratios of docs/physics.md §6 (independent prototype) for L/D = 12.5.
 #[test]
 fn timoshenko_to_euler_bernoulli_ratios() {
     let b = steel_beam(D);

@@ -8,7 +8,7 @@
 //! 2. Rigid rotor on damped bearings: cylindrical mode $m s^2 + 2cs + 2k = 0$ and conical mode
 //!    $I_t s^2 + (c_r - i\Omega I_p)s + k_r = 0$, which checks the real parts (log decrements), not
 //!    only frequencies, for both the Krylov and the dense solver.
-//! 3. PHYSICS.md §3 gate values (independent prototype): disk 20 kg, Id 0.5, Ip 1.0 kg m².
+//! 3. docs/physics.md §3 gate values (independent prototype): disk 20 kg, Id 0.5, Ip 1.0 kg m².
 
 mod common;
 
@@ -146,7 +146,7 @@ fn quadratic(a: c64, b: c64, c: c64) -> [c64; 2] {
     ]
 }
 
-/// PHYSICS.md §3 gate test: forward whirl rises, backward falls (values from the independent
+/// docs/physics.md §3 gate test: forward whirl rises, backward falls (values from the independent
 /// prototype, quoted to 5 significant digits).
 #[test]
 fn gyroscopic_gate_values() {

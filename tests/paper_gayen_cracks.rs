@@ -4,12 +4,12 @@
 //!   α/R = 0.6 at midspan, graded SS/ZrO2, convention A). Mode 2 has its node at midspan, so the
 //!   crack barely moves it: hard test 0.5 %. Modes 1 and 3 are ~16 % and ~8 % above the paper
 //!   with the standard LEFM flexibility (our 3.1135 and 9.1189 at k = 0.5, ΔT = 0 vs 2.6237 and
-//!   8.4184, exactly the independent prototype of PHYSICS.md §6); with every compliance scaled by
-//!   π² ≈ 9.87 all 18 entries agree within 1.5 % (PHYSICS.md §6 explains the π²).
+//!   8.4184, exactly the independent prototype of docs/physics.md §6); with every compliance scaled by
+//!   π² ≈ 9.87 all 18 entries agree within 1.5 % (docs/physics.md §6 explains the π²).
 //! * Table 2 (ω/ω₀ of the fundamental, L/D = 8, crack 1 α/R = 0.2 at 0.35 L, crack 2 varied):
 //!   Sekhar's rotor is unknown; ours is a homogeneous SS shaft. ±5 % except the entries that
 //!   contradict the symmetry of any SS shaft (see `table2_two_cracks`).
-//! * PHYSICS.md §7 sensitivities (homogeneous SS steel, L/D = 12.5, midspan open crack).
+//! * docs/physics.md §7 sensitivities (homogeneous SS steel, L/D = 12.5, midspan open crack).
 
 mod common;
 
@@ -49,7 +49,7 @@ fn crack(x: f64, depth: f64, theta_deg: f64) -> CrackDefinition {
 /// Mode 2 (node at the crack). At ΔT = 300 K the paper's values cannot be reproduced: ours are
 /// 6.1132 (k = 0.5) and 6.0893 (k = 3) against the printed 6.0231 and 6.0352, 1.5 % and 0.9 % off,
 /// while ΔT = 0 and 600 K agree within 0.5 %. The crack moves this mode by < 0.05 % (our healthy
-/// shaft gives 6.1142 and 6.0902, the independent prototype of PHYSICS.md §6 the same), so the
+/// shaft gives 6.1142 and 6.0902, the independent prototype of docs/physics.md §6 the same), so the
 /// gap is in the paper's material data at 600 K, not in the crack model; there we check the
 /// crack's small effect instead.
 #[test]
@@ -109,7 +109,7 @@ fn table3_with_compliance_scale_pi_squared() {
 /// close; the paper's 0.915 vs 0.969 (α₂/R = 0.8) cannot both hold. We get 0.957/0.957 there.
 #[test]
 fn table2_two_cracks() {
-    // the independent prototype of PHYSICS.md §6 (same model: SS, standard LFC, plane stress),
+    // the independent prototype of docs/physics.md §6 (same model: SS, standard LFC, plane stress),
     // rows α₂/R = 0.4, 0.6, 0.8, columns L_c2/L = 0.15, 0.25, 0.45, 0.85
     let prototype = [
         [0.987, 0.978, 0.963, 0.988],
@@ -147,7 +147,7 @@ fn table2_two_cracks() {
     }
 }
 
-/// PHYSICS.md §7: % change of the weak/strong mode 1 and the weak mode 3 for a midspan open crack
+/// docs/physics.md §7: % change of the weak/strong mode 1 and the weak mode 3 for a midspan open crack
 /// (homogeneous steel, SS, L/D = 12.5); quoted to two significant digits.
 #[test]
 fn sensitivity_of_a_midspan_crack() {
@@ -197,7 +197,7 @@ fn sensitivity_of_a_midspan_crack() {
     }
 }
 
-/// PHYSICS.md §4: a fully open crack turned to any angle leaves both bending frequencies
+/// docs/physics.md §4: a fully open crack turned to any angle leaves both bending frequencies
 /// unchanged; only the planes of the modes turn with it.
 #[test]
 fn open_crack_orientation_turns_the_planes_only() {
@@ -247,7 +247,7 @@ fn lfc_trends_of_section_4_2() {
             r,
         )
     };
-    // PHYSICS.md §4 verified values of the opening compliance, ΔT = 0, convention A
+    // docs/physics.md §4 verified values of the opening compliance, ΔT = 0, convention A
     assert!(
         rel(c(3.0, 0.0, Opening::Full).c44, 12.82) < 1e-3,
         "{}",

@@ -1,12 +1,12 @@
 //! The seed paper's validation tables that do not involve cracks.
 //!
 //! * Table 1 (homogeneous beam, fundamental frequency in Hz). The paper does not give the beam;
-//!   PHYSICS.md §6 shows that its no-disk rows are steel (210 GPa, 7800 kg/m³) with D/L² = 0.01 m⁻¹,
+//!   docs/physics.md §6 shows that its no-disk rows are steel (210 GPa, 7800 kg/m³) with D/L² = 0.01 m⁻¹,
 //!   which we take as L = 1 m, D = 10 mm (L/D = 100, so shear and rotary inertia are negligible).
 //!   Its "classical" fixed–fixed value 45.846 Hz uses β₁L = 3π/2 instead of 4.7300, so the 0.75 %
 //!   "error" of the paper belongs to its reference; we compare with the paper's FE column, to the
 //!   printed 4–5 digits.
-//! * Table 3 (graded shaft, frequency parameter ϖ): the healthy-shaft values of PHYSICS.md §6
+//! * Table 3 (graded shaft, frequency parameter ϖ): the healthy-shaft values of docs/physics.md §6
 //!   (independent prototype, 25 elements, SS, L/D = 12.5, no disk), tolerance 0.5 %, and the trend
 //!   of the paper: ϖ falls as ΔT rises, more for lower k.
 
@@ -58,7 +58,7 @@ fn table1_without_disk_matches_paper_fe_column() {
     assert!((cc / ss - 2.26685).abs() < 1e-4, "CC/SS = {}", cc / ss);
 }
 
-/// Disk rows of Table 1: the beam is unknown. PHYSICS.md §6 fits D ≈ 25.3 mm, L ≈ 1.59 m to the
+/// Disk rows of Table 1: the beam is unknown. docs/physics.md §6 fits D ≈ 25.3 mm, L ≈ 1.59 m to the
 /// SS row with the 1.406 kg disk at midspan; the CC row is then a prediction (paper 36.811 Hz).
 /// The CF row (5.430 Hz) fits neither a midspan disk (≈ 6.9 Hz) nor a tip disk (≈ 5.24 Hz) and
 /// is not tested.

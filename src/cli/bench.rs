@@ -158,6 +158,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
             })?,
         );
     }
+    time_response(&rotor, a.repeat, &report)?;
     let dense_jobs = [
         ("lowest 8 undamped frequencies (dense reference)", 0.0),
         ("lowest 8 damped pairs at 3000 rpm (dense, balanced)", speed),
@@ -171,5 +172,83 @@ pub fn run(a: BenchArgs) -> Result<()> {
             })?,
         );
     }
+    Ok(())
+}
+
+/// Prints one timing line: name, target, (median, minimum) [s].
+type Report<'a> = &'a dyn Fn(&str, &str, (f64, f64));
+
+/// One simulated second at a 10 kHz internal rate on `rotor` plus a breathing crack (α/R = 0.5
+/// at 0.35 L, closed at t = 0), gravity and unbalance on, 2 % damping, at 2470 rpm (the 2X
+/// subcritical resonance of the paper rotor); and the same second during a speed ramp, where
+/// the effective matrix is refactorised every step.
+fn time_response(
+    rotor: &Rotor,
+    repeat: usize,
+    report: Report,
+) -> Result<()> {
+    use rotorcrack::rotor::CrackDefinition;
+    use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+    use rotorcrack::unbalance::Unbalance;
+    let mut def = rotor.definition.clone();
+    def.cracks.push(CrackDefinition {
+        position_m: 0.35 * def.length_m,
+        depth_ratio: 0.5,
+        orientation_rad: 0.0,
+    });
+    let cracked = Rotor::new(def)?;
+    let node = super::unbalance::unbalance_node(&cracked);
+    let speed = 2470.0 * RAD_S_PER_RPM;
+    let options = SimulationOptions {
+        gravity: true,
+        unbalance: vec![Unbalance {
+            node,
+            amount_kg_m: 1e-4,
+            phase_rad: 0.0,
+        }],
+        damping_ratio: 0.02,
+        initial: InitialState::Static,
+        initial_speed_rad_s: speed,
+    };
+    let start = std::time::Instant::now();
+    let sim = Simulator::new(&cracked, options)?;
+    let setup = start.elapsed().as_secs_f64();
+    let h = 1e-4;
+    let steps = 10_000;
+    let run = |segment: &dyn Fn(usize) -> SpeedSegment| {
+        let mut s = sim.clone();
+        for k in 0..steps {
+            s.step(h, segment(k), [0.0, 0.0])?;
+        }
+        Ok(())
+    };
+    let constant = time_it(repeat.min(10), || run(&|_| SpeedSegment::constant(speed)))?;
+    report(
+        "time response, 1 s at 10 kHz, breathing crack+gravity+unbalance",
+        "≤ 20 ms",
+        constant,
+    );
+    report(
+        "  per internal step",
+        "-",
+        (constant.0 / steps as f64, constant.1 / steps as f64),
+    );
+    let accel = 500.0;
+    let ramp = time_it(repeat.min(5), || {
+        run(&|k| SpeedSegment {
+            start_rad_s: speed + accel * (k as f64 * h),
+            acceleration_rad_s2: accel,
+        })
+    })?;
+    report(
+        "time response, 1 s at 10 kHz, speed ramp (refactorised every step)",
+        "-",
+        ramp,
+    );
+    report(
+        "simulator set-up (crack table, damping fit, static state)",
+        "-",
+        (setup, setup),
+    );
     Ok(())
 }

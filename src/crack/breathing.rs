@@ -3,12 +3,12 @@
 //! The crack's angle is $\theta(t) = \theta_0 + \Omega t$ (from the closed position, see
 //! [`super::flexibility`]). A [`BreathingLaw`] maps it to the element stiffness used at that
 //! instant. Paper Eq. 7 reads $K(t) = K_{uc} - f(t)K^c$; the $K^c$ there must be the stiffness
-//! *loss* $\Delta K_c = K_{uc} - K_{open}$ (PHYSICS.md §4), which is what [`blend`] implements.
+//! *loss* $\Delta K_c = K_{uc} - K_{open}$ (docs/physics.md §4), which is what [`blend`] implements.
 
 use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
 
-use super::element::{CrackInElement, cracked_kernel};
+use super::element::{CrackInElement, kernel_of};
 use super::flexibility::{CrackCompliance, fixed_frame};
 use crate::element::shaft::ShaftElement;
 use crate::error::Result;
@@ -61,37 +61,26 @@ pub struct CrackState {
 /// * `Partial` and `Open`: $X = C_e^{-1}$ with each crack's compliance (partial or open) turned
 ///   into the fixed frame by θ;
 /// * `Mayes` and `Switching` (paper Eq. 7 per crack): $X = X_{uc} - \sum_c f(\theta_c)(X_{uc} - X_{open,c})$.
-pub fn element_kernel(
-    el: &ShaftElement,
-    law: BreathingLaw,
-    cracks: &[CrackState],
-) -> Result<Matrix4<f64>> {
+pub fn element_kernel<I>(el: &ShaftElement, law: BreathingLaw, cracks: I) -> Result<Matrix4<f64>>
+where
+    I: IntoIterator<Item = CrackState>,
+{
     let in_element = |c: &CrackState, cc: &CrackCompliance| CrackInElement {
         compliance: fixed_frame(cc, c.orientation_rad),
         distance_from_node2_m: c.distance_from_node2_m,
     };
     match law {
-        BreathingLaw::Open => cracked_kernel(
-            el,
-            &cracks
-                .iter()
-                .map(|c| in_element(c, &c.open))
-                .collect::<Vec<_>>(),
-        ),
-        BreathingLaw::Partial => cracked_kernel(
-            el,
-            &cracks
-                .iter()
-                .map(|c| in_element(c, &c.partial))
-                .collect::<Vec<_>>(),
-        ),
+        BreathingLaw::Open => kernel_of(el, cracks.into_iter().map(|c| in_element(&c, &c.open))),
+        BreathingLaw::Partial => {
+            kernel_of(el, cracks.into_iter().map(|c| in_element(&c, &c.partial)))
+        }
         BreathingLaw::Mayes | BreathingLaw::Switching => {
-            let x_uc = cracked_kernel(el, &[])?;
+            let x_uc = kernel_of(el, [])?;
             let mut x = x_uc;
             for c in cracks {
                 let f = law.opening_fraction(c.orientation_rad).unwrap_or(1.0);
                 if f != 0.0 {
-                    x -= (x_uc - cracked_kernel(el, &[in_element(c, &c.open)])?) * f;
+                    x -= (x_uc - kernel_of(el, [in_element(&c, &c.open)])?) * f;
                 }
             }
             Ok(x)

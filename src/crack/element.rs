@@ -1,4 +1,4 @@
-//! Stiffness of a shaft element containing cracks, by the flexibility method (PHYSICS.md §4;
+//! Stiffness of a shaft element containing cracks, by the flexibility method (docs/physics.md §4;
 //! Papadopoulos & Dimarogonas 1987, Sekhar 1999).
 //!
 //! With node 1 clamped, the displacements of node 2 under its loads $P_2 = (F_v, F_w, M_\beta, M_\Gamma)$
@@ -54,6 +54,14 @@ fn cantilever_flexibility(el: &ShaftElement) -> Matrix4<f64> {
 /// Flexibility $C_e = C_0 + \sum_c B(d_c)^T C_c B(d_c)$ of `el` as a cantilever from node 1,
 /// on the node-2 loads $(F_v, F_w, M_\beta, M_\Gamma)$.
 pub fn cracked_flexibility(el: &ShaftElement, cracks: &[CrackInElement]) -> Result<Matrix4<f64>> {
+    flexibility_of(el, cracks.iter().copied())
+}
+
+/// [`cracked_flexibility`] of cracks given one by one (no slice needed).
+pub fn flexibility_of(
+    el: &ShaftElement,
+    cracks: impl IntoIterator<Item = CrackInElement>,
+) -> Result<Matrix4<f64>> {
     let l = el.length_m;
     let mut flex = cantilever_flexibility(el);
     for c in cracks {
@@ -92,7 +100,15 @@ pub fn equilibrium_matrix(length_m: f64) -> SMatrix<f64, 8, 4> {
 
 /// Stiffness kernel $X = C_e^{-1}$ (4×4) of `el` with the given cracks.
 pub fn cracked_kernel(el: &ShaftElement, cracks: &[CrackInElement]) -> Result<Matrix4<f64>> {
-    cracked_flexibility(el, cracks)?
+    kernel_of(el, cracks.iter().copied())
+}
+
+/// [`cracked_kernel`] of cracks given one by one.
+pub fn kernel_of(
+    el: &ShaftElement,
+    cracks: impl IntoIterator<Item = CrackInElement>,
+) -> Result<Matrix4<f64>> {
+    flexibility_of(el, cracks)?
         .try_inverse()
         .ok_or_else(|| Error::numerical("cracked element", "element flexibility is singular"))
 }
@@ -113,7 +129,7 @@ mod tests {
         crate::element::shaft::test_support::steel_element(0.05)
     }
 
-    /// PHYSICS.md §4 gate: with no crack the flexibility method gives Nelson's K.
+    /// docs/physics.md §4 gate: with no crack the flexibility method gives Nelson's K.
     #[test]
     fn uncracked_equals_nelson() {
         let e = element();

@@ -1,5 +1,5 @@
 //! Local flexibility of a transverse crack in a (graded) circular shaft: paper Eqs. 5–6 with the
-//! strip method of Dimarogonas & Papadopoulos (PHYSICS.md §4).
+//! strip method of Dimarogonas & Papadopoulos (docs/physics.md §4).
 //!
 //! Castigliano's theorem applied to the strain energy released by the crack,
 //! $C_{ij} = \partial^2 U_c / \partial P_i \partial P_j$ with
@@ -47,11 +47,11 @@ pub struct FlexibilityOptions {
     /// Plane stress (default) or plane strain.
     #[serde(default)]
     pub plane: PlaneCondition,
-    /// Shear-stress factor $k_s$ in the mode II/III intensity factors (default 1, PHYSICS.md §4).
+    /// Shear-stress factor $k_s$ in the mode II/III intensity factors (default 1, docs/physics.md §4).
     #[serde(default = "one")]
     pub shear_factor: f64,
     /// Multiplier on every crack compliance (default 1: standard LEFM). Table 3 of the paper is
-    /// reproduced only with ≈ π² (PHYSICS.md §6).
+    /// reproduced only with ≈ π² (docs/physics.md §6).
     #[serde(default = "one")]
     pub compliance_scale: f64,
     /// Gauss–Legendre points per direction and per sub-interval (convergence is tested).
@@ -146,7 +146,7 @@ impl CrackCompliance {
         c
     }
 
-    /// The paper's §4.2 nondimensional values, read as PHYSICS.md §4 explains (the printed
+    /// The paper's §4.2 nondimensional values, read as docs/physics.md §4 explains (the printed
     /// $C/(\pi E_{SS}R)$ is dimensionally wrong): $\bar C = \pi E_{ref} R\,C$ for shear and
     /// $\pi E_{ref} R^3 C$ for moments, $E_{ref}$ = SUS304 at 300 K (or the homogeneous material).
     pub fn nondimensional(&self, reference_modulus_pa: f64, radius_m: f64) -> CrackCompliance {
@@ -395,7 +395,7 @@ mod tests {
         })
     }
 
-    /// Dimensionless integrals of PHYSICS.md §4 (verified against ROSS's PAPADOPOULOS.csv for the
+    /// Dimensionless integrals of docs/physics.md §4 (verified against ROSS's PAPADOPOULOS.csv for the
     /// open, mode-II and mode-III columns): Ĉ = C E' R³ (moments), C E' R (shear, without k_s and 1+ν).
     #[test]
     fn homogeneous_open_crack_matches_papadopoulos_table() {

@@ -27,12 +27,17 @@ use crate::error::{Error, Result};
 use crate::quadrature::{barycentric, chebyshev_points};
 use crate::section::ShaftMaterial;
 
-/// Chebyshev points on the partly open piece for a crack of depth `depth_ratio`: deeper cracks
-/// have a wider piece and need more (tested: error < 1e-7 of the open value up to α/R = 0.95;
-/// measured on the graded k = 0.5 shaft, α/R = 0.8: 28 points 1.3e-5, 40 points 1.0e-6,
-/// 60 points 2.9e-8, 72 points 3.0e-9).
-pub fn default_points(depth_ratio: f64) -> usize {
-    24 + (84.0 * depth_ratio.clamp(0.0, 1.0)).round() as usize
+/// Sub-intervals of the partly open piece and Chebyshev points in each, for a crack of depth
+/// `depth_ratio`: deeper cracks have a wider piece and need more points (tested: error < 1e-7 of
+/// the open value up to α/R = 0.95). Measured on the graded k = 0.5 shaft at α/R = 0.8, one
+/// interval: 28 points 1.3e-5, 40 points 1.0e-6, 60 points 2.9e-8, 72 points 3.0e-9; four equal
+/// sub-intervals of 21 points: 8.3e-7, worse than one of 91 (the compliance varies fastest near
+/// the kinks, where equal sub-intervals add no resolution), so one interval it is.
+pub fn default_resolution(depth_ratio: f64) -> (usize, usize) {
+    (
+        1,
+        24 + (84.0 * depth_ratio.clamp(0.0, 1.0)).round() as usize,
+    )
 }
 
 /// Compliance of one crack (given depth) against its orientation.
@@ -41,9 +46,17 @@ pub struct OrientationTable {
     /// Half-angle $\varphi_c$ [rad].
     half_angle_rad: f64,
     open: CrackCompliance,
+    /// equal sub-intervals of the first partly open piece
+    segments: Vec<Segment>,
+}
+
+/// One sub-interval: Chebyshev nodes, barycentric weights and the compliance there.
+#[derive(Debug, Clone)]
+struct Segment {
+    hi: f64,
     nodes: Vec<f64>,
     weights: Vec<f64>,
-    /// crack-frame compliance (c11, c22, c33, c34, c44) at the nodes of the first partly open piece
+    /// crack-frame compliance (c11, c22, c33, c34, c44) at the nodes
     values: Vec<[f64; 5]>,
 }
 
@@ -62,17 +75,23 @@ fn from_array(v: [f64; 5]) -> CrackCompliance {
 }
 
 impl OrientationTable {
-    /// Tabulate the crack of depth `depth_ratio` (α/R ∈ [0, 1]) with `points` Chebyshev points
-    /// on the partly open piece (costs `points` + 1 direct compliance evaluations).
+    /// Tabulate the crack of depth `depth_ratio` (α/R ∈ [0, 1]) on the partly open piece cut
+    /// into `resolution.0` equal sub-intervals of `resolution.1` Chebyshev points each (costs
+    /// about their product of direct compliance evaluations).
     pub fn new(
         material: &ShaftMaterial,
         radius_m: f64,
         depth_ratio: f64,
         options: &FlexibilityOptions,
-        points: usize,
+        resolution: (usize, usize),
     ) -> Result<Self> {
-        if !(4..=200).contains(&points) {
-            return Err(Error::invalid("table points", points, "must be in 4..=200"));
+        let (count, points) = resolution;
+        if !(4..=200).contains(&points) || !(1..=64).contains(&count) {
+            return Err(Error::invalid(
+                "table resolution",
+                format!("{count} × {points}"),
+                "needs 1..=64 sub-intervals of 4..=200 points",
+            ));
         }
         let at = |theta: f64| {
             crack_compliance(
@@ -87,26 +106,45 @@ impl OrientationTable {
         };
         let open = at(PI)?;
         let half_angle_rad = (1.0 - depth_ratio).clamp(-1.0, 1.0).acos();
-        let (nodes, weights) = chebyshev_points(
-            points,
+        let (lo, width) = (
             FRAC_PI_2 - half_angle_rad,
-            FRAC_PI_2 + half_angle_rad,
+            2.0 * half_angle_rad / count as f64,
         );
-        let values = if half_angle_rad > 0.0 {
-            nodes
-                .iter()
-                .map(|&t| at(t).map(|c| to_array(&c)))
-                .collect::<Result<Vec<_>>>()?
-        } else {
-            vec![[0.0; 5]; points]
-        };
+        let segments = (0..count)
+            .map(|i| {
+                let (a, b) = (lo + i as f64 * width, lo + (i + 1) as f64 * width);
+                let (nodes, weights) = chebyshev_points(points, a, b);
+                let values = if half_angle_rad > 0.0 {
+                    nodes
+                        .iter()
+                        .map(|&t| at(t).map(|c| to_array(&c)))
+                        .collect::<Result<Vec<_>>>()?
+                } else {
+                    vec![[0.0; 5]; points]
+                };
+                Ok(Segment {
+                    hi: b,
+                    nodes,
+                    weights,
+                    values,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
         Ok(Self {
             half_angle_rad,
             open,
-            nodes,
-            weights,
-            values,
+            segments,
         })
+    }
+
+    /// Interpolated compliance at θ inside the first partly open piece.
+    fn interpolate(&self, t: f64) -> [f64; 5] {
+        let seg = self
+            .segments
+            .iter()
+            .find(|s| t <= s.hi)
+            .unwrap_or_else(|| self.segments.last().expect("at least one segment"));
+        barycentric(&seg.nodes, &seg.weights, &seg.values, t)
     }
 
     /// Fully open compliance (crack frame).
@@ -121,16 +159,11 @@ impl OrientationTable {
         if t <= FRAC_PI_2 - h || t >= 1.5 * PI + h {
             CrackCompliance::default()
         } else if t < FRAC_PI_2 + h {
-            from_array(barycentric(&self.nodes, &self.weights, &self.values, t))
+            from_array(self.interpolate(t))
         } else if t <= 1.5 * PI - h {
             self.open
         } else {
-            let mut c = from_array(barycentric(
-                &self.nodes,
-                &self.weights,
-                &self.values,
-                TAU - t,
-            ));
+            let mut c = from_array(self.interpolate(TAU - t));
             c.c34 = -c.c34;
             c
         }
@@ -174,7 +207,8 @@ mod tests {
             ..FlexibilityOptions::default()
         };
         for depth in [0.1, 0.45, 0.8, 0.95] {
-            let table = OrientationTable::new(&m, 0.05, depth, &o, default_points(depth)).unwrap();
+            let table =
+                OrientationTable::new(&m, 0.05, depth, &o, default_resolution(depth)).unwrap();
             let open = to_array(&table.open());
             let scale = [open[0], open[1], open[2], open[4], open[4]];
             let mut worst: f64 = 0.0;
@@ -206,7 +240,7 @@ mod tests {
             0.05,
             0.5,
             &FlexibilityOptions::default(),
-            default_points(0.5),
+            default_resolution(0.5),
         )
         .unwrap();
         assert_eq!(table.at(0.0), CrackCompliance::default());

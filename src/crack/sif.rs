@@ -1,6 +1,6 @@
 //! Boundary-correction functions of the edge-cracked strip (Tada, Paris & Irwin, *The Stress
 //! Analysis of Cracks Handbook*), as used by Papadopoulos & Dimarogonas for circular shafts
-//! (PHYSICS.md §4). `s` is the relative crack depth of the strip, $s = \bar y/\bar h < 1$.
+//! (docs/physics.md §4). `s` is the relative crack depth of the strip, $s = \bar y/\bar h < 1$.
 
 /// $F_1(s)$: bending of the strip about the axis normal to its plane (edge moment $M_\eta$).
 pub fn f1(s: f64) -> f64 {

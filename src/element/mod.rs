@@ -3,7 +3,7 @@
 //! Degrees of freedom per node, in this order: $v$ (translation along Y), $w$ (translation along Z),
 //! $\beta$ (rotation about Y), $\Gamma$ (rotation about Z). In the Euler–Bernoulli limit
 //! $\Gamma = v'$ and $\beta = -w'$. Equation of motion: $M\ddot q + (C + \Omega G)\dot q + Kq = 0$
-//! with $G$ skew-symmetric ($G = -G_{paper}$, PHYSICS.md §3).
+//! with $G$ skew-symmetric ($G = -G_{paper}$, docs/physics.md §3).
 
 pub mod bearing;
 pub mod disk;

@@ -1,5 +1,5 @@
 //! Two-node Timoshenko shaft element with rotary inertia and gyroscopic moments
-//! (Nelson 1980, "A finite rotating shaft element using Timoshenko beam theory"; PHYSICS.md §3).
+//! (Nelson 1980, "A finite rotating shaft element using Timoshenko beam theory"; docs/physics.md §3).
 
 use nalgebra::{SMatrix, SVector};
 
@@ -165,7 +165,7 @@ mod tests {
         assert!((k - k.transpose()).norm() < 1e-12 * k.norm());
         assert!((m - m.transpose()).norm() < 1e-12 * m.norm());
         assert!((g + g.transpose()).norm() < 1e-12 * g.norm());
-        // Spot-check two entries of the written-out G of PHYSICS.md §3.
+        // Spot-check two entries of the written-out G of docs/physics.md §3.
         let p = e.shear_parameter();
         let cg =
             e.section.polar_inertia_per_length_kg_m() / (30.0 * e.length_m * (1.0 + p).powi(2));

@@ -1,5 +1,5 @@
 //! Modal analysis at one spin speed: natural whirl frequencies, log decrements, whirl directions
-//! and mode shapes of $M\ddot q + (C + \Omega G)\dot q + Kq = 0$ (PHYSICS.md §5, paper Eq. 10).
+//! and mode shapes of $M\ddot q + (C + \Omega G)\dot q + Kq = 0$ (docs/physics.md §5, paper Eq. 10).
 //!
 //! Eigenvalues are $\lambda = \xi \pm i\omega$; we keep $\omega > 0$, report the damped natural
 //! frequency $\omega$, the log decrement $\delta = -2\pi\xi/\omega$ and the damping ratio

@@ -1,4 +1,4 @@
-//! Whirl direction of a complex mode shape (PHYSICS.md §5).
+//! Whirl direction of a complex mode shape (docs/physics.md §5).
 //!
 //! With $q = \mathrm{Re}(\phi e^{i\omega t})$, $\omega>0$, the orbit of node $j$ turns from $+Y$ towards
 //! $+Z$ (the sense of the spin, forward) when $\mathrm{Im}(V_j\overline{W_j}) > 0$. The whirl index

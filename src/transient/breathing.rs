@@ -13,7 +13,7 @@ use nalgebra::{Matrix4, SMatrix};
 use crate::crack::breathing::{BreathingLaw, CrackState, element_kernel};
 use crate::crack::element::equilibrium_matrix;
 use crate::crack::flexibility::{CrackCompliance, Opening, crack_compliance_cached};
-use crate::crack::orientation::{OrientationTable, default_points};
+use crate::crack::orientation::{OrientationTable, default_resolution};
 use crate::element::DOF_PER_NODE;
 use crate::element::shaft::ShaftElement;
 use crate::error::Result;
@@ -83,7 +83,7 @@ impl Breathing {
                             rotor.section.radius_m,
                             depth,
                             &def.crack_model.flexibility,
-                            default_points(depth),
+                            default_resolution(depth),
                         )?)
                     } else {
                         None
@@ -130,7 +130,7 @@ impl Breathing {
                     })
                 })
                 .collect::<Result<Vec<_>>>()?;
-            el.kernel0 = element_kernel(&el.element, law, &states)?;
+            el.kernel0 = element_kernel(&el.element, law, states)?;
             elements.push(el);
         }
         Ok(Self {
@@ -226,19 +226,15 @@ impl Breathing {
 
 impl CrackedElement {
     fn kernel(&self, law: BreathingLaw, rotation_rad: f64) -> Result<Matrix4<f64>> {
-        let states: Vec<CrackState> = self
-            .cracks
-            .iter()
-            .map(|c| {
-                let theta = c.orientation0_rad + rotation_rad;
-                CrackState {
-                    orientation_rad: theta,
-                    distance_from_node2_m: c.distance_from_node2_m,
-                    open: c.open,
-                    partial: c.table.as_ref().map_or(c.open, |t| t.at(theta)),
-                }
-            })
-            .collect();
-        element_kernel(&self.element, law, &states)
+        let states = self.cracks.iter().map(|c| {
+            let theta = c.orientation0_rad + rotation_rad;
+            CrackState {
+                orientation_rad: theta,
+                distance_from_node2_m: c.distance_from_node2_m,
+                open: c.open,
+                partial: c.table.as_ref().map_or(c.open, |t| t.at(theta)),
+            }
+        });
+        element_kernel(&self.element, law, states)
     }
 }

@@ -7,7 +7,7 @@ use rotorcrack::material::IsotropicProperties;
 use rotorcrack::rotor::{EndCondition, Rotor, RotorDefinition};
 use rotorcrack::section::{ShaftMaterial, ShearCoefficient};
 
-/// Steel of PHYSICS.md §6: E = 210 GPa, ν = 0.3, ρ = 7800 kg/m³.
+/// Steel of docs/physics.md §6: E = 210 GPa, ν = 0.3, ρ = 7800 kg/m³.
 pub fn steel() -> IsotropicProperties {
     IsotropicProperties {
         youngs_modulus_pa: 210e9,

@@ -1,0 +1,409 @@
+"""The packaged RotorCrack.fmu checked by a real FMI importer, fmpy (pinned in requirements.txt).
+
+Run by `cargo xtask test`, which builds target/fmu/RotorCrack.fmu and sets ROTORCRACK_FMU and
+ROTORCRACK_BIN (the rotorcrack binary, for the Rust master). Every case states what it checks;
+none is skipped.
+"""
+
+import csv
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+from ctypes import byref, c_void_p
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    fmi2Error,
+    fmi2OK,
+)
+from fmpy.validation import validate_fmu
+
+FMU = os.environ.get("ROTORCRACK_FMU", "target/fmu/RotorCrack.fmu")
+BIN = os.environ.get("ROTORCRACK_BIN", "target/release/rotorcrack")
+
+
+@pytest.fixture(scope="module")
+def unzipped():
+    d = extract(FMU)
+    yield d
+    shutil.rmtree(d, ignore_errors=True)
+
+
+@pytest.fixture(scope="module")
+def md():
+    return read_model_description(FMU)
+
+
+def vr(md, name):
+    return next(v.valueReference for v in md.modelVariables if v.name == name)
+
+
+OUTPUTS = [
+    "disk.v_m",
+    "disk.w_m",
+    "disk.vdot_m_s",
+    "disk.wdot_m_s",
+    "bearing1.force_v_n",
+    "bearing1.force_w_n",
+    "bearing2.force_v_n",
+    "bearing2.force_w_n",
+    "angle_rad",
+    "crack1.opening",
+    "crack2.opening",
+]
+
+
+class Recorder:
+    """Callbacks whose logger keeps the (fmpy-formatted) messages."""
+
+    def __init__(self):
+        from fmpy import calloc, free
+        from fmpy.logging import addLoggerProxy
+
+        self.messages = []
+
+        def log(env, name, status, category, message):
+            self.messages.append((status, category.decode() if category else None, message.decode()))
+
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = fmi2CallbackLoggerTYPE(log)
+        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(byref(self.callbacks))
+
+    def text(self):
+        return " | ".join(m[2] for m in self.messages)
+
+
+def slave(unzipped, md, name="rotor", recorder=None):
+    s = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=unzipped,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName=name,
+    )
+    s.instantiate(callbacks=recorder.callbacks if recorder else None)
+    return s
+
+
+def initialise(s, md, reals=None, stop=None):
+    s.setupExperiment(startTime=0.0, stopTime=stop)
+    for n, v in (reals or {}).items():
+        s.setReal([vr(md, n)], [v])
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+
+
+def outputs(s, md):
+    return s.getReal([vr(md, n) for n in OUTPUTS])
+
+
+CRACKED = {
+    "crack1.depth_ratio": 0.5,
+    "crack1.position": 0.35,
+    "unbalance_kg_m": 1e-4,
+    "damping_ratio": 0.02,
+}
+
+
+def test_fmpy_validation_reports_no_problems():
+    assert validate_fmu(FMU) == []
+
+
+def test_model_description_declares_the_contract(md):
+    names = {v.name: v for v in md.modelVariables}
+    for n in OUTPUTS + ["speed_rad_s", "disk.force_v_n", "disk.force_w_n", "model_file",
+                        "crack2.orientation_deg", "gradient_index", "temperature_rise_k",
+                        "gravity", "max_internal_step_s"]:
+        assert n in names, n
+    assert names["speed_rad_s"].causality == "input" and float(names["speed_rad_s"].start) == 0.0
+    assert names["crack1.depth_ratio"].variability == "fixed"
+    assert names["disk.v_m"].unit == "m" and names["speed_rad_s"].unit == "rad/s"
+    cs = md.coSimulation
+    assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate
+    assert cs.canSerializeFMUstate and not cs.canBeInstantiatedOnlyOncePerProcess
+    assert md.defaultExperiment.stopTime == "1.0" or float(md.defaultExperiment.stopTime) == 1.0
+
+
+def test_results_do_not_depend_on_the_communication_step():
+    # internal steps are max_internal_step_s whatever the communication step
+    common = dict(start_values=dict(CRACKED), stop_time=0.2, input=None, output=OUTPUTS)
+    speed = np.array([(0.0, 300.0), (1.0, 300.0)], dtype=[("time", float), ("speed_rad_s", float)])
+    a = simulate_fmu(FMU, output_interval=1e-3, **{**common, "input": speed})
+    b = simulate_fmu(FMU, output_interval=2e-3, **{**common, "input": speed})
+    for n in OUTPUTS:
+        ya = np.interp(b["time"], a["time"], a[n])
+        scale = max(np.max(np.abs(a[n])), 1e-30)
+        assert np.max(np.abs(ya - b[n])) <= 1e-9 * scale, n
+
+
+def test_python_master_ramps_the_speed_through_the_first_critical(unzipped, md):
+    """Spin-up 0 → 800 rad/s in 0.4 s through the first critical speed (≈ 517 rad/s): the
+    shaft angle is the sum of the held speeds, and the lateral (w) response peaks in the
+    resonance region, far above its level at low speed."""
+    s = slave(unzipped, md)
+    initialise(s, md, CRACKED)
+    h, t, angle = 1e-3, 0.0, 0.0
+    low, resonance = 0.0, 0.0
+    for k in range(400):
+        speed = 2.0 * k
+        s.setReal([vr(md, "speed_rad_s")], [speed])
+        s.doStep(t, h)
+        t += h
+        angle += speed * h  # held input: φ advances by Ω h per step
+        o = dict(zip(OUTPUTS, outputs(s, md)))
+        assert all(math.isfinite(x) for x in o.values())
+        assert 0.0 <= o["crack1.opening"] <= 1.0
+        if speed < 300.0:
+            low = max(low, abs(o["disk.w_m"]))
+        elif 450.0 <= speed <= 650.0:
+            resonance = max(resonance, abs(o["disk.w_m"]))
+    assert abs(o["angle_rad"] - angle) <= 1e-9 * angle
+    assert resonance > 3.0 * low, (low, resonance)
+    s.terminate()
+    s.freeInstance()
+
+
+def test_null_arrays_and_pointers_are_refused(unzipped, md):
+    rec = Recorder()
+    s = slave(unzipped, md, recorder=rec)
+    initialise(s, md)
+    c = s.component
+    expect_error(s.fmi2GetReal, c, None, 3, None)
+    assert "NULL" in rec.text()
+    s.reset()
+    initialise(s, md)
+    expect_error(s.fmi2SetReal, c, None, 2, None)
+    s.reset()
+    initialise(s, md)
+    expect_error(s.fmi2GetFMUstate, c, None)
+    s.reset()
+    initialise(s, md)
+    expect_error(s.fmi2SetFMUstate, c, c_void_p(12345))  # not a state of ours
+    assert "not created by this instance" in rec.text()
+    s.freeInstance()
+
+
+def test_speed_derivative_makes_a_ramp(unzipped, md):
+    s = slave(unzipped, md)
+    initialise(s, md, {"unbalance_kg_m": 1e-4})
+    s.setReal([vr(md, "speed_rad_s")], [100.0])
+    s.setRealInputDerivatives([vr(md, "speed_rad_s")], [1], [1000.0])
+    s.doStep(0.0, 0.01)
+    # Ω: 100 → 110 rad/s linearly: φ = 100·0.01 + ½·1000·0.01² = 1.05 rad
+    assert abs(s.getReal([vr(md, "angle_rad")])[0] - 1.05) < 1e-12
+    assert abs(s.getReal([vr(md, "speed_rad_s")])[0] - 110.0) < 1e-9
+    s.freeInstance()
+
+
+def run_steps(s, md, n, h=1e-3, t0=0.0, speed=300.0):
+    rows = []
+    t = t0
+    for _ in range(n):
+        s.setReal([vr(md, "speed_rad_s")], [speed])
+        s.doStep(t, h)
+        t += h
+        rows.append(outputs(s, md))
+    return rows, t
+
+
+def test_state_rollback_and_serialisation_reproduce_outputs_bit_for_bit(unzipped, md):
+    s = slave(unzipped, md)
+    initialise(s, md, CRACKED)
+    _, t = run_steps(s, md, 20)
+    state = s.getFMUstate()
+    first, _ = run_steps(s, md, 30, t0=t)
+    s.setFMUstate(state)
+    again, _ = run_steps(s, md, 30, t0=t)
+    assert first == again
+    blob = s.serializeFMUstate(state)
+    s.freeFMUstate(state)
+    restored = s.deSerializeFMUstate(blob)
+    s.setFMUstate(restored)
+    third, _ = run_steps(s, md, 30, t0=t)
+    assert first == third
+    # a second instance with the same parameters continues a serialised state identically
+    other = slave(unzipped, md, "other")
+    initialise(other, md, CRACKED)
+    st = other.deSerializeFMUstate(blob)
+    other.setFMUstate(st)
+    fourth, _ = run_steps(other, md, 30, t0=t)
+    assert first == fourth
+    s.freeFMUstate(restored)
+    other.freeFMUstate(st)
+    s.freeInstance()
+    other.freeInstance()
+
+
+def test_two_instances_with_different_cracks_interleaved(unzipped, md):
+    alone = {}
+    for depth in (0.3, 0.6):
+        s = slave(unzipped, md)
+        initialise(s, md, {**CRACKED, "crack1.depth_ratio": depth})
+        alone[depth], _ = run_steps(s, md, 40)
+        s.freeInstance()
+    a = slave(unzipped, md, "a")
+    b = slave(unzipped, md, "b")
+    initialise(a, md, {**CRACKED, "crack1.depth_ratio": 0.3})
+    initialise(b, md, {**CRACKED, "crack1.depth_ratio": 0.6})
+    ra, rb = [], []
+    t = 0.0
+    for _ in range(40):
+        for s, rows in ((a, ra), (b, rb)):
+            s.setReal([vr(md, "speed_rad_s")], [300.0])
+            s.doStep(t, 1e-3)
+            rows.append(outputs(s, md))
+        t += 1e-3
+    assert ra == alone[0.3] and rb == alone[0.6]
+    assert ra != rb
+    a.freeInstance()
+    b.fmi2FreeInstance(b.component)  # same library: free the instance only
+
+
+def test_reset_then_rerun_gives_identical_outputs(unzipped, md):
+    s = slave(unzipped, md)
+    initialise(s, md, CRACKED)
+    first, _ = run_steps(s, md, 25)
+    s.terminate()
+    s.reset()
+    # start values are back: crack1.depth_ratio is 0 again
+    assert s.getReal([vr(md, "crack1.depth_ratio")]) == [0.0]
+    initialise(s, md, CRACKED)
+    second, _ = run_steps(s, md, 25)
+    assert first == second
+    s.freeInstance()
+
+
+def expect_error(call, *args):
+    with pytest.raises(FMICallException) as e:
+        call(*args)
+    assert e.value.status == fmi2Error
+
+
+@pytest.mark.parametrize(
+    "name,value,needle",
+    [
+        ("crack1.depth_ratio", float("nan"), "must be finite"),
+        ("crack1.depth_ratio", float("inf"), "must be finite"),
+        ("crack1.depth_ratio", -0.1, "outside"),
+        ("crack1.position", 1.5, "outside"),
+        ("max_internal_step_s", -1e-4, "outside"),
+        ("damping_ratio", 2.0, "outside"),
+    ],
+)
+def test_bad_parameter_values_are_refused(unzipped, md, name, value, needle):
+    rec = Recorder()
+    s = slave(unzipped, md, recorder=rec)
+    expect_error(s.setReal, [vr(md, name)], [value])
+    assert needle in rec.text() and name in rec.text()
+    # the instance refuses to go on until reset, and says so
+    expect_error(s.enterInitializationMode)
+    assert "fmi2Reset" in rec.text()
+    s.reset()
+    s.setReal([vr(md, name)], [s.getReal([vr(md, name)])[0]])
+    s.freeInstance()
+
+
+def test_invalid_value_reference_and_wrong_type(unzipped, md):
+    rec = Recorder()
+    s = slave(unzipped, md, recorder=rec)
+    expect_error(s.getReal, [999])
+    assert "999" in rec.text()
+    s.reset()
+    expect_error(s.getReal, [vr(md, "gravity")])
+    assert "not a Real" in rec.text()
+    s.freeInstance()
+
+
+def test_bad_model_files(unzipped, md, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[shaft]\nlength_m = -1.0\n")
+    for path, needle in [("no/such/rotor.toml", "model_file"), (str(bad), "model")]:
+        rec = Recorder()
+        s = slave(unzipped, md, recorder=rec)
+        s.setString([vr(md, "model_file")], [path])
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        expect_error(s.exitInitializationMode)
+        assert needle in rec.text()
+        s.freeInstance()
+    # the packaged rotor by its resource name works
+    s = slave(unzipped, md)
+    s.setString([vr(md, "model_file")], ["paper_rotor.toml"])
+    initialise(s, md)
+    s.freeInstance()
+
+
+def test_bad_steps_and_call_sequences(unzipped, md):
+    rec = Recorder()
+    s = slave(unzipped, md, recorder=rec)
+    expect_error(s.doStep, 0.0, 1e-3)  # before initialisation
+    assert "not allowed" in rec.text()
+    s.reset()
+    initialise(s, md)
+    for h in (0.0, -1e-3):
+        expect_error(s.doStep, 0.0, h)
+        assert "communicationStepSize" in rec.text()
+        s.reset()
+        initialise(s, md)
+    s.doStep(0.0, 1e-3)
+    expect_error(s.doStep, 0.5, 1e-3)  # not the end of the last step
+    assert "end of the last step" in rec.text()
+    s.reset()
+    initialise(s, md)
+    expect_error(s.setReal, [vr(md, "crack1.depth_ratio")], [0.3])  # fixed after init
+    assert "fixed parameter" in rec.text()
+    s.reset()
+    initialise(s, md, stop=0.01)
+    expect_error(s.doStep, 0.0, 0.5)  # past stopTime
+    s.freeInstance()
+
+
+def test_free_instance_null_and_twice(unzipped, md):
+    s = slave(unzipped, md)
+    s.fmi2FreeInstance(None)  # ignored
+    comp = s.component
+    s.fmi2FreeInstance(comp)
+    s.fmi2FreeInstance(comp)  # a freed handle is recognised and ignored
+    expect_error(s.fmi2DoStep, comp, 0.0, 1e-3, 1)  # refused, no crash
+    s.freeLibrary()
+
+
+def test_unsupported_functions_say_so(unzipped, md):
+    rec = Recorder()
+    s = slave(unzipped, md, recorder=rec)
+    initialise(s, md)
+    expect_error(s.fmi2CancelStep, s.component)
+    assert "fmi2Pending" in rec.text()
+    s.freeInstance()
+
+
+def test_rust_master_gives_the_same_outputs_as_fmpy(tmp_path):
+    out = tmp_path / "cosim.csv"
+    speed = 300.0
+    sets = [f"--set={k}={v!r}" for k, v in {**CRACKED, "speed_rad_s": speed}.items()]
+    subprocess.run(
+        [BIN, "cosim", FMU, "--stop-time", "0.1", "--step", "1e-3"] + sets + ["--csv", str(out)],
+        check=True,
+        capture_output=True,
+    )
+    with open(out) as f:
+        rows = list(csv.DictReader(f))
+    inp = np.array([(0.0, speed), (1.0, speed)], dtype=[("time", float), ("speed_rad_s", float)])
+    ref = simulate_fmu(FMU, stop_time=0.1, output_interval=1e-3, start_values=dict(CRACKED),
+                       input=inp, output=OUTPUTS)
+    assert len(rows) == len(ref)
+    for n in OUTPUTS:
+        # same FMU, same inputs, same steps: the two masters agree bit for bit
+        ours = np.array([float(r[n]) for r in rows])
+        assert np.array_equal(ours, ref[n]), (n, np.max(np.abs(ours - ref[n])))
