@@ -182,11 +182,7 @@ type Report<'a> = &'a dyn Fn(&str, &str, (f64, f64));
 /// at 0.35 L, closed at t = 0), gravity and unbalance on, 2 % damping, at 2470 rpm (the 2X
 /// subcritical resonance of the paper rotor); and the same second during a speed ramp, where
 /// the effective matrix is refactorised every step.
-fn time_response(
-    rotor: &Rotor,
-    repeat: usize,
-    report: Report,
-) -> Result<()> {
+fn time_response(rotor: &Rotor, repeat: usize, report: Report) -> Result<()> {
     use rotorcrack::rotor::CrackDefinition;
     use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
     use rotorcrack::unbalance::Unbalance;

@@ -320,10 +320,36 @@ impl BandedLu {
     /// entries differ by orders of magnitude: unscaled, partial pivoting swaps most rows and
     /// doubles U's bandwidth; scaled, it rarely swaps). A zero diagonal entry is left unscaled.
     pub fn factor(a: &Banded) -> Result<Self> {
-        let (n, band) = (a.n, a.band);
+        Self::factor_terms(&[(1.0, a)])
+    }
+
+    /// [`BandedLu::factor`] of $\sum_i c_i A_i$, filled straight from the terms (no combined
+    /// matrix is built).
+    pub fn factor_terms(terms: &[(f64, &Banded)]) -> Result<Self> {
+        let Some((_, first)) = terms.first() else {
+            return Err(Error::numerical("banded LU", "no matrix to factorise"));
+        };
+        let n = first.n;
+        if terms.iter().any(|(_, a)| a.n != n) {
+            return Err(Error::numerical("banded LU", "terms differ in size"));
+        }
+        let band = terms.iter().fold(first.band, |b, (_, a)| b.union(a.band));
+        let mut lu = Self::empty(n, band);
+        for (c, a) in terms {
+            if *c == 0.0 {
+                continue;
+            }
+            for i in 0..n {
+                let (lo, row) = a.row(i);
+                let start = lu.at(i, lo);
+                for (x, v) in lu.data[start..start + row.len()].iter_mut().zip(row) {
+                    *x += c * v;
+                }
+            }
+        }
         let scale: Vec<f64> = (0..n)
             .map(|i| {
-                let d = a.get(i, i).abs();
+                let d = lu.data[lu.at(i, i)].abs();
                 if d > 0.0 && d.is_finite() {
                     1.0 / d.sqrt()
                 } else {
@@ -331,13 +357,14 @@ impl BandedLu {
                 }
             })
             .collect();
-        let mut lu = Self::empty(n, band);
         for i in 0..n {
-            let (lo, row) = a.row(i);
-            for (t, v) in row.iter().enumerate() {
-                let j = lo + t;
-                let idx = lu.at(i, j);
-                lu.data[idx] = scale[i] * v * scale[j];
+            let (j0, j1) = (i.saturating_sub(band.lower), (i + band.upper + 1).min(n));
+            let start = lu.at(i, j0);
+            for (x, sj) in lu.data[start..start + j1 - j0]
+                .iter_mut()
+                .zip(&scale[j0..j1])
+            {
+                *x *= scale[i] * sj;
             }
         }
         lu.eliminate(PIVOT_THRESHOLD)?;
@@ -346,15 +373,20 @@ impl BandedLu {
         } else {
             // DAD = LU  ⇔  A = (D⁻¹LD)(D⁻¹UD⁻¹): fold the scaling into the factors
             let d = &scale;
+            let inv: Vec<f64> = d.iter().map(|x| 1.0 / x).collect();
+            let kl = lu.kl;
             for i in 0..n {
-                for j in i.saturating_sub(lu.kl)..i {
-                    lu.lower_rows[i * lu.kl + j + lu.kl - i] *= d[j] / d[i];
+                let j0 = i.saturating_sub(kl);
+                let row = &mut lu.lower_rows[i * kl + j0 + kl - i..(i + 1) * kl];
+                for (x, dj) in row.iter_mut().zip(&d[j0..i]) {
+                    *x *= dj * inv[i];
                 }
-                for j in i..=(i + lu.ku_used).min(n - 1) {
-                    let idx = lu.at(i, j);
-                    lu.data[idx] /= d[i] * d[j];
+                let j1 = (i + lu.ku_used).min(n - 1);
+                let start = lu.at(i, i);
+                for (x, ij) in lu.data[start..=start + j1 - i].iter_mut().zip(&inv[i..=j1]) {
+                    *x *= inv[i] * ij;
                 }
-                lu.inv_diag[i] = 1.0 / lu.data[lu.at(i, i)];
+                lu.inv_diag[i] = 1.0 / lu.data[start];
             }
         }
         Ok(lu)
@@ -424,15 +456,18 @@ impl BandedLu {
                     lu.data.swap(a, b);
                 }
             }
-            let pivot = lu.data[lu.at(k, k)];
             let krow = lu.at(k, k);
+            let inv_pivot = 1.0 / lu.data[krow];
             for i in k + 1..=last {
                 let ik = lu.at(i, k);
-                let l = lu.data[ik] / pivot;
+                let l = lu.data[ik] * inv_pivot;
                 lu.data[ik] = l;
                 if l != 0.0 {
-                    for t in 1..=jmax - k {
-                        lu.data[ik + t] -= l * lu.data[krow + t];
+                    // row i lies after row k's stretch in storage: split to update it as a slice
+                    let len = jmax - k;
+                    let (head, tail) = lu.data.split_at_mut(ik + 1);
+                    for (x, u) in tail[..len].iter_mut().zip(&head[krow + 1..krow + 1 + len]) {
+                        *x -= l * u;
                     }
                 }
             }

@@ -171,6 +171,10 @@ pub struct Simulator {
     bearing_dofs: Vec<[Option<usize>; 2]>,
     state: State,
     effective: Option<Effective>,
+    /// (key, K + (2/h)(C + C_s) + (4/h²)M, C + C_s) for the current step and speed
+    static_part: Option<([f64; 2], Banded, Banded)>,
+    /// some bearing's coefficients depend on the speed
+    speed_dependent: bool,
     // work space
     rhs: Vec<f64>,
     tmp: Vec<f64>,
@@ -263,6 +267,12 @@ impl Simulator {
                 acceleration: vec![0.0; n],
             },
             effective: None,
+            static_part: None,
+            speed_dependent: rotor
+                .definition
+                .bearings
+                .iter()
+                .any(|(_, b)| !b.speeds_rad_s.is_empty()),
             rhs: vec![0.0; n],
             tmp: vec![0.0; 2 * n],
             small: vec![0.0; m4 * (m4 + 2)],
@@ -386,19 +396,29 @@ impl Simulator {
         if self.effective.as_ref().is_some_and(|e| e.key == key) {
             return Ok(());
         }
-        let (k, c) = self.rotor.stiffness_damping_band(speed)?;
-        let mut terms = vec![(1.0, &c), (speed, &self.gyroscopic)];
-        if let Some(s) = &self.structural {
-            terms.push((1.0, s));
+        // K + (2/h)(C + C_s) + (4/h²)M and C + C_s change only with h, and with the speed when
+        // a bearing's coefficients are tabulated against it
+        let static_key = [if self.speed_dependent { speed } else { 0.0 }, h];
+        if self.static_part.as_ref().is_none_or(|s| s.0 != static_key) {
+            let (k, c) = self.rotor.stiffness_damping_band(speed)?;
+            let c_total = match &self.structural {
+                Some(s) => Banded::combination(&[(1.0, &c), (1.0, s)])?,
+                None => c,
+            };
+            let base = Banded::combination(&[
+                (1.0, &k),
+                (2.0 / h, &c_total),
+                (4.0 / (h * h), &self.mass),
+            ])?;
+            self.static_part = Some((static_key, base, c_total));
         }
-        let damping = Banded::combination(&terms)?;
-        let stiffness = Banded::combination(&[(1.0, &k), (accel, &self.k_st)])?;
-        let s = Banded::combination(&[
-            (1.0, &stiffness),
-            (2.0 / h, &damping),
-            (4.0 / (h * h), &self.mass),
+        let (_, base, c_total) = self.static_part.as_ref().expect("built above");
+        let damping = Banded::combination(&[(1.0, c_total), (speed, &self.gyroscopic)])?;
+        let lu = BandedLu::factor_terms(&[
+            (1.0, base),
+            (2.0 * speed / h, &self.gyroscopic),
+            (accel, &self.k_st),
         ])?;
-        let lu = BandedLu::factor(&s)?;
         let w: Vec<Vec<f64>> = self
             .basis
             .iter()
