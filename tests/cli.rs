@@ -138,3 +138,93 @@ fn material_json_has_profiles() {
     assert!((e[0].as_f64().unwrap() / 1e9 - 168.06).abs() < 0.01);
     assert!((e[e.len() - 1].as_f64().unwrap() / 1e9 - 207.79).abs() < 0.01);
 }
+
+#[test]
+fn simulate_json_csv_and_plot() {
+    let dir = std::env::temp_dir().join(format!("rotorcrack-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("s.csv");
+    let png = dir.join("s.png");
+    let v = json(&[
+        "simulate",
+        "--duration",
+        "0.2",
+        "--speed-rpm",
+        "2470",
+        "--crack",
+        "0.35:0.5:0",
+        "--damping-ratio",
+        "0.02",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(v["steps"], 2000);
+    assert_eq!(v["cracks"], 1);
+    let h = &v["harmonics_v_m"];
+    assert!(h["1x"].as_f64().unwrap() > 0.0 && h["2x"].as_f64().unwrap() > 0.0);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(header.starts_with("time_s,speed_rad_s,angle_rad,probe_v_m"));
+    assert!(header.ends_with("crack1_opening"));
+    assert_eq!(text.lines().count(), 2002);
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn unbalance_json_has_phasors_at_disk_and_bearings() {
+    let v = json(&[
+        "unbalance",
+        "--speeds-rpm",
+        "1000:6000:6",
+        "--damping-ratio",
+        "0.02",
+        "--json",
+    ]);
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 6);
+    let names: Vec<&str> = points[0]["stations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["disk1", "bearing1", "bearing2"]);
+    // the disk amplitude rises towards the first critical speed (4940 rpm)
+    let amp = |i: usize| {
+        points[i]["stations"][0]["v"]["amplitude_m"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(amp(3) > amp(0) && amp(4) > amp(3));
+    assert!(
+        points[0]["stations"][1]["force_v"]["amplitude_n"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+}
+
+#[test]
+fn time_response_commands_refuse_bad_input() {
+    for args in [
+        vec!["simulate", "--duration", "0"],
+        vec!["simulate", "--duration", "0.01", "--step", "-1e-4"],
+        vec!["simulate", "--duration", "0.01", "--ramp-rpm", "100"],
+        vec!["simulate", "--duration", "0.01", "--crack", "0.5:0.5"],
+        vec!["simulate", "--duration", "0.01", "--crack", "1.5:0.5:0"],
+        vec!["simulate", "--duration", "0.01", "--crack", "0.5:1.2:0"],
+        vec!["simulate", "--duration", "0.01", "--damping-ratio", "2"],
+        vec!["unbalance", "--speeds-rpm", "0:100:1"],
+        vec!["cosim", "/no/such.fmu", "--stop-time", "1"],
+    ] {
+        let out = rotorcrack(&args);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.starts_with("error"), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
