@@ -514,11 +514,13 @@ impl Instance {
     pub fn get_real(&mut self, v: u32) -> CallResult<f64> {
         let var = self.variable(v, Kind::Real)?;
         self.require(
+            // the FMI 2.0 state table also allows getters in the error state, for debugging
             &[
                 Mode::Instantiated,
                 Mode::Initialization,
                 Mode::StepMode,
                 Mode::Terminated,
+                Mode::Error,
             ],
             "fmi2GetReal",
         )?;
@@ -557,8 +559,15 @@ impl Instance {
                 var.name
             )));
         }
-        self.ensure_model()?;
-        let m = self.model.as_ref().expect("built above");
+        if self.mode != Mode::Error {
+            self.ensure_model()?;
+        }
+        let Some(m) = self.model.as_ref() else {
+            return Err(self.fail(format!(
+                "{}: there is no model (it failed to build)",
+                var.name
+            )));
+        };
         let o = m.sim.outputs();
         let bearing = |i: usize, k: usize| o.bearing_force_n.get(i).map_or(0.0, |f| f[k]);
         let opening = |i: usize| m.crack_index[i].map_or(0.0, |c| o.crack_opening[c]);
@@ -582,11 +591,13 @@ impl Instance {
     pub fn get_boolean(&mut self, v: u32) -> CallResult<bool> {
         self.variable(v, Kind::Boolean)?;
         self.require(
+            // the FMI 2.0 state table also allows getters in the error state, for debugging
             &[
                 Mode::Instantiated,
                 Mode::Initialization,
                 Mode::StepMode,
                 Mode::Terminated,
+                Mode::Error,
             ],
             "fmi2GetBoolean",
         )?;
@@ -601,11 +612,13 @@ impl Instance {
     pub fn get_string(&mut self, v: u32) -> CallResult<String> {
         self.variable(v, Kind::String)?;
         self.require(
+            // the FMI 2.0 state table also allows getters in the error state, for debugging
             &[
                 Mode::Instantiated,
                 Mode::Initialization,
                 Mode::StepMode,
                 Mode::Terminated,
+                Mode::Error,
             ],
             "fmi2GetString",
         )?;

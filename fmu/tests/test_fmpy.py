@@ -136,15 +136,18 @@ def test_model_description_declares_the_contract(md):
 
 
 def test_results_do_not_depend_on_the_communication_step():
-    # internal steps are max_internal_step_s whatever the communication step
-    common = dict(start_values=dict(CRACKED), stop_time=0.2, input=None, output=OUTPUTS)
-    speed = np.array([(0.0, 300.0), (1.0, 300.0)], dtype=[("time", float), ("speed_rad_s", float)])
-    a = simulate_fmu(FMU, output_interval=1e-3, **{**common, "input": speed})
-    b = simulate_fmu(FMU, output_interval=2e-3, **{**common, "input": speed})
+    """Internal steps are max_internal_step_s whatever the communication step, so 1 ms and 2 ms
+    communication give the same outputs bit for bit at their common times."""
+    inputs = np.array(
+        [(0.0, 300.0, 0.0, 0.0), (1.0, 300.0, 0.0, 0.0)],
+        dtype=[("time", float), ("speed_rad_s", float), ("disk.force_v_n", float), ("disk.force_w_n", float)],
+    )
+    common = dict(start_values=dict(CRACKED), stop_time=0.2, input=inputs, output=OUTPUTS)
+    a = simulate_fmu(FMU, output_interval=1e-3, **common)
+    b = simulate_fmu(FMU, output_interval=2e-3, **common)
+    assert len(a) == 201 and len(b) == 101
     for n in OUTPUTS:
-        ya = np.interp(b["time"], a["time"], a[n])
-        scale = max(np.max(np.abs(a[n])), 1e-30)
-        assert np.max(np.abs(ya - b[n])) <= 1e-9 * scale, n
+        assert np.array_equal(a[n][::2], b[n]), n
 
 
 def test_python_master_ramps_the_speed_through_the_first_critical(unzipped, md):
@@ -359,6 +362,10 @@ def test_bad_steps_and_call_sequences(unzipped, md):
     s.doStep(0.0, 1e-3)
     expect_error(s.doStep, 0.5, 1e-3)  # not the end of the last step
     assert "end of the last step" in rec.text()
+    # in the error state the outputs can still be read (FMI 2.0 allows getters there)
+    assert math.isfinite(s.getReal([vr(md, "disk.v_m")])[0])
+    expect_error(s.doStep, 1e-3, 1e-3)  # but stepping is refused
+    assert "error state" in rec.text()
     s.reset()
     initialise(s, md)
     expect_error(s.setReal, [vr(md, "crack1.depth_ratio")], [0.3])  # fixed after init
@@ -399,7 +406,10 @@ def test_rust_master_gives_the_same_outputs_as_fmpy(tmp_path):
     )
     with open(out) as f:
         rows = list(csv.DictReader(f))
-    inp = np.array([(0.0, speed), (1.0, speed)], dtype=[("time", float), ("speed_rad_s", float)])
+    inp = np.array(
+        [(0.0, speed, 0.0, 0.0), (1.0, speed, 0.0, 0.0)],
+        dtype=[("time", float), ("speed_rad_s", float), ("disk.force_v_n", float), ("disk.force_w_n", float)],
+    )
     ref = simulate_fmu(FMU, stop_time=0.1, output_interval=1e-3, start_values=dict(CRACKED),
                        input=inp, output=OUTPUTS)
     assert len(rows) == len(ref)
