@@ -194,6 +194,12 @@ impl Rotor {
             .chain(d.bearings.iter().map(|p| p.0))
             .collect();
         let warnings = validate_cracks(d)?;
+        check_memory(
+            d.elements,
+            d.elements
+                .saturating_add(2 + stations.len())
+                .saturating_add(2usize.saturating_mul(d.cracks.len())),
+        )?;
         let crack_positions: Vec<f64> = d.cracks.iter().map(|c| c.position_m).collect();
         let (nodes_m, crack_sites) =
             mesh::node_positions_with_cracks(d.length_m, d.elements, &stations, &crack_positions)?;
@@ -493,6 +499,39 @@ impl Rotor {
                 .iter()
                 .all(|e| *e == EndCondition::Free)
     }
+}
+
+/// Bytes of physical memory available now (Linux `MemAvailable`), if the system says.
+fn available_memory_bytes() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// Refuse, before anything is allocated, a mesh whose dense system matrices would not fit: the
+/// assembly keeps M, G and K dense (and `system` copies K and C), five n×n matrices of f64.
+fn check_memory(elements: usize, max_nodes: usize) -> Result<()> {
+    let n = (max_nodes as f64) * DOF_PER_NODE as f64;
+    let needed = 5.0 * n * n * 8.0;
+    let available = available_memory_bytes().unwrap_or(8.0 * 1024f64.powi(3));
+    if needed > 0.5 * available {
+        let gib = |b: f64| b / 1024f64.powi(3);
+        // largest mesh that fits in half of the available memory
+        let fits = ((0.5 * available / 40.0).sqrt() / DOF_PER_NODE as f64) as usize;
+        return Err(Error::invalid(
+            "shaft.elements",
+            elements,
+            format!(
+                "the model's dense matrices would need {:.1} GiB, more than half of the \
+                 {:.1} GiB of memory available; use at most about {} elements",
+                gib(needed),
+                gib(available),
+                fits.saturating_sub(max_nodes.saturating_sub(elements))
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn check_station(field: &str, x_m: f64, length_m: f64) -> Result<()> {

@@ -237,3 +237,17 @@ fn crack_entries_are_validated() {
         rotor.warnings
     );
 }
+
+/// A mesh too large for the machine is refused before anything is allocated, with the memory it
+/// would need, instead of a panic inside the linear algebra or an allocation abort (it was:
+/// `AllocError` at 200 000 elements, "memory allocation of 6400000064 bytes failed" at 10⁸).
+#[test]
+fn huge_meshes_are_refused_with_the_memory_they_need() {
+    for elements in ["200000", "100000000", "18446744073709551"] {
+        let e = err_of(&with("elements = 25", &format!("elements = {elements}")));
+        assert!(
+            e.contains("shaft.elements") && e.contains("GiB") && e.contains("at most about"),
+            "{elements}: {e}"
+        );
+    }
+}
