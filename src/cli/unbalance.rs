@@ -199,7 +199,20 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
             for which in 0..2 {
                 amplitude_curves.push(curve(k, which, &amp));
                 if k == 0 {
-                    phase_curves.push(curve(k, which, &phase));
+                    let mut c = curve(k, which, &phase);
+                    // unwrap along the speed axis: a continuous phase lag, not jumps at ±180°
+                    for i in 1..c.points.len() {
+                        let prev = c.points[i - 1].1;
+                        let mut p = c.points[i].1;
+                        while p - prev > 180.0 {
+                            p -= 360.0;
+                        }
+                        while p - prev < -180.0 {
+                            p += 360.0;
+                        }
+                        c.points[i].1 = p;
+                    }
+                    phase_curves.push(c);
                 }
             }
         }
