@@ -36,6 +36,9 @@ enum Command {
     /// Time response with breathing cracks, gravity and unbalance, at constant speed or over a
     /// speed ramp: orbit, signal, spectrum.
     Simulate(simulate::SimulateArgs),
+    /// Resonance peaks of measured signals (CSV: time, sensors): interpolated frequency and its
+    /// uncertainty per peak.
+    Spectrum(spectrum::SpectrumArgs),
     /// Run an FMI 2.0 co-simulation FMU (this project's or any other) with the built-in
     /// master and write its outputs as CSV.
     Cosim(cosim::CosimArgs),
@@ -66,6 +69,7 @@ fn main() -> ExitCode {
         Command::Lfc(a) => lfc::run(a),
         Command::Unbalance(a) => unbalance::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Spectrum(a) => spectrum::run(a),
         Command::Cosim(a) => cosim::run(a),
         Command::Bench(a) => bench::run(a),
     };

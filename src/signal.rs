@@ -1,5 +1,6 @@
 //! Spectra of sampled signals: one-sided amplitude spectrum with a Hann window (realfft), so
-//! that a component $A\cos(2\pi f t + \phi)$ shows as a peak of height ≈ A at f.
+//! that a component $A\cos(2\pi f t + \phi)$ shows as a peak of height ≈ A at f; resonance
+//! peaks with a sub-bin frequency and an uncertainty ([`find_peaks`]).
 
 use realfft::RealFftPlanner;
 
@@ -91,6 +92,121 @@ pub fn order_amplitude(angles_rad: &[f64], samples: &[f64], order: f64) -> f64 {
     2.0 * re.hypot(im) / n as f64
 }
 
+/// One spectral peak.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Peak {
+    /// Interpolated frequency [Hz].
+    pub frequency_hz: f64,
+    /// Standard deviation of the frequency [Hz]: noise (from the spectrum's noise floor) and
+    /// the interpolation's bias bound, added in quadrature.
+    pub std_hz: f64,
+    /// Amplitude of the component, corrected for the window's scalloping (unit of the signal).
+    pub amplitude: f64,
+    /// Peak amplitude over the noise floor (median bin amplitude).
+    pub snr: f64,
+}
+
+/// Which local maxima count as peaks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakOptions {
+    /// Ignore peaks lower than this fraction of the largest (Hann side lobes are below 0.03).
+    pub min_relative: f64,
+    /// Ignore peaks below this frequency [Hz] (the mean and slow drift).
+    pub min_frequency_hz: f64,
+    /// Keep at most this many, the highest.
+    pub max_peaks: usize,
+}
+
+impl Default for PeakOptions {
+    fn default() -> Self {
+        Self {
+            min_relative: 0.05,
+            min_frequency_hz: 0.0,
+            max_peaks: 16,
+        }
+    }
+}
+
+/// Interpolation bias bound of [`find_peaks`] in bins, added to every peak's uncertainty. The
+/// Hann two-bin formula is exact for a steady sinusoid; measured: 1e-3 bin for three steady
+/// tones, 0.004 bin for a simulated free decay at 0.02 % damping (tests). It assumes
+/// well-separated peaks (more than about four bins apart: closer main lobes overlap, 0.2 bin
+/// measured at 2.4 bins) and a record short against the decay (a mode that decays by e⁻⁴ over
+/// the record, ζ·f·T ≈ 0.65, was biased by 0.08 bin): outside these the reported uncertainty is
+/// too small.
+pub const INTERPOLATION_BIAS_BINS: f64 = 0.03;
+
+/// Resonance peaks of `samples` taken every `sample_interval_s`, highest first, with the
+/// spectrum they come from.
+///
+/// A peak is a local maximum of the Hann amplitude spectrum. Its frequency is interpolated from
+/// the peak bin k and its larger neighbour by the two-bin formula for the Hann window (Grandke
+/// 1983), exact for a steady sinusoid: with α = a_{k±1}/a_k, the offset is ±(2α − 1)/(α + 1) bins.
+/// The amplitude is corrected by the window's response at that offset,
+/// $\pi\delta(1-\delta^2)/\sin\pi\delta$. The uncertainty propagates white noise through the
+/// formula: with s the in-phase noise of one bin (the median bin amplitude over
+/// $\sqrt{2\ln 2}$, a Rayleigh median) and the +2/3 correlation of neighbouring Hann bins,
+/// $\sigma_\alpha = \sqrt{1+\alpha^2-4\alpha/3}\,s/a_k$ and $\sigma_\delta = 3\sigma_\alpha/(1+\alpha)^2$
+/// bins (checked by Monte Carlo: normalised errors of unit RMS); [`INTERPOLATION_BIAS_BINS`] is
+/// added in quadrature.
+pub fn find_peaks(
+    samples: &[f64],
+    sample_interval_s: f64,
+    options: &PeakOptions,
+) -> Result<(Spectrum, Vec<Peak>)> {
+    if !(options.min_relative.is_finite() && (0.0..1.0).contains(&options.min_relative)) {
+        return Err(Error::invalid(
+            "min_relative",
+            options.min_relative,
+            "must lie in [0, 1)",
+        ));
+    }
+    let spectrum = amplitude_spectrum(samples, sample_interval_s)?;
+    let a = &spectrum.amplitudes;
+    let df = spectrum.frequencies_hz.get(1).copied().unwrap_or(0.0);
+    let mut sorted = a.clone();
+    sorted.sort_by(f64::total_cmp);
+    let noise = sorted[sorted.len() / 2].max(f64::MIN_POSITIVE);
+    let largest = sorted.last().copied().unwrap_or(0.0);
+    let mut peaks = Vec::new();
+    for k in 1..a.len().saturating_sub(1) {
+        let (lo, mid, hi) = (a[k - 1], a[k], a[k + 1]);
+        if !(mid > lo && mid >= hi) || mid < options.min_relative * largest {
+            continue;
+        }
+        let (alpha, side) = if hi >= lo {
+            (hi / mid, 1.0)
+        } else {
+            (lo / mid, -1.0)
+        };
+        let delta = side * (2.0 * alpha - 1.0) / (alpha + 1.0);
+        let frequency_hz = (k as f64 + delta) * df;
+        if frequency_hz < options.min_frequency_hz {
+            continue;
+        }
+        let d = delta.abs();
+        let gain = if d < 1e-9 {
+            1.0
+        } else {
+            std::f64::consts::PI * d * (1.0 - d * d) / (std::f64::consts::PI * d).sin()
+        };
+        // in-phase noise of one bin: the median of a Rayleigh amplitude is 1.177 s; Hann bins
+        // next to each other carry noise correlated by +2/3 in that component
+        let s_bin = noise / (2.0 * 2f64.ln()).sqrt();
+        let sigma_alpha = (1.0 + alpha * alpha - 4.0 / 3.0 * alpha).max(0.0).sqrt() * s_bin / mid;
+        let noise_bins = 3.0 / (1.0 + alpha).powi(2) * sigma_alpha;
+        peaks.push(Peak {
+            frequency_hz,
+            std_hz: df * noise_bins.hypot(INTERPOLATION_BIAS_BINS),
+            amplitude: mid * gain,
+            snr: mid / noise,
+        });
+    }
+    peaks.sort_by(|p, q| q.amplitude.total_cmp(&p.amplitude));
+    peaks.truncate(options.max_peaks);
+    Ok((spectrum, peaks))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -112,5 +228,105 @@ mod tests {
         assert!((at(25.0) - 2.0).abs() < 1e-9, "{}", at(25.0));
         assert!((at(75.0) - 0.5).abs() < 1e-9, "{}", at(75.0));
         assert!(at(0.0) < 1e-9 && at(50.0) < 1e-9);
+    }
+
+    /// Deterministic Gaussian noise (xorshift + Box–Muller).
+    fn noise(seed: &mut u64) -> f64 {
+        let mut uniform = || {
+            *seed ^= *seed << 13;
+            *seed ^= *seed >> 7;
+            *seed ^= *seed << 17;
+            ((*seed >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let (u, v) = (uniform(), uniform());
+        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+    }
+
+    /// Off-bin sinusoids: noise-free frequencies within 1e-3 bin and amplitudes within 1e-3; with
+    /// noise, the truth inside ±2 reported standard deviations in ≥ 90 % of 200 trials.
+    #[test]
+    fn peaks_of_off_bin_sinusoids_and_their_uncertainty() {
+        let (dt, n) = (1e-3, 2000); // df = 0.5 Hz
+        let tones = [(31.37, 1.0), (77.81, 0.4), (140.12, 0.2)];
+        let signal = |t: f64| {
+            tones
+                .iter()
+                .map(|(f, a)| a * (2.0 * std::f64::consts::PI * f * t + 0.3 * f).cos())
+                .sum::<f64>()
+        };
+        let clean: Vec<f64> = (0..n).map(|i| signal(i as f64 * dt)).collect();
+        let (_, peaks) = find_peaks(&clean, dt, &PeakOptions::default()).unwrap();
+        assert_eq!(peaks.len(), 3, "{peaks:?}");
+        for (p, (f, a)) in peaks.iter().zip(tones) {
+            assert!((p.frequency_hz - f).abs() < 1e-3 * 0.5, "{p:?} vs {f}");
+            assert!((p.amplitude - a).abs() < 1e-3 * a, "{p:?} vs {a}");
+        }
+        let mut seed = 0x9e3779b97f4a7c15u64;
+        let (mut inside, mut trials) = (0, 0);
+        for _ in 0..200 {
+            let noisy: Vec<f64> = clean.iter().map(|x| x + 0.05 * noise(&mut seed)).collect();
+            let (_, peaks) = find_peaks(&noisy, dt, &PeakOptions::default()).unwrap();
+            for (f, _) in tones {
+                let p = peaks
+                    .iter()
+                    .min_by(|a, b| {
+                        (a.frequency_hz - f)
+                            .abs()
+                            .total_cmp(&(b.frequency_hz - f).abs())
+                    })
+                    .unwrap();
+                trials += 1;
+                if (p.frequency_hz - f).abs() <= 2.0 * p.std_hz {
+                    inside += 1;
+                }
+            }
+        }
+        assert!(inside as f64 >= 0.9 * trials as f64, "{inside} of {trials}");
+    }
+
+    /// The noise part of the reported uncertainty is calibrated: over 300 noisy records at two
+    /// noise levels, the frequency errors divided by it have an RMS within 20 % of one
+    /// (measured 0.92–0.98).
+    #[test]
+    fn noise_uncertainty_is_calibrated() {
+        let (dt, n) = (1e-3, 2000);
+        let tones = [(31.37, 1.0), (77.81, 0.4), (140.12, 0.2)];
+        let clean: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 * dt;
+                tones
+                    .iter()
+                    .map(|(f, a)| a * (2.0 * std::f64::consts::PI * f * t + 0.3 * f).cos())
+                    .sum::<f64>()
+            })
+            .collect();
+        let mut seed = 12345u64;
+        let bias_hz = 0.5 * INTERPOLATION_BIAS_BINS;
+        for sigma in [0.05, 0.3] {
+            let mut z2 = [0.0; 3];
+            for _ in 0..300 {
+                let noisy: Vec<f64> = clean.iter().map(|x| x + sigma * noise(&mut seed)).collect();
+                let (_, peaks) = find_peaks(&noisy, dt, &PeakOptions::default()).unwrap();
+                for (j, (f, _)) in tones.iter().enumerate() {
+                    let p = peaks
+                        .iter()
+                        .min_by(|a, b| {
+                            (a.frequency_hz - f)
+                                .abs()
+                                .total_cmp(&(b.frequency_hz - f).abs())
+                        })
+                        .unwrap();
+                    let noise_std = (p.std_hz.powi(2) - bias_hz.powi(2)).max(1e-300).sqrt();
+                    z2[j] += ((p.frequency_hz - f) / noise_std).powi(2);
+                }
+            }
+            for (j, v) in z2.iter().enumerate() {
+                let rms = (v / 300.0).sqrt();
+                assert!(
+                    (0.8..1.2).contains(&rms),
+                    "σ = {sigma}, tone {j}: RMS {rms}"
+                );
+            }
+        }
     }
 }

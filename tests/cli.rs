@@ -228,3 +228,57 @@ fn time_response_commands_refuse_bad_input() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn spectrum_finds_the_tones_of_a_csv_and_refuses_bad_files() {
+    let dir = std::env::temp_dir().join(format!("rotorcrack-spec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("signals.csv");
+    let mut text = String::from("time_s,a,b\n");
+    for i in 0..4000 {
+        let t = i as f64 * 5e-4;
+        let w = 2.0 * std::f64::consts::PI;
+        text.push_str(&format!(
+            "{t},{},{}\n",
+            (w * 41.3 * t).cos() + 0.3 * (w * 97.7 * t).sin(),
+            0.5 * (w * 41.3 * t + 1.0).cos()
+        ));
+    }
+    std::fs::write(&csv, text).unwrap();
+    let v = json(&["spectrum", csv.to_str().unwrap(), "--json"]);
+    let a = v["sensors"][0]["peaks"].as_array().unwrap();
+    assert_eq!(a.len(), 2);
+    let f = |p: &serde_json::Value| p["frequency_hz"].as_f64().unwrap();
+    assert!(
+        (f(&a[0]) - 41.3).abs() < 1e-3 && (f(&a[1]) - 97.7).abs() < 1e-3,
+        "{a:?}"
+    );
+    assert!(a[0]["std_hz"].as_f64().unwrap() > 0.0);
+    let b = v["sensors"][1]["peaks"].as_array().unwrap();
+    assert!((b[0]["amplitude"].as_f64().unwrap() - 0.5).abs() < 1e-3);
+    for (name, content, needle) in [
+        ("short.csv", "t,a\n0,1\n1,2\n", "at least 16"),
+        ("word.csv", "t,a\n0,1\n0.1,x\n", "not a number"),
+        ("ragged.csv", "t,a\n0,1\n0.1\n", "values"),
+    ] {
+        let p = dir.join(name);
+        std::fs::write(&p, content).unwrap();
+        let out = rotorcrack(&["spectrum", p.to_str().unwrap()]);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.starts_with("error") && err.contains(needle),
+            "{name}: {err}"
+        );
+    }
+    let mut uneven = String::from("t,a\n");
+    for i in 0..40 {
+        let t = i as f64 * 1e-3 + if i == 20 { 3e-4 } else { 0.0 };
+        uneven.push_str(&format!("{t},{}\n", (t * 100.0).sin()));
+    }
+    let p = dir.join("uneven.csv");
+    std::fs::write(&p, uneven).unwrap();
+    let out = rotorcrack(&["spectrum", p.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not uniform"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -8,4 +8,5 @@ pub mod lfc;
 pub mod material;
 pub mod modal;
 pub mod simulate;
+pub mod spectrum;
 pub mod unbalance;
