@@ -230,6 +230,24 @@ mod tests {
         assert!(at(0.0) < 1e-9 && at(50.0) < 1e-9);
     }
 
+    /// Off-bin tones (frequency [Hz], amplitude) of the peak tests.
+    const TONES: [(f64, f64); 3] = [(31.37, 1.0), (77.81, 0.4), (140.12, 0.2)];
+
+    /// 2 s of [`TONES`] sampled at 1 kHz (0.5 Hz bins): (sample interval, samples).
+    fn three_tones() -> (f64, Vec<f64>) {
+        let dt = 1e-3;
+        let samples = (0..2000)
+            .map(|i| {
+                let t = i as f64 * dt;
+                TONES
+                    .iter()
+                    .map(|(f, a)| a * (2.0 * std::f64::consts::PI * f * t + 0.3 * f).cos())
+                    .sum::<f64>()
+            })
+            .collect();
+        (dt, samples)
+    }
+
     /// Deterministic Gaussian noise (xorshift + Box–Muller).
     fn noise(seed: &mut u64) -> f64 {
         let mut uniform = || {
@@ -246,18 +264,10 @@ mod tests {
     /// noise, the truth inside ±2 reported standard deviations in ≥ 90 % of 200 trials.
     #[test]
     fn peaks_of_off_bin_sinusoids_and_their_uncertainty() {
-        let (dt, n) = (1e-3, 2000); // df = 0.5 Hz
-        let tones = [(31.37, 1.0), (77.81, 0.4), (140.12, 0.2)];
-        let signal = |t: f64| {
-            tones
-                .iter()
-                .map(|(f, a)| a * (2.0 * std::f64::consts::PI * f * t + 0.3 * f).cos())
-                .sum::<f64>()
-        };
-        let clean: Vec<f64> = (0..n).map(|i| signal(i as f64 * dt)).collect();
+        let (dt, clean) = three_tones();
         let (_, peaks) = find_peaks(&clean, dt, &PeakOptions::default()).unwrap();
         assert_eq!(peaks.len(), 3, "{peaks:?}");
-        for (p, (f, a)) in peaks.iter().zip(tones) {
+        for (p, (f, a)) in peaks.iter().zip(TONES) {
             assert!((p.frequency_hz - f).abs() < 1e-3 * 0.5, "{p:?} vs {f}");
             assert!((p.amplitude - a).abs() < 1e-3 * a, "{p:?} vs {a}");
         }
@@ -266,7 +276,7 @@ mod tests {
         for _ in 0..200 {
             let noisy: Vec<f64> = clean.iter().map(|x| x + 0.05 * noise(&mut seed)).collect();
             let (_, peaks) = find_peaks(&noisy, dt, &PeakOptions::default()).unwrap();
-            for (f, _) in tones {
+            for (f, _) in TONES {
                 let p = peaks
                     .iter()
                     .min_by(|a, b| {
@@ -289,17 +299,7 @@ mod tests {
     /// (measured 0.92–0.98).
     #[test]
     fn noise_uncertainty_is_calibrated() {
-        let (dt, n) = (1e-3, 2000);
-        let tones = [(31.37, 1.0), (77.81, 0.4), (140.12, 0.2)];
-        let clean: Vec<f64> = (0..n)
-            .map(|i| {
-                let t = i as f64 * dt;
-                tones
-                    .iter()
-                    .map(|(f, a)| a * (2.0 * std::f64::consts::PI * f * t + 0.3 * f).cos())
-                    .sum::<f64>()
-            })
-            .collect();
+        let (dt, clean) = three_tones();
         let mut seed = 12345u64;
         let bias_hz = 0.5 * INTERPOLATION_BIAS_BINS;
         for sigma in [0.05, 0.3] {
@@ -307,7 +307,7 @@ mod tests {
             for _ in 0..300 {
                 let noisy: Vec<f64> = clean.iter().map(|x| x + sigma * noise(&mut seed)).collect();
                 let (_, peaks) = find_peaks(&noisy, dt, &PeakOptions::default()).unwrap();
-                for (j, (f, _)) in tones.iter().enumerate() {
+                for (j, (f, _)) in TONES.iter().enumerate() {
                     let p = peaks
                         .iter()
                         .min_by(|a, b| {

@@ -197,6 +197,16 @@ pub struct Instance {
     pub log: Vec<LogLine>,
 }
 
+/// Modes in which variables can be read: the FMI 2.0 state table also allows getters in the
+/// error state, for debugging.
+const READABLE: &[Mode] = &[
+    Mode::Instantiated,
+    Mode::Initialization,
+    Mode::StepMode,
+    Mode::Terminated,
+    Mode::Error,
+];
+
 /// Start-time tolerance of `fmi2DoStep` and stop-time overshoot allowance (relative).
 const TIME_TOLERANCE: f64 = 1e-9;
 
@@ -513,17 +523,7 @@ impl Instance {
     /// `fmi2GetReal`.
     pub fn get_real(&mut self, v: u32) -> CallResult<f64> {
         let var = self.variable(v, Kind::Real)?;
-        self.require(
-            // the FMI 2.0 state table also allows getters in the error state, for debugging
-            &[
-                Mode::Instantiated,
-                Mode::Initialization,
-                Mode::StepMode,
-                Mode::Terminated,
-                Mode::Error,
-            ],
-            "fmi2GetReal",
-        )?;
+        self.require(READABLE, "fmi2GetReal")?;
         let p = &self.params;
         let param = match v {
             vr::CRACK1_DEPTH => Some(p.cracks[0].depth_ratio),
@@ -590,17 +590,7 @@ impl Instance {
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, v: u32) -> CallResult<bool> {
         self.variable(v, Kind::Boolean)?;
-        self.require(
-            // the FMI 2.0 state table also allows getters in the error state, for debugging
-            &[
-                Mode::Instantiated,
-                Mode::Initialization,
-                Mode::StepMode,
-                Mode::Terminated,
-                Mode::Error,
-            ],
-            "fmi2GetBoolean",
-        )?;
+        self.require(READABLE, "fmi2GetBoolean")?;
         Ok(if v == vr::GRAVITY {
             self.params.gravity
         } else {
@@ -611,17 +601,7 @@ impl Instance {
     /// `fmi2GetString`.
     pub fn get_string(&mut self, v: u32) -> CallResult<String> {
         self.variable(v, Kind::String)?;
-        self.require(
-            // the FMI 2.0 state table also allows getters in the error state, for debugging
-            &[
-                Mode::Instantiated,
-                Mode::Initialization,
-                Mode::StepMode,
-                Mode::Terminated,
-                Mode::Error,
-            ],
-            "fmi2GetString",
-        )?;
+        self.require(READABLE, "fmi2GetString")?;
         Ok(self.params.model_file.clone())
     }
 
