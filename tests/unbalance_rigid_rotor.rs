@@ -1,0 +1,80 @@
+//! Frequency-domain unbalance response (`rotorcrack::unbalance`) against the closed form of a
+//! rigid rotor on two identical damped isotropic bearings (e.g. Friswell et al., *Dynamics of
+//! Rotating Machines*, §3.5): an unbalance u at the centre excites only the cylindrical mode,
+//! whose steady response is
+//! v̂ = uΩ² / (2k − m Ω² + 2iΩc), ŵ = −i v̂
+//! (v = Re(v̂ e^{iΩt})), with m the total mass. The shaft is made 10⁴ times stiffer than steel;
+//! its residual flexibility (≈ 4e-6 of the bearing stiffness) and the rounding of so stiff a
+//! matrix perturb the effective stiffness at the 1e-5 level, and near resonance the response
+//! amplifies that by 2k/|2k − mΩ² + 2iΩc|; above resonance the inertial load mΩ² bends the
+//! shaft by the same small flexibility (a bearing node then differs from the disk by ~mΩ²/2k
+//! times it). The tolerance is 1e-5 times the larger of these factors and 1. Measured: 4e-5 at
+//! 0.97 Ω_c (factor 6.6), 1.4e-5 at a bearing node at 4 Ω_c (factor 16); with a shaft ten times
+//! stiffer still, every deviation fell 4–10× (checked), so they are the shaft's flexibility.
+
+use faer::c64;
+use rotorcrack::material::IsotropicProperties;
+use rotorcrack::rotor::EndCondition::Free;
+use rotorcrack::section::ShaftMaterial;
+use rotorcrack::unbalance::{Unbalance, steady_state};
+
+mod common;
+use common::*;
+
+#[test]
+fn centre_unbalance_of_a_rigid_rotor_matches_the_closed_form() {
+    let (l, dia) = (0.5_f64, 0.05_f64);
+    let (k, c) = (1.0e6, 400.0);
+    let rho = 7800.0;
+    let mut def = beam(l, dia, 20, [Free, Free]);
+    def.material = ShaftMaterial::Homogeneous(IsotropicProperties {
+        youngs_modulus_pa: 2.1e15,
+        poisson_ratio: 0.3,
+        density_kg_m3: rho,
+    });
+    let md = 8.0;
+    def.disks = vec![(0.5 * l, disk(md, 0.02, 0.012))];
+    def.bearings = vec![(0.0, bearing(k, c, 0.0)), (l, bearing(k, c, 0.0))];
+    let rotor = build(def);
+    let m_tot = md + rho * std::f64::consts::PI * dia * dia / 4.0 * l;
+    let node = rotor.disk_nodes[0];
+    let u = 2e-4;
+    let critical = (2.0 * k / m_tot).sqrt();
+    for speed in [
+        0.3 * critical,
+        0.97 * critical,
+        critical,
+        1.6 * critical,
+        4.0 * critical,
+    ] {
+        let res = steady_state(
+            &rotor,
+            &[Unbalance {
+                node,
+                amount_kg_m: u,
+                phase_rad: 0.0,
+            }],
+            None,
+            speed,
+        )
+        .unwrap();
+        let exact = c64::new(u * speed * speed, 0.0)
+            / c64::new(2.0 * k - m_tot * speed * speed, 2.0 * speed * c);
+        let v = res.displacement[rotor.reduced(node, 0).unwrap()];
+        let w = res.displacement[rotor.reduced(node, 1).unwrap()];
+        let dynamic = c64::new(2.0 * k - m_tot * speed * speed, 2.0 * speed * c).norm();
+        let tol = 1e-5
+            * (2.0 * k / dynamic)
+                .max(m_tot * speed * speed / (2.0 * k))
+                .max(1.0);
+        let rel = |a: c64, b: c64| (a - b).norm() / b.norm();
+        assert!(rel(v, exact) < tol, "Ω = {speed}: v {v} vs {exact}");
+        assert!(
+            rel(w, exact * c64::new(0.0, -1.0)) < tol,
+            "Ω = {speed}: w {w}"
+        );
+        // every node moves alike (no tilt): the bearing nodes too
+        let vb = res.displacement[rotor.reduced(0, 0).unwrap()];
+        assert!(rel(vb, exact) < tol, "bearing node {vb} vs {exact}");
+    }
+}
