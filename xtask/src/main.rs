@@ -156,7 +156,13 @@ fn venv() -> Result<PathBuf> {
     if std::fs::read_to_string(&marker).ok().as_deref() == Some(wanted.as_str()) && py.exists() {
         return Ok(py);
     }
-    run(Command::new(python()?).arg("-m").arg("venv").arg(&dir))?;
+    run(Command::new(python()?).arg("-m").arg("venv").arg(&dir)).map_err(|e| {
+        format!(
+            "{e}: creating the virtual environment {} needs Python's venv module \
+             (Debian: apt-get install python3-venv)",
+            dir.display()
+        )
+    })?;
     run(Command::new(&py)
         .args([
             "-m",
