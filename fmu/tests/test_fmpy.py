@@ -417,3 +417,17 @@ def test_rust_master_gives_the_same_outputs_as_fmpy(tmp_path):
         # same FMU, same inputs, same steps: the two masters agree bit for bit
         ours = np.array([float(r[n]) for r in rows])
         assert np.array_equal(ours, ref[n]), (n, np.max(np.abs(ours - ref[n])))
+
+
+def test_messages_with_printf_conversions_reach_the_logger_literally(unzipped, md):
+    """The FMU passes its text as the argument of "%s", never as the format: a model_file name
+    full of conversions (fmpy's logger proxy formats with vsnprintf) comes back verbatim."""
+    rec = Recorder()
+    s = slave(unzipped, md, recorder=rec)
+    name = "/no/such/%s%s%n%p%d.toml"
+    s.setString([vr(md, "model_file")], [name])
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    expect_error(s.exitInitializationMode)
+    assert name in rec.text()
+    s.freeInstance()
