@@ -46,6 +46,7 @@ pub mod quadrature;
 pub mod rotor;
 pub mod section;
 pub mod signal;
+pub mod sweep;
 pub mod transient;
 pub mod unbalance;
 

@@ -36,6 +36,9 @@ enum Command {
     /// Time response with breathing cracks, gravity and unbalance, at constant speed or over a
     /// speed ramp: orbit, signal, spectrum.
     Simulate(simulate::SimulateArgs),
+    /// Crack maps: the lowest frequencies (ratio to the rotor without the crack) over a grid of
+    /// crack positions, depths, orientations and temperature rises.
+    Sweep(sweep::SweepArgs),
     /// Resonance peaks of measured signals (CSV: time, sensors): interpolated frequency and its
     /// uncertainty per peak.
     Spectrum(spectrum::SpectrumArgs),
@@ -69,6 +72,7 @@ fn main() -> ExitCode {
         Command::Lfc(a) => lfc::run(a),
         Command::Unbalance(a) => unbalance::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Sweep(a) => sweep::run(a),
         Command::Spectrum(a) => spectrum::run(a),
         Command::Cosim(a) => cosim::run(a),
         Command::Bench(a) => bench::run(a),

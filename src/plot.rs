@@ -309,3 +309,127 @@ where
     root.present().map_err(plot_err)?;
     Ok(())
 }
+
+/// One panel of a colour map: `values[j][i]` at (`xs[i]`, `ys[j]`).
+pub struct HeatPanel {
+    /// Panel title.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Grid abscissae (ascending).
+    pub xs: Vec<f64>,
+    /// Grid ordinates (ascending).
+    pub ys: Vec<f64>,
+    /// Values, one row per ordinate.
+    pub values: Vec<Vec<f64>>,
+}
+
+/// Colour of `t` ∈ [0, 1] on a blue → green → yellow → red scale.
+fn ramp(t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let stops = [
+        (49.0, 54.0, 149.0),
+        (69.0, 170.0, 120.0),
+        (253.0, 231.0, 37.0),
+        (215.0, 48.0, 39.0),
+    ];
+    let s = t * (stops.len() - 1) as f64;
+    let i = (s.floor() as usize).min(stops.len() - 2);
+    let f = s - i as f64;
+    let mix = |a: f64, b: f64| (a + (b - a) * f).round() as u8;
+    RGBColor(
+        mix(stops[i].0, stops[i + 1].0),
+        mix(stops[i].1, stops[i + 1].1),
+        mix(stops[i].2, stops[i + 1].2),
+    )
+}
+
+/// Colour maps side by side (each scaled to its own range, given in the title), as PNG or SVG.
+pub fn heatmaps(panels: Vec<HeatPanel>, path: &Path) -> Result<()> {
+    register_font();
+    let width = 620 * panels.len().max(1) as u32;
+    match format_of(path)? {
+        Format::Png => draw_heatmaps(
+            BitMapBackend::new(path, (width, 540)).into_drawing_area(),
+            &panels,
+        ),
+        Format::Svg => draw_heatmaps(
+            SVGBackend::new(path, (width, 540)).into_drawing_area(),
+            &panels,
+        ),
+    }
+}
+
+fn draw_heatmaps<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    panels: &[HeatPanel],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(plot_err)?;
+    let areas = root.split_evenly((1, panels.len().max(1)));
+    for (area, p) in areas.iter().zip(panels) {
+        let (nx, ny) = (p.xs.len(), p.ys.len());
+        if nx == 0 || ny == 0 || p.values.len() != ny || p.values.iter().any(|r| r.len() != nx) {
+            return Err(Error::Plot(format!(
+                "panel '{}' has an inconsistent grid",
+                p.title
+            )));
+        }
+        let (lo, hi) = p
+            .values
+            .iter()
+            .flatten()
+            .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+        // cell edges halfway between grid values
+        let edges = |g: &[f64]| -> Vec<f64> {
+            let mut e = Vec::with_capacity(g.len() + 1);
+            let half = |i: usize| {
+                if g.len() > 1 {
+                    0.5 * (g[i + 1] - g[i])
+                } else {
+                    0.5
+                }
+            };
+            e.push(g[0] - half(0));
+            for i in 0..g.len() - 1 {
+                e.push(0.5 * (g[i] + g[i + 1]));
+            }
+            e.push(g[g.len() - 1] + half(g.len().saturating_sub(2)));
+            e
+        };
+        let (ex, ey) = (edges(&p.xs), edges(&p.ys));
+        let title = format!("{} ({lo:.5} … {hi:.5})", p.title);
+        let mut chart = ChartBuilder::on(area)
+            .caption(title.as_str(), ("sans-serif", 19))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(ex[0]..ex[nx], ey[0]..ey[ny])
+            .map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(p.x_label.as_str())
+            .y_desc(p.y_label.as_str())
+            .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 17))
+            .draw()
+            .map_err(plot_err)?;
+        let span = if hi > lo { hi - lo } else { 1.0 };
+        chart
+            .draw_series((0..ny).flat_map(|j| {
+                let (ex, ey) = (&ex, &ey);
+                (0..nx).map(move |i| {
+                    let t = (p.values[j][i] - lo) / span;
+                    Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], ramp(t).filled())
+                })
+            }))
+            .map_err(plot_err)?;
+    }
+    root.present().map_err(plot_err)?;
+    Ok(())
+}

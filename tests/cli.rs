@@ -282,3 +282,41 @@ fn spectrum_finds_the_tones_of_a_csv_and_refuses_bad_files() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("not uniform"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn sweep_json_csv_and_plot() {
+    let dir = std::env::temp_dir().join(format!("rotorcrack-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, png) = (dir.join("m.csv"), dir.join("m.png"));
+    let v = json(&[
+        "sweep",
+        "--crack-position",
+        "0.2:0.8:4",
+        "--depth-ratio",
+        "0.2:0.6:3",
+        "--modes",
+        "3",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(v["grid_points"], 12);
+    assert_eq!(v["points"].as_array().unwrap().len(), 12);
+    assert_eq!(v["points"][0]["ratios"].as_array().unwrap().len(), 3);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 13);
+    assert!(text.starts_with("position,depth_ratio,orientation_deg,temperature_rise_k,ratio_1"));
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    for args in [
+        vec!["sweep", "--crack-position", "0.2:1.2:3"],
+        vec!["sweep", "--depth-ratio", "0.5:0.2:3"],
+        vec!["sweep", "--modes", "0"],
+    ] {
+        let out = rotorcrack(&args);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).starts_with("error"));
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

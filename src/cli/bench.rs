@@ -159,6 +159,28 @@ pub fn run(a: BenchArgs) -> Result<()> {
         );
     }
     time_response(&rotor, a.repeat, &report)?;
+    {
+        use rotorcrack::sweep::{SweepGrid, crack_map};
+        let grid = SweepGrid {
+            positions: (1..=19).map(|i| i as f64 * 0.05).collect(),
+            depth_ratios: (1..=8).map(|i| i as f64 * 0.1).collect(),
+            orientations_deg: vec![180.0],
+            temperature_rises_k: vec![0.0],
+            modes: 4,
+        };
+        let t = time_it(a.repeat.min(5), || {
+            crack_map(&file, &grid, &|_| {}).map(|_| ())
+        })?;
+        report(
+            &format!(
+                "crack map 19 × 8, 4 modes ({:.0} points/s, {} threads)",
+                152.0 / t.0,
+                rayon::current_num_threads()
+            ),
+            "-",
+            t,
+        );
+    }
     let dense_jobs = [
         ("lowest 8 undamped frequencies (dense reference)", 0.0),
         ("lowest 8 damped pairs at 3000 rpm (dense, balanced)", speed),

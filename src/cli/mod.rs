@@ -9,4 +9,5 @@ pub mod material;
 pub mod modal;
 pub mod simulate;
 pub mod spectrum;
+pub mod sweep;
 pub mod unbalance;
