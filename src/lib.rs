@@ -35,6 +35,7 @@ pub mod crack;
 pub mod damping;
 pub mod element;
 pub mod error;
+pub mod identify;
 pub mod linalg;
 pub mod material;
 pub mod mesh;

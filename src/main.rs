@@ -39,6 +39,9 @@ enum Command {
     /// Crack maps: the lowest frequencies (ratio to the rotor without the crack) over a grid of
     /// crack positions, depths, orientations and temperature rises.
     Sweep(sweep::SweepArgs),
+    /// Fit one open crack (position, depth) to measured standstill frequencies, with standard
+    /// deviations and the alternatives the data cannot rule out.
+    Identify(identify::IdentifyArgs),
     /// Resonance peaks of measured signals (CSV: time, sensors): interpolated frequency and its
     /// uncertainty per peak.
     Spectrum(spectrum::SpectrumArgs),
@@ -73,6 +76,7 @@ fn main() -> ExitCode {
         Command::Unbalance(a) => unbalance::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Sweep(a) => sweep::run(a),
+        Command::Identify(a) => identify::run(a),
         Command::Spectrum(a) => spectrum::run(a),
         Command::Cosim(a) => cosim::run(a),
         Command::Bench(a) => bench::run(a),

@@ -320,3 +320,33 @@ fn sweep_json_csv_and_plot() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn identify_json_has_estimates_alternatives_and_fit() {
+    let dir = std::env::temp_dir().join(format!("rotorcrack-id-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let m = dir.join("m.json");
+    std::fs::write(
+        &m,
+        r#"{"speed_rpm": 0, "relative_std": 0.001, "cracked_hz": [80.10, 81.90, 174.9, 175.5]}"#,
+    )
+    .unwrap();
+    let v = json(&["identify", "--measured", m.to_str().unwrap(), "--json"]);
+    let c = &v["cracks"][0];
+    for key in ["position", "position_std", "depth_ratio", "depth_ratio_std"] {
+        assert!(c[key].as_f64().unwrap().is_finite(), "{key}: {c}");
+    }
+    assert_eq!(c["identifiable"]["orientation"], false);
+    assert!(c["orientation_deg"].is_null());
+    // the symmetric default rotor: the mirror position is an alternative
+    let alt = &v["alternatives"][0]["cracks"][0]["position"];
+    assert!((alt.as_f64().unwrap() + c["position"].as_f64().unwrap() - 1.0).abs() < 1e-3);
+    assert_eq!(v["measured_hz"].as_array().unwrap().len(), 4);
+    assert_eq!(v["fitted_hz"].as_array().unwrap().len(), 4);
+    assert!(v["forward_solves"].as_u64().unwrap() > 100);
+    std::fs::write(&m, r#"{"relative_std": 0.001, "cracked_hz": [80.1]}"#).unwrap();
+    let out = rotorcrack(&["identify", "--measured", m.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cracked_hz"));
+    std::fs::remove_dir_all(&dir).ok();
+}

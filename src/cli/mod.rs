@@ -4,6 +4,7 @@ pub mod bench;
 pub mod campbell;
 pub mod common;
 pub mod cosim;
+pub mod identify;
 pub mod lfc;
 pub mod material;
 pub mod modal;

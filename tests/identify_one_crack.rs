@@ -1,0 +1,147 @@
+//! One-crack identification from standstill frequencies (`rotorcrack::identify`), on synthetic
+//! measurements made by the forward model with a seeded crack.
+
+use rotorcrack::identify::{IdentifyOptions, Measurements, identify_one_crack};
+use rotorcrack::model::ModelFile;
+use rotorcrack::rotor::{CrackDefinition, Rotor};
+
+/// The paper rotor with its disk moved off midspan (no mirror symmetry).
+fn asymmetric() -> ModelFile {
+    let mut f = ModelFile::default_model();
+    f.disks[0].position = 0.4;
+    f
+}
+
+fn frequencies(file: &ModelFile, crack: Option<(f64, f64)>, n: usize) -> Vec<f64> {
+    let mut def = file.definition().unwrap();
+    if let Some((x, d)) = crack {
+        def.cracks.push(CrackDefinition {
+            position_m: x * def.length_m,
+            depth_ratio: d,
+            orientation_rad: std::f64::consts::PI,
+        });
+    }
+    rotorcrack::modal::analyse(
+        &Rotor::new(def).unwrap(),
+        0.0,
+        n,
+        rotorcrack::modal::Solver::Krylov,
+    )
+    .unwrap()
+    .modes
+    .iter()
+    .map(|m| m.frequency_hz)
+    .collect()
+}
+
+/// Noise-free data: position and depth recovered to 1e-4, orientation flagged not identifiable.
+#[test]
+fn noise_free_single_crack_is_recovered() {
+    let file = asymmetric();
+    for (x, d) in [(0.3, 0.5), (0.62, 0.35), (0.15, 0.7)] {
+        let m = Measurements {
+            speed_rpm: 0.0,
+            relative_std: 1e-3,
+            healthy_hz: Some(frequencies(&file, None, 6)),
+            cracked_hz: frequencies(&file, Some((x, d)), 6),
+        };
+        let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
+        let c = &id.cracks[0];
+        eprintln!(
+            "truth ({x}, {d}): ({:.6} ± {:.2e}, {:.6} ± {:.2e}), rms {:.1e}, {} solves",
+            c.position,
+            c.position_std,
+            c.depth_ratio,
+            c.depth_ratio_std,
+            id.residual_rms,
+            id.forward_solves
+        );
+        assert!((c.position - x).abs() < 1e-4, "{c:?}");
+        assert!((c.depth_ratio - d).abs() < 1e-4, "{c:?}");
+        assert!(c.identifiable.position && c.identifiable.depth_ratio);
+        assert!(!c.identifiable.orientation && c.orientation_deg.is_none());
+        assert!(id.residual_rms < 1e-2);
+    }
+}
+
+/// On the symmetric paper rotor x and L − x fit equally: the mirror is listed as an alternative.
+#[test]
+fn mirror_solution_of_a_symmetric_rotor_is_an_alternative() {
+    let file = ModelFile::default_model();
+    let m = Measurements {
+        speed_rpm: 0.0,
+        relative_std: 1e-3,
+        healthy_hz: None,
+        cracked_hz: frequencies(&file, Some((0.3, 0.5)), 6),
+    };
+    let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
+    let best = id.cracks[0].position;
+    assert!(
+        (best - 0.3).abs() < 1e-3 || (best - 0.7).abs() < 1e-3,
+        "{best}"
+    );
+    let mirror = 1.0 - best;
+    assert!(
+        id.alternatives
+            .iter()
+            .any(|a| (a.cracks[0].position - mirror).abs() < 1e-3
+                && (a.cracks[0].depth_ratio - 0.5).abs() < 1e-3),
+        "{:?}",
+        id.alternatives
+    );
+}
+
+#[test]
+fn bad_measurements_are_named() {
+    let file = asymmetric();
+    let cases = [
+        (r#"{"relative_std": 0.001}"#, "cracked_hz"),
+        (
+            r#"{"relative_std": 0.001, "cracked_hz": [80.0, -3.0]}"#,
+            "cracked_hz[1]",
+        ),
+        (
+            r#"{"relative_std": 0.001, "cracked_hz": [90.0, 80.0]}"#,
+            "ascending",
+        ),
+        (
+            r#"{"relative_std": 0.001, "cracked_hz": [80.0]}"#,
+            "at least 2",
+        ),
+        (
+            r#"{"relative_std": 0.0, "cracked_hz": [80.0, 81.0]}"#,
+            "relative_std",
+        ),
+        (
+            r#"{"relative_std": 0.001, "cracked_hz": [80.0, 81.0], "healthy_hz": [82.0]}"#,
+            "healthy_hz",
+        ),
+        (
+            r#"{"relative_std": 0.001, "cracked_hz": [80.0, 81.0], "bogus": 1}"#,
+            "bogus",
+        ),
+    ];
+    for (text, needle) in cases {
+        let e = Measurements::from_json(text)
+            .and_then(|m| identify_one_crack(&file, &m, &IdentifyOptions::default()))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(needle), "{text}: {e}");
+    }
+    // a cracked frequency above the healthy one is a warning, not an error
+    let h = frequencies(&file, None, 4);
+    let mut c = frequencies(&file, Some((0.3, 0.5)), 4);
+    c[3] = h[3] * 1.01;
+    let m = Measurements {
+        speed_rpm: 0.0,
+        relative_std: 1e-3,
+        healthy_hz: Some(h),
+        cracked_hz: c,
+    };
+    let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
+    assert!(
+        id.warnings.iter().any(|w| w.contains("cracked_hz[3]")),
+        "{:?}",
+        id.warnings
+    );
+}
