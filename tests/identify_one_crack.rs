@@ -145,3 +145,74 @@ fn bad_measurements_are_named() {
         id.warnings
     );
 }
+
+/// Deterministic Gaussian noise (xorshift + Box–Muller).
+fn gauss(seed: &mut u64) -> f64 {
+    let mut uniform = || {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 7;
+        *seed ^= *seed << 17;
+        ((*seed >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    let (u, v) = (uniform(), uniform());
+    (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+}
+
+/// 0.1 % Gaussian noise on the eight lowest cracked frequencies (model baseline), 100 seeded
+/// cracks with α/R ≥ 0.3 over the asymmetric rotor: the reported uncertainty is honest, the
+/// truth lies within three standard deviations (position and depth, of the estimate or of a
+/// listed alternative) in at least 95 of 100. Measured: 98 of 100.
+///
+/// The issue's accuracy target (position within 1 % of L and depth within 0.03 in 95 of 100) is
+/// NOT met: 32 of 100. The data do not carry it: the reported median standard deviations are
+/// 1.1 % of L and 0.011 in depth, so about 0.5 % would be needed; more modes, both planes' split
+/// pairs resolved, or spinning data must supply the missing information (next steps).
+#[test]
+fn reported_uncertainty_covers_the_truth_under_noise() {
+    let file = asymmetric();
+    let mut seed = 0x2545f4914f6cdd1du64;
+    let (mut covered, mut close) = (0, 0);
+    let (mut sx, mut sd) = (Vec::new(), Vec::new());
+    let trials = 100;
+    for _ in 0..trials {
+        let x = 0.08 + 0.84 * (gauss(&mut seed).abs() * 0.37).fract();
+        let d = 0.3 + 0.5 * (gauss(&mut seed).abs() * 0.41).fract();
+        let clean = frequencies(&file, Some((x, d)), 8);
+        let noisy: Vec<f64> = clean
+            .iter()
+            .map(|f| f * (1.0 + 1e-3 * gauss(&mut seed)))
+            .collect();
+        let mut sorted = noisy.clone();
+        sorted.sort_by(f64::total_cmp);
+        let m = Measurements {
+            speed_rpm: 0.0,
+            relative_std: 1e-3,
+            healthy_hz: None,
+            cracked_hz: sorted,
+        };
+        let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
+        // the truth, or the estimate of any listed alternative, within 3σ
+        let within = |c: &rotorcrack::identify::CrackEstimate| {
+            (c.position - x).abs() <= 3.0 * c.position_std
+                && (c.depth_ratio - d).abs() <= 3.0 * c.depth_ratio_std
+        };
+        let best = &id.cracks[0];
+        if within(best) || id.alternatives.iter().any(|a| within(&a.cracks[0])) {
+            covered += 1;
+        }
+        if (best.position - x).abs() <= 0.01 && (best.depth_ratio - d).abs() <= 0.03 {
+            close += 1;
+        }
+        sx.push(best.position_std);
+        sd.push(best.depth_ratio_std);
+    }
+    sx.sort_by(f64::total_cmp);
+    sd.sort_by(f64::total_cmp);
+    eprintln!(
+        "covered {covered}/{trials}; within 1 % L and 0.03 depth: {close}/{trials}; \
+         median σ_x {:.4}, median σ_depth {:.4}",
+        sx[trials / 2],
+        sd[trials / 2]
+    );
+    assert!(covered >= 95, "truth within 3σ in {covered} of {trials}");
+}
