@@ -159,6 +159,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         );
     }
     time_response(&rotor, a.repeat, &report)?;
+    identification(&file, a.repeat, &report)?;
     {
         use rotorcrack::sweep::{SweepGrid, crack_map};
         let grid = SweepGrid {
@@ -267,6 +268,43 @@ fn time_response(rotor: &Rotor, repeat: usize, report: Report) -> Result<()> {
         "simulator set-up (crack table, damping fit, static state)",
         "-",
         (setup, setup),
+    );
+    Ok(())
+}
+
+/// One open crack (0.3 L, α/R = 0.5) identified from the 8 lowest standstill frequencies of the
+/// model, made by the forward model itself.
+fn identification(
+    file: &rotorcrack::model::ModelFile,
+    repeat: usize,
+    report: Report,
+) -> Result<()> {
+    use rotorcrack::identify::{IdentifyOptions, Measurements, identify_one_crack};
+    use rotorcrack::rotor::CrackDefinition;
+    let mut def = file.definition()?;
+    def.cracks.push(CrackDefinition {
+        position_m: 0.3 * def.length_m,
+        depth_ratio: 0.5,
+        orientation_rad: std::f64::consts::PI,
+    });
+    let cracked = rotorcrack::modal::analyse(&Rotor::new(def)?, 0.0, 8, Solver::Krylov)?;
+    let m = Measurements {
+        speed_rpm: 0.0,
+        relative_std: 1e-3,
+        healthy_hz: None,
+        cracked_hz: cracked.modes.iter().map(|m| m.frequency_hz).collect(),
+    };
+    let solves = identify_one_crack(file, &m, &IdentifyOptions::default())?.forward_solves;
+    let t = time_it(repeat.min(5), || {
+        identify_one_crack(file, &m, &IdentifyOptions::default()).map(|_| ())
+    })?;
+    report(
+        &format!(
+            "identify one crack from 8 frequencies ({solves} solves, {:.0} µs each)",
+            t.0 / solves as f64 * 1e6
+        ),
+        "≤ 0.3 s",
+        t,
     );
     Ok(())
 }
