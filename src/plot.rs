@@ -324,6 +324,8 @@ pub struct HeatPanel {
     pub ys: Vec<f64>,
     /// Values, one row per ordinate.
     pub values: Vec<Vec<f64>>,
+    /// Points to mark (x, y): the first as a filled black circle, the others as open ones.
+    pub marks: Vec<(f64, f64)>,
 }
 
 /// Colour of `t` ∈ [0, 1] on a blue → green → yellow → red scale.
@@ -429,6 +431,16 @@ where
                 })
             }))
             .map_err(plot_err)?;
+        for (k, &(x, y)) in p.marks.iter().enumerate() {
+            let style = if k == 0 {
+                BLACK.filled()
+            } else {
+                WHITE.stroke_width(3)
+            };
+            chart
+                .draw_series(std::iter::once(Circle::new((x, y), 7, style)))
+                .map_err(plot_err)?;
+        }
     }
     root.present().map_err(plot_err)?;
     Ok(())

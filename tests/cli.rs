@@ -331,7 +331,16 @@ fn identify_json_has_estimates_alternatives_and_fit() {
         r#"{"speed_rpm": 0, "relative_std": 0.001, "cracked_hz": [80.10, 81.90, 174.9, 175.5]}"#,
     )
     .unwrap();
-    let v = json(&["identify", "--measured", m.to_str().unwrap(), "--json"]);
+    let png = dir.join("cost.png");
+    let v = json(&[
+        "identify",
+        "--measured",
+        m.to_str().unwrap(),
+        "--json",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
     let c = &v["cracks"][0];
     for key in ["position", "position_std", "depth_ratio", "depth_ratio_std"] {
         assert!(c[key].as_f64().unwrap().is_finite(), "{key}: {c}");

@@ -22,6 +22,10 @@ pub struct IdentifyArgs {
     /// Print one JSON document instead of a table.
     #[arg(long)]
     json: bool,
+    /// Draw the cost (log10 χ²) over position × depth with the estimate (black) and the
+    /// alternatives (white) marked, to this .png or .svg file.
+    #[arg(long)]
+    plot: Option<PathBuf>,
 }
 
 pub fn run(a: IdentifyArgs) -> Result<()> {
@@ -30,6 +34,31 @@ pub fn run(a: IdentifyArgs) -> Result<()> {
     let start = Instant::now();
     let id = identify_one_crack(&file, &measured, &IdentifyOptions::default())?;
     let wall = start.elapsed().as_secs_f64();
+    if let Some(path) = &a.plot {
+        let c = &id.cost_map;
+        let marks = id
+            .cracks
+            .iter()
+            .chain(id.alternatives.iter().flat_map(|alt| alt.cracks.iter()))
+            .map(|k| (k.position, k.depth_ratio))
+            .collect();
+        rotorcrack::plot::heatmaps(
+            vec![rotorcrack::plot::HeatPanel {
+                title: "log10 χ²".into(),
+                x_label: "crack position x/L [-]".into(),
+                y_label: "depth ratio α/R [-]".into(),
+                xs: c.positions.clone(),
+                ys: c.depth_ratios.clone(),
+                values: c
+                    .chi2
+                    .iter()
+                    .map(|row| row.iter().map(|v| v.max(1e-300).log10()).collect())
+                    .collect(),
+                marks,
+            }],
+            path,
+        )?;
+    }
     if a.json {
         let mut doc = serde_json::to_value(&id).expect("plain data");
         doc["model"] = label.into();

@@ -140,6 +140,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
                 values: (0..ny)
                     .map(|j| (0..nx).map(|i| map.points[j * nx + i].ratios[m]).collect())
                     .collect(),
+                marks: Vec::new(),
             })
             .collect();
         plot::heatmaps(panels, path)?;

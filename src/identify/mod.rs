@@ -85,6 +85,20 @@ pub struct Identification {
     pub forward_solves: usize,
     /// Remarks (measurement warnings).
     pub warnings: Vec<String>,
+    /// χ² of the global stage's grid (for a map of the cost; not serialised).
+    #[serde(skip)]
+    pub cost_map: CostMap,
+}
+
+/// χ² over the global grid: `chi2[j][i]` at (`positions[i]`, `depth_ratios[j]`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CostMap {
+    /// Grid positions (fractions of the length).
+    pub positions: Vec<f64>,
+    /// Grid depth ratios.
+    pub depth_ratios: Vec<f64>,
+    /// χ² of the weighted residuals.
+    pub chi2: Vec<Vec<f64>>,
 }
 
 /// Options of the fit.
@@ -392,5 +406,12 @@ pub fn identify_one_crack(
         fitted_hz,
         forward_solves,
         warnings,
+        cost_map: CostMap {
+            chi2: (0..nd)
+                .map(|j| (0..nx).map(|i| cost[j * nx + i]).collect())
+                .collect(),
+            positions: grid.positions,
+            depth_ratios: grid.depth_ratios,
+        },
     })
 }
