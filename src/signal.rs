@@ -248,6 +248,18 @@ mod tests {
         (dt, samples)
     }
 
+    /// The peak closest to `f` [Hz].
+    fn nearest(peaks: &[Peak], f: f64) -> &Peak {
+        peaks
+            .iter()
+            .min_by(|a, b| {
+                (a.frequency_hz - f)
+                    .abs()
+                    .total_cmp(&(b.frequency_hz - f).abs())
+            })
+            .expect("at least one peak")
+    }
+
     /// Deterministic Gaussian noise (xorshift + Box–Muller).
     fn noise(seed: &mut u64) -> f64 {
         let mut uniform = || {
@@ -277,14 +289,7 @@ mod tests {
             let noisy: Vec<f64> = clean.iter().map(|x| x + 0.05 * noise(&mut seed)).collect();
             let (_, peaks) = find_peaks(&noisy, dt, &PeakOptions::default()).unwrap();
             for (f, _) in TONES {
-                let p = peaks
-                    .iter()
-                    .min_by(|a, b| {
-                        (a.frequency_hz - f)
-                            .abs()
-                            .total_cmp(&(b.frequency_hz - f).abs())
-                    })
-                    .unwrap();
+                let p = nearest(&peaks, f);
                 trials += 1;
                 if (p.frequency_hz - f).abs() <= 2.0 * p.std_hz {
                     inside += 1;
@@ -308,14 +313,7 @@ mod tests {
                 let noisy: Vec<f64> = clean.iter().map(|x| x + sigma * noise(&mut seed)).collect();
                 let (_, peaks) = find_peaks(&noisy, dt, &PeakOptions::default()).unwrap();
                 for (j, (f, _)) in TONES.iter().enumerate() {
-                    let p = peaks
-                        .iter()
-                        .min_by(|a, b| {
-                            (a.frequency_hz - f)
-                                .abs()
-                                .total_cmp(&(b.frequency_hz - f).abs())
-                        })
-                        .unwrap();
+                    let p = nearest(&peaks, *f);
                     let noise_std = (p.std_hz.powi(2) - bias_hz.powi(2)).max(1e-300).sqrt();
                     z2[j] += ((p.frequency_hz - f) / noise_std).powi(2);
                 }

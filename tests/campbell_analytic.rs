@@ -13,25 +13,7 @@ mod common;
 use common::*;
 use rotorcrack::campbell::{CampbellOptions, campbell};
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
-use rotorcrack::material::IsotropicProperties;
 use rotorcrack::modal::{Solver, Whirl};
-use rotorcrack::rotor::EndCondition::*;
-use rotorcrack::section::ShaftMaterial;
-
-fn rigid_rotor(bearings: Vec<(f64, Bearing)>) -> (rotorcrack::rotor::Rotor, f64) {
-    let (l, dia) = (0.5_f64, 0.05_f64);
-    let rho = 7800.0;
-    let mut def = beam(l, dia, 20, [Free, Free]);
-    def.material = ShaftMaterial::Homogeneous(IsotropicProperties {
-        youngs_modulus_pa: 2.1e15,
-        poisson_ratio: 0.3,
-        density_kg_m3: rho,
-    });
-    def.disks = vec![(0.5 * l, disk(8.0, 0.02, 0.012))];
-    def.bearings = bearings.into_iter().map(|(x, b)| (x * l, b)).collect();
-    let m_tot = 8.0 + rho * std::f64::consts::PI * dia * dia / 4.0 * l;
-    (build(def), m_tot)
-}
 
 fn speeds(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n)

@@ -13,9 +13,6 @@
 //! stiffer still, every deviation fell 4–10× (checked), so they are the shaft's flexibility.
 
 use faer::c64;
-use rotorcrack::material::IsotropicProperties;
-use rotorcrack::rotor::EndCondition::Free;
-use rotorcrack::section::ShaftMaterial;
 use rotorcrack::unbalance::{Unbalance, steady_state};
 
 mod common;
@@ -23,20 +20,8 @@ use common::*;
 
 #[test]
 fn centre_unbalance_of_a_rigid_rotor_matches_the_closed_form() {
-    let (l, dia) = (0.5_f64, 0.05_f64);
     let (k, c) = (1.0e6, 400.0);
-    let rho = 7800.0;
-    let mut def = beam(l, dia, 20, [Free, Free]);
-    def.material = ShaftMaterial::Homogeneous(IsotropicProperties {
-        youngs_modulus_pa: 2.1e15,
-        poisson_ratio: 0.3,
-        density_kg_m3: rho,
-    });
-    let md = 8.0;
-    def.disks = vec![(0.5 * l, disk(md, 0.02, 0.012))];
-    def.bearings = vec![(0.0, bearing(k, c, 0.0)), (l, bearing(k, c, 0.0))];
-    let rotor = build(def);
-    let m_tot = md + rho * std::f64::consts::PI * dia * dia / 4.0 * l;
+    let (rotor, m_tot) = rigid_rotor(vec![(0.0, bearing(k, c, 0.0)), (1.0, bearing(k, c, 0.0))]);
     let node = rotor.disk_nodes[0];
     let u = 2e-4;
     let critical = (2.0 * k / m_tot).sqrt();

@@ -406,9 +406,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     with_component(c, |comp| {
         let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
         let out = unsafe { slice_mut(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
-        for (v, o) in vrs.iter().zip(out.iter_mut()) {
-            *o = comp.instance.get_real(*v)?;
-        }
+        comp.instance.get_reals(vrs, out)?;
         Ok(Status::Ok)
     })
 }

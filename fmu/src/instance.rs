@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 use rotorcrack::mesh;
 use rotorcrack::model::ModelFile;
 use rotorcrack::rotor::{CrackDefinition, Rotor};
-use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment, State};
+use rotorcrack::transient::{
+    InitialState, Outputs, SimulationOptions, Simulator, SpeedSegment, State,
+};
 use rotorcrack::unbalance::Unbalance;
 
 use crate::variables::{self, Causality, Kind, Start, vr};
@@ -520,8 +522,17 @@ impl Instance {
         Ok(())
     }
 
-    /// `fmi2GetReal`.
-    pub fn get_real(&mut self, v: u32) -> CallResult<f64> {
+    /// `fmi2GetReal`: the outputs are evaluated once for the whole call.
+    pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> CallResult {
+        let mut outputs = None;
+        for (v, x) in vrs.iter().zip(values.iter_mut()) {
+            *x = self.read_real(*v, &mut outputs)?;
+        }
+        Ok(())
+    }
+
+    /// One Real variable; `outputs` holds the model's outputs once they were needed.
+    fn read_real(&mut self, v: u32, outputs: &mut Option<Outputs>) -> CallResult<f64> {
         let var = self.variable(v, Kind::Real)?;
         self.require(READABLE, "fmi2GetReal")?;
         let p = &self.params;
@@ -568,7 +579,7 @@ impl Instance {
                 var.name
             )));
         };
-        let o = m.sim.outputs();
+        let o = outputs.get_or_insert_with(|| m.sim.outputs());
         let bearing = |i: usize, k: usize| o.bearing_force_n.get(i).map_or(0.0, |f| f[k]);
         let opening = |i: usize| m.crack_index[i].map_or(0.0, |c| o.crack_opening[c]);
         Ok(match v {

@@ -193,8 +193,5 @@ fn write_campbell_csv(
         }
         out.push('\n');
     }
-    std::fs::write(path, out).map_err(|e| Error::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })
+    write_text(path, &out)
 }

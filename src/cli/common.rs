@@ -50,6 +50,14 @@ pub fn load(arg: &ModelArg) -> Result<(ModelFile, String)> {
     }
 }
 
+/// Write `text` to `path`; the error names the file.
+pub fn write_text(path: &std::path::Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
 pub fn check_speed_rpm(field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v >= 0.0 {
         Ok(())

@@ -77,10 +77,7 @@ pub fn run(a: CosimArgs) -> Result<()> {
         text.push('\n');
     }
     match &a.csv {
-        Some(path) => std::fs::write(path, &text).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?,
+        Some(path) => write_text(path, &text)?,
         None => print!("{text}"),
     }
     eprintln!(

@@ -157,10 +157,7 @@ pub fn run(a: LfcArgs) -> Result<()> {
                 c.c11, c.c22, c.c33, c.c34, c.c44
             ));
         }
-        std::fs::write(path, out).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        write_text(path, &out)?;
     }
     if let Some(path) = &a.plot {
         let curves = |pick: fn(&rotorcrack::crack::flexibility::CrackCompliance) -> f64| {

@@ -227,10 +227,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             }
             text.push('\n');
         }
-        std::fs::write(path, text).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        write_text(path, &text)?;
     }
     if let Some(path) = &a.plot {
         // spectrum of the second half (after the start transient)

@@ -123,10 +123,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
             }
             text.push('\n');
         }
-        std::fs::write(path, text).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        write_text(path, &text)?;
     }
     if let Some(path) = &a.plot {
         let (nx, ny) = (grid.positions.len(), grid.depth_ratios.len());

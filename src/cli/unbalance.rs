@@ -177,10 +177,7 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
             }
             text.push('\n');
         }
-        std::fs::write(path, text).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        write_text(path, &text)?;
     }
     if let Some(path) = &a.plot {
         let curve = |k: usize, which: usize, f: &dyn Fn(&Phasor) -> f64| Profile {

@@ -136,3 +136,21 @@ pub fn offset_disk() -> OffsetDisk {
         rotor: build(def),
     }
 }
+
+/// A (nearly) rigid rotor: steel-density shaft 10⁴ times stiffer than steel, L = 0.5 m,
+/// D = 0.05 m, 20 elements, free ends, an 8 kg disk at midspan, bearings at fractions of the
+/// length; returns the rotor and its total mass [kg].
+pub fn rigid_rotor(bearings: Vec<(f64, Bearing)>) -> (rotorcrack::rotor::Rotor, f64) {
+    let (l, dia) = (0.5_f64, 0.05_f64);
+    let rho = 7800.0;
+    let mut def = beam(l, dia, 20, [EndCondition::Free, EndCondition::Free]);
+    def.material = ShaftMaterial::Homogeneous(IsotropicProperties {
+        youngs_modulus_pa: 2.1e15,
+        poisson_ratio: 0.3,
+        density_kg_m3: rho,
+    });
+    def.disks = vec![(0.5 * l, disk(8.0, 0.02, 0.012))];
+    def.bearings = bearings.into_iter().map(|(x, b)| (x * l, b)).collect();
+    let m_tot = 8.0 + rho * std::f64::consts::PI * dia * dia / 4.0 * l;
+    (build(def), m_tot)
+}
