@@ -2,8 +2,13 @@
 //! speed by the modal assurance criterion (MAC) of their complex shapes rather than by sort
 //! order, critical speeds where a tracked mode crosses an excitation order $r\Omega$, and the
 //! stability threshold where a log decrement first becomes negative.
+//!
+//! Tracked modes are continued from speed to speed independently, and crossings refined
+//! independently, on all cores (rayon); results are collected in the serial order, so they are
+//! identical bit for bit to a one-thread run (`tests/campbell_continuation.rs`).
 
 use faer::c64;
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
@@ -252,31 +257,38 @@ pub fn campbell(
         warnings.push(format!("mode tracking is uncertain somewhere (lowest MAC between speeds {min_mac:.2}); refine the speed grid"));
     }
 
-    let mut crossings = Vec::new();
+    // brackets of every crossing of a tracked mode with an excitation order, refined
+    // independently on all cores (collected in the serial order)
+    let mut brackets = Vec::new();
     for (mi, t) in modes.iter().enumerate() {
         for &order in &options.orders {
             for k in 1..speeds_rad_s.len() {
                 let g0 = t.frequency_rad_s[k - 1] - order * speeds_rad_s[k - 1];
                 let g1 = t.frequency_rad_s[k] - order * speeds_rad_s[k];
                 if g0 == 0.0 || g0.signum() != g1.signum() {
-                    let speed =
-                        refine_crossing(rotor, options, t, mi, k, speeds_rad_s, order, g0, g1)?;
-                    let whirl =
-                        if (speed - speeds_rad_s[k - 1]).abs() < (speed - speeds_rad_s[k]).abs() {
-                            t.whirl[k - 1]
-                        } else {
-                            t.whirl[k]
-                        };
-                    crossings.push(Crossing {
-                        speed_rad_s: speed,
-                        mode: mi,
-                        order,
-                        whirl,
-                    });
+                    brackets.push((mi, order, k, g0, g1));
                 }
             }
         }
     }
+    let mut crossings = brackets
+        .par_iter()
+        .map(|&(mi, order, k, g0, g1)| {
+            let t = &modes[mi];
+            let speed = refine_crossing(rotor, options, t, mi, k, speeds_rad_s, order, g0, g1)?;
+            let whirl = if (speed - speeds_rad_s[k - 1]).abs() < (speed - speeds_rad_s[k]).abs() {
+                t.whirl[k - 1]
+            } else {
+                t.whirl[k]
+            };
+            Ok(Crossing {
+                speed_rad_s: speed,
+                mode: mi,
+                order,
+                whirl,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
     crossings.sort_by(|a, b| a.speed_rad_s.total_cmp(&b.speed_rad_s));
 
     let unstable = |d: f64| d < -LOG_DEC_TOLERANCE;
@@ -392,22 +404,27 @@ fn continue_modes(
             paired[j] = true;
         }
     }
-    let mut out = Vec::with_capacity(modes.len());
-    for ((tm, (guess, start)), split) in modes.iter().zip(&plan).zip(&paired) {
-        match refine_tracked(rotor, &t, *guess, start) {
-            Some((m, score)) => {
-                // out of a repeated pair the MAC to the previous (arbitrary) shape means little;
-                // report it anyway, the check above was against the split start
-                let score = if *split {
-                    mac(tm.shapes.last().expect("non-empty"), &m.shape)
-                } else {
-                    score
-                };
-                out.push((m, score));
-            }
-            None => return Ok(None),
-        }
-    }
+    // every tracked mode is continued on its own (one factorisation and a few solves each), on
+    // all cores; the collected order is the modes' order, so the result equals the serial run
+    let refined: Vec<Option<(Mode, f64)>> = modes
+        .par_iter()
+        .zip(plan.par_iter())
+        .zip(paired.par_iter())
+        .map(|((tm, (guess, start)), split)| {
+            let (m, score) = refine_tracked(rotor, &t, *guess, start)?;
+            // out of a repeated pair the MAC to the previous (arbitrary) shape means little;
+            // report it anyway, the check above was against the split start
+            let score = if *split {
+                mac(tm.shapes.last().expect("non-empty"), &m.shape)
+            } else {
+                score
+            };
+            Some((m, score))
+        })
+        .collect();
+    let Some(out) = refined.into_iter().collect::<Option<Vec<_>>>() else {
+        return Ok(None);
+    };
     // two tracked modes must not have landed on the same eigenpair
     for i in 0..out.len() {
         for j in i + 1..out.len() {

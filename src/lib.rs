@@ -16,6 +16,7 @@
 //! * [`modal`]: whirl frequencies, log decrements, whirl directions.
 //! * [`campbell`]: speed sweeps, mode tracking, critical speeds, stability threshold.
 //! * [`model`]: the TOML/JSON model file.
+//! * [`memory`]: checks of user-driven allocations against the available memory.
 //!
 //! # References
 //! * \[Gayen] D. Gayen, R. Tiwari, D. Chakraborty, *Thermo-mechanical analysis of a rotor-bearing
@@ -38,6 +39,7 @@ pub mod error;
 pub mod identify;
 pub mod linalg;
 pub mod material;
+pub mod memory;
 pub mod mesh;
 pub mod modal;
 pub mod model;

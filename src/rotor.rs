@@ -2,12 +2,13 @@
 //! matrices $M$, $G$, $K$, $C$ on the free degrees of freedom.
 //!
 //! Global index of node $i$, local DOF $a$ is $4i + a$; element $e$ joins nodes $e$ and $e+1$.
-//! Constrained DOFs are removed (not penalised). Matrices are stored dense but are banded with
-//! half-bandwidth 7, which the fast solvers exploit.
+//! Constrained DOFs are removed (not penalised). Matrices are assembled straight into band
+//! storage (half-bandwidth 7: an element couples two neighbouring nodes), so memory and
+//! assembly time grow linearly with the mesh; dense copies are made only for the dense reference
+//! solver.
 
 use std::sync::Arc;
 
-use faer::Mat;
 use serde::{Deserialize, Serialize};
 
 use crate::crack::breathing::{BreathingLaw, CrackState, element_kernel};
@@ -21,8 +22,9 @@ use crate::element::disk::Disk;
 use crate::element::shaft::ElementMatrix;
 use crate::element::shaft::ShaftElement;
 use crate::error::{Error, Result};
-use crate::linalg::banded::{Band, Banded};
+use crate::linalg::banded::{Band, BandAssembler, Banded};
 use crate::linalg::complex_band::QuadraticBand;
+use crate::memory;
 use crate::mesh;
 use crate::section::{SectionProperties, ShaftMaterial, ShearCoefficient};
 
@@ -98,17 +100,17 @@ pub struct PlacedCrack {
     pub open_compliance: CrackCompliance,
 }
 
-/// Global matrices at one speed, on the free DOFs.
+/// Global matrices at one speed, on the free DOFs, in band storage (all four in one band).
 #[derive(Debug, Clone)]
 pub struct SystemMatrices {
     /// Mass $M$ (symmetric positive definite; shared with the rotor, speed-independent).
-    pub mass: Arc<Mat<f64>>,
+    pub mass: Arc<Banded>,
     /// Stiffness $K$ (symmetric unless the bearings are cross-coupled asymmetrically).
-    pub stiffness: Mat<f64>,
+    pub stiffness: Banded,
     /// Damping $C$.
-    pub damping: Mat<f64>,
+    pub damping: Banded,
     /// Gyroscopic $G$ (skew-symmetric); the term in the equation of motion is $\Omega G \dot q$.
-    pub gyroscopic: Arc<Mat<f64>>,
+    pub gyroscopic: Arc<Banded>,
     /// Spin speed these matrices belong to [rad/s].
     pub speed_rad_s: f64,
     /// Band containing every nonzero of all four matrices.
@@ -136,11 +138,10 @@ pub struct Rotor {
     pub warnings: Vec<String>,
     reduced_index: Vec<Option<usize>>,
     band: Band,
-    mass: Arc<Mat<f64>>,
-    gyroscopic: Arc<Mat<f64>>,
-    shaft_stiffness: Mat<f64>,
-    /// `mass`, `gyroscopic` and `shaft_stiffness` in band storage
-    bands: Arc<[Banded; 3]>,
+    mass: Arc<Banded>,
+    gyroscopic: Arc<Banded>,
+    /// shaft elements with their cracks, without the bearings
+    shaft_stiffness: Banded,
 }
 
 impl Rotor {
@@ -235,11 +236,8 @@ impl Rotor {
             reduced_index[g] = Some(r);
         }
         let n = free_dofs.len();
-        let mut mass = Mat::<f64>::zeros(n, n);
-        let mut gyroscopic = Mat::<f64>::zeros(n, n);
-        let mut shaft_stiffness = Mat::<f64>::zeros(n, n);
         let cracks = place_cracks(d, &crack_sites, &section)?;
-        for e in 0..n_nodes - 1 {
+        let element = |e: usize| -> Result<[ElementMatrix; 3]> {
             let el = ShaftElement {
                 length_m: nodes_m[e + 1] - nodes_m[e],
                 section,
@@ -250,61 +248,64 @@ impl Rotor {
             } else {
                 cracked_element_stiffness(&el, &here, d, &section)?
             };
-            let (me, ge) = (el.mass(), el.gyroscopic());
-            let base = e * DOF_PER_NODE;
-            for a in 0..8 {
-                let Some(ra) = reduced_index[base + a] else {
-                    continue;
-                };
-                for b in 0..8 {
-                    let Some(rb) = reduced_index[base + b] else {
-                        continue;
-                    };
-                    shaft_stiffness[(ra, rb)] += ke[(a, b)];
-                    mass[(ra, rb)] += me[(a, b)];
-                    gyroscopic[(ra, rb)] += ge[(a, b)];
+            Ok([ke, el.mass(), el.gyroscopic()])
+        };
+        // The band: an element couples the free DOFs of its two nodes (disks lie inside one
+        // node, bearings couple v and w of one node: offset 1), so the half-bandwidth is the
+        // widest spread of reduced indices over an element's eight DOFs (7 inside the mesh).
+        let spread = (0..n_nodes - 1)
+            .map(|e| {
+                let free = (0..8).filter_map(|a| reduced_index[e * DOF_PER_NODE + a]);
+                let (lo, hi) = free.fold((usize::MAX, 0), |(lo, hi), r| (lo.min(r), hi.max(r)));
+                hi.saturating_sub(lo)
+            })
+            .fold(1, usize::max);
+        let band = Band {
+            lower: spread,
+            upper: spread,
+        };
+        let mut mass = BandAssembler::new(n, band);
+        let mut gyroscopic = BandAssembler::new(n, band);
+        let mut shaft_stiffness = BandAssembler::new(n, band);
+        for e in 0..n_nodes - 1 {
+            let [ke, me, ge] = element(e)?;
+            let mut result = Ok(());
+            for_free_pairs(&reduced_index, e * DOF_PER_NODE, 8, |a, b, ra, rb| {
+                for (target, m) in [
+                    (&mut shaft_stiffness, &ke),
+                    (&mut mass, &me),
+                    (&mut gyroscopic, &ge),
+                ] {
+                    if m[(a, b)] != 0.0 && result.is_ok() {
+                        result = target.add(ra, rb, m[(a, b)]);
+                    }
                 }
-            }
+            });
+            result?;
         }
         for ((_, disk), &node) in d.disks.iter().zip(&disk_nodes) {
             let (md, gd) = (disk.mass(), disk.gyroscopic());
-            let base = node * DOF_PER_NODE;
-            for a in 0..4 {
-                let Some(ra) = reduced_index[base + a] else {
-                    continue;
-                };
-                for b in 0..4 {
-                    let Some(rb) = reduced_index[base + b] else {
-                        continue;
-                    };
-                    mass[(ra, rb)] += md[(a, b)];
-                    gyroscopic[(ra, rb)] += gd[(a, b)];
+            let mut result = Ok(());
+            for_free_pairs(&reduced_index, node * DOF_PER_NODE, 4, |a, b, ra, rb| {
+                for (target, m) in [(&mut mass, &md), (&mut gyroscopic, &gd)] {
+                    if m[(a, b)] != 0.0 && result.is_ok() {
+                        result = target.add(ra, rb, m[(a, b)]);
+                    }
                 }
-            }
+            });
+            result?;
         }
-        // Element and disk couplings stay within two neighbouring nodes; bearings couple v and w
-        // of one node (offset 1).
-        let band = Band::of(&shaft_stiffness)
-            .union(Band::of(&mass))
-            .union(Band::of(&gyroscopic))
-            .union(Band { lower: 1, upper: 1 });
-        let bands = Arc::new([
-            Banded::from_dense(&mass, band),
-            Banded::from_dense(&gyroscopic, band),
-            Banded::from_dense(&shaft_stiffness, band),
-        ]);
         Ok(Self {
             band,
-            bands,
             nodes_m,
             section,
             disk_nodes,
             bearing_nodes,
             free_dofs,
             reduced_index,
-            mass: Arc::new(mass),
-            gyroscopic: Arc::new(gyroscopic),
-            shaft_stiffness,
+            mass: Arc::new(mass.finish()),
+            gyroscopic: Arc::new(gyroscopic.finish()),
+            shaft_stiffness: shaft_stiffness.finish(),
             cracks,
             warnings,
             definition,
@@ -329,24 +330,14 @@ impl Rotor {
             .flatten()
     }
 
-    /// Mass matrix (speed-independent).
-    pub fn mass(&self) -> &Mat<f64> {
+    /// Mass matrix in band storage (speed-independent).
+    pub fn mass_band(&self) -> &Banded {
         &self.mass
     }
 
-    /// Gyroscopic matrix (speed-independent; multiply by Ω).
-    pub fn gyroscopic(&self) -> &Mat<f64> {
-        &self.gyroscopic
-    }
-
-    /// Mass matrix in band storage.
-    pub fn mass_band(&self) -> &Banded {
-        &self.bands[0]
-    }
-
-    /// Gyroscopic matrix in band storage (multiply by Ω).
+    /// Gyroscopic matrix in band storage (speed-independent; multiply by Ω).
     pub fn gyroscopic_band(&self) -> &Banded {
-        &self.bands[1]
+        &self.gyroscopic
     }
 
     /// Stiffness $K$ (shaft with cracks at their orientation, plus bearings) and bearing damping
@@ -355,7 +346,7 @@ impl Rotor {
         if !speed_rad_s.is_finite() {
             return Err(Error::invalid("speed", speed_rad_s, "must be finite"));
         }
-        let mut stiffness = self.bands[2].clone();
+        let mut stiffness = self.shaft_stiffness.clone();
         let mut damping = Banded::zeros(self.dof_count(), self.band);
         for (ra, rb, k, c) in self.bearing_entries(speed_rad_s)? {
             stiffness.add(ra, rb, k)?;
@@ -386,16 +377,7 @@ impl Rotor {
 
     /// All matrices at spin speed `speed_rad_s` (bearing coefficients evaluated there).
     pub fn system(&self, speed_rad_s: f64) -> Result<SystemMatrices> {
-        if !speed_rad_s.is_finite() {
-            return Err(Error::invalid("speed", speed_rad_s, "must be finite"));
-        }
-        let n = self.dof_count();
-        let mut stiffness = self.shaft_stiffness.clone();
-        let mut damping = Mat::<f64>::zeros(n, n);
-        for (ra, rb, k, c) in self.bearing_entries(speed_rad_s)? {
-            stiffness[(ra, rb)] += k;
-            damping[(ra, rb)] += c;
-        }
+        let (stiffness, damping) = self.stiffness_damping_band(speed_rad_s)?;
         Ok(SystemMatrices {
             mass: self.mass.clone(),
             stiffness,
@@ -407,7 +389,7 @@ impl Rotor {
     }
 
     /// $T(\lambda) = \lambda^2 M + \lambda (C + \Omega G) + K$ at `speed_rad_s` in band storage
-    /// (the matrices of [`Rotor::system`] without dense copies).
+    /// (the matrices of [`Rotor::system`] combined).
     pub fn quadratic_band(&self, speed_rad_s: f64) -> Result<QuadraticBand> {
         if !speed_rad_s.is_finite() {
             return Err(Error::invalid("speed", speed_rad_s, "must be finite"));
@@ -460,18 +442,14 @@ impl Rotor {
                 &self.definition,
                 &self.section,
             )?;
-            let base = e * DOF_PER_NODE;
-            for a in 0..8 {
-                let Some(ra) = self.reduced_index[base + a] else {
-                    continue;
-                };
-                for b in 0..8 {
-                    let Some(rb) = self.reduced_index[base + b] else {
-                        continue;
-                    };
-                    sys.stiffness[(ra, rb)] += k_now[(a, b)] - k_ref[(a, b)];
+            let mut result = Ok(());
+            for_free_pairs(&self.reduced_index, e * DOF_PER_NODE, 8, |a, b, ra, rb| {
+                let delta = k_now[(a, b)] - k_ref[(a, b)];
+                if delta != 0.0 && result.is_ok() {
+                    result = sys.stiffness.add(ra, rb, delta);
                 }
-            }
+            });
+            result?;
         }
         Ok(sys)
     }
@@ -501,37 +479,57 @@ impl Rotor {
     }
 }
 
-/// Bytes of physical memory available now (Linux `MemAvailable`), if the system says.
-fn available_memory_bytes() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024.0)
+/// Working memory per free DOF of a model and one analysis on it [bytes]: the three band
+/// matrices of the rotor and the two of a speed (row and diagonal copies, 240 B each at
+/// half-bandwidth 7), a band factorisation and a Krylov basis of a few dozen vectors, mode shapes.
+pub const BYTES_PER_DOF: f64 = 4096.0;
+
+/// Refuse, before anything is allocated, a mesh whose matrices and analysis would not fit in
+/// memory (the need grows linearly with the number of nodes).
+fn check_memory(elements: usize, max_nodes: usize) -> Result<()> {
+    let dofs = (max_nodes as f64) * DOF_PER_NODE as f64;
+    let needed = BYTES_PER_DOF * dofs;
+    memory::check("shaft.elements", elements, "the model", needed).map_err(|e| {
+        // the largest mesh that fits, for the message
+        let fits = (memory::BUDGET_FRACTION * memory::available_bytes()
+            / (BYTES_PER_DOF * DOF_PER_NODE as f64)) as usize;
+        let extra_nodes = max_nodes.saturating_sub(elements);
+        match e {
+            Error::InvalidParameter {
+                field,
+                value,
+                reason,
+            } => Error::InvalidParameter {
+                field,
+                value,
+                reason: format!(
+                    "{reason}; use at most about {} elements",
+                    fits.saturating_sub(extra_nodes)
+                ),
+            },
+            other => other,
+        }
+    })
 }
 
-/// Refuse, before anything is allocated, a mesh whose dense system matrices would not fit: the
-/// assembly keeps M, G and K dense (and `system` copies K and C), five n×n matrices of f64.
-fn check_memory(elements: usize, max_nodes: usize) -> Result<()> {
-    let n = (max_nodes as f64) * DOF_PER_NODE as f64;
-    let needed = 5.0 * n * n * 8.0;
-    let available = available_memory_bytes().unwrap_or(8.0 * 1024f64.powi(3));
-    if needed > 0.5 * available {
-        let gib = |b: f64| b / 1024f64.powi(3);
-        // largest mesh that fits in half of the available memory
-        let fits = ((0.5 * available / 40.0).sqrt() / DOF_PER_NODE as f64) as usize;
-        return Err(Error::invalid(
-            "shaft.elements",
-            elements,
-            format!(
-                "the model's dense matrices would need {:.1} GiB, more than half of the \
-                 {:.1} GiB of memory available; use at most about {} elements",
-                gib(needed),
-                gib(available),
-                fits.saturating_sub(max_nodes.saturating_sub(elements))
-            ),
-        ));
+/// Call `f(a, b, ra, rb)` for every pair of local DOFs `a`, `b` < `count` of the block starting
+/// at global DOF `base` whose global DOFs are both free (`ra`, `rb` their reduced indices).
+fn for_free_pairs(
+    reduced_index: &[Option<usize>],
+    base: usize,
+    count: usize,
+    mut f: impl FnMut(usize, usize, usize, usize),
+) {
+    for a in 0..count {
+        let Some(ra) = reduced_index[base + a] else {
+            continue;
+        };
+        for b in 0..count {
+            if let Some(rb) = reduced_index[base + b] {
+                f(a, b, ra, rb);
+            }
+        }
     }
-    Ok(())
 }
 
 fn check_station(field: &str, x_m: f64, length_m: f64) -> Result<()> {

@@ -153,3 +153,37 @@ fn cracked_rotor_matches_dense_sweep() {
     let rotor = Rotor::new(def).unwrap();
     assert_same(&rotor, 2500.0, 26, 6);
 }
+
+/// Tracked modes are continued, and crossings refined, on all cores; the result must be the
+/// one-thread run's bit for bit (every number of the serialised diagram, shortest round-trip
+/// decimal form, so equal text means equal bits), on a damped anisotropic cracked rotor with
+/// crossings of two orders.
+#[test]
+fn parallel_sweep_equals_serial_bit_for_bit() {
+    let mut def = beam(1.2, 0.06, 24, [Free, Free]);
+    def.disks = vec![(0.35, disk(12.0, 0.09, 0.05))];
+    let aniso = Bearing::constant(BearingCoefficients {
+        stiffness_n_m: nalgebra::Matrix2::new(4e7, 2e6, -1e6, 2.5e7),
+        damping_ns_m: nalgebra::Matrix2::new(900.0, 50.0, 50.0, 600.0),
+    });
+    def.bearings = vec![(0.0, aniso.clone()), (1.2, aniso)];
+    def.cracks = vec![CrackDefinition {
+        position_m: 0.5,
+        depth_ratio: 0.4,
+        orientation_rad: 1.0,
+    }];
+    let rotor = build(def);
+    let run = || serde_json::to_string(&sweep(&rotor, 3000.0, 41, 6, Solver::Krylov)).unwrap();
+    let serial = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(run);
+    let parallel = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap()
+        .install(run);
+    assert!(serial.contains("crossings") && serial.len() > 1000);
+    assert_eq!(serial, parallel);
+}

@@ -70,14 +70,15 @@ fn rotation_equals_a_rotor_built_at_the_turned_orientation() {
         let (theta0, phi) = (0.3, 2.1);
         let turned = make(theta0).system_at_rotation(0.0, phi).unwrap();
         let direct = make(theta0 + phi).system(0.0).unwrap();
-        let diff = (0..turned.stiffness.nrows())
-            .flat_map(|i| (0..turned.stiffness.ncols()).map(move |j| (i, j)))
-            .map(|(i, j)| (turned.stiffness[(i, j)] - direct.stiffness[(i, j)]).abs())
-            .fold(0.0, f64::max);
-        assert!(
-            diff <= 1e-9 * direct.stiffness.norm_max(),
-            "{law:?}: {diff}"
+        let (kt, kd) = (
+            turned.stiffness.to_dense().unwrap(),
+            direct.stiffness.to_dense().unwrap(),
         );
+        let diff = (0..kt.nrows())
+            .flat_map(|i| (0..kt.ncols()).map(move |j| (i, j)))
+            .map(|(i, j)| (kt[(i, j)] - kd[(i, j)]).abs())
+            .fold(0.0, f64::max);
+        assert!(diff <= 1e-9 * kd.norm_max(), "{law:?}: {diff}");
         // a closed crack (θ = 0) opening as the shaft turns half a revolution softens the shaft
         let closed = make(0.0);
         let w_closed = rotorcrack::modal::analyse_system(

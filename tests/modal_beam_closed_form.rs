@@ -186,6 +186,35 @@ fn simply_supported_matches_exact_timoshenko() {
     }
 }
 
+/// A fine mesh (3200 elements, 12 800 DOFs: band storage and banded Lanczos throughout) converges
+/// to the exact SS Timoshenko frequencies at the element's h² rate: the 50-element errors
+/// (1.9e-6 … 3.8e-4 for modes 1–4) divided by (3200/50)² = 4096. Measured at 3200 elements:
+/// 4.3e-11, 6.9e-9, 3.3e-8, 9.3e-8. Mode 1 sits below its h² prediction (4.6e-10) at the
+/// rounding floor of a fine mesh: the shear stiffness grows as h⁻², so cond(K) ≈ 10⁷ and the
+/// lowest eigenvalue carries a relative error of order 10⁻⁹ in double precision (the sequence
+/// 7.2e-9, 1.1e-9, 4.3e-11, 4.0e-9 at 800 … 6400 elements shows the floor).
+#[test]
+fn fine_mesh_converges_to_exact_timoshenko() {
+    let coarse = fe_frequencies(50, [SimplySupported, SimplySupported], 4, L, D);
+    let fine = fe_frequencies(3200, [SimplySupported, SimplySupported], 4, L, D);
+    let rounding_floor = 2e-9;
+    for n in 0..4 {
+        let exact = timoshenko_ss(n + 1);
+        let (ec, ef) = (rel(coarse[n], exact), rel(fine[n], exact));
+        let predicted = ec / 4096.0;
+        println!(
+            "mode {}: 50 el {ec:.3e}, 3200 el {ef:.3e}, h² prediction {predicted:.3e}",
+            n + 1
+        );
+        assert!(
+            (ef - predicted).abs() <= 0.02 * predicted + rounding_floor,
+            "mode {}: FE {} vs exact {exact}: error {ef:e}, h² predicts {predicted:e}",
+            n + 1,
+            fine[n]
+        );
+    }
+}
+
 #[test]
 fn clamped_beams_match_exact_timoshenko() {
     for ends in [[Clamped, Clamped], [Clamped, Free]] {

@@ -10,7 +10,7 @@ use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::modal::{Solver, analyse};
 use rotorcrack::rotor::{CrackDefinition, EndCondition::*, Rotor, RotorDefinition};
 
-fn check(name: &str, rotor: &Rotor) {
+fn check(name: &str, rotor: &Rotor, tolerance: f64) {
     for count in [1usize, 2, 3, 5, 8, 11] {
         let fast = analyse(rotor, 0.0, count, Solver::Krylov).unwrap();
         let dense = analyse(rotor, 0.0, count, Solver::Dense).unwrap();
@@ -28,7 +28,7 @@ fn check(name: &str, rotor: &Rotor) {
         assert_eq!(fast.rigid_body_modes, dense.rigid_body_modes, "{name}");
         for (i, (a, b)) in fast.modes.iter().zip(&dense.modes).enumerate() {
             assert!(
-                rel(a.frequency_rad_s, b.frequency_rad_s) < 1e-8,
+                rel(a.frequency_rad_s, b.frequency_rad_s) < tolerance,
                 "{name}, {count} modes, mode {i}: {} vs dense {}",
                 a.frequency_rad_s,
                 b.frequency_rad_s
@@ -57,16 +57,28 @@ fn lanczos_paths_equal_dense() {
         d.disks = vec![(0.3, disk(5.0, 0.02, 0.011))];
         d
     };
-    check("isotropic", &build(with_bearings(base(), 2e7, 2e7, 0.0)));
-    check("anisotropic", &build(with_bearings(base(), 2e7, 5e6, 0.0)));
+    check(
+        "isotropic",
+        &build(with_bearings(base(), 2e7, 2e7, 0.0)),
+        1e-10,
+    );
+    check(
+        "anisotropic",
+        &build(with_bearings(base(), 2e7, 5e6, 0.0)),
+        1e-10,
+    );
     check(
         "coupled bearings",
         &build(with_bearings(base(), 2e7, 5e6, 3e6)),
+        1e-10,
     );
-    check("free-free", &build(base()));
+    // free-free (Lanczos shifted to σ = −1 s⁻² past the rigid-body modes): 1.2e-10 in mode 6
+    // before the eigenvalues became Rayleigh quotients of the Ritz vectors, 5e-15 now
+    check("free-free", &build(base()), 1e-10);
     check(
         "simply supported",
         &build(beam(1.0, 0.04, 20, [SimplySupported, SimplySupported])),
+        1e-10,
     );
     for (label, angle) in [
         ("crack at 180°", std::f64::consts::PI),
@@ -78,6 +90,6 @@ fn lanczos_paths_equal_dense() {
             depth_ratio: 0.5,
             orientation_rad: angle,
         }];
-        check(label, &build(d));
+        check(label, &build(d), 1e-10);
     }
 }

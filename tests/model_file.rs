@@ -241,13 +241,29 @@ fn crack_entries_are_validated() {
 /// A mesh too large for the machine is refused before anything is allocated, with the memory it
 /// would need, instead of a panic inside the linear algebra or an allocation abort (it was:
 /// `AllocError` at 200 000 elements, "memory allocation of 6400000064 bytes failed" at 10⁸).
+/// With band storage the need is linear in the mesh (≈ 16 kB per node), so 200 000 elements
+/// (3.2 GB at most, far less in practice) now build, and their lowest modes are the shaft's.
 #[test]
 fn huge_meshes_are_refused_with_the_memory_they_need() {
-    for elements in ["200000", "100000000", "18446744073709551"] {
+    for elements in ["100000000", "18446744073709551"] {
         let e = err_of(&with("elements = 25", &format!("elements = {elements}")));
         assert!(
             e.contains("shaft.elements") && e.contains("GiB") && e.contains("at most about"),
             "{elements}: {e}"
         );
     }
+    let fine = ModelFile::from_toml(&with("elements = 25", "elements = 200000"))
+        .unwrap()
+        .build()
+        .unwrap();
+    let coarse = ModelFile::default_model().build().unwrap();
+    let w = |r: &rotorcrack::rotor::Rotor| {
+        rotorcrack::modal::analyse(r, 0.0, 2, rotorcrack::modal::Solver::Krylov)
+            .unwrap()
+            .modes[0]
+            .frequency_rad_s
+    };
+    // the 25-element mesh is converged to well under 0.1 % in the first mode
+    let (wf, wc) = (w(&fine), w(&coarse));
+    assert!((wf / wc - 1.0).abs() < 1e-3, "{wf} vs {wc}");
 }

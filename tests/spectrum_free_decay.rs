@@ -61,11 +61,9 @@ fn free_decay_peaks_match_the_damped_natural_frequencies() {
         .matrix(&rotor)
         .unwrap();
     let mut sys = rotor.system(0.0).unwrap();
-    for i in 0..rotor.dof_count() {
-        for j in 0..rotor.dof_count() {
-            sys.damping[(i, j)] += cs.get(i, j);
-        }
-    }
+    sys.damping =
+        rotorcrack::linalg::banded::Banded::combination(&[(1.0, &sys.damping), (1.0, &cs)])
+            .unwrap();
     let modes =
         rotorcrack::modal::analyse_system(&rotor, &sys, 4, rotorcrack::modal::Solver::Krylov)
             .unwrap()

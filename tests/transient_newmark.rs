@@ -161,8 +161,8 @@ fn undamped_free_vibration_keeps_its_energy() {
 fn brute_force(rotor: &Rotor, speed: f64, steps: usize, h: f64, gravity: bool) -> Vec<[f64; 2]> {
     let n = rotor.dof_count();
     let sys0 = rotor.system(speed).unwrap();
-    let m = sys0.mass.as_ref().clone();
-    let d = &sys0.damping + &(sys0.gyroscopic.as_ref() * speed);
+    let m = sys0.mass.to_dense().unwrap();
+    let d = &sys0.damping.to_dense().unwrap() + &(sys0.gyroscopic.to_dense().unwrap() * speed);
     let mut f = vec![0.0; n];
     if gravity {
         for (r, &g) in rotor.free_dofs.iter().enumerate() {
@@ -175,7 +175,12 @@ fn brute_force(rotor: &Rotor, speed: f64, steps: usize, h: f64, gravity: bool) -
     }
     let col = |v: &[f64]| Mat::<f64>::from_fn(n, 1, |i, _| v[i]);
     // static start at φ = 0
-    let k0 = rotor.system_at_rotation(speed, 0.0).unwrap().stiffness;
+    let k0 = rotor
+        .system_at_rotation(speed, 0.0)
+        .unwrap()
+        .stiffness
+        .to_dense()
+        .unwrap();
     let u0 = k0.partial_piv_lu().solve(&col(&f));
     let mut u: Vec<f64> = (0..n).map(|i| u0[(i, 0)]).collect();
     let mut v = vec![0.0; n];
@@ -190,7 +195,12 @@ fn brute_force(rotor: &Rotor, speed: f64, steps: usize, h: f64, gravity: bool) -
     let mut out = Vec::new();
     for k in 1..=steps {
         let phi = speed * h * k as f64;
-        let kk = rotor.system_at_rotation(speed, phi).unwrap().stiffness;
+        let kk = rotor
+            .system_at_rotation(speed, phi)
+            .unwrap()
+            .stiffness
+            .to_dense()
+            .unwrap();
         let s = &kk + &(&d * (2.0 / h)) + &(&m * (4.0 / (h * h)));
         let x1: Vec<f64> = (0..n)
             .map(|i| 4.0 / (h * h) * u[i] + 4.0 / h * v[i] + a[i])

@@ -3,10 +3,14 @@
 //!
 //! Rotor matrices have half-bandwidth 7 (two nodes of four DOFs per element), so factorising
 //! $K - \sigma M$ costs a few microseconds; this is what makes shift-invert Krylov solvers fast.
+//! The rotor's matrices live in this storage from assembly on (memory and time linear in the
+//! mesh); [`Banded::to_dense`] makes a dense copy only for the dense reference solver, after a
+//! size check.
 
 use faer::Mat;
 
 use crate::error::{Error, Result};
+use crate::memory;
 
 /// Lower and upper bandwidth of a dense matrix (largest `i - j` and `j - i` with a nonzero entry).
 pub fn bandwidths(a: &Mat<f64>) -> (usize, usize) {
@@ -136,6 +140,72 @@ impl Banded {
         Self::new(n, band, vec![0.0; n * (band.lower + band.upper + 1)])
     }
 
+    /// Bytes a band matrix of size `n` with `band` occupies (row and diagonal copies).
+    pub fn bytes_for(n: usize, band: Band) -> f64 {
+        2.0 * 8.0 * n as f64 * (band.lower + band.upper + 1) as f64
+    }
+
+    /// Dense copy, refused (with the memory it would need) when it does not fit.
+    pub fn to_dense(&self) -> Result<Mat<f64>> {
+        let n = self.n;
+        memory::check(
+            "dense solver",
+            format!("{n} DOFs"),
+            "a dense copy of the system matrices",
+            8.0 * 8.0 * (n as f64) * (n as f64),
+        )?;
+        let mut a = Mat::<f64>::zeros(n, n);
+        for i in 0..n {
+            let (lo, row) = self.row(i);
+            for (t, v) in row.iter().enumerate() {
+                a[(i, lo + t)] = *v;
+            }
+        }
+        Ok(a)
+    }
+
+    /// The submatrix on rows and columns `idx` (strictly increasing), in the band of its
+    /// nonzero entries.
+    pub fn submatrix(&self, idx: &[usize]) -> Self {
+        let m = idx.len();
+        let w = self.band.lower.max(self.band.upper);
+        // entries (a, b) with |idx[a] - idx[b]| <= w, hence |a - b| <= w
+        let entry = |a: usize, b: usize| self.get(idx[a], idx[b]);
+        let mut band = Band { lower: 0, upper: 0 };
+        for a in 0..m {
+            for b in a.saturating_sub(w)..(a + w + 1).min(m) {
+                if entry(a, b) != 0.0 {
+                    if a > b {
+                        band.lower = band.lower.max(a - b);
+                    } else {
+                        band.upper = band.upper.max(b - a);
+                    }
+                }
+            }
+        }
+        let wo = band.lower + band.upper + 1;
+        let mut data = vec![0.0; m * wo];
+        for a in 0..m {
+            for b in a.saturating_sub(band.lower)..(a + band.upper + 1).min(m) {
+                data[a * wo + b + band.lower - a] = entry(a, b);
+            }
+        }
+        Self::new(m, band, data)
+    }
+
+    /// Symmetric to within `tolerance` (absolute) in every entry of the band.
+    pub fn is_symmetric_within(&self, tolerance: f64) -> bool {
+        let w = self.band.lower.max(self.band.upper);
+        (0..self.n).all(|i| {
+            (i.saturating_sub(w)..i).all(|j| (self.get(i, j) - self.get(j, i)).abs() <= tolerance)
+        })
+    }
+
+    /// Diagonal entry `i`.
+    pub fn diagonal(&self, i: usize) -> f64 {
+        self.get(i, i)
+    }
+
     /// $\sum_i c_i A_i$ of band matrices of one size, stored in the union of their bands.
     pub fn combination(terms: &[(f64, &Banded)]) -> Result<Self> {
         let Some(first) = terms.first() else {
@@ -219,6 +289,45 @@ impl Banded {
     }
 }
 
+/// Accumulates entries into band storage (row copy only) and makes the [`Banded`] at the end:
+/// the assembly's path, with one bounds check per entry and the diagonal copy built once.
+#[derive(Debug, Clone)]
+pub struct BandAssembler {
+    n: usize,
+    band: Band,
+    data: Vec<f64>,
+}
+
+impl BandAssembler {
+    /// Zero matrix of size `n` with room for `band`.
+    pub fn new(n: usize, band: Band) -> Self {
+        Self {
+            n,
+            band,
+            data: vec![0.0; n * (band.lower + band.upper + 1)],
+        }
+    }
+
+    /// Add `value` to entry (`i`, `j`), which must lie inside the band.
+    #[inline]
+    pub fn add(&mut self, i: usize, j: usize, value: f64) -> Result<()> {
+        let (lower, upper) = (self.band.lower, self.band.upper);
+        if i >= self.n || j >= self.n || i > j + lower || j > i + upper {
+            return Err(Error::numerical(
+                "band matrix",
+                format!("entry ({i}, {j}) lies outside the band"),
+            ));
+        }
+        self.data[i * (lower + upper + 1) + j + lower - i] += value;
+        Ok(())
+    }
+
+    /// The assembled matrix.
+    pub fn finish(self) -> Banded {
+        Banded::new(self.n, self.band, self.data)
+    }
+}
+
 /// `y += A x + B z` in one sweep over the diagonals (falls back to two products when the
 /// bands or sizes differ).
 pub fn mul_add_pair(a: &Banded, x: &[f64], b: &Banded, z: &[f64], y: &mut [f64]) {
@@ -254,6 +363,20 @@ pub fn mul_add_pair(a: &Banded, x: &[f64], b: &Banded, z: &[f64], y: &mut [f64])
             *yi += av * xv + bv * zv;
         }
     }
+}
+
+/// Size and union band of the terms of a linear combination (all of one size).
+fn combined_shape(terms: &[(f64, &Banded)], routine: &'static str) -> Result<(usize, Band)> {
+    let Some((_, first)) = terms.first() else {
+        return Err(Error::numerical(routine, "no matrix to factorise"));
+    };
+    if terms.iter().any(|(_, a)| a.n != first.n) {
+        return Err(Error::numerical(routine, "terms differ in size"));
+    }
+    Ok((
+        first.n,
+        terms.iter().fold(first.band, |b, (_, a)| b.union(a.band)),
+    ))
 }
 
 /// Threshold of [`BandedLu::factor`]: the diagonal stays the pivot while it is at least this
@@ -294,19 +417,20 @@ impl BandedLu {
         i * self.width + j + self.kl - i
     }
 
-    /// Factorise the linear combination $\sum_i c_i A_i$ of dense matrices whose nonzeros all
-    /// lie inside `band`.
-    pub fn factor_combination(terms: &[(f64, &Mat<f64>)], band: Band) -> Result<Self> {
-        let n = terms.first().map(|t| t.1.nrows()).unwrap_or(0);
+    /// Factorise the linear combination $\sum_i c_i A_i$ of band matrices with plain partial
+    /// pivoting (no scaling; see [`BandedLu::factor`] for the scaled variant).
+    pub fn factor_combination(terms: &[(f64, &Banded)]) -> Result<Self> {
+        let (n, band) = combined_shape(terms, "banded LU")?;
         let mut lu = Self::empty(n, band);
         for (c, a) in terms {
             if *c == 0.0 {
                 continue;
             }
             for i in 0..n {
-                for j in i.saturating_sub(band.lower)..(i + band.upper + 1).min(n) {
-                    let idx = lu.at(i, j);
-                    lu.data[idx] += c * a[(i, j)];
+                let (lo, row) = a.row(i);
+                let start = lu.at(i, lo);
+                for (x, v) in lu.data[start..start + row.len()].iter_mut().zip(row) {
+                    *x += c * v;
                 }
             }
         }
@@ -326,14 +450,7 @@ impl BandedLu {
     /// [`BandedLu::factor`] of $\sum_i c_i A_i$, filled straight from the terms (no combined
     /// matrix is built).
     pub fn factor_terms(terms: &[(f64, &Banded)]) -> Result<Self> {
-        let Some((_, first)) = terms.first() else {
-            return Err(Error::numerical("banded LU", "no matrix to factorise"));
-        };
-        let n = first.n;
-        if terms.iter().any(|(_, a)| a.n != n) {
-            return Err(Error::numerical("banded LU", "terms differ in size"));
-        }
-        let band = terms.iter().fold(first.band, |b, (_, a)| b.union(a.band));
+        let (n, band) = combined_shape(terms, "banded LU")?;
         let mut lu = Self::empty(n, band);
         for (c, a) in terms {
             if *c == 0.0 {
@@ -590,8 +707,8 @@ pub struct BandedCholesky {
 impl BandedCholesky {
     /// Factorise $\sum_i c_i A_i$ (symmetric; only the lower band is read). Fails if the
     /// combination is not numerically positive definite.
-    pub fn factor_combination(terms: &[(f64, &Mat<f64>)], band: Band) -> Result<Self> {
-        let n = terms.first().map(|t| t.1.nrows()).unwrap_or(0);
+    pub fn factor_combination(terms: &[(f64, &Banded)]) -> Result<Self> {
+        let (n, band) = combined_shape(terms, "banded Cholesky")?;
         let kl = band.lower.max(band.upper);
         let w = kl + 1;
         let mut data = vec![0.0; n * w];
@@ -600,8 +717,9 @@ impl BandedCholesky {
                 continue;
             }
             for i in 0..n {
-                for j in i.saturating_sub(kl)..=i {
-                    data[i * w + j + kl - i] += c * a[(i, j)];
+                let (lo, row) = a.row(i);
+                for (j, v) in (lo..=i).zip(row) {
+                    data[i * w + j + kl - i] += c * v;
                 }
             }
         }
@@ -682,15 +800,11 @@ pub enum BandFactor {
 
 impl BandFactor {
     /// Cholesky if `symmetric` and it succeeds, otherwise LU (whose error reports singularity).
-    pub fn factor_combination(
-        terms: &[(f64, &Mat<f64>)],
-        band: Band,
-        symmetric: bool,
-    ) -> Result<Self> {
-        if symmetric && let Ok(c) = BandedCholesky::factor_combination(terms, band) {
+    pub fn factor_combination(terms: &[(f64, &Banded)], symmetric: bool) -> Result<Self> {
+        if symmetric && let Ok(c) = BandedCholesky::factor_combination(terms) {
             return Ok(Self::Cholesky(c));
         }
-        BandedLu::factor_combination(terms, band).map(Self::Lu)
+        BandedLu::factor_combination(terms).map(Self::Lu)
     }
 
     /// Solve $A x = b$ in place.
@@ -723,7 +837,7 @@ mod tests {
         let band = Band::of(&a);
         assert_eq!(band, Band { lower: 3, upper: 2 });
         Banded::from_dense(&a, band).mul_into(&x, &mut b);
-        let lu = BandedLu::factor_combination(&[(1.0, &a)], band).unwrap();
+        let lu = BandedLu::factor_combination(&[(1.0, &Banded::from_dense(&a, band))]).unwrap();
         lu.solve_in_place(&mut b);
         for i in 0..n {
             assert!((b[i] - x[i]).abs() < 1e-9, "{i}: {} vs {}", b[i], x[i]);
@@ -795,19 +909,23 @@ mod tests {
         let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.21).cos()).collect();
         let mut b = vec![0.0; n];
         Banded::from_dense(&a, band).mul_into(&x, &mut b);
-        let c = BandedCholesky::factor_combination(&[(1.0, &a)], band).unwrap();
+        let c =
+            BandedCholesky::factor_combination(&[(1.0, &Banded::from_dense(&a, band))]).unwrap();
         c.solve_in_place(&mut b);
         for i in 0..n {
             assert!((b[i] - x[i]).abs() < 1e-12, "{i}: {} vs {}", b[i], x[i]);
         }
         // shifting by -12 I makes it indefinite
         let eye = Mat::<f64>::identity(n, n);
-        assert!(BandedCholesky::factor_combination(&[(1.0, &a), (-12.0, &eye)], band).is_err());
+        let (ab, eyeb) = (Banded::from_dense(&a, band), Banded::from_dense(&eye, band));
+        assert!(BandedCholesky::factor_combination(&[(1.0, &ab), (-12.0, &eyeb)]).is_err());
     }
 
     #[test]
     fn singular_matrix_is_reported() {
         let a = Mat::<f64>::from_fn(4, 4, |i, j| if i == j && i < 3 { 1.0 } else { 0.0 });
-        assert!(BandedLu::factor_combination(&[(1.0, &a)], Band::of(&a)).is_err());
+        assert!(
+            BandedLu::factor_combination(&[(1.0, &Banded::from_dense(&a, Band::of(&a)))]).is_err()
+        );
     }
 }

@@ -16,19 +16,12 @@
 
 use faer::{Mat, c64};
 
-use super::banded::{Band, BandFactor, Banded};
+use super::banded::{BandFactor, Banded};
 use super::hessenberg::Hessenberg;
 use crate::error::{Error, Result};
 
 /// Relative residual required of every returned Ritz pair.
 pub const RITZ_TOLERANCE: f64 = 1e-10;
-
-/// Exact symmetry of a band matrix.
-fn band_symmetric(a: &Mat<f64>, band: Band) -> bool {
-    let n = a.nrows();
-    let w = band.lower.max(band.upper);
-    (0..n).all(|i| (i.saturating_sub(w)..i).all(|j| a[(i, j)] == a[(j, i)]))
-}
 
 /// Deterministic start vector (reproducible results, no random-number state).
 fn start_vector(n: usize) -> Vec<f64> {
@@ -91,17 +84,16 @@ pub struct SymmetricPairs {
 /// single-vector Krylov space finds a repeated eigenvalue only through rounding, late; test early
 /// only when the spectrum is known to be simple (e.g. one bending plane).
 pub fn lanczos_shift_invert(
-    k: &Mat<f64>,
-    m: &Mat<f64>,
-    band: Band,
+    k: &Banded,
+    m: &Banded,
     nev: usize,
     sigma: f64,
     first_check: Option<usize>,
 ) -> Result<SymmetricPairs> {
-    let n = k.nrows();
+    let n = k.size();
     let nev = nev.min(n);
-    let factor = BandFactor::factor_combination(&[(1.0, k), (-sigma, m)], band, true)?;
-    let mb = Banded::from_dense(m, band);
+    let factor = BandFactor::factor_combination(&[(1.0, k), (-sigma, m)], true)?;
+    let mb = m;
     let mut q: Vec<Vec<f64>> = Vec::new();
     let mut mq: Vec<Vec<f64>> = Vec::new();
     let (mut alpha, mut beta) = (Vec::new(), Vec::new());
@@ -142,7 +134,7 @@ pub fn lanczos_shift_invert(
         if m >= next_check || breakdown || m == n {
             let exhausted = breakdown || m == n;
             if lanczos_converged(&alpha, &beta, b, nev, exhausted)? {
-                return lanczos_pairs(&q, &alpha, &beta, nev, sigma);
+                return lanczos_pairs(&q, &alpha, &beta, nev, (k, mb));
             }
             if exhausted {
                 return Err(Error::numerical(
@@ -196,27 +188,35 @@ fn lanczos_converged(
     Ok(true)
 }
 
+/// The Ritz pairs of the `nev` largest θ. Each eigenvalue is the Rayleigh quotient
+/// $\phi^T K \phi / \phi^T M \phi$ of its Ritz vector rather than $\sigma + 1/\theta$: the
+/// quotient's error is quadratic in the vector's, whereas $1/\theta$ inherits the rounding of θ
+/// relative to the largest θ (measured on a free–free shaft at σ = −1 s⁻²: 1.2e-10 relative in
+/// the sixth frequency from $\sigma + 1/\theta$, 5e-15 from the quotient, against the dense solver).
 fn lanczos_pairs(
     q: &[Vec<f64>],
     alpha: &[f64],
     beta: &[f64],
     nev: usize,
-    sigma: f64,
+    (k, mb): (&Banded, &Banded),
 ) -> Result<SymmetricPairs> {
     let m = alpha.len();
-    let (theta, y) = super::tridiagonal::eigen(alpha, &beta[..m - 1])?;
-    // largest θ first ⇔ eigenvalues closest above σ (sorted ascending)
+    let (_theta, y) = super::tridiagonal::eigen(alpha, &beta[..m - 1])?;
+    // largest θ first ⇔ eigenvalues closest above σ
     let n = q[0].len();
-    let mut values = Vec::with_capacity(nev);
-    let mut vectors = Vec::with_capacity(nev);
+    let mut pairs: Vec<(f64, Vec<f64>)> = Vec::with_capacity(nev);
+    let (mut kphi, mut mphi) = (vec![0.0; n], vec![0.0; n]);
     for i in (0..m).rev().take(nev) {
-        values.push(sigma + 1.0 / theta[i]);
         let mut phi = vec![0.0; n];
         for (jj, qj) in q.iter().enumerate().take(m) {
             axpy(y[i][jj], qj, &mut phi);
         }
-        vectors.push(phi);
+        k.mul_into(&phi, &mut kphi);
+        mb.mul_into(&phi, &mut mphi);
+        pairs.push((dot(&phi, &kphi) / dot(&phi, &mphi), phi));
     }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (values, vectors) = pairs.into_iter().unzip();
     Ok(SymmetricPairs { values, vectors })
 }
 
@@ -258,42 +258,35 @@ impl ComplexPairs {
 /// with displacement eigenvectors. Needs $K + \sigma D + \sigma^2 M$ nonsingular.
 #[allow(clippy::too_many_arguments)]
 pub fn arnoldi_state_space(
-    m: &Mat<f64>,
-    d: &Mat<f64>,
-    k: &Mat<f64>,
-    band: Band,
+    m: &Banded,
+    d: &Banded,
+    k: &Banded,
     count: usize,
     sigma: f64,
     start: &KrylovStart,
 ) -> Result<ComplexPairs> {
-    let n = m.nrows();
+    let n = m.size();
+    if d.size() != n || k.size() != n {
+        return Err(Error::numerical("Arnoldi", "M, D and K differ in size"));
+    }
     // at σ = 0 the operator needs K alone: Cholesky when K is symmetric (no cross-coupling)
-    let symmetric = sigma == 0.0 && band_symmetric(k, band);
-    let lu = BandFactor::factor_combination(
-        &[(1.0, k), (sigma, d), (sigma * sigma, m)],
-        band,
-        symmetric,
-    )?;
-    let op = StateInverse {
-        n,
-        sigma,
-        lu,
-        m: Banded::from_dense(m, band),
-        d: Banded::from_dense(d, band),
-    };
+    let symmetric = sigma == 0.0 && k.is_symmetric_within(0.0);
+    let lu =
+        BandFactor::factor_combination(&[(1.0, k), (sigma, d), (sigma * sigma, m)], symmetric)?;
+    let op = StateInverse { n, sigma, lu, m, d };
     let count = count.min(2 * n);
     arnoldi_run(&op, count, start)
 }
 
-struct StateInverse {
+struct StateInverse<'a> {
     n: usize,
     sigma: f64,
     lu: BandFactor,
-    m: Banded,
-    d: Banded,
+    m: &'a Banded,
+    d: &'a Banded,
 }
 
-impl StateInverse {
+impl StateInverse<'_> {
     /// u = (A - σI)^{-1} z for z = [z1; z2]:
     /// (K + σD + σ²M) u1 = -M z2 - (D + σM) z1,  u2 = z1 + σ u1.
     fn apply(&self, z: &[f64], u: &mut [f64]) {

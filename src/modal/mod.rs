@@ -10,11 +10,11 @@ pub mod dense;
 pub mod refine;
 pub mod whirl;
 
-use faer::{Mat, c64};
+use faer::c64;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::linalg::banded::{Band, BandedLu};
+use crate::linalg::banded::{Banded, BandedLu};
 use crate::linalg::krylov::{
     ComplexPairs, KrylovStart, SymmetricPairs, arnoldi_state_space, lanczos_shift_invert,
 };
@@ -122,10 +122,14 @@ pub fn analyse_system_from(
     if count == 0 {
         return Err(Error::invalid("modes", 0, "ask for at least one mode"));
     }
-    let n = sys.mass.nrows();
+    let n = sys.mass.size();
     let count = count.min(n);
-    let no_gyroscopic = sys.speed_rad_s == 0.0 || sys.gyroscopic.norm_max() == 0.0;
-    let undamped = no_gyroscopic && sys.damping.norm_max() == 0.0 && is_symmetric(&sys.stiffness);
+    let no_gyroscopic = sys.speed_rad_s == 0.0 || sys.gyroscopic.max_abs() == 0.0;
+    let undamped = no_gyroscopic
+        && sys.damping.max_abs() == 0.0
+        && sys
+            .stiffness
+            .is_symmetric_within(1e-12 * sys.stiffness.max_abs());
     let mut warnings = rotor.warnings.clone();
     if rotor.is_unsupported() {
         warnings.push(
@@ -162,13 +166,14 @@ pub fn analyse_system_from(
                     warnings.push(format!(
                         "the Krylov solver failed ({e}); the dense solver was used instead"
                     ));
-                    dense::symmetric_generalized(&sys.stiffness, &sys.mass)?
+                    let (k, m) = (sys.stiffness.to_dense()?, sys.mass.to_dense()?);
+                    dense::symmetric_generalized(&k, &m)?
                 }
             },
             Solver::Dense => {
-                singular =
-                    BandedLu::factor_combination(&[(1.0, &sys.stiffness)], sys.band).is_err();
-                dense::symmetric_generalized(&sys.stiffness, &sys.mass)?
+                singular = BandedLu::factor_combination(&[(1.0, &sys.stiffness)]).is_err();
+                let (k, m) = (sys.stiffness.to_dense()?, sys.mass.to_dense()?);
+                dense::symmetric_generalized(&k, &m)?
             }
         };
         let SymmetricPairs { values, vectors } = pairs;
@@ -184,42 +189,34 @@ pub fn analyse_system_from(
             ));
         }
     } else {
-        let d = total_damping(sys);
+        let d = total_damping(sys)?;
         let mut want = 2 * count;
         let mut fallback: Option<String> = None;
         loop {
             let pairs: ComplexPairs = match solver {
-                Solver::Krylov => match arnoldi_state_space(
-                    &sys.mass,
-                    &d,
-                    &sys.stiffness,
-                    sys.band,
-                    want,
-                    0.0,
-                    start,
-                ) {
-                    Err(e) if singular_error(&e) => {
-                        singular = true;
-                        arnoldi_state_space(
-                            &sys.mass,
-                            &d,
-                            &sys.stiffness,
-                            sys.band,
-                            want + 8,
-                            -1.0,
-                            &KrylovStart::default(),
-                        )
+                Solver::Krylov => {
+                    match arnoldi_state_space(&sys.mass, &d, &sys.stiffness, want, 0.0, start) {
+                        Err(e) if singular_error(&e) => {
+                            singular = true;
+                            arnoldi_state_space(
+                                &sys.mass,
+                                &d,
+                                &sys.stiffness,
+                                want + 8,
+                                -1.0,
+                                &KrylovStart::default(),
+                            )
+                        }
+                        other => other,
                     }
-                    other => other,
+                    .or_else(|e| {
+                        fallback = Some(e.to_string());
+                        dense_state_space(sys, &d)
+                    })?
                 }
-                .or_else(|e| {
-                    fallback = Some(e.to_string());
-                    dense::state_space(&sys.mass, &d, &sys.stiffness)
-                })?,
                 Solver::Dense => {
-                    singular =
-                        BandedLu::factor_combination(&[(1.0, &sys.stiffness)], sys.band).is_err();
-                    dense::state_space(&sys.mass, &d, &sys.stiffness)?
+                    singular = BandedLu::factor_combination(&[(1.0, &sys.stiffness)]).is_err();
+                    dense_state_space(sys, &d)?
                 }
             };
             raw.clear();
@@ -289,17 +286,16 @@ pub fn analyse_system_from(
 /// then six more pairs are asked for, to make room for the zero roots). Returns the pairs and
 /// whether $K$ was singular.
 fn lanczos_with_retry(
-    k: &Mat<f64>,
-    m: &Mat<f64>,
-    band: Band,
+    k: &Banded,
+    m: &Banded,
     count: usize,
     first_check: Option<usize>,
 ) -> Result<(SymmetricPairs, bool)> {
-    match lanczos_shift_invert(k, m, band, count, 0.0, first_check) {
+    match lanczos_shift_invert(k, m, count, 0.0, first_check) {
         Err(Error::Numerical {
             routine: "banded LU",
             ..
-        }) => lanczos_shift_invert(k, m, band, count + 6, -1.0, first_check.map(|f| f + 6))
+        }) => lanczos_shift_invert(k, m, count + 6, -1.0, first_check.map(|f| f + 6))
             .map(|p| (p, true)),
         other => other.map(|p| (p, false)),
     }
@@ -312,12 +308,14 @@ fn bending_planes(rotor: &Rotor, sys: &SystemMatrices) -> Option<[Vec<usize>; 2]
         0 | 3 => 0,
         _ => 1,
     };
-    let n = sys.mass.nrows();
-    let w = sys.band.lower.max(sys.band.upper);
-    for i in 0..n {
-        for j in i.saturating_sub(w)..(i + w + 1).min(n) {
-            if plane_of(i) != plane_of(j)
-                && (sys.stiffness[(i, j)] != 0.0 || sys.mass[(i, j)] != 0.0)
+    let n = sys.mass.size();
+    for m in [&sys.stiffness, sys.mass.as_ref()] {
+        for i in 0..n {
+            let (lo, row) = m.row(i);
+            if row
+                .iter()
+                .enumerate()
+                .any(|(t, v)| *v != 0.0 && plane_of(i) != plane_of(lo + t))
             {
                 return None;
             }
@@ -358,8 +356,8 @@ fn mirrored_planes(
     for a in sys_pairs(p0.len(), w) {
         let (i, j) = a;
         let s = signs[i] * signs[j];
-        for m in [&sys.stiffness, &sys.mass] {
-            let (x, y) = (m[(p0[i], p0[j])], m[(p1[i], p1[j])]);
+        for m in [&sys.stiffness, sys.mass.as_ref()] {
+            let (x, y) = (m.get(p0[i], p0[j]), m.get(p1[i], p1[j]));
             if (y - s * x).abs() > 1e-13 * x.abs().max(y.abs()) {
                 return None;
             }
@@ -386,16 +384,13 @@ fn undamped_krylov(
         // coupled planes (a crack at an intermediate angle, cross-coupled bearings): whatever
         // couples the planes also splits the pairs, so the spectrum is simple and convergence
         // may be tested early
-        return lanczos_with_retry(&sys.stiffness, &sys.mass, sys.band, count, Some(count + 6));
+        return lanczos_with_retry(&sys.stiffness, &sys.mass, count, Some(count + 6));
     };
-    let n = sys.mass.nrows();
+    let n = sys.mass.size();
     let solve_plane = |idx: &[usize], want: usize| -> Result<(SymmetricPairs, bool)> {
-        let np = idx.len();
-        let kp = Mat::<f64>::from_fn(np, np, |a, b| sys.stiffness[(idx[a], idx[b])]);
-        let mp = Mat::<f64>::from_fn(np, np, |a, b| sys.mass[(idx[a], idx[b])]);
-        let band = Band::of(&kp).union(Band::of(&mp));
-        let want = want.min(np);
-        lanczos_with_retry(&kp, &mp, band, want, Some(want + 6))
+        let (kp, mp) = (sys.stiffness.submatrix(idx), sys.mass.submatrix(idx));
+        let want = want.min(idx.len());
+        lanczos_with_retry(&kp, &mp, want, Some(want + 6))
     };
     if let Some(signs) = mirrored_planes(rotor, sys, &planes) {
         // isotropic: plane (w, β) is plane (v, Γ) with the rotations' signs flipped, so every
@@ -462,26 +457,29 @@ fn undamped_krylov(
     Ok((SymmetricPairs { values, vectors }, singular))
 }
 
-/// $D = C + \Omega G$.
-pub fn total_damping(sys: &SystemMatrices) -> Mat<f64> {
-    let n = sys.mass.nrows();
-    Mat::<f64>::from_fn(n, n, |i, j| {
-        sys.damping[(i, j)] + sys.speed_rad_s * sys.gyroscopic[(i, j)]
-    })
+/// $D = C + \Omega G$, in the band of the system.
+pub fn total_damping(sys: &SystemMatrices) -> Result<Banded> {
+    Banded::combination(&[(1.0, &sys.damping), (sys.speed_rad_s, &sys.gyroscopic)])
 }
 
-fn is_symmetric(a: &Mat<f64>) -> bool {
-    let tol = 1e-12 * a.norm_max();
-    (0..a.nrows()).all(|i| (0..i).all(|j| (a[(i, j)] - a[(j, i)]).abs() <= tol))
+/// The dense state-space reference solve (after the size check of the dense copies).
+fn dense_state_space(sys: &SystemMatrices, d: &Banded) -> Result<ComplexPairs> {
+    dense::state_space(
+        &sys.mass.to_dense()?,
+        &d.to_dense()?,
+        &sys.stiffness.to_dense()?,
+    )
 }
 
 /// A frequency scale of the model [rad/s]: $\sqrt{\max K_{ii}/\max M_{ii}}$ over translations.
 fn frequency_scale(sys: &SystemMatrices) -> f64 {
-    let n = sys.mass.nrows();
+    let n = sys.mass.size();
     let kmax = (0..n)
-        .map(|i| sys.stiffness[(i, i)].abs())
+        .map(|i| sys.stiffness.diagonal(i).abs())
         .fold(0.0, f64::max);
-    let mmax = (0..n).map(|i| sys.mass[(i, i)].abs()).fold(0.0, f64::max);
+    let mmax = (0..n)
+        .map(|i| sys.mass.diagonal(i).abs())
+        .fold(0.0, f64::max);
     (kmax / mmax).sqrt()
 }
 

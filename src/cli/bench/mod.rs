@@ -9,6 +9,8 @@ use rotorcrack::rotor::Rotor;
 
 use super::common::*;
 
+mod scaling;
+
 #[derive(Args)]
 pub struct BenchArgs {
     #[command(flatten)]
@@ -16,9 +18,16 @@ pub struct BenchArgs {
     /// Repetitions of each timed job.
     #[arg(long, default_value_t = 30)]
     repeat: usize,
+    /// Only the scaling table: wall time and peak memory of 8 undamped and 8 damped modes of a
+    /// plain shaft from 25 to 25 600 elements.
+    #[arg(long)]
+    scaling: bool,
 }
 
 pub fn run(a: BenchArgs) -> Result<()> {
+    if a.scaling {
+        return scaling::run(a.repeat.min(5));
+    }
     let (file, label) = load(&a.model)?;
     let rotor: Rotor = file.build()?;
     println!(
@@ -151,12 +160,30 @@ pub fn run(a: BenchArgs) -> Result<()> {
         let full = campbell(&rotor, &speeds, &opts)?.full_solves;
         let target = if n == 50 { "≤ 25 ms" } else { "-" };
         report(
-            &format!("Campbell diagram, {n} speeds, 8 modes ({full} solved in full)"),
+            &format!(
+                "Campbell diagram, {n} speeds, 8 modes ({full} solved in full), {} threads",
+                rayon::current_num_threads()
+            ),
             target,
             time_it(a.repeat.min(10), || {
                 campbell(&rotor, &speeds, &opts).map(|_| ())
             })?,
         );
+        if n == 50 {
+            let one = rayon::ThreadPoolBuilder::new()
+                .num_threads(1)
+                .build()
+                .map_err(|e| rotorcrack::Error::Unsolvable(format!("thread pool: {e}")))?;
+            report(
+                "same, one thread (bit-identical result)",
+                "-",
+                one.install(|| {
+                    time_it(a.repeat.min(10), || {
+                        campbell(&rotor, &speeds, &opts).map(|_| ())
+                    })
+                })?,
+            );
+        }
     }
     time_response(&rotor, a.repeat, &report)?;
     identification(&file, a.repeat, &report)?;

@@ -1,0 +1,44 @@
+//! Memory budget checks: allocations whose size follows from user input are checked here first,
+//! so that a model too large for the machine is refused with the memory it needs instead of
+//! aborting the process inside the allocator.
+
+use crate::error::{Error, Result};
+
+/// Bytes of physical memory available now (Linux `MemAvailable`); 8 GiB when the system does
+/// not say.
+pub fn available_bytes() -> f64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|text| {
+            let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+            let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+            Some(kib * 1024.0)
+        })
+        .unwrap_or(8.0 * 1024f64.powi(3))
+}
+
+/// Fraction of the available memory one job may claim.
+pub const BUDGET_FRACTION: f64 = 0.5;
+
+/// GiB, for messages.
+pub fn gib(bytes: f64) -> f64 {
+    bytes / 1024f64.powi(3)
+}
+
+/// `Ok` when `bytes` fit in [`BUDGET_FRACTION`] of the available memory; otherwise an error
+/// for `field` = `value` that says how much `what` would need.
+pub fn check(field: &str, value: impl ToString, what: &str, bytes: f64) -> Result<()> {
+    let available = available_bytes();
+    if bytes.is_finite() && bytes <= BUDGET_FRACTION * available {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        field,
+        value,
+        format!(
+            "{what} would need {:.1} GiB, more than half of the {:.1} GiB of memory available",
+            gib(bytes),
+            gib(available)
+        ),
+    ))
+}
