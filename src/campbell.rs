@@ -183,6 +183,13 @@ pub fn campbell(
         ));
     }
     let count = options.modes;
+    // every tracked mode keeps its complex shape at every speed
+    crate::memory::check(
+        "speeds",
+        speeds_rad_s.len(),
+        "the Campbell diagram's mode shapes",
+        16.0 * speeds_rad_s.len() as f64 * count as f64 * (rotor.node_count() * 4) as f64,
+    )?;
     let candidates = count + 1;
     let mut warnings = Vec::new();
     let mut modes: Vec<TrackedMode> = Vec::new();

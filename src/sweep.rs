@@ -67,7 +67,9 @@ fn lowest(rotor: &Rotor, modes: usize) -> Result<Vec<f64>> {
     Ok(r.modes.iter().map(|m| m.frequency_hz).collect())
 }
 
-fn at_temperature(file: &ModelFile, rise_k: f64) -> ModelFile {
+/// `file` with its graded material at `rise_k` above the reference temperature (unchanged for a
+/// homogeneous material at 0 K).
+pub(crate) fn at_temperature(file: &ModelFile, rise_k: f64) -> ModelFile {
     let mut f = file.clone();
     if rise_k != 0.0 || f.material.temperature_rise_k.is_some() {
         f.material.temperature_rise_k = Some(rise_k);
@@ -99,6 +101,22 @@ pub fn crack_map(
             ));
         }
     }
+    let points = [
+        &grid.positions,
+        &grid.depth_ratios,
+        &grid.orientations_deg,
+        &grid.temperature_rises_k,
+    ]
+    .iter()
+    .map(|l| l.len() as f64)
+    .product::<f64>();
+    // per point: the job, its frequencies and ratios
+    crate::memory::check(
+        "grid",
+        format!("{points} points"),
+        "the crack map",
+        points * (64.0 + 24.0 * grid.modes as f64),
+    )?;
     let healthy_hz = grid
         .temperature_rises_k
         .par_iter()

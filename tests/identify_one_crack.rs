@@ -44,6 +44,7 @@ fn noise_free_single_crack_is_recovered() {
             relative_std: 1e-3,
             healthy_hz: Some(frequencies(&file, None, 6)),
             cracked_hz: frequencies(&file, Some((x, d)), 6),
+            ..Default::default()
         };
         let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
         let c = &id.cracks[0];
@@ -73,6 +74,7 @@ fn mirror_solution_of_a_symmetric_rotor_is_an_alternative() {
         relative_std: 1e-3,
         healthy_hz: None,
         cracked_hz: frequencies(&file, Some((0.3, 0.5)), 6),
+        ..Default::default()
     };
     let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
     let best = id.cracks[0].position;
@@ -137,6 +139,7 @@ fn bad_measurements_are_named() {
         relative_std: 1e-3,
         healthy_hz: Some(h),
         cracked_hz: c,
+        ..Default::default()
     };
     let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
     assert!(
@@ -189,6 +192,7 @@ fn reported_uncertainty_covers_the_truth_under_noise() {
             relative_std: 1e-3,
             healthy_hz: None,
             cracked_hz: sorted,
+            ..Default::default()
         };
         let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
         // the truth, or the estimate of any listed alternative, within 3σ

@@ -74,6 +74,10 @@ pub fn parse_grid(text: &str) -> Result<Vec<f64>> {
     parse_range("--speeds-rpm", text, 0.0)
 }
 
+/// Largest COUNT of a START:STOP:COUNT grid (found by fuzzing: 8·10⁸ speeds asked for 6.4 GB
+/// before any analysis ran).
+pub const MAX_GRID_POINTS: usize = 10_000_000;
+
 pub fn parse_range(flag: &str, text: &str, min: f64) -> Result<Vec<f64>> {
     let bad = |why: &str| Error::invalid(flag, text, why.to_string());
     let parts: Vec<&str> = text.split(':').collect();
@@ -94,6 +98,11 @@ pub fn parse_range(flag: &str, text: &str, min: f64) -> Result<Vec<f64>> {
         .map_err(|_| bad("COUNT is not a whole number"))?;
     if count < 2 {
         return Err(bad("COUNT must be at least 2"));
+    }
+    if count > MAX_GRID_POINTS {
+        return Err(bad(&format!(
+            "COUNT must be at most {MAX_GRID_POINTS} (each point is a model solve)"
+        )));
     }
     if !(start.is_finite() && stop.is_finite() && start >= min && stop > start) {
         return Err(bad(&format!("need {min} <= START < STOP")));

@@ -61,6 +61,15 @@ pub fn run(a: CosimArgs) -> Result<()> {
             .ok_or_else(|| Error::invalid("--set", s, "expected NAME=VALUE"))?;
         settings.push((n.trim().to_string(), v.to_string()));
     }
+    // every communication point keeps a row of the outputs, then a CSV line of ~25 bytes each
+    let rows = (stop / step).round() + 1.0;
+    let columns = fmu.description.variables.len() as f64 + 1.0;
+    rotorcrack::memory::check(
+        "--step",
+        step,
+        &format!("{rows:e} communication points"),
+        rows * columns * 33.0,
+    )?;
     let run = fmi_master::simulate(&fmu, stop, step, &settings).map_err(fmi_err)?;
     for line in &run.log {
         eprintln!("{line}");

@@ -1,5 +1,6 @@
-//! `rotorcrack identify`: fit one open crack (position and depth) to measured standstill
-//! frequencies, with standard deviations and the alternatives the data cannot rule out.
+//! `rotorcrack identify`: fit one or two cracks (position, depth, optionally orientation) and
+//! optionally a temperature rise to measured frequencies, with standard deviations and the
+//! alternatives the data cannot rule out.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -7,8 +8,9 @@ use std::time::Instant;
 
 use clap::Args;
 
-use rotorcrack::Result;
-use rotorcrack::identify::{IdentifyOptions, Measurements, identify_one_crack};
+use indicatif::{ProgressBar, ProgressStyle};
+use rotorcrack::identify::{CrackCount, IdentifyOptions, Measurements, identify};
+use rotorcrack::{Error, Result as RcResult};
 
 use super::common::*;
 
@@ -16,9 +18,24 @@ use super::common::*;
 pub struct IdentifyArgs {
     #[command(flatten)]
     model: ModelArg,
-    /// Measurement file (JSON: relative_std, cracked_hz, optional healthy_hz and speed_rpm).
+    /// Measurement file (JSON): the minimal form (relative_std, cracked_hz, optional healthy_hz
+    /// and speed_rpm), the full form (peaks[] with std_hz, plane or whirl, speed_rpm) or the
+    /// output of `rotorcrack spectrum --json`.
     #[arg(long)]
     measured: PathBuf,
+    /// Number of cracks: 1, 2 or auto (0, 1 or 2 by the Bayesian information criterion).
+    #[arg(long, default_value = "1")]
+    cracks: String,
+    /// Fit a uniform temperature rise together with the cracks (graded shafts).
+    #[arg(long)]
+    fit_temperature: bool,
+    /// Fit each crack's orientation too (partly open cracks; identifiable only when the planes
+    /// of the rotor differ or the crack is partly open).
+    #[arg(long)]
+    fit_orientation: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
     /// Print one JSON document instead of a table.
     #[arg(long)]
     json: bool,
@@ -28,11 +45,39 @@ pub struct IdentifyArgs {
     plot: Option<PathBuf>,
 }
 
-pub fn run(a: IdentifyArgs) -> Result<()> {
+pub fn run(a: IdentifyArgs) -> RcResult<()> {
     let (file, label) = load(&a.model)?;
     let measured = Measurements::from_path(&a.measured)?;
+    let cracks = match a.cracks.trim() {
+        "1" => CrackCount::One,
+        "2" => CrackCount::Two,
+        "auto" => CrackCount::Auto,
+        other => {
+            return Err(Error::invalid("--cracks", other, "expected 1, 2 or auto"));
+        }
+    };
+    let options = IdentifyOptions {
+        cracks,
+        fit_temperature: a.fit_temperature,
+        fit_orientation: a.fit_orientation,
+        ..IdentifyOptions::default()
+    };
+    let bar = if a.quiet || a.json {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new(0);
+        b.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} local fits, {eta} left")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    };
     let start = Instant::now();
-    let id = identify_one_crack(&file, &measured, &IdentifyOptions::default())?;
+    let id = identify(&file, &measured, &options, &|done, total| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    })?;
+    bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     if let Some(path) = &a.plot {
         let c = &id.cost_map;
@@ -79,10 +124,13 @@ pub fn run(a: IdentifyArgs) -> Result<()> {
                 what: &str,
                 c: &rotorcrack::identify::CrackEstimate| {
         let flag = |ok: bool| if ok { "" } else { " (not identifiable)" };
+        let orientation = match (c.orientation_deg, c.orientation_deg_std) {
+            (Some(t), Some(s)) => format!("{t:.1} ± {s:.1}°"),
+            _ => "not identifiable".to_string(),
+        };
         let _ = writeln!(
             out,
-            "{what}: position {:.4} ± {:.4} of L{}, depth α/R {:.4} ± {:.4}{}, orientation: not identifiable \
-             from the frequencies of one open crack",
+            "{what}: position {:.4} ± {:.4} of L{}, depth α/R {:.4} ± {:.4}{}, orientation {orientation}",
             c.position,
             c.position_std,
             flag(c.identifiable.position),
@@ -91,18 +139,41 @@ pub fn run(a: IdentifyArgs) -> Result<()> {
             flag(c.identifiable.depth_ratio)
         );
     };
-    show(&mut out, "crack", &id.cracks[0]);
+    if id.cracks.is_empty() {
+        let _ = writeln!(out, "no crack: the healthy model explains the data best");
+    }
+    for (i, c) in id.cracks.iter().enumerate() {
+        show(&mut out, &format!("crack {}", i + 1), c);
+    }
+    if let (Some(t), Some(s)) = (id.temperature_rise_k, id.temperature_rise_k_std) {
+        let _ = writeln!(out, "temperature rise: {t:.1} ± {s:.1} K");
+    }
     for alt in &id.alternatives {
-        show(
-            &mut out,
-            &format!("alternative (residual RMS {:.3})", alt.residual_rms),
-            &alt.cracks[0],
-        );
+        for (i, c) in alt.cracks.iter().enumerate() {
+            show(
+                &mut out,
+                &format!(
+                    "alternative (residual RMS {:.3}) crack {}",
+                    alt.residual_rms,
+                    i + 1
+                ),
+                c,
+            );
+        }
+    }
+    if id.model_selection.len() > 1 {
+        for m in &id.model_selection {
+            let _ = writeln!(
+                out,
+                "{} crack(s): χ² {:.3}, BIC {:.3}",
+                m.cracks, m.chi2, m.bic
+            );
+        }
     }
     let _ = writeln!(
         out,
         "{:>6} {:>14} {:>14}",
-        "mode", "measured_hz", "fitted_hz"
+        "peak", "measured_hz", "fitted_hz"
     );
     for (i, (m, f)) in id.measured_hz.iter().zip(&id.fitted_hz).enumerate() {
         let _ = writeln!(out, "{:>6} {m:>14.5} {f:>14.5}", i + 1);

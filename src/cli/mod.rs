@@ -1,4 +1,7 @@
 //! The commands of the `rotorcrack` binary, one file each; `common` holds what they share.
+//! [`Cli`] is the whole argument grammar (also parsed by the `cli_args` fuzz target).
+
+use clap::{Parser, Subcommand};
 
 pub mod bench;
 pub mod campbell;
@@ -12,3 +15,64 @@ pub mod simulate;
 pub mod spectrum;
 pub mod sweep;
 pub mod unbalance;
+
+#[derive(Parser)]
+#[command(
+    name = "rotorcrack",
+    version,
+    about = "Cracked functionally graded rotor-bearing systems: modal and Campbell analysis"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Natural whirl frequencies, log decrements and whirl directions at one spin speed.
+    Modal(modal::ModalArgs),
+    /// Campbell diagram over a speed range: tracked modes, critical speeds, stability threshold.
+    Campbell(campbell::CampbellArgs),
+    /// Graded material: E, ν, ρ through the radius and the effective section properties (paper Fig. 2).
+    Material(material::MaterialArgs),
+    /// Nondimensional local flexibility coefficients of a crack in the paper's SS/ZrO2 shaft
+    /// (paper §4.2, Fig. 3), one point or a sweep.
+    Lfc(lfc::LfcArgs),
+    /// Steady unbalance response against speed (frequency domain): amplitude and phase at the
+    /// disks and bearings, a Bode plot.
+    Unbalance(unbalance::UnbalanceArgs),
+    /// Time response with breathing cracks, gravity and unbalance, at constant speed or over a
+    /// speed ramp: orbit, signal, spectrum.
+    Simulate(simulate::SimulateArgs),
+    /// Crack maps: the lowest frequencies (ratio to the rotor without the crack) over a grid of
+    /// crack positions, depths, orientations and temperature rises.
+    Sweep(sweep::SweepArgs),
+    /// Fit one open crack (position, depth) to measured standstill frequencies, with standard
+    /// deviations and the alternatives the data cannot rule out.
+    Identify(identify::IdentifyArgs),
+    /// Resonance peaks of measured signals (CSV: time, sensors): interpolated frequency and its
+    /// uncertainty per peak.
+    Spectrum(spectrum::SpectrumArgs),
+    /// Run an FMI 2.0 co-simulation FMU (this project's or any other) with the built-in
+    /// master and write its outputs as CSV.
+    Cosim(cosim::CosimArgs),
+    /// Time the solvers on the model and print the figures.
+    Bench(bench::BenchArgs),
+}
+
+/// Run the parsed command.
+pub fn run(cli: Cli) -> rotorcrack::Result<()> {
+    match cli.command {
+        Command::Modal(a) => modal::run(a),
+        Command::Campbell(a) => campbell::run(a),
+        Command::Material(a) => material::run(a),
+        Command::Lfc(a) => lfc::run(a),
+        Command::Unbalance(a) => unbalance::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Sweep(a) => sweep::run(a),
+        Command::Identify(a) => identify::run(a),
+        Command::Spectrum(a) => spectrum::run(a),
+        Command::Cosim(a) => cosim::run(a),
+        Command::Bench(a) => bench::run(a),
+    }
+}

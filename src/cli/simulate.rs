@@ -86,7 +86,7 @@ pub fn parse_crack(text: &str, length_m: f64) -> Result<CrackDefinition> {
     })
 }
 
-fn parse_ramp(text: &str) -> Result<(f64, f64)> {
+pub fn parse_ramp(text: &str) -> Result<(f64, f64)> {
     let bad = || Error::invalid("--ramp-rpm", text, "expected START:STOP [rpm], both >= 0");
     let parts: Vec<f64> = text
         .split(':')
@@ -136,6 +136,20 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     }
     let steps = steps.max(1.0) as usize;
     let h = a.duration / steps as f64;
+    // every kept sample is an `Outputs` (with its bearing and crack vectors), copied once more
+    // into the signal columns
+    let per_sample = std::mem::size_of::<Outputs>() as f64
+        + 16.0 * (rotor.bearing_nodes.len() + rotor.cracks.len()) as f64
+        + 64.0;
+    rotorcrack::memory::check(
+        "--sample-every",
+        a.sample_every,
+        &format!(
+            "keeping {} samples of {steps} steps",
+            steps / a.sample_every + 1
+        ),
+        per_sample * (steps / a.sample_every + 1) as f64,
+    )?;
     let (w0, w1) = (start_rpm * RAD_S_PER_RPM, stop_rpm * RAD_S_PER_RPM);
     let accel = (w1 - w0) / a.duration;
     let node = unbalance_node(&rotor);

@@ -1,32 +1,42 @@
-//! Crack identification from measured natural frequencies: one open crack (position and depth)
-//! fitted by weighted least squares over the eigen-model.
+//! Crack identification from measured natural frequencies: one or two cracks (position, depth
+//! and, on request, orientation) and optionally an unknown uniform temperature rise, fitted by
+//! weighted least squares over the eigen-model ([`forward`]), with honest uncertainty.
 //!
-//! Residuals are relative frequency shifts, $r_i = (\omega_i(p)/\omega_{i,0} - \tilde\omega_i/\tilde\omega_{i,0})/\sigma_i$,
-//! with the measured baseline $\tilde\omega_{i,0}$ when given, else the model's healthy
-//! frequencies (then the ratio also absorbs the model's error in E and ρ only partly, see
-//! docs/physics.md §7), and $\sigma_i$ the measurement's relative standard deviation propagated
-//! to the ratio. The cost has several minima (on a symmetric rotor x and L − x fit equally), so:
-//! 1. a global stage evaluates a crack map ([`crate::sweep`], all cores) on a position × depth
-//!    grid and keeps its distinct local minima;
-//! 2. a local stage refines each by a Levenberg–Marquardt iteration with the bounds kept exactly
-//!    (steps projected onto 0 < x < 1, 0 ≤ α/R ≤ 0.95), Jacobian by central differences;
-//! 3. the standard deviations come from $(J^TJ)^{-1}$ of the weighted residuals at the solution,
-//!    and every other local solution whose $\chi^2$ exceeds the best by less than 5.99 (95 % for
-//!    two parameters) is listed as an alternative.
+//! 1. **Global stage**: the one-crack cost χ²(x, α/R) on a position × depth grid (all cores);
+//!    its distinct local minima are the starts. With orientation fitted, each start is tried at
+//!    seven orientations; with two cracks, the best one-crack solutions are combined with a
+//!    second crack started on a coarse grid.
+//! 2. **Local stage**: a bounded Levenberg–Marquardt ([`lm`], an argmin solver) from every start,
+//!    on all cores, with Jacobians from eigenvalue sensitivities.
+//! 3. **Uncertainty**: the covariance $(J^TJ)^{-1}$ of the weighted residuals at the solution;
+//!    a parameter with no information (a zero column, e.g. the orientation of an open crack on an
+//!    isotropic rotor) or with a standard deviation as wide as its range is reported as not
+//!    identifiable, without a value. Every other local solution whose χ² exceeds the best by
+//!    less than the 95 % quantile of χ² with as many degrees of freedom as unknowns is listed in
+//!    `alternatives` (the mirror position on a symmetric rotor, a depth–orientation trade-off).
+//!    Two cracks closer than one shaft diameter are outside the model (it treats cracks as
+//!    non-interacting) and are not reported.
+//! 4. **How many cracks** (`CrackCount::Auto`): 0, 1 and 2 cracks are fitted and the one with
+//!    the lowest Bayesian information criterion χ² + k ln n (k unknowns, n frequencies) is
+//!    reported; a healthy rotor is reported with no crack.
 //!
-//! A lone open crack's orientation does not change the frequencies (docs/physics.md §4): it is
-//! reported as not identifiable. Not built yet: two cracks, orientation of partly open cracks,
-//! temperature as a confounder, spinning data, argmin as the optimisation framework.
+//! What standstill frequencies cannot tell: the orientation of a lone open crack (its compliance
+//! turns with it; an isotropic rotor's frequencies do not change), the side of a symmetric rotor
+//! the crack is on, and — at 0.1 % noise and eight frequencies — position better than about 1 %
+//! of the length (docs/physics.md §7).
 
+pub mod forward;
+pub mod lm;
 pub mod measurement;
 
+use argmin::core::{Executor, State};
+use nalgebra::DMatrix;
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::modal::{Solver, analyse};
 use crate::model::ModelFile;
-use crate::rotor::{CrackDefinition, Rotor};
-use crate::sweep::{SweepGrid, crack_map};
+pub use forward::{Forward, Parameterisation};
 pub use measurement::Measurements;
 
 /// Which parameters the data determine.
@@ -36,7 +46,7 @@ pub struct Identifiable {
     pub position: bool,
     /// Depth ratio.
     pub depth_ratio: bool,
-    /// Orientation (never, for one open crack from frequencies).
+    /// Orientation.
     pub orientation: bool,
 }
 
@@ -51,7 +61,7 @@ pub struct CrackEstimate {
     pub depth_ratio: f64,
     /// Standard deviation of the depth ratio.
     pub depth_ratio_std: f64,
-    /// Orientation θ [deg] (None: not identifiable).
+    /// Orientation θ [deg] in [0, 360) (None: not identifiable).
     pub orientation_deg: Option<f64>,
     /// Standard deviation of the orientation [deg] (None: not identifiable).
     pub orientation_deg_std: Option<f64>,
@@ -68,21 +78,38 @@ pub struct Alternative {
     pub residual_rms: f64,
 }
 
+/// One candidate number of cracks of the model selection.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelChoice {
+    /// Number of cracks.
+    pub cracks: usize,
+    /// χ² of its best fit.
+    pub chi2: f64,
+    /// Bayesian information criterion χ² + k ln n.
+    pub bic: f64,
+}
+
 /// The result of an identification.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Identification {
-    /// Best estimate.
+    /// Best estimate (empty: the data show no crack).
     pub cracks: Vec<CrackEstimate>,
-    /// Other solutions the data cannot rule out (χ² within 5.99 of the best).
+    /// Other solutions the data cannot rule out.
     pub alternatives: Vec<Alternative>,
+    /// Fitted uniform temperature rise [K] (with `fit_temperature`).
+    pub temperature_rise_k: Option<f64>,
+    /// Its standard deviation [K].
+    pub temperature_rise_k_std: Option<f64>,
     /// RMS of the weighted residuals of the best estimate (≈ 1 when the noise is as stated).
     pub residual_rms: f64,
-    /// Measured cracked frequencies [Hz].
+    /// Measured cracked frequencies [Hz] (peak order of the file).
     pub measured_hz: Vec<f64>,
     /// Fitted model frequencies [Hz].
     pub fitted_hz: Vec<f64>,
     /// Eigen-solves of cracked rotors the fit needed.
     pub forward_solves: usize,
+    /// The candidates of the crack-count selection (`CrackCount::Auto`), else the one fitted.
+    pub model_selection: Vec<ModelChoice>,
     /// Remarks (measurement warnings).
     pub warnings: Vec<String>,
     /// χ² of the global stage's grid (for a map of the cost; not serialised).
@@ -101,6 +128,18 @@ pub struct CostMap {
     pub chi2: Vec<Vec<f64>>,
 }
 
+/// How many cracks to fit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CrackCount {
+    /// Exactly one.
+    #[default]
+    One,
+    /// Exactly two.
+    Two,
+    /// 0, 1 or 2, chosen by the information criterion.
+    Auto,
+}
+
 /// Options of the fit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct IdentifyOptions {
@@ -110,6 +149,12 @@ pub struct IdentifyOptions {
     pub grid_depths: usize,
     /// Largest depth ratio searched.
     pub max_depth_ratio: f64,
+    /// Number of cracks.
+    pub cracks: CrackCount,
+    /// Fit each crack's orientation (else θ = 180°: fully open, reported not identifiable).
+    pub fit_orientation: bool,
+    /// Fit a uniform temperature rise with the cracks (graded shafts).
+    pub fit_temperature: bool,
 }
 
 impl Default for IdentifyOptions {
@@ -118,300 +163,421 @@ impl Default for IdentifyOptions {
             grid_positions: 49,
             grid_depths: 12,
             max_depth_ratio: 0.95,
+            cracks: CrackCount::One,
+            fit_orientation: false,
+            fit_temperature: false,
         }
     }
 }
 
-/// χ² difference within which another solution fits as well (95 %, two parameters).
-const ALTERNATIVE_CHI2: f64 = 5.99;
+/// 95 % quantiles of χ² with 1…8 degrees of freedom.
+const CHI2_95: [f64; 8] = [3.84, 5.99, 7.81, 9.49, 11.07, 12.59, 14.07, 15.51];
 
-struct Problem<'a> {
-    file: &'a ModelFile,
-    healthy_model_hz: Vec<f64>,
-    /// measured ratios and their standard deviations
-    target: Vec<f64>,
-    sigma: Vec<f64>,
-    solves: std::sync::atomic::AtomicUsize,
-    max_depth: f64,
+/// Progress of a long search: (local fits done, local fits planned).
+pub type Progress<'p> = &'p (dyn Fn(usize, usize) + Sync);
+
+/// A local solution.
+#[derive(Debug, Clone)]
+struct Fit {
+    p: Vec<f64>,
+    chi2: f64,
+    /// residual Jacobian at `p`
+    jacobian: Vec<Vec<f64>>,
 }
 
-impl Problem<'_> {
-    fn frequencies(&self, x: f64, depth: f64) -> Result<Vec<f64>> {
-        let mut def = self.file.definition()?;
-        def.cracks.push(CrackDefinition {
-            position_m: x * def.length_m,
-            depth_ratio: depth,
-            orientation_rad: std::f64::consts::PI,
-        });
-        self.solves
-            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let r = analyse(&Rotor::new(def)?, 0.0, self.target.len(), Solver::Krylov)?;
-        Ok(r.modes.iter().map(|m| m.frequency_hz).collect())
-    }
+/// Bounded LM from `start` (argmin executor).
+fn local_fit(forward: &Forward, start: Vec<f64>) -> Result<Fit> {
+    let (lo, hi) = forward.param.bounds();
+    let solver = lm::BoundedLevenbergMarquardt::new(lo, hi);
+    let result = Executor::new(forward::ArgminProblem(forward), solver)
+        .configure(|s| s.param(start).max_iters(60))
+        .run()
+        .map_err(|e| match e.downcast::<Error>() {
+            Ok(ours) => ours,
+            Err(other) => Error::numerical("Levenberg-Marquardt", other.to_string()),
+        })?;
+    let state = result.state();
+    let p = state
+        .get_best_param()
+        .cloned()
+        .ok_or_else(|| Error::numerical("Levenberg-Marquardt", "no solution"))?;
+    let chi2 = state.get_best_cost();
+    let jacobian = forward.residual_jacobian(&p)?;
+    Ok(Fit { p, chi2, jacobian })
+}
 
-    fn residuals_of(&self, f: &[f64]) -> Vec<f64> {
-        f.iter()
-            .zip(&self.healthy_model_hz)
-            .zip(self.target.iter().zip(&self.sigma))
-            .map(|((fi, f0), (t, s))| (fi / f0 - t) / s)
-            .collect()
+/// Standard deviations from $(J^TJ)^{-1}$ over the parameters with information (others ∞).
+fn standard_deviations(jacobian: &[Vec<f64>], m: usize) -> Vec<f64> {
+    let jm = DMatrix::from_fn(jacobian.len(), m, |i, k| jacobian[i][k]);
+    let jtj = jm.transpose() * &jm;
+    let scale = (0..m).map(|k| jtj[(k, k)]).fold(0.0, f64::max);
+    let informed: Vec<usize> = (0..m)
+        .filter(|&k| jtj[(k, k)] > 1e-20 * scale && jtj[(k, k)].is_finite())
+        .collect();
+    let mut out = vec![f64::INFINITY; m];
+    let sub = DMatrix::from_fn(informed.len(), informed.len(), |a, b| {
+        jtj[(informed[a], informed[b])]
+    });
+    if let Some(inv) = sub.try_inverse() {
+        for (a, &k) in informed.iter().enumerate() {
+            let v = inv[(a, a)];
+            if v.is_finite() && v >= 0.0 {
+                out[k] = v.sqrt();
+            }
+        }
     }
+    out
+}
 
-    fn residuals(&self, p: [f64; 2]) -> Result<Vec<f64>> {
-        Ok(self.residuals_of(&self.frequencies(p[0], p[1])?))
-    }
-
-    fn clamp(&self, p: [f64; 2]) -> [f64; 2] {
-        [
-            p[0].clamp(1e-4, 1.0 - 1e-4),
-            p[1].clamp(0.0, self.max_depth),
-        ]
-    }
-
-    /// Central-difference Jacobian (one-sided at a bound).
-    fn jacobian(&self, p: [f64; 2], r0: &[f64]) -> Result<Vec<[f64; 2]>> {
-        let mut j = vec![[0.0; 2]; r0.len()];
-        for k in 0..2 {
-            let h = 1e-5;
-            let (mut lo, mut hi) = (p, p);
-            lo[k] -= h;
-            hi[k] += h;
-            let (lo, hi) = (self.clamp(lo), self.clamp(hi));
-            let span = hi[k] - lo[k];
-            let rl = if lo == p {
-                r0.to_vec()
+/// The crack estimates of a fit (sorted by position).
+fn estimates(param: &Parameterisation, fit: &Fit) -> Vec<CrackEstimate> {
+    let std = standard_deviations(&fit.jacobian, fit.p.len());
+    let mut out: Vec<CrackEstimate> = (0..param.cracks)
+        .map(|c| {
+            let (x, depth, theta) = param.crack(&fit.p, c);
+            let k = c * param.per_crack();
+            let (sx, sd) = (std[k], std[k + 1]);
+            let st = if param.orientation {
+                std[k + 2].to_degrees()
             } else {
-                self.residuals(lo)?
+                f64::INFINITY
             };
-            let rh = if hi == p {
-                r0.to_vec()
-            } else {
-                self.residuals(hi)?
-            };
-            for i in 0..r0.len() {
-                j[i][k] = (rh[i] - rl[i]) / span;
+            let orientation_known = param.orientation && st.is_finite() && st < 45.0;
+            CrackEstimate {
+                position: x,
+                position_std: sx,
+                depth_ratio: depth,
+                depth_ratio_std: sd,
+                orientation_deg: orientation_known.then(|| theta.to_degrees().rem_euclid(360.0)),
+                orientation_deg_std: orientation_known.then_some(st),
+                identifiable: Identifiable {
+                    // a position is meaningless without a crack, and a std beyond the shaft
+                    // tells nothing
+                    position: sx.is_finite() && sx < 0.25 && depth > 2.0 * sd,
+                    depth_ratio: sd.is_finite() && sd < 0.5,
+                    orientation: orientation_known,
+                },
             }
-        }
-        Ok(j)
-    }
-
-    /// Bounded Levenberg–Marquardt from `start`: (parameters, χ², JᵀJ at the end).
-    fn refine(&self, start: [f64; 2]) -> Result<([f64; 2], f64, [[f64; 2]; 2])> {
-        let chi2 = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
-        let mut p = self.clamp(start);
-        let mut r = self.residuals(p)?;
-        let mut cost = chi2(&r);
-        let mut lambda = 1e-3;
-        let mut jtj = [[0.0; 2]; 2];
-        for _ in 0..60 {
-            let j = self.jacobian(p, &r)?;
-            jtj = [[0.0; 2]; 2];
-            let mut jtr = [0.0; 2];
-            for (row, ri) in j.iter().zip(&r) {
-                for a in 0..2 {
-                    jtr[a] += row[a] * ri;
-                    for b in 0..2 {
-                        jtj[a][b] += row[a] * row[b];
-                    }
-                }
-            }
-            let mut improved = false;
-            for _ in 0..12 {
-                let a = [
-                    [jtj[0][0] * (1.0 + lambda), jtj[0][1]],
-                    [jtj[1][0], jtj[1][1] * (1.0 + lambda)],
-                ];
-                let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-                if !(det.is_finite() && det.abs() > 0.0) {
-                    lambda *= 10.0;
-                    continue;
-                }
-                let d = [
-                    -(a[1][1] * jtr[0] - a[0][1] * jtr[1]) / det,
-                    -(a[0][0] * jtr[1] - a[1][0] * jtr[0]) / det,
-                ];
-                let trial = self.clamp([p[0] + d[0], p[1] + d[1]]);
-                let rt = self.residuals(trial)?;
-                let ct = chi2(&rt);
-                if ct < cost {
-                    let gain = cost - ct;
-                    let step = (trial[0] - p[0]).abs().max((trial[1] - p[1]).abs());
-                    p = trial;
-                    r = rt;
-                    cost = ct;
-                    lambda = (lambda / 3.0).max(1e-12);
-                    improved = true;
-                    if gain <= 1e-14 * (1.0 + cost) || step < 1e-12 {
-                        return Ok((p, cost, jtj));
-                    }
-                    break;
-                }
-                lambda *= 4.0;
-            }
-            if !improved {
-                break;
-            }
-        }
-        Ok((p, cost, jtj))
-    }
-}
-
-fn estimate(p: [f64; 2], jtj: [[f64; 2]; 2]) -> CrackEstimate {
-    let det = jtj[0][0] * jtj[1][1] - jtj[0][1] * jtj[1][0];
-    let (sx, sd) = if det.is_finite() && det > 0.0 {
-        ((jtj[1][1] / det).sqrt(), (jtj[0][0] / det).sqrt())
-    } else {
-        (f64::INFINITY, f64::INFINITY)
-    };
-    CrackEstimate {
-        position: p[0],
-        position_std: sx,
-        depth_ratio: p[1],
-        depth_ratio_std: sd,
-        orientation_deg: None,
-        orientation_deg_std: None,
-        identifiable: Identifiable {
-            // a position is meaningless without a crack, and a std beyond the shaft tells nothing
-            position: sx.is_finite() && sx < 0.25 && p[1] > 2.0 * sd,
-            depth_ratio: sd.is_finite() && sd < 0.5,
-            orientation: false,
-        },
-    }
-}
-
-/// Fit one open crack to `measured` on the rotor of `file`.
-pub fn identify_one_crack(
-    file: &ModelFile,
-    measured: &Measurements,
-    options: &IdentifyOptions,
-) -> Result<Identification> {
-    let warnings = measured.validate(2)?;
-    let n = measured.cracked_hz.len();
-    let healthy_rotor = file.build()?;
-    let healthy = analyse(&healthy_rotor, 0.0, n, Solver::Krylov)?;
-    if healthy.modes.len() < n {
-        return Err(Error::Unsolvable(format!(
-            "the model has {} elastic modes, fewer than the {n} measured frequencies",
-            healthy.modes.len()
-        )));
-    }
-    let healthy_model_hz: Vec<f64> = healthy.modes.iter().map(|m| m.frequency_hz).collect();
-    let s = measured.relative_std;
-    let (target, sigma): (Vec<f64>, Vec<f64>) = match &measured.healthy_hz {
-        Some(h) => measured
-            .cracked_hz
-            .iter()
-            .zip(h)
-            .map(|(c, h)| (c / h, c / h * s * 2f64.sqrt()))
-            .unzip(),
-        None => measured
-            .cracked_hz
-            .iter()
-            .zip(&healthy_model_hz)
-            .map(|(c, h)| (c / h, c / h * s))
-            .unzip(),
-    };
-    let max_depth = options.max_depth_ratio.clamp(0.05, 0.95);
-    let problem = Problem {
-        file,
-        healthy_model_hz,
-        target,
-        sigma,
-        solves: std::sync::atomic::AtomicUsize::new(0),
-        max_depth,
-    };
-    // global stage: the crack map on a grid
-    let (nx, nd) = (options.grid_positions.max(3), options.grid_depths.max(2));
-    let grid = SweepGrid {
-        positions: (0..nx).map(|i| (i as f64 + 0.5) / nx as f64).collect(),
-        depth_ratios: (0..nd)
-            .map(|j| max_depth * (j as f64 + 1.0) / nd as f64)
-            .collect(),
-        orientations_deg: vec![180.0],
-        temperature_rises_k: vec![file.material.temperature_rise_k.unwrap_or(0.0)],
-        modes: n,
-    };
-    let map = crack_map(file, &grid, &|_| {})?;
-    let cost: Vec<f64> = map
-        .points
-        .iter()
-        .map(|p| {
-            problem
-                .residuals_of(&p.frequencies_hz)
-                .iter()
-                .map(|v| v * v)
-                .sum()
         })
         .collect();
-    // local minima of the grid (8 neighbours), best first
+    out.sort_by(|a, b| a.position.total_cmp(&b.position));
+    out
+}
+
+/// Local minima (8 neighbours) of a grid cost, best first: (cost, i, j).
+fn grid_minima(cost: &[f64], nx: usize, nd: usize) -> Vec<(f64, usize, usize)> {
     let at = |i: usize, j: usize| cost[j * nx + i];
-    let mut minima: Vec<(f64, usize, usize)> = Vec::new();
+    let mut minima = Vec::new();
     for j in 0..nd {
         for i in 0..nx {
             let c = at(i, j);
-            let mut lowest = true;
-            for dj in -1i64..=1 {
-                for di in -1i64..=1 {
+            let lowest = (-1i64..=1).all(|dj| {
+                (-1i64..=1).all(|di| {
                     let (ii, jj) = (i as i64 + di, j as i64 + dj);
-                    if (di, dj) != (0, 0)
-                        && ii >= 0
-                        && jj >= 0
-                        && (ii as usize) < nx
-                        && (jj as usize) < nd
-                        && at(ii as usize, jj as usize) < c
-                    {
-                        lowest = false;
-                    }
-                }
-            }
-            if lowest {
+                    (di, dj) == (0, 0)
+                        || ii < 0
+                        || jj < 0
+                        || ii as usize >= nx
+                        || jj as usize >= nd
+                        || at(ii as usize, jj as usize) >= c
+                })
+            });
+            if lowest && c.is_finite() {
                 minima.push((c, i, j));
             }
         }
     }
     minima.sort_by(|a, b| a.0.total_cmp(&b.0));
-    minima.truncate(6);
-    let mut solutions: Vec<([f64; 2], f64, [[f64; 2]; 2])> = Vec::new();
-    for (_, i, j) in minima {
-        let sol = problem.refine([grid.positions[i], grid.depth_ratios[j]])?;
-        // the same minimum reached from two starts counts once
-        if !solutions
-            .iter()
-            .any(|s| (s.0[0] - sol.0[0]).abs() < 1e-3 && (s.0[1] - sol.0[1]).abs() < 1e-3)
-        {
-            solutions.push(sol);
-        }
-    }
-    solutions.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let Some(best) = solutions.first().copied() else {
-        return Err(Error::Unsolvable("the search found no minimum".into()));
+    minima
+}
+
+/// Two solutions describe the same cracks (up to their order).
+fn same_solution(param: &Parameterisation, a: &[f64], b: &[f64]) -> bool {
+    let cracks = |p: &[f64]| {
+        let mut c: Vec<(f64, f64)> = (0..param.cracks)
+            .map(|k| {
+                let (x, d, _) = param.crack(p, k);
+                (x, d)
+            })
+            .collect();
+        c.sort_by(|u, v| u.0.total_cmp(&v.0));
+        c
     };
-    let rms = |chi2: f64| (chi2 / n as f64).sqrt();
-    let alternatives = solutions[1..]
+    let (ca, cb) = (cracks(a), cracks(b));
+    let cracks_equal = ca
         .iter()
-        .filter(|s| s.1 - best.1 <= ALTERNATIVE_CHI2)
-        .map(|s| Alternative {
-            cracks: vec![estimate(s.0, s.2)],
-            residual_rms: rms(s.1),
+        .zip(&cb)
+        .all(|(u, v)| (u.0 - v.0).abs() < 1e-3 && (u.1 - v.1).abs() < 1e-3);
+    let angles_equal = !param.orientation
+        || (0..param.cracks).all(|k| {
+            let (_, _, ta) = param.crack(a, k);
+            let (_, _, tb) = param.crack(b, k);
+            (ta - tb).abs() < 1e-2
+        });
+    cracks_equal && angles_equal
+}
+
+/// Fits of one parameterisation from `starts`, distinct, best first.
+fn fit_all(forward: &Forward, starts: Vec<Vec<f64>>, progress: Progress) -> Result<Vec<Fit>> {
+    let total = starts.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let fits: Vec<Option<Fit>> = starts
+        .into_par_iter()
+        .map(|s| {
+            // a start the model cannot evaluate (e.g. two cracks at one section) is skipped
+            let fit = local_fit(forward, s).ok();
+            progress(
+                done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+                total,
+            );
+            fit
         })
         .collect();
-    let fitted_hz = problem.frequencies(best.0[0], best.0[1])?;
-    let forward_solves =
-        problem.solves.load(std::sync::atomic::Ordering::Relaxed) + map.points.len();
-    Ok(Identification {
-        cracks: vec![estimate(best.0, best.2)],
-        alternatives,
-        residual_rms: rms(best.1),
-        measured_hz: measured.cracked_hz.clone(),
-        fitted_hz,
-        forward_solves,
-        warnings,
-        cost_map: CostMap {
+    let mut fits: Vec<Fit> = fits
+        .into_iter()
+        .flatten()
+        .filter(|f| !forward.cracks_interact(&f.p))
+        .collect();
+    fits.sort_by(|a, b| a.chi2.total_cmp(&b.chi2));
+    let mut distinct: Vec<Fit> = Vec::new();
+    for f in fits {
+        if !distinct
+            .iter()
+            .any(|d| same_solution(&forward.param, &d.p, &f.p))
+        {
+            distinct.push(f);
+        }
+    }
+    if distinct.is_empty() {
+        return Err(Error::Unsolvable("the search found no minimum".into()));
+    }
+    Ok(distinct)
+}
+
+/// A grid minimum: (χ², position, depth ratio).
+type Minimum = (f64, f64, f64);
+
+/// The one-crack grid: χ² at every (x, α/R), θ = 180°, no temperature change.
+fn one_crack_grid(
+    file: &ModelFile,
+    measured: &Measurements,
+    options: &IdentifyOptions,
+    max_depth: f64,
+) -> Result<(CostMap, Vec<Minimum>, usize)> {
+    let param = Parameterisation {
+        cracks: 1,
+        orientation: false,
+        temperature: false,
+        max_depth,
+    };
+    let (forward, _) = Forward::new(file, measured, param)?;
+    let (nx, nd) = (options.grid_positions.max(3), options.grid_depths.max(2));
+    let positions: Vec<f64> = (0..nx).map(|i| (i as f64 + 0.5) / nx as f64).collect();
+    let depth_ratios: Vec<f64> = (0..nd)
+        .map(|j| max_depth * (j as f64 + 1.0) / nd as f64)
+        .collect();
+    let cost: Vec<f64> = (0..nx * nd)
+        .into_par_iter()
+        .map(|k| {
+            let p = [positions[k % nx], depth_ratios[k / nx]];
+            forward
+                .residuals(&p)
+                .map(|r| r.iter().map(|v| v * v).sum())
+                .unwrap_or(f64::INFINITY)
+        })
+        .collect();
+    let minima = grid_minima(&cost, nx, nd)
+        .into_iter()
+        .map(|(c, i, j)| (c, positions[i], depth_ratios[j]))
+        .collect();
+    let solves = forward.solves.load(std::sync::atomic::Ordering::Relaxed);
+    Ok((
+        CostMap {
             chi2: (0..nd)
                 .map(|j| (0..nx).map(|i| cost[j * nx + i]).collect())
                 .collect(),
-            positions: grid.positions,
-            depth_ratios: grid.depth_ratios,
+            positions,
+            depth_ratios,
         },
+        minima,
+        solves,
+    ))
+}
+
+/// Orientations tried at every start when orientation is fitted [rad].
+fn orientation_starts() -> Vec<f64> {
+    (0..7)
+        .map(|k| (45.0 + 45.0 * k as f64).to_radians())
+        .collect()
+}
+
+/// Starts of a parameterisation from the one-crack minima (and the one-crack fits for two).
+fn starts_for(param: &Parameterisation, minima: &[Minimum], one_crack: &[Fit]) -> Vec<Vec<f64>> {
+    let thetas = if param.orientation {
+        orientation_starts()
+    } else {
+        vec![std::f64::consts::PI]
+    };
+    let mut bases: Vec<Vec<(f64, f64)>> = Vec::new();
+    match param.cracks {
+        0 => bases.push(vec![]),
+        1 => {
+            for &(_, x, d) in minima.iter().take(6) {
+                bases.push(vec![(x, d)]);
+            }
+        }
+        _ => {
+            let firsts: Vec<(f64, f64)> = if one_crack.is_empty() {
+                minima.iter().take(2).map(|m| (m.1, m.2)).collect()
+            } else {
+                one_crack.iter().take(2).map(|f| (f.p[0], f.p[1])).collect()
+            };
+            for first in firsts {
+                for i in 1..10 {
+                    let x2 = 0.1 * i as f64;
+                    if (x2 - first.0).abs() < 0.05 {
+                        continue;
+                    }
+                    for d2 in [0.25 * param.max_depth, 0.5 * param.max_depth] {
+                        bases.push(vec![first, (x2, d2)]);
+                    }
+                }
+            }
+        }
+    }
+    let mut starts = Vec::new();
+    for base in &bases {
+        for &theta in &thetas {
+            let mut p = Vec::with_capacity(param.len());
+            for &(x, d) in base {
+                p.extend([x, d]);
+                if param.orientation {
+                    p.push(theta);
+                }
+            }
+            if param.temperature {
+                p.push(0.0);
+            }
+            starts.push(p);
+            if base.is_empty() {
+                break;
+            }
+        }
+    }
+    starts
+}
+
+/// Identify cracks in the rotor of `file` from `measured`.
+pub fn identify(
+    file: &ModelFile,
+    measured: &Measurements,
+    options: &IdentifyOptions,
+    progress: Progress,
+) -> Result<Identification> {
+    let max_depth = options.max_depth_ratio;
+    if !(max_depth.is_finite() && (0.05..=0.95).contains(&max_depth)) {
+        return Err(Error::invalid(
+            "max_depth_ratio",
+            max_depth,
+            "must lie in [0.05, 0.95]",
+        ));
+    }
+    let counts: Vec<usize> = match options.cracks {
+        CrackCount::One => vec![1],
+        CrackCount::Two => vec![2],
+        CrackCount::Auto => vec![0, 1, 2],
+    };
+    let param_of = |cracks: usize| Parameterisation {
+        cracks,
+        orientation: options.fit_orientation,
+        temperature: options.fit_temperature,
+        max_depth,
+    };
+    // validate against the largest model first: clear errors before any work
+    let (_, warnings) = Forward::new(file, measured, param_of(*counts.iter().max().unwrap_or(&1)))?;
+    let (cost_map, minima, grid_solves) = one_crack_grid(file, measured, options, max_depth)?;
+    let mut solves = grid_solves;
+    let mut candidates: Vec<(Parameterisation, Vec<Fit>, usize)> = Vec::new();
+    let mut one_crack_fits: Vec<Fit> = Vec::new();
+    for &n_cracks in &counts {
+        let param = param_of(n_cracks);
+        let (forward, _) = Forward::new(file, measured, param)?;
+        let fits = if param.is_empty() {
+            let r = forward.residuals(&[])?;
+            vec![Fit {
+                p: vec![],
+                chi2: r.iter().map(|v| v * v).sum(),
+                jacobian: vec![vec![]; r.len()],
+            }]
+        } else {
+            let starts = starts_for(&param, &minima, &one_crack_fits);
+            fit_all(&forward, starts, progress)?
+        };
+        solves += forward.solves.load(std::sync::atomic::Ordering::Relaxed);
+        if n_cracks == 1 {
+            one_crack_fits = fits.clone();
+        }
+        candidates.push((param, fits, forward.targets.peaks.len()));
+    }
+    let bic =
+        |param: &Parameterisation, chi2: f64, n: usize| chi2 + param.len() as f64 * (n as f64).ln();
+    let model_selection: Vec<ModelChoice> = candidates
+        .iter()
+        .map(|(param, fits, n)| ModelChoice {
+            cracks: param.cracks,
+            chi2: fits[0].chi2,
+            bic: bic(param, fits[0].chi2, *n),
+        })
+        .collect();
+    let chosen = model_selection
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.bic.total_cmp(&b.1.bic))
+        .map(|(i, _)| i)
+        .unwrap_or(0);
+    let (param, fits, n) = &candidates[chosen];
+    let best = &fits[0];
+    let threshold = CHI2_95[param.len().clamp(1, CHI2_95.len()) - 1];
+    let rms = |chi2: f64| (chi2 / *n as f64).sqrt();
+    let alternatives = fits[1..]
+        .iter()
+        .filter(|f| f.chi2 - best.chi2 <= threshold)
+        .map(|f| Alternative {
+            cracks: estimates(param, f),
+            residual_rms: rms(f.chi2),
+        })
+        .collect();
+    let (forward, _) = Forward::new(file, measured, *param)?;
+    let fitted_hz = forward.frequencies(&best.p)?;
+    let std = standard_deviations(&best.jacobian, best.p.len());
+    let (temperature_rise_k, temperature_rise_k_std) = match param.temperature(&best.p) {
+        Some(t) => (Some(t), Some(std[best.p.len() - 1])),
+        None => (None, None),
+    };
+    Ok(Identification {
+        cracks: estimates(param, best),
+        alternatives,
+        temperature_rise_k,
+        temperature_rise_k_std,
+        residual_rms: rms(best.chi2),
+        measured_hz: forward.targets.peaks.iter().map(|p| p.cracked_hz).collect(),
+        fitted_hz,
+        forward_solves: solves + 1,
+        model_selection,
+        warnings,
+        cost_map,
     })
+}
+
+/// One crack, θ = 180° (open): [`identify`] with the default options.
+pub fn identify_one_crack(
+    file: &ModelFile,
+    measured: &Measurements,
+    options: &IdentifyOptions,
+) -> Result<Identification> {
+    let options = IdentifyOptions {
+        cracks: CrackCount::One,
+        ..options.clone()
+    };
+    identify(file, measured, &options, &|_, _| {})
 }

@@ -299,39 +299,57 @@ fn time_response(rotor: &Rotor, repeat: usize, report: Report) -> Result<()> {
     Ok(())
 }
 
-/// One open crack (0.3 L, α/R = 0.5) identified from the 8 lowest standstill frequencies of the
-/// model, made by the forward model itself.
+/// Cracks identified from the 8 lowest standstill frequencies of the model, made by the forward
+/// model itself: one open crack (0.3 L, α/R = 0.5), then two (0.25 L / 0.6 and 0.7 L / 0.4).
 fn identification(
     file: &rotorcrack::model::ModelFile,
     repeat: usize,
     report: Report,
 ) -> Result<()> {
-    use rotorcrack::identify::{IdentifyOptions, Measurements, identify_one_crack};
+    use rotorcrack::identify::{CrackCount, IdentifyOptions, Measurements, identify};
     use rotorcrack::rotor::CrackDefinition;
-    let mut def = file.definition()?;
-    def.cracks.push(CrackDefinition {
-        position_m: 0.3 * def.length_m,
-        depth_ratio: 0.5,
-        orientation_rad: std::f64::consts::PI,
-    });
-    let cracked = rotorcrack::modal::analyse(&Rotor::new(def)?, 0.0, 8, Solver::Krylov)?;
-    let m = Measurements {
-        speed_rpm: 0.0,
-        relative_std: 1e-3,
-        healthy_hz: None,
-        cracked_hz: cracked.modes.iter().map(|m| m.frequency_hz).collect(),
-    };
-    let solves = identify_one_crack(file, &m, &IdentifyOptions::default())?.forward_solves;
-    let t = time_it(repeat.min(5), || {
-        identify_one_crack(file, &m, &IdentifyOptions::default()).map(|_| ())
-    })?;
-    report(
-        &format!(
-            "identify one crack from 8 frequencies ({solves} solves, {:.0} µs each)",
-            t.0 / solves as f64 * 1e6
+    // (name, target, crack count, seeded (position, depth ratio))
+    type Job = (&'static str, &'static str, CrackCount, Vec<(f64, f64)>);
+    let jobs: [Job; 2] = [
+        ("one crack", "≤ 0.3 s", CrackCount::One, vec![(0.3, 0.5)]),
+        (
+            "two cracks",
+            "≤ 2 s",
+            CrackCount::Two,
+            vec![(0.25, 0.6), (0.7, 0.4)],
         ),
-        "≤ 0.3 s",
-        t,
-    );
+    ];
+    for (name, target, count, seeded) in jobs {
+        let mut def = file.definition()?;
+        for (x, d) in seeded {
+            def.cracks.push(CrackDefinition {
+                position_m: x * def.length_m,
+                depth_ratio: d,
+                orientation_rad: std::f64::consts::PI,
+            });
+        }
+        let cracked = rotorcrack::modal::analyse(&Rotor::new(def)?, 0.0, 8, Solver::Krylov)?;
+        let m = Measurements {
+            relative_std: 1e-3,
+            cracked_hz: cracked.modes.iter().map(|m| m.frequency_hz).collect(),
+            ..Default::default()
+        };
+        let options = IdentifyOptions {
+            cracks: count,
+            ..IdentifyOptions::default()
+        };
+        let solves = identify(file, &m, &options, &|_, _| {})?.forward_solves;
+        let t = time_it(repeat.min(5), || {
+            identify(file, &m, &options, &|_, _| {}).map(|_| ())
+        })?;
+        report(
+            &format!(
+                "identify {name} from 8 frequencies ({solves} solves, {:.0} µs each)",
+                t.0 / solves as f64 * 1e6
+            ),
+            target,
+            t,
+        );
+    }
     Ok(())
 }

@@ -1,0 +1,104 @@
+//! Seed a crack in the default rotor, ring the rotor down after a kick at the disk with the
+//! time-domain core, pick the resonance peaks of the disk's v and w signals, identify the crack
+//! from them and print the truth against the estimate.
+//!
+//! `cargo run --release --example identify_from_spectrum`
+
+use rotorcrack::identify::{IdentifyOptions, Measurements, identify};
+use rotorcrack::model::ModelFile;
+use rotorcrack::rotor::{CrackDefinition, Rotor};
+use rotorcrack::signal::{PeakOptions, find_peaks};
+use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+
+fn main() -> rotorcrack::Result<()> {
+    // the default rotor with its disk off midspan, so that the two sides are told apart
+    let mut file = ModelFile::default_model();
+    file.disks[0].position = 0.4;
+    let (position, depth_ratio) = (0.3, 0.6);
+    let mut def = file.definition()?;
+    def.cracks.push(CrackDefinition {
+        position_m: position * def.length_m,
+        depth_ratio,
+        orientation_rad: std::f64::consts::PI, // open (a notch at standstill)
+    });
+    def.crack_model.breathing = rotorcrack::crack::breathing::BreathingLaw::Open;
+    let rotor = Rotor::new(def)?;
+
+    // kick at the disk, then 8 s of free decay with 0.02 % damping, sampled at 2.5 kHz
+    let mut sim = Simulator::new(
+        &rotor,
+        SimulationOptions {
+            gravity: false,
+            unbalance: vec![],
+            damping_ratio: 0.0002,
+            initial: InitialState::Rest,
+            initial_speed_rad_s: 0.0,
+        },
+    )?;
+    let (h, every) = (1e-4, 4);
+    let still = SpeedSegment::constant(0.0);
+    for _ in 0..5 {
+        sim.step(h, still, [2000.0, 1500.0])?;
+    }
+    let (mut v, mut w) = (Vec::new(), Vec::new());
+    for k in 0..80_000 {
+        sim.step(h, still, [0.0, 0.0])?;
+        if k % every == 0 {
+            let o = sim.outputs();
+            v.push(o.probe_displacement_m[0]);
+            w.push(o.probe_displacement_m[1]);
+        }
+    }
+
+    // peaks of each signal, as `rotorcrack spectrum --json` would print them; the integrator's
+    // own period error, (2/h)·atan(ωh/2), is taken out (a real measurement has none)
+    let options = PeakOptions {
+        min_relative: 1e-3,
+        min_frequency_hz: 10.0,
+        max_peaks: 4,
+    };
+    let mut sensors = Vec::new();
+    for (name, signal) in [("disk.v_m", &v), ("disk.w_m", &w)] {
+        let (_, peaks) = find_peaks(signal, h * every as f64, &options)?;
+        let peaks: Vec<serde_json::Value> = peaks
+            .iter()
+            .map(|p| {
+                let wm = std::f64::consts::TAU * p.frequency_hz;
+                let f = (2.0 / h) * (wm * h / 2.0).tan() / std::f64::consts::TAU;
+                serde_json::json!({"frequency_hz": f, "std_hz": p.std_hz * f / p.frequency_hz})
+            })
+            .collect();
+        sensors.push(serde_json::json!({"name": name, "peaks": peaks}));
+    }
+    let measured = Measurements::from_json(&serde_json::json!({ "sensors": sensors }).to_string())?;
+    println!("peaks (Hz, plane):");
+    for p in &measured.peaks {
+        println!(
+            "  {:>10.4} ± {:.4}  {:?}",
+            p.cracked_hz,
+            p.std_hz.unwrap_or(0.0),
+            p.plane
+        );
+    }
+
+    let id = identify(&file, &measured, &IdentifyOptions::default(), &|_, _| {})?;
+    let c = &id.cracks[0];
+    println!(
+        "truth:    position {position:.4} L, depth α/R {depth_ratio:.4}\n\
+         estimate: position {:.4} ± {:.4} L, depth α/R {:.4} ± {:.4} \
+         (residual RMS {:.2}, {} eigen-solves)",
+        c.position,
+        c.position_std,
+        c.depth_ratio,
+        c.depth_ratio_std,
+        id.residual_rms,
+        id.forward_solves
+    );
+    for a in &id.alternatives {
+        println!(
+            "alternative: position {:.4}, depth {:.4} (residual RMS {:.2})",
+            a.cracks[0].position, a.cracks[0].depth_ratio, a.residual_rms
+        );
+    }
+    Ok(())
+}

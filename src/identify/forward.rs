@@ -1,0 +1,477 @@
+//! The forward model of the fit: parameters → cracked rotor → the model frequencies matched to
+//! the measured peaks, the weighted residuals, and their Jacobian.
+//!
+//! Parameters, in order: for each crack its position (fraction of the length), depth ratio
+//! α/R and, when fitted, orientation θ [rad]; then, when fitted, the uniform temperature rise
+//! [K]. Residuals are relative frequency shifts weighted by their uncertainty,
+//! $r_i = (\omega_i(p)/\omega_{i,0} - \tilde\omega_i/\tilde\omega_{i,0})/\sigma_i$, with the measured
+//! baseline $\tilde\omega_{i,0}$ when given, else the model's healthy frequencies at the file's
+//! temperature.
+//!
+//! **Jacobian from eigenvalue sensitivities.** At standstill the modes are real and
+//! $d\lambda_i/dp = \phi_i^T(\partial K/\partial p - \lambda_i\,\partial M/\partial p)\phi_i /
+//! \phi_i^T M\phi_i$ with $\lambda = \omega^2$ (Fox & Kapoor 1968). $\partial K/\partial p$ and
+//! $\partial M/\partial p$ are central differences of the *assembled band matrices* (rotors built
+//! at $p \pm h$, no eigen-solve), so one Jacobian costs one eigen-solve instead of $2m + 1$.
+//! The formula needs simple eigenvalues and one mesh: when a matched mode is one of a repeated
+//! pair, when the perturbed meshes differ in size (a crack element moving across a node), or for
+//! spinning data (complex modes), the Jacobian falls back to central differences of the
+//! eigen-solves.
+
+use crate::error::{Error, Result};
+use crate::linalg::banded::Banded;
+use crate::modal::{ModalResult, Solver, analyse};
+use crate::model::ModelFile;
+use crate::rotor::{CrackDefinition, Rotor};
+use crate::sweep::at_temperature;
+
+use super::measurement::{MeasuredPeak, Measurements, PlaneLabel, WhirlLabel, plane_of, whirl_of};
+
+/// Lowest and highest temperature rise searched [K] (the constituents' property polynomials are
+/// fitted over roughly 300–1100 K).
+pub const TEMPERATURE_RISE_BOUNDS_K: (f64, f64) = (-100.0, 800.0);
+
+/// Which unknowns are fitted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Parameterisation {
+    /// Number of cracks.
+    pub cracks: usize,
+    /// Fit each crack's orientation (else θ = 180°, fully open).
+    pub orientation: bool,
+    /// Fit a uniform temperature rise.
+    pub temperature: bool,
+    /// Largest depth ratio searched.
+    pub max_depth: f64,
+}
+
+impl Parameterisation {
+    /// Unknowns per crack.
+    pub fn per_crack(&self) -> usize {
+        2 + usize::from(self.orientation)
+    }
+
+    /// Number of unknowns.
+    pub fn len(&self) -> usize {
+        self.cracks * self.per_crack() + usize::from(self.temperature)
+    }
+
+    /// True when nothing is fitted.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Box bounds (lower, upper).
+    pub fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        let (mut lo, mut hi) = (Vec::new(), Vec::new());
+        for _ in 0..self.cracks {
+            lo.extend([1e-3, 0.0]);
+            hi.extend([1.0 - 1e-3, self.max_depth]);
+            if self.orientation {
+                lo.push(0.0);
+                hi.push(std::f64::consts::TAU);
+            }
+        }
+        if self.temperature {
+            lo.push(TEMPERATURE_RISE_BOUNDS_K.0);
+            hi.push(TEMPERATURE_RISE_BOUNDS_K.1);
+        }
+        (lo, hi)
+    }
+
+    /// (position, depth ratio, orientation [rad]) of crack `c`.
+    pub fn crack(&self, p: &[f64], c: usize) -> (f64, f64, f64) {
+        let k = c * self.per_crack();
+        let theta = if self.orientation {
+            p[k + 2]
+        } else {
+            std::f64::consts::PI
+        };
+        (p[k], p[k + 1], theta)
+    }
+
+    /// Fitted temperature rise [K] (None when not fitted).
+    pub fn temperature(&self, p: &[f64]) -> Option<f64> {
+        self.temperature.then(|| p[self.len() - 1])
+    }
+}
+
+/// The measured peaks grouped by speed, with their targets and weights.
+#[derive(Debug, Clone)]
+pub struct Targets {
+    /// The peaks, in file order.
+    pub peaks: Vec<MeasuredPeak>,
+    /// Distinct speeds [rad/s], ascending.
+    pub speeds_rad_s: Vec<f64>,
+    /// Measured ratio cracked / baseline of each peak.
+    pub target: Vec<f64>,
+    /// Standard deviation of each ratio.
+    pub sigma: Vec<f64>,
+    /// Model frequency of each peak without the fitted cracks, at the file's temperature [Hz].
+    pub baseline_hz: Vec<f64>,
+}
+
+/// The forward problem.
+#[derive(Debug)]
+pub struct Forward<'a> {
+    /// The rotor model (its own cracks stay in).
+    pub file: &'a ModelFile,
+    /// The unknowns.
+    pub param: Parameterisation,
+    /// What was measured.
+    pub targets: Targets,
+    /// Temperature rise of the file itself [K].
+    base_rise_k: f64,
+    /// Eigen-solves so far.
+    pub solves: std::sync::atomic::AtomicUsize,
+}
+
+/// Model frequency [Hz] of each peak, matched by speed and label (see the measurement module).
+fn match_peaks(peaks: &[MeasuredPeak], results: &[(f64, ModalResult)]) -> Result<Vec<usize>> {
+    let mut out = vec![0; peaks.len()];
+    for (speed_rpm, res) in results {
+        let mut idx: Vec<usize> = (0..peaks.len())
+            .filter(|&i| peaks[i].speed_rpm == *speed_rpm)
+            .collect();
+        idx.sort_by(|&a, &b| peaks[a].cracked_hz.total_cmp(&peaks[b].cracked_hz));
+        // labels of the model modes; the members of a repeated pair count as one V and one H
+        let mut toggle = false;
+        let labels: Vec<(Option<PlaneLabel>, Option<WhirlLabel>)> = res
+            .modes
+            .iter()
+            .map(|m| {
+                let plane = plane_of(m.plane, m.polarisation_deg).or_else(|| {
+                    toggle = !toggle;
+                    Some(if toggle { PlaneLabel::V } else { PlaneLabel::H })
+                });
+                (plane, whirl_of(m.whirl))
+            })
+            .collect();
+        let mut used = [0usize; 5];
+        for &i in &idx {
+            let p = &peaks[i];
+            let (group, wanted): (usize, Box<dyn Fn(usize) -> bool>) = match (p.plane, p.whirl) {
+                (Some(PlaneLabel::V), _) => (1, Box::new(|j| labels[j].0 == Some(PlaneLabel::V))),
+                (Some(PlaneLabel::H), _) => (2, Box::new(|j| labels[j].0 == Some(PlaneLabel::H))),
+                (_, Some(WhirlLabel::Forward)) => {
+                    (3, Box::new(|j| labels[j].1 == Some(WhirlLabel::Forward)))
+                }
+                (_, Some(WhirlLabel::Backward)) => {
+                    (4, Box::new(|j| labels[j].1 == Some(WhirlLabel::Backward)))
+                }
+                _ => (0, Box::new(|_| true)),
+            };
+            let rank = used[group];
+            used[group] += 1;
+            let Some(j) = (0..res.modes.len()).filter(|&j| wanted(j)).nth(rank) else {
+                return Err(Error::Unsolvable(format!(
+                    "the model has fewer matching modes than the measured peaks at {speed_rpm} rpm \
+                     (peak at {} Hz is number {} of its kind)",
+                    p.cracked_hz,
+                    rank + 1
+                )));
+            };
+            out[i] = j;
+        }
+    }
+    Ok(out)
+}
+
+/// Distinct speeds of the peaks [rpm], ascending.
+fn speeds_rpm(peaks: &[MeasuredPeak]) -> Vec<f64> {
+    let mut s: Vec<f64> = peaks.iter().map(|p| p.speed_rpm).collect();
+    s.sort_by(f64::total_cmp);
+    s.dedup();
+    s
+}
+
+const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
+
+/// Modes to compute at a speed for `k` peaks there (labelled peaks need the modes of one plane
+/// or whirl, about every second one).
+fn modes_needed(k: usize, labelled: bool) -> usize {
+    if labelled { 2 * k + 2 } else { k }
+}
+
+/// Modal results by speed [rpm].
+type BySpeed = Vec<(f64, ModalResult)>;
+
+/// The modal results at every speed of `peaks` and the matched frequencies [Hz].
+fn solve(rotor: &Rotor, peaks: &[MeasuredPeak]) -> Result<(BySpeed, Vec<f64>)> {
+    let mut results = Vec::new();
+    for s in speeds_rpm(peaks) {
+        let here: Vec<&MeasuredPeak> = peaks.iter().filter(|p| p.speed_rpm == s).collect();
+        let labelled = here.iter().any(|p| p.plane.is_some() || p.whirl.is_some());
+        let count = modes_needed(here.len(), labelled);
+        results.push((s, analyse(rotor, s * RAD_S_PER_RPM, count, Solver::Krylov)?));
+    }
+    let matched = match_peaks(peaks, &results)?;
+    let hz = peaks
+        .iter()
+        .zip(&matched)
+        .map(|(p, &j)| {
+            let (_, res) = results
+                .iter()
+                .find(|(s, _)| *s == p.speed_rpm)
+                .expect("every speed was solved");
+            res.modes[j].frequency_hz
+        })
+        .collect();
+    Ok((results, hz))
+}
+
+impl<'a> Forward<'a> {
+    /// Set up the problem: validate, solve the healthy model once for the baselines.
+    pub fn new(
+        file: &'a ModelFile,
+        measured: &Measurements,
+        param: Parameterisation,
+    ) -> Result<(Self, Vec<String>)> {
+        let warnings = measured.validate(param.len().max(1))?;
+        if param.temperature && file.material.kind != crate::model::MaterialKind::Graded {
+            return Err(Error::invalid(
+                "--fit-temperature",
+                "homogeneous material",
+                "the model's material does not depend on temperature; fit temperature on a \
+                 graded shaft",
+            ));
+        }
+        let peaks = measured.all_peaks();
+        let healthy = file.build()?;
+        let (_, baseline_hz) = solve(&healthy, &peaks)?;
+        let (mut target, mut sigma) = (Vec::new(), Vec::new());
+        for (p, f0) in peaks.iter().zip(&baseline_hz) {
+            let rel_c = measured.std_of(p) / p.cracked_hz;
+            match p.healthy_hz {
+                Some(h) => {
+                    let rel_h = measured.std_of(p) / h;
+                    let t = p.cracked_hz / h;
+                    target.push(t);
+                    sigma.push(t * rel_c.hypot(rel_h));
+                }
+                None => {
+                    let t = p.cracked_hz / f0;
+                    target.push(t);
+                    sigma.push(t * rel_c);
+                }
+            }
+        }
+        let speeds_rad_s = speeds_rpm(&peaks)
+            .into_iter()
+            .map(|s| s * RAD_S_PER_RPM)
+            .collect();
+        Ok((
+            Self {
+                file,
+                param,
+                targets: Targets {
+                    peaks,
+                    speeds_rad_s,
+                    target,
+                    sigma,
+                    baseline_hz,
+                },
+                base_rise_k: file.material.temperature_rise_k.unwrap_or(0.0),
+                solves: std::sync::atomic::AtomicUsize::new(0),
+            },
+            warnings,
+        ))
+    }
+
+    /// Two fitted cracks closer than one shaft diameter: outside the model's validity (it treats
+    /// cracks as non-interacting), so such solutions are not reported.
+    pub fn cracks_interact(&self, p: &[f64]) -> bool {
+        let (l, d) = (self.file.shaft.length_m, self.file.shaft.diameter_m);
+        (0..self.param.cracks).any(|a| {
+            (0..a).any(|b| {
+                let (xa, _, _) = self.param.crack(p, a);
+                let (xb, _, _) = self.param.crack(p, b);
+                (xa - xb).abs() * l < d
+            })
+        })
+    }
+
+    /// The cracked rotor at parameters `p`.
+    pub fn rotor(&self, p: &[f64]) -> Result<Rotor> {
+        let file = match self.param.temperature(p) {
+            Some(rise) => at_temperature(self.file, self.base_rise_k + rise),
+            None => self.file.clone(),
+        };
+        let mut def = file.definition()?;
+        for c in 0..self.param.cracks {
+            let (x, depth, theta) = self.param.crack(p, c);
+            def.cracks.push(CrackDefinition {
+                position_m: x * def.length_m,
+                depth_ratio: depth,
+                orientation_rad: theta,
+            });
+        }
+        Rotor::new(def)
+    }
+
+    /// Matched model frequencies [Hz] at `p` (one eigen-solve per speed).
+    pub fn frequencies(&self, p: &[f64]) -> Result<Vec<f64>> {
+        Ok(self.evaluate(p)?.1)
+    }
+
+    fn evaluate(&self, p: &[f64]) -> Result<(Rotor, Vec<f64>, BySpeed)> {
+        let rotor = self.rotor(p)?;
+        self.solves
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let (results, hz) = solve(&rotor, &self.targets.peaks)?;
+        Ok((rotor, hz, results))
+    }
+
+    /// Weighted residuals of model frequencies `hz`.
+    pub fn residuals_of(&self, hz: &[f64]) -> Vec<f64> {
+        let t = &self.targets;
+        hz.iter()
+            .zip(&t.baseline_hz)
+            .zip(t.target.iter().zip(&t.sigma))
+            .map(|((f, f0), (target, s))| (f / f0 - target) / s)
+            .collect()
+    }
+
+    /// Weighted residuals at `p`.
+    pub fn residuals(&self, p: &[f64]) -> Result<Vec<f64>> {
+        Ok(self.residuals_of(&self.frequencies(p)?))
+    }
+
+    /// Is parameter `k` a crack position?
+    fn is_position(&self, k: usize) -> bool {
+        k < self.param.cracks * self.param.per_crack() && k.is_multiple_of(self.param.per_crack())
+    }
+
+    /// The two points of a central difference in parameter `k` with step `relative` × its box
+    /// (one-sided at a bound).
+    fn perturbed(&self, p: &[f64], k: usize, relative: f64) -> (Vec<f64>, Vec<f64>) {
+        let (lo, hi) = self.param.bounds();
+        let h = relative * (hi[k] - lo[k]).max(1e-3);
+        let (mut a, mut b) = (p.to_vec(), p.to_vec());
+        a[k] = (p[k] - h).max(lo[k]);
+        b[k] = (p[k] + h).min(hi[k]);
+        (a, b)
+    }
+
+    /// Jacobian of the matched frequencies [Hz per unit of each parameter], rows per peak.
+    pub fn frequency_jacobian(&self, p: &[f64]) -> Result<Vec<Vec<f64>>> {
+        match self.sensitivity_jacobian(p)? {
+            Some(j) => Ok(j),
+            None => self.difference_jacobian(p),
+        }
+    }
+
+    /// By central differences of the eigen-solves.
+    pub fn difference_jacobian(&self, p: &[f64]) -> Result<Vec<Vec<f64>>> {
+        let m = p.len();
+        let mut j = vec![vec![0.0; m]; self.targets.peaks.len()];
+        for k in 0..m {
+            let (a, b) = self.perturbed(p, k, 1e-5);
+            let (fa, fb) = (self.frequencies(&a)?, self.frequencies(&b)?);
+            for (row, (x, y)) in j.iter_mut().zip(fa.iter().zip(&fb)) {
+                row[k] = (y - x) / (b[k] - a[k]);
+            }
+        }
+        Ok(j)
+    }
+
+    /// By eigenvalue sensitivities (see the module documentation); `None` where they do not
+    /// apply.
+    pub fn sensitivity_jacobian(&self, p: &[f64]) -> Result<Option<Vec<Vec<f64>>>> {
+        if self.targets.speeds_rad_s.iter().any(|s| *s != 0.0) {
+            return Ok(None);
+        }
+        let (rotor, _, results) = self.evaluate(p)?;
+        let (_, res) = &results[0];
+        let matched = match_peaks(&self.targets.peaks, &results)?;
+        // a member of a repeated pair has no derivative of its own
+        if matched
+            .iter()
+            .any(|&j| res.modes[j].plane.is_none() && res.modes[j].polarisation_deg.is_none())
+        {
+            return Ok(None);
+        }
+        let sys = rotor.system(0.0)?;
+        if sys.damping.max_abs() != 0.0 {
+            return Ok(None); // damped modes are complex
+        }
+        let n = rotor.dof_count();
+        // the matched shapes (real at standstill: normalised to a real largest translation)
+        let shapes: Vec<Vec<f64>> = matched
+            .iter()
+            .map(|&j| {
+                rotor
+                    .restrict(&res.modes[j].shape)
+                    .iter()
+                    .map(|c| c.re)
+                    .collect()
+            })
+            .collect();
+        let quad = |a: &Banded, x: &[f64]| {
+            let mut y = vec![0.0; n];
+            a.mul_into(x, &mut y);
+            x.iter().zip(&y).map(|(u, v)| u * v).sum::<f64>()
+        };
+        let modal_mass: Vec<f64> = shapes.iter().map(|x| quad(&sys.mass, x)).collect();
+        let m = p.len();
+        let mut jac = vec![vec![0.0; m]; matched.len()];
+        for k in 0..m {
+            // A crack position moves the two nodes of its element: the assembled matrices change
+            // smoothly, but the change is local to two nodes, so K(x ± h) in the quadratic form of
+            // the unperturbed shape carries high-mode content of order h² λ_max; the step is
+            // kept small for positions (measured: 5e-4 relative error at 1e-5 of the length,
+            // 5e-8 at 1e-7; the matrices' rounding is still 1e-11 there).
+            let step = if self.is_position(k) { 1e-7 } else { 1e-5 };
+            let (a, b) = self.perturbed(p, k, step);
+            let (ra, rb) = (self.rotor(&a)?, self.rotor(&b)?);
+            if ra.dof_count() != n || rb.dof_count() != n {
+                return Ok(None);
+            }
+            let (sa, sb) = (ra.system(0.0)?, rb.system(0.0)?);
+            let span = b[k] - a[k];
+            let dk =
+                Banded::combination(&[(1.0 / span, &sb.stiffness), (-1.0 / span, &sa.stiffness)])?;
+            let dm = Banded::combination(&[(1.0 / span, &sb.mass), (-1.0 / span, &sa.mass)])?;
+            for (i, (&j, x)) in matched.iter().zip(&shapes).enumerate() {
+                let w = res.modes[j].frequency_rad_s;
+                let dlambda = (quad(&dk, x) - w * w * quad(&dm, x)) / modal_mass[i];
+                // ω = sqrt(λ), f = ω / 2π
+                jac[i][k] = dlambda / (2.0 * w) / std::f64::consts::TAU;
+            }
+        }
+        Ok(Some(jac))
+    }
+
+    /// Jacobian of the weighted residuals.
+    pub fn residual_jacobian(&self, p: &[f64]) -> Result<Vec<Vec<f64>>> {
+        let t = &self.targets;
+        Ok(self
+            .frequency_jacobian(p)?
+            .into_iter()
+            .enumerate()
+            .map(|(i, row)| {
+                row.into_iter()
+                    .map(|d| d / t.baseline_hz[i] / t.sigma[i])
+                    .collect()
+            })
+            .collect())
+    }
+}
+
+/// argmin's view of the problem.
+pub struct ArgminProblem<'a, 'b>(pub &'b Forward<'a>);
+
+impl argmin::core::Operator for ArgminProblem<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = Vec<f64>;
+    fn apply(&self, p: &Vec<f64>) -> std::result::Result<Vec<f64>, argmin::core::Error> {
+        Ok(self.0.residuals(p)?)
+    }
+}
+
+impl argmin::core::Jacobian for ArgminProblem<'_, '_> {
+    type Param = Vec<f64>;
+    type Jacobian = Vec<Vec<f64>>;
+    fn jacobian(&self, p: &Vec<f64>) -> std::result::Result<Vec<Vec<f64>>, argmin::core::Error> {
+        Ok(self.0.residual_jacobian(p)?)
+    }
+}
