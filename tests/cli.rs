@@ -353,6 +353,54 @@ fn identify_json_has_estimates_alternatives_and_fit() {
     assert_eq!(v["measured_hz"].as_array().unwrap().len(), 4);
     assert_eq!(v["fitted_hz"].as_array().unwrap().len(), 4);
     assert!(v["forward_solves"].as_u64().unwrap() > 100);
+    // the healthy default rotor's own frequencies with --cracks auto: reported healthy
+    let healthy = json(&["modal", "--modes", "6", "--json"]);
+    let hz: Vec<f64> = healthy["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["frequency_hz"].as_f64().unwrap())
+        .collect();
+    std::fs::write(
+        &m,
+        serde_json::json!({"relative_std": 0.001, "cracked_hz": hz}).to_string(),
+    )
+    .unwrap();
+    let v = json(&[
+        "identify",
+        "--measured",
+        m.to_str().unwrap(),
+        "--cracks",
+        "auto",
+        "--json",
+    ]);
+    assert_eq!(v["cracks"].as_array().unwrap().len(), 0, "{v}");
+    assert_eq!(v["model_selection"].as_array().unwrap().len(), 3);
+    let steel = dir.join("steel.toml");
+    std::fs::write(
+        &steel,
+        "[shaft]\nlength_m = 1.0\ndiameter_m = 0.05\nelements = 10\n[material]\n\
+         kind = \"homogeneous\"\nyoungs_modulus_pa = 210e9\npoisson_ratio = 0.3\n\
+         density_kg_m3 = 7800.0\n[ends]\nleft = \"simply-supported\"\nright = \"simply-supported\"\n",
+    )
+    .unwrap();
+    for (args, needle) in [
+        (vec!["--cracks", "3"], "--cracks"),
+        (
+            vec!["--fit-temperature", steel.to_str().unwrap()],
+            "--fit-temperature",
+        ),
+    ] {
+        let mut all = vec!["identify", "--measured", m.to_str().unwrap()];
+        all.extend(args);
+        let out = rotorcrack(&all);
+        assert!(!out.status.success());
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(needle),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
     std::fs::write(&m, r#"{"relative_std": 0.001, "cracked_hz": [80.1]}"#).unwrap();
     let out = rotorcrack(&["identify", "--measured", m.to_str().unwrap()]);
     assert!(!out.status.success());

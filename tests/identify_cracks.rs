@@ -454,3 +454,60 @@ fn two_cracks_on_a_symmetric_rotor_list_the_mirror() {
     assert!(has([(0.25, 0.6), (0.7, 0.4)]), "truth missing");
     assert!(has([(0.3, 0.4), (0.75, 0.6)]), "mirror missing");
 }
+
+/// The full measurement form with spinning data: four standstill peaks and four peaks at
+/// 3000 rpm labelled by whirl direction (matched to the model's forward/backward modes there;
+/// the Jacobian falls back to differences of the eigen-solves for the complex modes).
+#[test]
+fn spinning_peaks_with_whirl_labels_are_fitted() {
+    use rotorcrack::identify::measurement::{MeasuredPeak, WhirlLabel};
+    use rotorcrack::modal::Whirl;
+    let file = asymmetric();
+    let rotor = cracked(&file, &[(0.35, 0.55, 180.0)]);
+    let mut peaks: Vec<MeasuredPeak> = lowest_hz(&rotor, 4)
+        .into_iter()
+        .map(|f| MeasuredPeak {
+            cracked_hz: f,
+            healthy_hz: None,
+            std_hz: None,
+            plane: None,
+            whirl: None,
+            speed_rpm: 0.0,
+        })
+        .collect();
+    let spinning = analyse(
+        &rotor,
+        3000.0 * std::f64::consts::PI / 30.0,
+        4,
+        Solver::Krylov,
+    )
+    .unwrap();
+    for m in &spinning.modes {
+        let whirl = match m.whirl {
+            Whirl::Forward => WhirlLabel::Forward,
+            Whirl::Backward => WhirlLabel::Backward,
+            Whirl::None => panic!("a spinning rotor's modes whirl"),
+        };
+        peaks.push(MeasuredPeak {
+            cracked_hz: m.frequency_hz,
+            healthy_hz: None,
+            std_hz: Some(1e-3 * m.frequency_hz),
+            plane: None,
+            whirl: Some(whirl),
+            speed_rpm: 3000.0,
+        });
+    }
+    let m = Measurements {
+        relative_std: 1e-3,
+        peaks,
+        ..Default::default()
+    };
+    let id = identify(&file, &m, &IdentifyOptions::default(), &|_, _| {}).unwrap();
+    let c = &id.cracks[0];
+    eprintln!(
+        "spinning + standstill: x {:.6} d {:.6}, rms {:.1e}, {} solves",
+        c.position, c.depth_ratio, id.residual_rms, id.forward_solves
+    );
+    assert!((c.position - 0.35).abs() < 1e-4 && (c.depth_ratio - 0.55).abs() < 1e-4);
+    assert_eq!(id.fitted_hz.len(), 8);
+}
