@@ -8,7 +8,7 @@ use rotorcrack::identify::{IdentifyOptions, Measurements, identify};
 use rotorcrack::model::ModelFile;
 use rotorcrack::rotor::{CrackDefinition, Rotor};
 use rotorcrack::signal::{PeakOptions, find_peaks};
-use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+use rotorcrack::transient::ring_down::RingDown;
 
 fn main() -> rotorcrack::Result<()> {
     // the default rotor with its disk off midspan, so that the two sides are told apart
@@ -25,46 +25,23 @@ fn main() -> rotorcrack::Result<()> {
     let rotor = Rotor::new(def)?;
 
     // kick at the disk, then 8 s of free decay with 0.02 % damping, sampled at 2.5 kHz
-    let mut sim = Simulator::new(
-        &rotor,
-        SimulationOptions {
-            gravity: false,
-            unbalance: vec![],
-            damping_ratio: 0.0002,
-            initial: InitialState::Rest,
-            initial_speed_rad_s: 0.0,
-        },
-    )?;
-    let (h, every) = (1e-4, 4);
-    let still = SpeedSegment::constant(0.0);
-    for _ in 0..5 {
-        sim.step(h, still, [2000.0, 1500.0])?;
-    }
-    let (mut v, mut w) = (Vec::new(), Vec::new());
-    for k in 0..80_000 {
-        sim.step(h, still, [0.0, 0.0])?;
-        if k % every == 0 {
-            let o = sim.outputs();
-            v.push(o.probe_displacement_m[0]);
-            w.push(o.probe_displacement_m[1]);
-        }
-    }
+    let test = RingDown::default();
+    let signals = test.run(&rotor)?;
 
     // peaks of each signal, as `rotorcrack spectrum --json` would print them; the integrator's
-    // own period error, (2/h)·atan(ωh/2), is taken out (a real measurement has none)
+    // own period error is taken out (a real measurement has none)
     let options = PeakOptions {
         min_relative: 1e-3,
         min_frequency_hz: 10.0,
         max_peaks: 4,
     };
     let mut sensors = Vec::new();
-    for (name, signal) in [("disk.v_m", &v), ("disk.w_m", &w)] {
-        let (_, peaks) = find_peaks(signal, h * every as f64, &options)?;
+    for (name, signal) in [("disk.v_m", &signals.v_m), ("disk.w_m", &signals.w_m)] {
+        let (_, peaks) = find_peaks(signal, signals.sample_interval_s, &options)?;
         let peaks: Vec<serde_json::Value> = peaks
             .iter()
             .map(|p| {
-                let wm = std::f64::consts::TAU * p.frequency_hz;
-                let f = (2.0 / h) * (wm * h / 2.0).tan() / std::f64::consts::TAU;
+                let f = test.natural_frequency_hz(p.frequency_hz);
                 serde_json::json!({"frequency_hz": f, "std_hz": p.std_hz * f / p.frequency_hz})
             })
             .collect();

@@ -344,7 +344,7 @@ fn finer_mesh_measurements_fit_the_coarser_model() {
 #[test]
 fn crack_is_identified_from_simulated_signals() {
     use rotorcrack::signal::{PeakOptions, find_peaks};
-    use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+    use rotorcrack::transient::ring_down::RingDown;
     let file = asymmetric();
     let (x, d) = (0.3, 0.6);
     let mut def = file.definition().unwrap();
@@ -355,44 +355,20 @@ fn crack_is_identified_from_simulated_signals() {
     });
     def.crack_model.breathing = rotorcrack::crack::breathing::BreathingLaw::Open;
     let rotor = Rotor::new(def).unwrap();
-    let opts = SimulationOptions {
-        gravity: false,
-        unbalance: vec![],
-        damping_ratio: 0.0002,
-        initial: InitialState::Rest,
-        initial_speed_rad_s: 0.0,
-    };
-    let mut sim = Simulator::new(&rotor, opts).unwrap();
-    let h = 1e-4;
-    let still = SpeedSegment::constant(0.0);
-    for _ in 0..5 {
-        sim.step(h, still, [2000.0, 1500.0]).unwrap();
-    }
-    let every = 4;
-    let (mut v, mut w) = (vec![], vec![]);
-    for k in 0..80_000 {
-        sim.step(h, still, [0.0, 0.0]).unwrap();
-        if k % every == 0 {
-            let o = sim.outputs();
-            v.push(o.probe_displacement_m[0]);
-            w.push(o.probe_displacement_m[1]);
-        }
-    }
-    let dt = h * every as f64;
+    let test = RingDown::default();
+    let signals = test.run(&rotor).unwrap();
     let options = PeakOptions {
         min_relative: 1e-3,
         min_frequency_hz: 10.0,
         max_peaks: 4,
     };
     let mut sensors = Vec::new();
-    for (name, signal) in [("disk.v_m", &v), ("disk.w_m", &w)] {
-        let (_, peaks) = find_peaks(signal, dt, &options).unwrap();
+    for (name, signal) in [("disk.v_m", &signals.v_m), ("disk.w_m", &signals.w_m)] {
+        let (_, peaks) = find_peaks(signal, signals.sample_interval_s, &options).unwrap();
         let peaks: Vec<serde_json::Value> = peaks
             .iter()
             .map(|p| {
-                // undo the integrator's period error: ω_true = (2/h) tan(ω h / 2)
-                let wm = std::f64::consts::TAU * p.frequency_hz;
-                let f = (2.0 / h) * (wm * h / 2.0).tan() / std::f64::consts::TAU;
+                let f = test.natural_frequency_hz(p.frequency_hz);
                 serde_json::json!({"frequency_hz": f, "std_hz": p.std_hz * f / p.frequency_hz})
             })
             .collect();

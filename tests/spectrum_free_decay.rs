@@ -17,7 +17,7 @@ use rotorcrack::damping::RayleighDamping;
 use rotorcrack::model::ModelFile;
 use rotorcrack::rotor::{CrackDefinition, Rotor};
 use rotorcrack::signal::{PeakOptions, find_peaks};
-use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+use rotorcrack::transient::ring_down::RingDown;
 
 #[test]
 fn free_decay_peaks_match_the_damped_natural_frequencies() {
@@ -30,31 +30,18 @@ fn free_decay_peaks_match_the_damped_natural_frequencies() {
     def.crack_model.breathing = rotorcrack::crack::breathing::BreathingLaw::Open;
     let rotor = Rotor::new(def).unwrap();
     let zeta = 0.0002;
-    let opts = SimulationOptions {
-        gravity: false,
-        unbalance: vec![],
+    // a 0.5 ms kick at the disk, 8 s sampled every 4 steps: 2500 Hz, 0.125 Hz resolution
+    let test = RingDown {
         damping_ratio: zeta,
-        initial: InitialState::Rest,
-        initial_speed_rad_s: 0.0,
+        ..RingDown::default()
     };
-    let mut sim = Simulator::new(&rotor, opts).unwrap();
-    let h = 1e-4;
-    let still = SpeedSegment::constant(0.0);
-    for _ in 0..5 {
-        sim.step(h, still, [2000.0, 1500.0]).unwrap();
-    }
-    // 8 s sampled every 4 steps: 2500 Hz, 0.125 Hz resolution
-    let every = 4;
-    let (mut v, mut w) = (vec![], vec![]);
-    for k in 0..80_000 {
-        sim.step(h, still, [0.0, 0.0]).unwrap();
-        if k % every == 0 {
-            let o = sim.outputs();
-            v.push(o.probe_displacement_m[0]);
-            w.push(o.probe_displacement_m[1]);
-        }
-    }
-    let dt = h * every as f64;
+    assert_eq!(
+        (test.step_s, test.sample_every, test.record_s),
+        (1e-4, 4, 8.0)
+    );
+    let h = test.step_s;
+    let signals = test.run(&rotor).unwrap();
+    let (v, w, dt) = (signals.v_m, signals.w_m, signals.sample_interval_s);
     // reference: damped natural frequencies with the same structural damping
     let cs = RayleighDamping::fit(&rotor, zeta)
         .unwrap()

@@ -47,8 +47,9 @@ pub enum Command {
     /// Crack maps: the lowest frequencies (ratio to the rotor without the crack) over a grid of
     /// crack positions, depths, orientations and temperature rises.
     Sweep(sweep::SweepArgs),
-    /// Fit one open crack (position, depth) to measured standstill frequencies, with standard
-    /// deviations and the alternatives the data cannot rule out.
+    /// Fit one or two cracks (position, depth, optionally orientation) and optionally a
+    /// temperature rise to measured frequencies or spectrum peaks, with standard deviations and
+    /// the alternatives the data cannot rule out.
     Identify(identify::IdentifyArgs),
     /// Resonance peaks of measured signals (CSV: time, sensors): interpolated frequency and its
     /// uncertainty per peak.

@@ -28,6 +28,7 @@
 //! $Z = U^TW$: $(I + \Delta X Z)c = \Delta X U^Ty$, $x = y - Wc$.
 
 pub mod breathing;
+pub mod ring_down;
 
 use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
