@@ -147,6 +147,17 @@ pub struct Rotor {
 impl Rotor {
     /// Validate the definition, mesh the shaft and assemble the speed-independent matrices.
     pub fn new(definition: RotorDefinition) -> Result<Self> {
+        Self::with_compliance(definition, None)
+    }
+
+    /// As [`Rotor::new`], taking each crack's compliance from `source` (depth ratio, opening →
+    /// crack-frame compliance) when given, e.g. an interpolation table in a fit; otherwise from
+    /// the memoised direct quadrature. Later [`Rotor::system_at_rotation`] calls use the
+    /// quadrature.
+    pub fn with_compliance(
+        definition: RotorDefinition,
+        source: Option<ComplianceSource>,
+    ) -> Result<Self> {
         let d = &definition;
         if !(d.diameter_m.is_finite() && d.diameter_m > 0.0) {
             return Err(Error::invalid(
@@ -236,7 +247,7 @@ impl Rotor {
             reduced_index[g] = Some(r);
         }
         let n = free_dofs.len();
-        let cracks = place_cracks(d, &crack_sites, &section)?;
+        let cracks = place_cracks(d, &crack_sites, &section, source)?;
         let element = |e: usize| -> Result<[ElementMatrix; 3]> {
             let el = ShaftElement {
                 length_m: nodes_m[e + 1] - nodes_m[e],
@@ -246,7 +257,7 @@ impl Rotor {
             let ke = if here.is_empty() {
                 el.stiffness()
             } else {
-                cracked_element_stiffness(&el, &here, d, &section)?
+                cracked_element_stiffness(&el, &here, d, &section, source)?
             };
             Ok([ke, el.mass(), el.gyroscopic()])
         };
@@ -427,7 +438,8 @@ impl Rotor {
                 section: self.section,
             };
             let here: Vec<&PlacedCrack> = self.cracks.iter().filter(|c| c.element == e).collect();
-            let k_ref = cracked_element_stiffness(&el, &here, &self.definition, &self.section)?;
+            let k_ref =
+                cracked_element_stiffness(&el, &here, &self.definition, &self.section, None)?;
             let turned: Vec<PlacedCrack> = here
                 .iter()
                 .map(|c| {
@@ -441,6 +453,7 @@ impl Rotor {
                 &turned.iter().collect::<Vec<_>>(),
                 &self.definition,
                 &self.section,
+                None,
             )?;
             let mut result = Ok(());
             for_free_pairs(&self.reduced_index, e * DOF_PER_NODE, 8, |a, b, ra, rb| {
@@ -591,21 +604,39 @@ fn validate_cracks(d: &RotorDefinition) -> Result<Vec<String>> {
     Ok(warnings)
 }
 
+/// A source of crack compliances: (depth ratio, opening) → crack-frame compliance.
+pub type ComplianceSource<'a> = &'a (dyn Fn(f64, Opening) -> Result<CrackCompliance> + Sync);
+
+/// The compliance of a crack of `depth_ratio` from `source`, else by memoised quadrature.
+fn compliance_of(
+    d: &RotorDefinition,
+    section: &SectionProperties,
+    depth_ratio: f64,
+    opening: Opening,
+    source: Option<ComplianceSource>,
+) -> Result<CrackCompliance> {
+    match source {
+        Some(f) => f(depth_ratio, opening),
+        None => crack_compliance_cached(
+            &d.material,
+            section.radius_m,
+            depth_ratio,
+            opening,
+            &d.crack_model.flexibility,
+        ),
+    }
+}
+
 /// Put every crack into the element that contains it and compute its open compliance.
 fn place_cracks(
     d: &RotorDefinition,
     sites: &[mesh::CrackSite],
     section: &SectionProperties,
+    source: Option<ComplianceSource>,
 ) -> Result<Vec<PlacedCrack>> {
     let mut placed = Vec::with_capacity(d.cracks.len());
     for (i, c) in d.cracks.iter().enumerate() {
-        let open_compliance = crack_compliance_cached(
-            &d.material,
-            section.radius_m,
-            c.depth_ratio,
-            Opening::Full,
-            &d.crack_model.flexibility,
-        )?;
+        let open_compliance = compliance_of(d, section, c.depth_ratio, Opening::Full, source)?;
         let site = sites[i];
         placed.push(PlacedCrack {
             definition: *c,
@@ -623,6 +654,7 @@ fn cracked_element_stiffness(
     cracks: &[&PlacedCrack],
     d: &RotorDefinition,
     section: &SectionProperties,
+    source: Option<ComplianceSource>,
 ) -> Result<ElementMatrix> {
     let law = d.crack_model.breathing;
     let states = cracks
@@ -630,14 +662,14 @@ fn cracked_element_stiffness(
         .map(|c| {
             let theta = c.definition.orientation_rad;
             let partial = if law == BreathingLaw::Partial {
-                crack_compliance_cached(
-                    &d.material,
-                    section.radius_m,
+                compliance_of(
+                    d,
+                    section,
                     c.definition.depth_ratio,
                     Opening::Partial {
                         orientation_rad: theta,
                     },
-                    &d.crack_model.flexibility,
+                    source,
                 )?
             } else {
                 c.open_compliance

@@ -2,6 +2,7 @@
 //! of a cracked shaft element ([`element`]) and breathing laws ([`breathing`]).
 
 pub mod breathing;
+pub mod depth_orientation;
 pub mod element;
 pub mod flexibility;
 pub mod orientation;

@@ -18,6 +18,10 @@
 //! spinning data (complex modes), the Jacobian falls back to central differences of the
 //! eigen-solves.
 
+use crate::crack::depth_orientation::{
+    DEFAULT_DEPTH_RANGE, DEFAULT_RESOLUTION, DepthOrientationTable,
+};
+use crate::crack::flexibility::{CrackCompliance, Opening, crack_compliance_cached};
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
 use crate::modal::{ModalResult, Solver, analyse};
@@ -123,6 +127,9 @@ pub struct Forward<'a> {
     base_rise_k: f64,
     /// Eigen-solves so far.
     pub solves: std::sync::atomic::AtomicUsize,
+    /// Depth × orientation compliance table for the cracks' compliances (see
+    /// [`Forward::orientation_table`]).
+    table: Option<std::sync::Arc<DepthOrientationTable>>,
 }
 
 /// Model frequency [Hz] of each peak, matched by speed and label (see the measurement module).
@@ -272,6 +279,7 @@ impl<'a> Forward<'a> {
                 },
                 base_rise_k: file.material.temperature_rise_k.unwrap_or(0.0),
                 solves: std::sync::atomic::AtomicUsize::new(0),
+                table: None,
             },
             warnings,
         ))
@@ -305,7 +313,49 @@ impl<'a> Forward<'a> {
                 orientation_rad: theta,
             });
         }
-        Rotor::new(def)
+        let Some(table) = self.table.as_deref() else {
+            return Rotor::new(def);
+        };
+        let (material, radius_m, options) = (
+            def.material.clone(),
+            0.5 * def.diameter_m,
+            def.crack_model.flexibility,
+        );
+        let (lo, hi) = table.depth_range();
+        let source = move |depth: f64, opening: Opening| -> Result<CrackCompliance> {
+            if !(lo..=hi).contains(&depth) {
+                return crack_compliance_cached(&material, radius_m, depth, opening, &options);
+            }
+            match opening {
+                Opening::Full => table.at(depth, std::f64::consts::PI),
+                Opening::Partial { orientation_rad } => table.at(depth, orientation_rad),
+            }
+        };
+        Rotor::with_compliance(def, Some(&source))
+    }
+
+    /// The depth × orientation table worth building for this problem: when orientations are
+    /// fitted at a fixed temperature, every iterate has a new (α, θ), whose direct quadrature
+    /// (0.3–0.5 ms) would be the cost of the fit; the table (built once, 0.4 s on two cores)
+    /// answers in ≈ 4 µs within 2e-7 of the open compliance. None when it does not apply.
+    pub fn orientation_table(&self) -> Result<Option<DepthOrientationTable>> {
+        if !self.param.orientation || self.param.temperature {
+            return Ok(None);
+        }
+        let def = self.file.definition()?;
+        DepthOrientationTable::new(
+            &def.material,
+            0.5 * def.diameter_m,
+            &def.crack_model.flexibility,
+            DEFAULT_DEPTH_RANGE,
+            DEFAULT_RESOLUTION,
+        )
+        .map(Some)
+    }
+
+    /// Take the cracks' compliances from `table` (see [`Forward::orientation_table`]).
+    pub fn use_table(&mut self, table: std::sync::Arc<DepthOrientationTable>) {
+        self.table = Some(table);
     }
 
     /// Matched model frequencies [Hz] at `p` (one eigen-solve per speed).

@@ -495,13 +495,25 @@ pub fn identify(
     };
     // validate against the largest model first: clear errors before any work
     let (_, warnings) = Forward::new(file, measured, param_of(*counts.iter().max().unwrap_or(&1)))?;
+    // partly open cracks at a fixed temperature: one compliance table for every forward model
+    let table = Forward::new(file, measured, param_of(1))?
+        .0
+        .orientation_table()?
+        .map(std::sync::Arc::new);
+    let forward_for = |param: Parameterisation| -> Result<Forward> {
+        let (mut f, _) = Forward::new(file, measured, param)?;
+        if let Some(t) = &table {
+            f.use_table(t.clone());
+        }
+        Ok(f)
+    };
     let (cost_map, minima, grid_solves) = one_crack_grid(file, measured, options, max_depth)?;
     let mut solves = grid_solves;
     let mut candidates: Vec<(Parameterisation, Vec<Fit>, usize)> = Vec::new();
     let mut one_crack_fits: Vec<Fit> = Vec::new();
     for &n_cracks in &counts {
         let param = param_of(n_cracks);
-        let (forward, _) = Forward::new(file, measured, param)?;
+        let forward = forward_for(param)?;
         let fits = if param.is_empty() {
             let r = forward.residuals(&[])?;
             vec![Fit {
@@ -547,7 +559,7 @@ pub fn identify(
             residual_rms: rms(f.chi2),
         })
         .collect();
-    let (forward, _) = Forward::new(file, measured, *param)?;
+    let forward = forward_for(*param)?;
     let fitted_hz = forward.frequencies(&best.p)?;
     let std = standard_deviations(&best.jacobian, best.p.len());
     let (temperature_rise_k, temperature_rise_k_std) = match param.temperature(&best.p) {

@@ -80,6 +80,39 @@ pub fn run(a: BenchArgs) -> Result<()> {
                 rotorcrack::crack::table::ComplianceTable::open(&m, 0.05, &o, 48).map(|_| ())
             })?,
         );
+        let plane = rotorcrack::crack::depth_orientation::DepthOrientationTable::new(
+            &m,
+            0.05,
+            &o,
+            rotorcrack::crack::depth_orientation::DEFAULT_DEPTH_RANGE,
+            rotorcrack::crack::depth_orientation::DEFAULT_RESOLUTION,
+        )?;
+        let mut k = 0usize;
+        report(
+            "crack LFC matrix, partly open, from the depth × orientation table",
+            "≤ 5 µs",
+            time_it(a.repeat, || {
+                // a new (depth, θ) each call, on the partly open piece
+                k += 1;
+                let depth = 0.3 + 0.6 * ((k * 7919) % 1000) as f64 / 1000.0;
+                let theta = 1.0 + 0.8 * ((k * 104_729) % 1000) as f64 / 1000.0;
+                plane.at(depth, theta).map(|_| ())
+            })?,
+        );
+        report(
+            "building that table (40 × 80 nodes, 2 threads)",
+            "-",
+            time_it(a.repeat.min(3), || {
+                rotorcrack::crack::depth_orientation::DepthOrientationTable::new(
+                    &m,
+                    0.05,
+                    &o,
+                    rotorcrack::crack::depth_orientation::DEFAULT_DEPTH_RANGE,
+                    rotorcrack::crack::depth_orientation::DEFAULT_RESOLUTION,
+                )
+                .map(|_| ())
+            })?,
+        );
         report(
             "crack LFC matrix, partial opening θ = 120°",
             "≤ 50 µs",
