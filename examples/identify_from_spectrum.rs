@@ -38,16 +38,16 @@ fn main() -> rotorcrack::Result<()> {
     let mut sensors = Vec::new();
     for (name, signal) in [("disk.v_m", &signals.v_m), ("disk.w_m", &signals.w_m)] {
         let (_, peaks) = find_peaks(signal, signals.sample_interval_s, &options)?;
-        let peaks: Vec<serde_json::Value> = peaks
+        let peaks = peaks
             .iter()
             .map(|p| {
                 let f = test.natural_frequency_hz(p.frequency_hz);
-                serde_json::json!({"frequency_hz": f, "std_hz": p.std_hz * f / p.frequency_hz})
+                (f, p.std_hz * f / p.frequency_hz)
             })
             .collect();
-        sensors.push(serde_json::json!({"name": name, "peaks": peaks}));
+        sensors.push((name.to_string(), peaks));
     }
-    let measured = Measurements::from_json(&serde_json::json!({ "sensors": sensors }).to_string())?;
+    let measured = Measurements::from_sensor_peaks(&sensors);
     println!("peaks (Hz, plane):");
     for p in &measured.peaks {
         println!(

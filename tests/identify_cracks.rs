@@ -338,7 +338,7 @@ fn finer_mesh_measurements_fit_the_coarser_model() {
 
 /// The whole chain from vibration signals: the time-domain core rings a cracked rotor down
 /// after a kick at the disk, the spectrum peaks of the disk's v and w signals (V and H plane,
-/// interpolated, with their uncertainty) go in as `spectrum --json` output, and the crack comes
+/// interpolated, with their uncertainty) go in as sensor peaks (the path `spectrum --json` takes), and the crack comes
 /// out. Newmark's known period error ((2/h)·atan(ωh/2), up to 3e-3 at the fourth mode) is taken
 /// out of the peak frequencies first: it belongs to the synthetic signal, not to the method.
 #[test]
@@ -365,17 +365,16 @@ fn crack_is_identified_from_simulated_signals() {
     let mut sensors = Vec::new();
     for (name, signal) in [("disk.v_m", &signals.v_m), ("disk.w_m", &signals.w_m)] {
         let (_, peaks) = find_peaks(signal, signals.sample_interval_s, &options).unwrap();
-        let peaks: Vec<serde_json::Value> = peaks
+        let peaks = peaks
             .iter()
             .map(|p| {
                 let f = test.natural_frequency_hz(p.frequency_hz);
-                serde_json::json!({"frequency_hz": f, "std_hz": p.std_hz * f / p.frequency_hz})
+                (f, p.std_hz * f / p.frequency_hz)
             })
             .collect();
-        sensors.push(serde_json::json!({"name": name, "peaks": peaks}));
+        sensors.push((name.to_string(), peaks));
     }
-    let text = serde_json::json!({"sensors": sensors}).to_string();
-    let m = Measurements::from_json(&text).unwrap();
+    let m = Measurements::from_sensor_peaks(&sensors);
     let id = identify(&file, &m, &IdentifyOptions::default(), &|_, _| {}).unwrap();
     let c = &id.cracks[0];
     eprintln!(

@@ -43,20 +43,6 @@ pub struct DepthOrientationTable {
     depth_range: (f64, f64),
 }
 
-fn to_array(c: &CrackCompliance) -> [f64; 5] {
-    [c.c11, c.c22, c.c33, c.c34, c.c44]
-}
-
-fn from_array(v: [f64; 5]) -> CrackCompliance {
-    CrackCompliance {
-        c11: v[0],
-        c22: v[1],
-        c33: v[2],
-        c34: v[3],
-        c44: v[4],
-    }
-}
-
 /// Barycentric factors t_j = w_j / (x − x_j) and their sum, or the index of a hit node.
 fn factors(
     nodes: &[f64],
@@ -122,7 +108,7 @@ impl DepthOrientationTable {
                 },
                 options,
             )
-            .map(|c| to_array(&c))
+            .map(|c| c.to_array())
         };
         let open = u_nodes
             .par_iter()
@@ -203,7 +189,7 @@ impl DepthOrientationTable {
             return Ok(CrackCompliance::default());
         }
         if (FRAC_PI_2 + h..=1.5 * PI - h).contains(&t) {
-            return Ok(from_array(in_u(&|i| self.open[i])));
+            return Ok(CrackCompliance::from_array(in_u(&|i| self.open[i])));
         }
         let (theta, mirrored) = if t < FRAC_PI_2 + h {
             (t, false)
@@ -229,7 +215,7 @@ impl DepthOrientationTable {
                 }
             }
         };
-        let mut c = from_array(in_u(&in_s));
+        let mut c = CrackCompliance::from_array(in_u(&in_s));
         if mirrored {
             c.c34 = -c.c34;
         }
@@ -240,19 +226,7 @@ impl DepthOrientationTable {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::Constituent;
-    use crate::section::{CeramicAt, GradationLaw, GradedMaterial};
-
-    fn graded() -> ShaftMaterial {
-        ShaftMaterial::Graded(Box::new(GradedMaterial {
-            metal: Constituent::sus304(),
-            ceramic: Constituent::zro2(),
-            law: GradationLaw::Power,
-            gradient_index: 0.5,
-            ceramic_at: CeramicAt::Core,
-            temperature_k: 300.0,
-        }))
-    }
+    use crate::crack::test_support::graded;
 
     /// Against the direct quadrature at depths and angles off the nodes, all round; the error
     /// relative to the fully open value of each component at that depth. Measured (worst of
@@ -270,23 +244,24 @@ mod tests {
             .iter()
             .enumerate()
         {
-            let open = to_array(&crack_compliance(&m, 0.05, *depth, Opening::Full, &o).unwrap());
+            let open = crack_compliance(&m, 0.05, *depth, Opening::Full, &o)
+                .unwrap()
+                .to_array();
             let scale = [open[0], open[1], open[2], open[4], open[4]];
             for k in 0..37 {
                 let theta = TAU * (k as f64 + 0.31 + 0.1 * i as f64) / 37.0;
-                let direct = to_array(
-                    &crack_compliance(
-                        &m,
-                        0.05,
-                        *depth,
-                        Opening::Partial {
-                            orientation_rad: theta,
-                        },
-                        &o,
-                    )
-                    .unwrap(),
-                );
-                let t = to_array(&table.at(*depth, theta).unwrap());
+                let direct = crack_compliance(
+                    &m,
+                    0.05,
+                    *depth,
+                    Opening::Partial {
+                        orientation_rad: theta,
+                    },
+                    &o,
+                )
+                .unwrap()
+                .to_array();
+                let t = table.at(*depth, theta).unwrap().to_array();
                 for c in 0..5 {
                     worst = worst.max((t[c] - direct[c]).abs() / scale[c]);
                 }

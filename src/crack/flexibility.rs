@@ -134,6 +134,22 @@ pub struct CrackCompliance {
 }
 
 impl CrackCompliance {
+    /// The five entries (c11, c22, c33, c34, c44), for tables and interpolation.
+    pub fn to_array(&self) -> [f64; 5] {
+        [self.c11, self.c22, self.c33, self.c34, self.c44]
+    }
+
+    /// Inverse of [`CrackCompliance::to_array`].
+    pub fn from_array(v: [f64; 5]) -> Self {
+        Self {
+            c11: v[0],
+            c22: v[1],
+            c33: v[2],
+            c34: v[3],
+            c44: v[4],
+        }
+    }
+
     /// 4×4 matrix on $(F_\eta, F_\xi, M_\eta, M_\xi)$.
     pub fn matrix(&self) -> Matrix4<f64> {
         let mut c = Matrix4::zeros();

@@ -8,3 +8,22 @@ pub mod flexibility;
 pub mod orientation;
 pub mod sif;
 pub mod table;
+
+/// Materials shared by the crack modules' unit tests.
+#[cfg(test)]
+pub(crate) mod test_support {
+    use crate::material::Constituent;
+    use crate::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial};
+
+    /// The paper's SUS304/ZrO2 shaft: power law k = 0.5, ceramic core, 300 K.
+    pub fn graded() -> ShaftMaterial {
+        ShaftMaterial::Graded(Box::new(GradedMaterial {
+            metal: Constituent::sus304(),
+            ceramic: Constituent::zro2(),
+            law: GradationLaw::Power,
+            gradient_index: 0.5,
+            ceramic_at: CeramicAt::Core,
+            temperature_k: 300.0,
+        }))
+    }
+}

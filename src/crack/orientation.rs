@@ -60,20 +60,6 @@ struct Segment {
     values: Vec<[f64; 5]>,
 }
 
-fn to_array(c: &CrackCompliance) -> [f64; 5] {
-    [c.c11, c.c22, c.c33, c.c34, c.c44]
-}
-
-fn from_array(v: [f64; 5]) -> CrackCompliance {
-    CrackCompliance {
-        c11: v[0],
-        c22: v[1],
-        c33: v[2],
-        c34: v[3],
-        c44: v[4],
-    }
-}
-
 impl OrientationTable {
     /// Tabulate the crack of depth `depth_ratio` (α/R ∈ [0, 1]) on the partly open piece cut
     /// into `resolution.0` equal sub-intervals of `resolution.1` Chebyshev points each (costs
@@ -117,7 +103,7 @@ impl OrientationTable {
                 let values = if half_angle_rad > 0.0 {
                     nodes
                         .iter()
-                        .map(|&t| at(t).map(|c| to_array(&c)))
+                        .map(|&t| at(t).map(|c| c.to_array()))
                         .collect::<Result<Vec<_>>>()?
                 } else {
                     vec![[0.0; 5]; points]
@@ -159,11 +145,11 @@ impl OrientationTable {
         if t <= FRAC_PI_2 - h || t >= 1.5 * PI + h {
             CrackCompliance::default()
         } else if t < FRAC_PI_2 + h {
-            from_array(self.interpolate(t))
+            CrackCompliance::from_array(self.interpolate(t))
         } else if t <= 1.5 * PI - h {
             self.open
         } else {
-            let mut c = from_array(self.interpolate(TAU - t));
+            let mut c = CrackCompliance::from_array(self.interpolate(TAU - t));
             c.c34 = -c.c34;
             c
         }
@@ -183,19 +169,7 @@ impl OrientationTable {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::Constituent;
-    use crate::section::{CeramicAt, GradationLaw, GradedMaterial};
-
-    fn graded() -> ShaftMaterial {
-        ShaftMaterial::Graded(Box::new(GradedMaterial {
-            metal: Constituent::sus304(),
-            ceramic: Constituent::zro2(),
-            law: GradationLaw::Power,
-            gradient_index: 0.5,
-            ceramic_at: CeramicAt::Core,
-            temperature_k: 300.0,
-        }))
-    }
+    use crate::crack::test_support::graded;
 
     /// The table against the direct quadrature at angles all round, for shallow to deep cracks;
     /// the error is measured relative to the fully open value of each component.
@@ -209,7 +183,7 @@ mod tests {
         for depth in [0.1, 0.45, 0.8, 0.95] {
             let table =
                 OrientationTable::new(&m, 0.05, depth, &o, default_resolution(depth)).unwrap();
-            let open = to_array(&table.open());
+            let open = table.open().to_array();
             let scale = [open[0], open[1], open[2], open[4], open[4]];
             let mut worst: f64 = 0.0;
             for i in 0..181 {
@@ -224,8 +198,8 @@ mod tests {
                     &o,
                 )
                 .unwrap();
-                let t = to_array(&table.at(theta));
-                for (k, d) in to_array(&direct).iter().enumerate() {
+                let t = table.at(theta).to_array();
+                for (k, d) in direct.to_array().iter().enumerate() {
                     worst = worst.max((t[k] - d).abs() / scale[k]);
                 }
             }

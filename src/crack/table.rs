@@ -82,19 +82,10 @@ impl ComplianceTable {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::Constituent;
-    use crate::section::{CeramicAt, GradationLaw, GradedMaterial};
 
     #[test]
     fn interpolation_error_is_small() {
-        let m = ShaftMaterial::Graded(Box::new(GradedMaterial {
-            metal: Constituent::sus304(),
-            ceramic: Constituent::zro2(),
-            law: GradationLaw::Power,
-            gradient_index: 0.5,
-            ceramic_at: CeramicAt::Core,
-            temperature_k: 300.0,
-        }));
+        let m = crate::crack::test_support::graded();
         let o = FlexibilityOptions::default();
         {
             let opening = Opening::Full;

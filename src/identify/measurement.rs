@@ -143,26 +143,37 @@ impl Measurements {
     }
 
     fn from_spectrum(s: SpectrumFile) -> Result<Self> {
+        let sensors: Vec<(String, Vec<(f64, f64)>)> = s
+            .sensors
+            .into_iter()
+            .map(|x| {
+                let peaks = x.peaks.iter().map(|p| (p.frequency_hz, p.std_hz)).collect();
+                (x.name, peaks)
+            })
+            .collect();
+        Ok(Self::from_sensor_peaks(&sensors))
+    }
+
+    /// Standstill measurements from the resonance peaks of several sensors: (sensor name,
+    /// [(frequency [Hz], standard deviation [Hz])]). Sensor names give the plane as in a
+    /// spectrum file (see the module documentation); one resonance seen by several sensors of a
+    /// plane (or of all, when unlabelled) counts once.
+    pub fn from_sensor_peaks(sensors: &[(String, Vec<(f64, f64)>)]) -> Self {
         let mut peaks: Vec<MeasuredPeak> = Vec::new();
-        let labelled = s.sensors.iter().all(|x| sensor_plane(&x.name).is_some());
-        for sensor in &s.sensors {
-            let plane = if labelled {
-                sensor_plane(&sensor.name)
-            } else {
-                None
-            };
-            for p in &sensor.peaks {
-                // one resonance seen by several sensors (of one plane, or all when unlabelled)
+        let labelled = sensors.iter().all(|(name, _)| sensor_plane(name).is_some());
+        for (name, found) in sensors {
+            let plane = if labelled { sensor_plane(name) } else { None };
+            for &(frequency_hz, std_hz) in found {
                 let duplicate = peaks.iter().any(|q| {
                     q.plane == plane
-                        && (q.cracked_hz - p.frequency_hz).abs()
-                            <= 3.0 * (q.std_hz.unwrap_or(0.0).hypot(p.std_hz))
+                        && (q.cracked_hz - frequency_hz).abs()
+                            <= 3.0 * (q.std_hz.unwrap_or(0.0).hypot(std_hz))
                 });
                 if !duplicate {
                     peaks.push(MeasuredPeak {
-                        cracked_hz: p.frequency_hz,
+                        cracked_hz: frequency_hz,
                         healthy_hz: None,
-                        std_hz: Some(p.std_hz),
+                        std_hz: Some(std_hz),
                         plane,
                         whirl: None,
                         speed_rpm: 0.0,
@@ -171,11 +182,11 @@ impl Measurements {
             }
         }
         peaks.sort_by(|a, b| a.cracked_hz.total_cmp(&b.cracked_hz));
-        Ok(Self {
+        Self {
             relative_std: 1e-3,
             peaks,
             ..Self::default()
-        })
+        }
     }
 
     /// Read a file.
