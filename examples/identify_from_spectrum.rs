@@ -7,7 +7,7 @@
 use rotorcrack::identify::{IdentifyOptions, Measurements, identify};
 use rotorcrack::model::ModelFile;
 use rotorcrack::rotor::{CrackDefinition, Rotor};
-use rotorcrack::signal::{PeakOptions, find_peaks};
+use rotorcrack::signal::PeakOptions;
 use rotorcrack::transient::ring_down::RingDown;
 
 fn main() -> rotorcrack::Result<()> {
@@ -35,19 +35,7 @@ fn main() -> rotorcrack::Result<()> {
         min_frequency_hz: 10.0,
         max_peaks: 4,
     };
-    let mut sensors = Vec::new();
-    for (name, signal) in [("disk.v_m", &signals.v_m), ("disk.w_m", &signals.w_m)] {
-        let (_, peaks) = find_peaks(signal, signals.sample_interval_s, &options)?;
-        let peaks = peaks
-            .iter()
-            .map(|p| {
-                let f = test.natural_frequency_hz(p.frequency_hz);
-                (f, p.std_hz * f / p.frequency_hz)
-            })
-            .collect();
-        sensors.push((name.to_string(), peaks));
-    }
-    let measured = Measurements::from_sensor_peaks(&sensors);
+    let measured = Measurements::from_sensor_peaks(&test.sensor_peaks(&signals, &options)?);
     println!("peaks (Hz, plane):");
     for p in &measured.peaks {
         println!(

@@ -106,6 +106,9 @@ pub struct Peak {
     pub snr: f64,
 }
 
+/// Resonance peaks per named sensor: (sensor name, [(frequency [Hz], standard deviation [Hz])]).
+pub type SensorPeaks = Vec<(String, Vec<(f64, f64)>)>;
+
 /// Which local maxima count as peaks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeakOptions {

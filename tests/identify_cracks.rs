@@ -3,6 +3,9 @@
 //! with a crack, a partly open crack's orientation on a rotor whose planes differ, a finer mesh
 //! than the fitting model, and the whole chain from vibration signals.
 
+mod common;
+
+use common::gauss;
 use rotorcrack::identify::{
     CrackCount, Forward, IdentifyOptions, Measurements, Parameterisation, identify,
 };
@@ -47,18 +50,6 @@ fn minimal(cracked_hz: Vec<f64>) -> Measurements {
         cracked_hz,
         ..Default::default()
     }
-}
-
-/// Deterministic Gaussian noise (xorshift + Box–Muller).
-fn gauss(seed: &mut u64) -> f64 {
-    let mut uniform = || {
-        *seed ^= *seed << 13;
-        *seed ^= *seed >> 7;
-        *seed ^= *seed << 17;
-        ((*seed >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    };
-    let (u, v) = (uniform(), uniform());
-    (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
 }
 
 /// dω/dp from φᵀ(∂K/∂p − ω²∂M/∂p)φ (assembled-matrix differences, one eigen-solve) equals the
@@ -343,7 +334,7 @@ fn finer_mesh_measurements_fit_the_coarser_model() {
 /// out of the peak frequencies first: it belongs to the synthetic signal, not to the method.
 #[test]
 fn crack_is_identified_from_simulated_signals() {
-    use rotorcrack::signal::{PeakOptions, find_peaks};
+    use rotorcrack::signal::PeakOptions;
     use rotorcrack::transient::ring_down::RingDown;
     let file = asymmetric();
     let (x, d) = (0.3, 0.6);
@@ -362,19 +353,7 @@ fn crack_is_identified_from_simulated_signals() {
         min_frequency_hz: 10.0,
         max_peaks: 4,
     };
-    let mut sensors = Vec::new();
-    for (name, signal) in [("disk.v_m", &signals.v_m), ("disk.w_m", &signals.w_m)] {
-        let (_, peaks) = find_peaks(signal, signals.sample_interval_s, &options).unwrap();
-        let peaks = peaks
-            .iter()
-            .map(|p| {
-                let f = test.natural_frequency_hz(p.frequency_hz);
-                (f, p.std_hz * f / p.frequency_hz)
-            })
-            .collect();
-        sensors.push((name.to_string(), peaks));
-    }
-    let m = Measurements::from_sensor_peaks(&sensors);
+    let m = Measurements::from_sensor_peaks(&test.sensor_peaks(&signals, &options).unwrap());
     let id = identify(&file, &m, &IdentifyOptions::default(), &|_, _| {}).unwrap();
     let c = &id.cracks[0];
     eprintln!(

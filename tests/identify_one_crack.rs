@@ -1,6 +1,9 @@
 //! One-crack identification from standstill frequencies (`rotorcrack::identify`), on synthetic
 //! measurements made by the forward model with a seeded crack.
 
+mod common;
+
+use common::gauss;
 use rotorcrack::identify::{IdentifyOptions, Measurements, identify_one_crack};
 use rotorcrack::model::ModelFile;
 use rotorcrack::rotor::{CrackDefinition, Rotor};
@@ -147,18 +150,6 @@ fn bad_measurements_are_named() {
         "{:?}",
         id.warnings
     );
-}
-
-/// Deterministic Gaussian noise (xorshift + Box–Muller).
-fn gauss(seed: &mut u64) -> f64 {
-    let mut uniform = || {
-        *seed ^= *seed << 13;
-        *seed ^= *seed >> 7;
-        *seed ^= *seed << 17;
-        ((*seed >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    };
-    let (u, v) = (uniform(), uniform());
-    (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
 }
 
 /// 0.1 % Gaussian noise on the `nfreq` lowest cracked frequencies (model baseline), 100 seeded

@@ -5,6 +5,7 @@
 use super::{InitialState, SimulationOptions, Simulator, SpeedSegment};
 use crate::error::{Error, Result};
 use crate::rotor::Rotor;
+use crate::signal::{PeakOptions, SensorPeaks, find_peaks};
 
 /// The test: pulse, record length and sampling.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,6 +105,29 @@ impl RingDown {
             v_m: v,
             w_m: w,
         })
+    }
+
+    /// The resonance peaks of `signals` per sensor (`disk.v_m`, `disk.w_m`: the V and H planes)
+    /// as (frequency [Hz], standard deviation [Hz]), each frequency corrected to the natural
+    /// frequency behind it ([`RingDown::natural_frequency_hz`]) and its deviation scaled alike.
+    pub fn sensor_peaks(
+        &self,
+        signals: &RingDownSignals,
+        options: &PeakOptions,
+    ) -> Result<SensorPeaks> {
+        let mut out = Vec::new();
+        for (name, signal) in [("disk.v_m", &signals.v_m), ("disk.w_m", &signals.w_m)] {
+            let (_, peaks) = find_peaks(signal, signals.sample_interval_s, options)?;
+            let peaks = peaks
+                .iter()
+                .map(|p| {
+                    let f = self.natural_frequency_hz(p.frequency_hz);
+                    (f, p.std_hz * f / p.frequency_hz)
+                })
+                .collect();
+            out.push((name.to_string(), peaks));
+        }
+        Ok(out)
     }
 
     /// The natural frequency [Hz] behind a peak of this test's signals at `peak_hz`: average

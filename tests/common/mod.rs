@@ -154,3 +154,15 @@ pub fn rigid_rotor(bearings: Vec<(f64, Bearing)>) -> (rotorcrack::rotor::Rotor, 
     let m_tot = 8.0 + rho * std::f64::consts::PI * dia * dia / 4.0 * l;
     (build(def), m_tot)
 }
+
+/// Deterministic Gaussian noise (xorshift + Box–Muller).
+pub fn gauss(seed: &mut u64) -> f64 {
+    let mut uniform = || {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 7;
+        *seed ^= *seed << 17;
+        ((*seed >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    let (u, v) = (uniform(), uniform());
+    (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+}
