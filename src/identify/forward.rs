@@ -82,6 +82,22 @@ impl Parameterisation {
         (lo, hi)
     }
 
+    /// Names of the unknowns, in order (`crack1.position`, `crack1.depth_ratio`, …).
+    pub fn names(&self) -> Vec<String> {
+        let mut out = Vec::with_capacity(self.len());
+        for c in 1..=self.cracks {
+            out.push(format!("crack{c}.position"));
+            out.push(format!("crack{c}.depth_ratio"));
+            if self.orientation {
+                out.push(format!("crack{c}.orientation_rad"));
+            }
+        }
+        if self.temperature {
+            out.push("temperature_rise_k".to_string());
+        }
+        out
+    }
+
     /// (position, depth ratio, orientation [rad]) of crack `c`.
     pub fn crack(&self, p: &[f64], c: usize) -> (f64, f64, f64) {
         let k = c * self.per_crack();

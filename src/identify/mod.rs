@@ -562,6 +562,35 @@ pub fn identify(
     let forward = forward_for(*param)?;
     let fitted_hz = forward.frequencies(&best.p)?;
     let std = standard_deviations(&best.jacobian, best.p.len());
+    let mut warnings = warnings;
+    // a misfit far beyond the stated noise: the χ² of n − k degrees of freedom exceeds its
+    // 99.9 % point by far (RMS > 3 is well past it for any n)
+    if rms(best.chi2) > 3.0 {
+        warnings.push(format!(
+            "the best fit leaves a residual RMS of {:.1} standard deviations: the model does not \
+             explain the data (check the model, how the peaks are matched to modes, the stated \
+             uncertainty, or allow more cracks / a temperature change)",
+            rms(best.chi2)
+        ));
+    }
+    let (lo, hi) = param.bounds();
+    for ((k, v), name) in best.p.iter().enumerate().zip(param.names()) {
+        // a crack of zero depth or an angle at 0/360° is not a limit of the search
+        let tol = 1e-6 * (hi[k] - lo[k]);
+        let (at_lo, at_hi) = (*v <= lo[k] + tol, *v >= hi[k] - tol);
+        let limit = if name.ends_with("orientation_rad") || (name.ends_with("depth_ratio") && at_lo)
+        {
+            false
+        } else {
+            at_lo || at_hi
+        };
+        if limit {
+            warnings.push(format!(
+                "{name} of the best fit sits on its bound ({v}); the optimum may lie outside the \
+                 searched range"
+            ));
+        }
+    }
     let (temperature_rise_k, temperature_rise_k_std) = match param.temperature(&best.p) {
         Some(t) => (Some(t), Some(std[best.p.len() - 1])),
         None => (None, None),
