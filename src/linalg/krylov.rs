@@ -53,6 +53,31 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     acc.iter().sum::<f64>() + tail
 }
 
+/// Rows per block of the blocked Gram–Schmidt sweeps (16 kB of `w`: stays in L1 while every
+/// basis vector streams past it once).
+const GS_BLOCK: usize = 2048;
+
+/// `c[i] = v[i] · w` for the whole basis, one sweep over it by blocks of rows.
+fn basis_dots(v: &[Vec<f64>], w: &[f64], c: &mut [f64]) {
+    c.iter_mut().for_each(|x| *x = 0.0);
+    for start in (0..w.len()).step_by(GS_BLOCK) {
+        let end = (start + GS_BLOCK).min(w.len());
+        for (ci, vi) in c.iter_mut().zip(v) {
+            *ci += dot(&vi[start..end], &w[start..end]);
+        }
+    }
+}
+
+/// `w -= Σ c[i] v[i]`, one sweep over the basis by blocks of rows.
+fn basis_subtract(v: &[Vec<f64>], c: &[f64], w: &mut [f64]) {
+    for start in (0..w.len()).step_by(GS_BLOCK) {
+        let end = (start + GS_BLOCK).min(w.len());
+        for (ci, vi) in c.iter().zip(v) {
+            axpy(-ci, &vi[start..end], &mut w[start..end]);
+        }
+    }
+}
+
 fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
         *yi += alpha * xi;
@@ -117,11 +142,11 @@ pub fn lanczos_shift_invert(
         mb.mul_into(&w, &mut mw);
         let mut norm_before = dot(&w, &mw).max(0.0).sqrt();
         let mut b = 0.0;
+        let mut c = vec![0.0; j + 1];
         for _pass in 0..2 {
-            for i in 0..=j {
-                let c = dot(&w, &mq[i]);
-                axpy(-c, &q[i], &mut w);
-            }
+            // classical Gram–Schmidt in the M inner product, blocked (see `basis_dots`)
+            basis_dots(&mq[..=j], &w, &mut c);
+            basis_subtract(&q[..=j], &c, &mut w);
             mb.mul_into(&w, &mut mw);
             b = dot(&w, &mw).max(0.0).sqrt();
             if b > 0.7 * norm_before {
@@ -304,9 +329,11 @@ impl StateInverse<'_> {
     }
 }
 
-/// Arnoldi with classical Gram–Schmidt and a second pass only when the first lost more than
-/// 30 % of the norm (Daniel–Gragg–Kaufman–Stewart criterion); the basis grows until the `count`
-/// Ritz values of largest modulus have converged.
+/// Arnoldi with classical Gram–Schmidt (blocked: each pass streams the basis once, which is what
+/// large meshes are bound by) and a second pass only when the first lost more than 30 % of the
+/// norm (Daniel–Gragg–Kaufman–Stewart criterion, which makes CGS as orthogonal as modified
+/// Gram–Schmidt twice); the basis grows until the `count` Ritz values of largest modulus have
+/// converged.
 fn arnoldi_run(op: &StateInverse, count: usize, start: &KrylovStart) -> Result<ComplexPairs> {
     let dim = 2 * op.n;
     let mut v: Vec<Vec<f64>> = Vec::new();
@@ -326,11 +353,12 @@ fn arnoldi_run(op: &StateInverse, count: usize, start: &KrylovStart) -> Result<C
         let mut norm_before = dot(&w, &w).sqrt();
         let wn = norm_before;
         let mut col = vec![0.0; j + 2];
+        let mut c = vec![0.0; v.len()];
         for _pass in 0..2 {
-            for (i, vi) in v.iter().enumerate() {
-                let c = dot(&w, vi);
-                col[i] += c;
-                axpy(-c, vi, &mut w);
+            basis_dots(&v, &w, &mut c);
+            basis_subtract(&v, &c, &mut w);
+            for (ci, cc) in col.iter_mut().zip(&c) {
+                *ci += cc;
             }
             let after = dot(&w, &w).sqrt();
             if after > 0.7 * norm_before {
@@ -445,19 +473,30 @@ fn arnoldi_extract(
             return Err(Error::numerical("Arnoldi", "zero Ritz value"));
         }
     }
-    let mut values = Vec::with_capacity(count);
-    let mut vectors = Vec::with_capacity(count);
-    for &i in &order {
-        values.push(c64::new(op.sigma, 0.0) + c64::new(1.0, 0.0) / mu[i]);
-        let yi = y[i].as_ref().expect("computed");
-        let mut x = vec![c64::new(0.0, 0.0); n];
+    let values: Vec<c64> = order
+        .iter()
+        .map(|&i| c64::new(op.sigma, 0.0) + c64::new(1.0, 0.0) / mu[i])
+        .collect();
+    // x_i = V y_i on the displacement half, all Ritz vectors in one sweep over the basis, by
+    // blocks of rows that stay in cache (one pass over V instead of one per vector: at 10⁵ DOFs
+    // the basis is tens of MB)
+    let ys: Vec<&Vec<c64>> = order
+        .iter()
+        .map(|&i| y[i].as_ref().expect("computed"))
+        .collect();
+    let mut vectors = vec![vec![c64::new(0.0, 0.0); n]; order.len()];
+    const BLOCK: usize = 1024;
+    for start in (0..n).step_by(BLOCK) {
+        let end = (start + BLOCK).min(n);
         for (jj, vj) in v.iter().enumerate().take(m) {
-            let c = yi[jj];
-            for (xk, vk) in x.iter_mut().zip(&vj[..n]) {
-                *xk += c * *vk;
+            let block = &vj[start..end];
+            for (x, yi) in vectors.iter_mut().zip(&ys) {
+                let c = yi[jj];
+                for (xk, vk) in x[start..end].iter_mut().zip(block) {
+                    *xk += c * *vk;
+                }
             }
         }
-        vectors.push(x);
     }
     Ok(Some(ComplexPairs {
         values,
