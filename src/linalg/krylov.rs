@@ -142,11 +142,11 @@ pub fn lanczos_shift_invert(
         mb.mul_into(&w, &mut mw);
         let mut norm_before = dot(&w, &mw).max(0.0).sqrt();
         let mut b = 0.0;
-        let mut c = vec![0.0; j + 1];
         for _pass in 0..2 {
-            // classical Gram–Schmidt in the M inner product, blocked (see `basis_dots`)
-            basis_dots(&mq[..=j], &w, &mut c);
-            basis_subtract(&q[..=j], &c, &mut w);
+            for i in 0..=j {
+                let c = dot(&w, &mq[i]);
+                axpy(-c, &q[i], &mut w);
+            }
             mb.mul_into(&w, &mut mw);
             b = dot(&w, &mw).max(0.0).sqrt();
             if b > 0.7 * norm_before {
