@@ -417,9 +417,8 @@ impl BandedLu {
         i * self.width + j + self.kl - i
     }
 
-    /// Factorise the linear combination $\sum_i c_i A_i$ of band matrices with plain partial
-    /// pivoting (no scaling; see [`BandedLu::factor`] for the scaled variant).
-    pub fn factor_combination(terms: &[(f64, &Banded)]) -> Result<Self> {
+    /// Unfactorised storage holding $\sum_i c_i A_i$ (one size), and the union of the bands.
+    fn filled(terms: &[(f64, &Banded)]) -> Result<(Self, Band)> {
         let (n, band) = combined_shape(terms, "banded LU")?;
         let mut lu = Self::empty(n, band);
         for (c, a) in terms {
@@ -434,6 +433,13 @@ impl BandedLu {
                 }
             }
         }
+        Ok((lu, band))
+    }
+
+    /// Factorise the linear combination $\sum_i c_i A_i$ of band matrices with plain partial
+    /// pivoting (no scaling; see [`BandedLu::factor`] for the scaled variant).
+    pub fn factor_combination(terms: &[(f64, &Banded)]) -> Result<Self> {
+        let (mut lu, _) = Self::filled(terms)?;
         lu.eliminate(1.0)?;
         Ok(lu)
     }
@@ -450,20 +456,8 @@ impl BandedLu {
     /// [`BandedLu::factor`] of $\sum_i c_i A_i$, filled straight from the terms (no combined
     /// matrix is built).
     pub fn factor_terms(terms: &[(f64, &Banded)]) -> Result<Self> {
-        let (n, band) = combined_shape(terms, "banded LU")?;
-        let mut lu = Self::empty(n, band);
-        for (c, a) in terms {
-            if *c == 0.0 {
-                continue;
-            }
-            for i in 0..n {
-                let (lo, row) = a.row(i);
-                let start = lu.at(i, lo);
-                for (x, v) in lu.data[start..start + row.len()].iter_mut().zip(row) {
-                    *x += c * v;
-                }
-            }
-        }
+        let (mut lu, band) = Self::filled(terms)?;
+        let n = lu.n;
         let scale: Vec<f64> = (0..n)
             .map(|i| {
                 let d = lu.data[lu.at(i, i)].abs();
