@@ -411,6 +411,16 @@ pub unsafe extern "C" fn fmi2GetReal(
     })
 }
 
+/// The model has no Integer variables: an empty request succeeds, any reference is an error.
+fn no_integers(comp: &mut Component, vrs: &[u32]) -> Result<Status, Failure> {
+    match vrs.first() {
+        None => Ok(Status::Ok),
+        Some(v) => Err(comp.instance.fail(format!(
+            "RotorCrack has no Integer variables (value reference {v})"
+        ))),
+    }
+}
+
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetInteger(
     c: *mut c_void,
@@ -421,12 +431,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     with_component(c, |comp| {
         let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
         let _ = unsafe { slice_mut(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
-        match vrs.first() {
-            None => Ok(Status::Ok),
-            Some(v) => Err(comp.instance.fail(format!(
-                "RotorCrack has no Integer variables (value reference {v})"
-            ))),
-        }
+        no_integers(comp, vrs)
     })
 }
 
@@ -496,12 +501,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     with_component(c, |comp| {
         let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
         let _ = unsafe { slice(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
-        match vrs.first() {
-            None => Ok(Status::Ok),
-            Some(v) => Err(comp.instance.fail(format!(
-                "RotorCrack has no Integer variables (value reference {v})"
-            ))),
-        }
+        no_integers(comp, vrs)
     })
 }
 

@@ -130,6 +130,14 @@ pub struct Targets {
     pub baseline_hz: Vec<f64>,
 }
 
+/// One forward evaluation: the cracked rotor, its matched frequencies [Hz], its modes by speed.
+#[derive(Debug)]
+struct Evaluated {
+    rotor: Rotor,
+    hz: Vec<f64>,
+    results: BySpeed,
+}
+
 /// The forward problem.
 #[derive(Debug)]
 pub struct Forward<'a> {
@@ -143,6 +151,10 @@ pub struct Forward<'a> {
     base_rise_k: f64,
     /// Eigen-solves so far.
     pub solves: std::sync::atomic::AtomicUsize,
+    /// The last few evaluations (parameters' bits → rotor and modal results): the optimiser
+    /// asks for the Jacobian at the point whose residuals it has just evaluated, and the
+    /// sensitivities need that point's modes; a hit saves the eigen-solve.
+    recent: std::sync::Mutex<Vec<(Vec<u64>, std::sync::Arc<Evaluated>)>>,
     /// Depth × orientation compliance table for the cracks' compliances (see
     /// [`Forward::orientation_table`]).
     table: Option<std::sync::Arc<DepthOrientationTable>>,
@@ -295,6 +307,7 @@ impl<'a> Forward<'a> {
                 },
                 base_rise_k: file.material.temperature_rise_k.unwrap_or(0.0),
                 solves: std::sync::atomic::AtomicUsize::new(0),
+                recent: std::sync::Mutex::new(Vec::new()),
                 table: None,
             },
             warnings,
@@ -376,15 +389,27 @@ impl<'a> Forward<'a> {
 
     /// Matched model frequencies [Hz] at `p` (one eigen-solve per speed).
     pub fn frequencies(&self, p: &[f64]) -> Result<Vec<f64>> {
-        Ok(self.evaluate(p)?.1)
+        Ok(self.evaluate(p)?.hz.clone())
     }
 
-    fn evaluate(&self, p: &[f64]) -> Result<(Rotor, Vec<f64>, BySpeed)> {
+    fn evaluate(&self, p: &[f64]) -> Result<std::sync::Arc<Evaluated>> {
+        let key: Vec<u64> = p.iter().map(|v| v.to_bits()).collect();
+        let lock = || self.recent.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, hit)) = lock().iter().find(|(k, _)| *k == key) {
+            return Ok(hit.clone());
+        }
         let rotor = self.rotor(p)?;
         self.solves
             .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let (results, hz) = solve(&rotor, &self.targets.peaks)?;
-        Ok((rotor, hz, results))
+        let evaluated = std::sync::Arc::new(Evaluated { rotor, hz, results });
+        let mut recent = lock();
+        // a few entries: one per local fit running on a core, and the trial before it
+        if recent.len() >= 8 {
+            recent.remove(0);
+        }
+        recent.push((key, evaluated.clone()));
+        Ok(evaluated)
     }
 
     /// Weighted residuals of model frequencies `hz`.
@@ -446,9 +471,10 @@ impl<'a> Forward<'a> {
         if self.targets.speeds_rad_s.iter().any(|s| *s != 0.0) {
             return Ok(None);
         }
-        let (rotor, _, results) = self.evaluate(p)?;
+        let evaluated = self.evaluate(p)?;
+        let (rotor, results) = (&evaluated.rotor, &evaluated.results);
         let (_, res) = &results[0];
-        let matched = match_peaks(&self.targets.peaks, &results)?;
+        let matched = match_peaks(&self.targets.peaks, results)?;
         // a member of a repeated pair has no derivative of its own
         if matched
             .iter()
