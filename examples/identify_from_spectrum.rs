@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release --example identify_from_spectrum`
 
-use rotorcrack::identify::{IdentifyOptions, Measurements, identify};
+use rotorcrack::identify::{self, IdentifyOptions, Measurements};
 use rotorcrack::model::ModelFile;
 use rotorcrack::rotor::{CrackDefinition, Rotor};
 use rotorcrack::signal::PeakOptions;
@@ -46,7 +46,7 @@ fn main() -> rotorcrack::Result<()> {
         );
     }
 
-    let id = identify(&file, &measured, &IdentifyOptions::default(), &|_, _| {})?;
+    let id = identify::run(&file.build()?, &measured, &IdentifyOptions::default())?;
     let c = &id.cracks[0];
     println!(
         "truth:    position {position:.4} L, depth α/R {depth_ratio:.4}\n\

@@ -24,14 +24,15 @@ fn main() {
         let speeds: Vec<f64> = (0..50).map(|i| 3141.6 * i as f64 / 49.0).collect();
         for orders in [vec![1.0], vec![]] {
             let opts = rotorcrack::campbell::CampbellOptions {
+                speeds_rad_s: speeds.clone(),
                 orders: orders.clone(),
                 ..Default::default()
             };
-            let c = rotorcrack::campbell::campbell(&rotor, &speeds, &opts).unwrap();
+            let c = rotorcrack::campbell::run(&rotor, &opts).unwrap();
             println!("full solves: {}", c.full_solves);
             let t = std::time::Instant::now();
             for _ in 0..10 {
-                rotorcrack::campbell::campbell(&rotor, &speeds, &opts).unwrap();
+                rotorcrack::campbell::run(&rotor, &opts).unwrap();
             }
             println!(
                 "campbell 50 speeds, orders {orders:?}: {:.1} ms",

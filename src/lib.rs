@@ -8,15 +8,38 @@
 //! with four DOFs per node in the order $(v, w, \beta, \Gamma)$: translations along Y and Z,
 //! rotations about Y and Z. SI units throughout; spin $\Omega$ in rad/s about $+X$.
 //!
-//! Modules, by the physics they hold:
-//! * [`material`]: temperature-dependent constituents (paper Eq. 1).
-//! * [`section`]: graded circular sections and effective EI, ρA, κGA (Eqs. 2–3).
-//! * [`element`]: Timoshenko shaft element, rigid disk, bearing.
-//! * [`mesh`], [`rotor`]: node placement and assembly.
-//! * [`modal`]: whirl frequencies, log decrements, whirl directions.
-//! * [`campbell`]: speed sweeps, mode tracking, critical speeds, stability threshold.
-//! * [`model`]: the TOML/JSON model file.
+//! # Map of the crate
+//! From the bottom up; a module uses only the ones above it in this list.
+//!
+//! **Numerics**
+//! * [`linalg`]: band storage and assembly, banded LU, Krylov (Lanczos/Arnoldi) eigen-solvers,
+//!   Hessenberg QR, balancing, complex band factorisation.
+//! * [`quadrature`]: Gauss–Legendre and adaptive Gauss–Kronrod rules.
 //! * [`memory`]: checks of user-driven allocations against the available memory.
+//! * [`error`]: the one error type ([`Error`], [`Result`]).
+//!
+//! **The model**
+//! * [`material`]: temperature-dependent constituents (paper Eq. 1).
+//! * [`section`]: graded circular sections and their effective EI, ρA, κGA (Eqs. 2–3).
+//! * [`element`]: the Timoshenko shaft element, rigid disk, bearing.
+//! * [`crack`]: crack-face flexibility (fracture mechanics), breathing law, cracked element,
+//!   the fast compliance tables.
+//! * [`mesh`], [`rotor`]: node placement, assembly into band matrices on the free DOFs.
+//! * [`model`]: the TOML/JSON model file and its validation.
+//!
+//! **Analyses** ([`analysis`], each `run(&Rotor, &Options) -> Result<Output>`)
+//! * [`modal`], [`campbell`], [`unbalance`], [`transient`], [`sweep`], [`identify`],
+//!   with [`damping`] and [`analysis::stations`] shared by them. The short paths
+//!   (`rotorcrack::modal`, …) are re-exports of `rotorcrack::analysis::…`.
+//!
+//! **Around the analyses**
+//! * [`signal`]: spectra and resonance peaks of sampled signals.
+//! * [`paper`]: the data behind the seed paper's figures and tables.
+//! * `plot` (feature `plot`): static PNG/SVG pictures.
+//!
+//! Features: `plot` (plotters, an embedded font) and `cli` (the `rotorcrack` binary: clap,
+//! indicatif, the FMI master; implies `plot`) are on by default; the FMU builds the library with
+//! neither.
 //!
 //! # References
 //! * \[Gayen] D. Gayen, R. Tiwari, D. Chakraborty, *Thermo-mechanical analysis of a rotor-bearing
@@ -31,26 +54,29 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod campbell;
-pub mod crack;
-pub mod damping;
-pub mod element;
+// numerics
 pub mod error;
-pub mod identify;
 pub mod linalg;
-pub mod material;
 pub mod memory;
-pub mod mesh;
-pub mod modal;
-pub mod model;
-pub mod paper;
-pub mod plot;
 pub mod quadrature;
+
+// the model
+pub mod crack;
+pub mod element;
+pub mod material;
+pub mod mesh;
+pub mod model;
 pub mod rotor;
 pub mod section;
+
+// analyses
+pub mod analysis;
+pub use analysis::{campbell, damping, identify, modal, sweep, transient, unbalance};
+
+// around the analyses
+pub mod paper;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod signal;
-pub mod sweep;
-pub mod transient;
-pub mod unbalance;
 
 pub use error::{Error, Result};

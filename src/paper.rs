@@ -5,11 +5,11 @@
 //! SS/ZrO2 power law with the ceramic at the core (Eq. 3 as printed), uniform T = 300 K + ΔT,
 //! D = 0.1 m, 25 elements, standard LEFM crack flexibility (plane stress, k_s = 1).
 
-use crate::campbell::{Campbell, CampbellOptions, campbell};
+use crate::analysis::campbell::{self, Campbell, CampbellOptions};
+use crate::analysis::modal::{Mode, Plane, Solver, analyse, frequency_parameter};
 use crate::crack::flexibility::{CrackCompliance, FlexibilityOptions, Opening, crack_compliance};
 use crate::error::Result;
 use crate::material::{Constituent, REFERENCE_TEMPERATURE_K};
-use crate::modal::{Mode, Plane, Solver, analyse, frequency_parameter};
 use crate::model::ModelFile;
 use crate::rotor::{CrackDefinition, CrackModel, EndCondition, Rotor, RotorDefinition};
 use crate::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial, ShearCoefficient};
@@ -244,10 +244,10 @@ pub fn fig4(gradient_indices: &[f64], speeds_rad_s: &[f64]) -> Result<Vec<(f64, 
             let rotor = Rotor::new(paper_rotor(k, 0.0)?)?;
             Ok((
                 k,
-                campbell(
+                campbell::run(
                     &rotor,
-                    speeds_rad_s,
                     &CampbellOptions {
+                        speeds_rad_s: speeds_rad_s.to_vec(),
                         modes: 4,
                         ..Default::default()
                     },

@@ -8,9 +8,9 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::campbell::Campbell;
+use crate::analysis::campbell::Campbell;
+use crate::analysis::modal::Whirl;
 use crate::error::{Error, Result};
-use crate::modal::Whirl;
 
 const RPM_PER_RAD_S: f64 = 30.0 / std::f64::consts::PI;
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;

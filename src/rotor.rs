@@ -24,6 +24,7 @@ use crate::element::shaft::ShaftElement;
 use crate::error::{Error, Result};
 use crate::linalg::banded::{Band, BandAssembler, Banded};
 use crate::linalg::complex_band::QuadraticBand;
+use crate::material::REFERENCE_TEMPERATURE_K;
 use crate::memory;
 use crate::mesh;
 use crate::section::{SectionProperties, ShaftMaterial, ShearCoefficient};
@@ -64,6 +65,38 @@ pub struct RotorDefinition {
     pub cracks: Vec<CrackDefinition>,
     /// Crack flexibility and breathing model (shared by all cracks).
     pub crack_model: CrackModel,
+}
+
+impl RotorDefinition {
+    /// Uniform temperature rise of the shaft over the 300 K reference [K] (0 for a homogeneous
+    /// material, which does not depend on temperature).
+    pub fn temperature_rise_k(&self) -> f64 {
+        match &self.material {
+            ShaftMaterial::Homogeneous(_) => 0.0,
+            ShaftMaterial::Graded(g) => g.temperature_k - REFERENCE_TEMPERATURE_K,
+        }
+    }
+
+    /// The same rotor with its graded shaft at `rise_k` above the 300 K reference (a crack map
+    /// over temperature, a fitted temperature rise). A homogeneous shaft accepts only 0.
+    pub fn at_temperature_rise(&self, rise_k: f64) -> Result<Self> {
+        let mut def = self.clone();
+        match &mut def.material {
+            ShaftMaterial::Homogeneous(_) if rise_k == 0.0 => {}
+            ShaftMaterial::Homogeneous(_) => {
+                return Err(Error::invalid(
+                    "material.temperature_rise_k",
+                    rise_k,
+                    "a homogeneous material does not depend on temperature; use a graded one",
+                ));
+            }
+            ShaftMaterial::Graded(g) => {
+                g.temperature_k = REFERENCE_TEMPERATURE_K + rise_k;
+                g.validate()?;
+            }
+        }
+        Ok(def)
+    }
 }
 
 /// One transverse crack.

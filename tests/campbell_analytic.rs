@@ -8,10 +8,8 @@
 //! 2. Critical speeds of an offset rigid disk on a massless shaft: the quartic of
 //!    `modal_rotating_analytic.rs` with $\omega = \Omega$ (forward) and $\omega = -\Omega$ (backward).
 
-mod common;
-
-use common::*;
-use rotorcrack::campbell::{CampbellOptions, campbell};
+use crate::common::*;
+use rotorcrack::campbell::{self, CampbellOptions};
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::modal::{Solver, Whirl};
 
@@ -43,11 +41,12 @@ fn threshold_with_speed_dependent_cross_coupling() {
     let analytic = c * omega_n / q1;
     for solver in [Solver::Krylov, Solver::Dense] {
         let opts = CampbellOptions {
+            speeds_rad_s: speeds(0.0, table_top, 13),
             modes: 4,
             orders: vec![1.0],
             solver,
         };
-        let res = campbell(&rotor, &speeds(0.0, table_top, 13), &opts).unwrap();
+        let res = campbell::run(&rotor, &opts).unwrap();
         let th = res
             .stability_threshold_rad_s
             .expect("unstable inside the range");
@@ -66,10 +65,10 @@ fn constant_cross_coupling_is_stable_or_unstable_at_all_speeds() {
     let q_crit = c * (2.0 * k / m_tot).sqrt();
     for (q, unstable) in [(0.9 * q_crit, false), (1.1 * q_crit, true)] {
         let (rotor, _) = rigid_rotor(vec![(0.0, bearing(k, c, q)), (1.0, bearing(k, c, q))]);
-        let res = campbell(
+        let res = campbell::run(
             &rotor,
-            &speeds(0.0, 1000.0, 6),
             &CampbellOptions {
+                speeds_rad_s: speeds(0.0, 1000.0, 6),
                 modes: 4,
                 ..Default::default()
             },
@@ -91,10 +90,10 @@ fn critical_speeds_of_offset_disk_match_quartic() {
         ip,
         rotor,
     } = offset_disk();
-    let res = campbell(
+    let res = campbell::run(
         &rotor,
-        &speeds(0.0, 3000.0, 41),
         &CampbellOptions {
+            speeds_rad_s: speeds(0.0, 3000.0, 41),
             modes: 4,
             ..Default::default()
         },

@@ -4,10 +4,8 @@
 //! speed and tracks modes by MAC: same modes, same order, same frequencies, log decrements,
 //! whirl directions and critical speeds.
 
-mod common;
-
-use common::*;
-use rotorcrack::campbell::{Campbell, CampbellOptions, campbell};
+use crate::common::*;
+use rotorcrack::campbell::{self, Campbell, CampbellOptions};
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::modal::Solver;
 use rotorcrack::rotor::{CrackDefinition, EndCondition::*, Rotor};
@@ -17,11 +15,12 @@ fn sweep(rotor: &Rotor, top_rad_s: f64, n: usize, modes: usize, solver: Solver) 
         .map(|i| top_rad_s * i as f64 / (n - 1) as f64)
         .collect();
     let opts = CampbellOptions {
+        speeds_rad_s: speeds,
         modes,
         orders: vec![1.0, 2.0],
         solver,
     };
-    campbell(rotor, &speeds, &opts).expect("sweep runs")
+    campbell::run(rotor, &opts).expect("sweep runs")
 }
 
 /// Compare the continued sweep with the dense one; returns the number of full solves the

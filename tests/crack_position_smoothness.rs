@@ -4,9 +4,7 @@
 //! jumped by 2.3e-5 relative at element boundaries (the element mass ignores the kink); with an
 //! element that moves with the crack (mesh::node_positions_with_cracks) it does not.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use rotorcrack::modal::{Solver, analyse};
 use rotorcrack::rotor::CrackDefinition;
 use rotorcrack::rotor::EndCondition::*;

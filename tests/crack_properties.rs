@@ -2,9 +2,7 @@
 //! temperature: the compliance matrix is symmetric positive semi-definite, vanishes with the
 //! depth, and a crack never stiffens the shaft.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use proptest::prelude::*;
 use rotorcrack::crack::element::{CrackInElement, cracked_stiffness};
 use rotorcrack::crack::flexibility::{FlexibilityOptions, Opening, crack_compliance, fixed_frame};

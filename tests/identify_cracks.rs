@@ -3,11 +3,9 @@
 //! with a crack, a partly open crack's orientation on a rotor whose planes differ, a finer mesh
 //! than the fitting model, and the whole chain from vibration signals.
 
-mod common;
-
-use common::gauss;
+use crate::common::gauss;
 use rotorcrack::identify::{
-    CrackCount, Forward, IdentifyOptions, Measurements, Parameterisation, identify,
+    self, CrackCount, Forward, IdentifyOptions, Measurements, Parameterisation,
 };
 use rotorcrack::modal::{Solver, analyse};
 use rotorcrack::model::{Coefficient, ModelFile};
@@ -66,7 +64,8 @@ fn sensitivity_jacobian_equals_finite_differences() {
         temperature: true,
         max_depth: 0.95,
     };
-    let (forward, _) = Forward::new(&file, &m, param).unwrap();
+    let rotor = file.build().unwrap();
+    let (forward, _) = Forward::new(&rotor, &m, param).unwrap();
     for p in [
         vec![0.31, 0.45, 2.5, 0.66, 0.35, 2.0, 40.0],
         vec![0.55, 0.6, 1.2, 0.8, 0.2, 3.6, 150.0],
@@ -101,7 +100,7 @@ fn two_cracks_are_recovered() {
         cracks: CrackCount::Two,
         ..IdentifyOptions::default()
     };
-    let id = identify(&file, &m, &options, &|_, _| {}).unwrap();
+    let id = identify::run(&file.build().unwrap(), &m, &options).unwrap();
     eprintln!(
         "two cracks: {:?}, rms {:.2e}, {} solves, {} alternatives",
         id.cracks
@@ -152,7 +151,7 @@ fn number_of_cracks_is_chosen_by_the_data() {
         noisy.sort_by(f64::total_cmp);
         let mut m = minimal(noisy);
         m.relative_std = 2e-4;
-        let id = identify(&file, &m, &options, &|_, _| {}).unwrap();
+        let id = identify::run(&file.build().unwrap(), &m, &options).unwrap();
         eprintln!(
             "{} seeded: chose {} ({:?})",
             seeded.len(),
@@ -178,7 +177,7 @@ fn temperature_rise_is_fitted_with_the_crack() {
         fit_temperature: true,
         ..IdentifyOptions::default()
     };
-    let id = identify(&file, &m, &options, &|_, _| {}).unwrap();
+    let id = identify::run(&file.build().unwrap(), &m, &options).unwrap();
     let c = &id.cracks[0];
     eprintln!(
         "with temperature: x {:.5} d {:.5} ΔT {:?} ± {:?}, rms {:.2e}",
@@ -190,7 +189,7 @@ fn temperature_rise_is_fitted_with_the_crack() {
     );
     assert!((c.position - 0.3).abs() < 1e-4 && (c.depth_ratio - 0.5).abs() < 1e-4);
     assert!((id.temperature_rise_k.unwrap() - 200.0).abs() < 1e-2);
-    let blind = identify(&file, &m, &IdentifyOptions::default(), &|_, _| {}).unwrap();
+    let blind = identify::run(&file.build().unwrap(), &m, &IdentifyOptions::default()).unwrap();
     eprintln!(
         "without: x {:.4} d {:.4}, rms {:.1}",
         blind.cracks[0].position, blind.cracks[0].depth_ratio, blind.residual_rms
@@ -223,7 +222,7 @@ fn orientation_of_a_partly_open_crack_on_an_anisotropic_rotor() {
         fit_orientation: true,
         ..IdentifyOptions::default()
     };
-    let id = identify(&file, &m, &options, &|_, _| {}).unwrap();
+    let id = identify::run(&file.build().unwrap(), &m, &options).unwrap();
     let c = &id.cracks[0];
     eprintln!(
         "orientation: x {:.5} d {:.5} θ {:?} ± {:?}; alternatives {:?}",
@@ -278,11 +277,10 @@ fn finer_mesh_measurements_fit_the_coarser_model() {
         let d = 0.3 + 0.5 * ((t * 7) % 10) as f64 / 10.0;
         let clean = lowest_hz(&cracked(&fine, &[(x, d, 180.0)]), 8);
         if t % 8 == 0 {
-            let id = identify(
-                &file,
+            let id = identify::run(
+                &file.build().unwrap(),
                 &minimal(clean.clone()),
                 &IdentifyOptions::default(),
-                &|_, _| {},
             )
             .unwrap();
             // the estimate, or the listed alternative nearest the truth (this rotor is nearly
@@ -300,11 +298,10 @@ fn finer_mesh_measurements_fit_the_coarser_model() {
             .map(|f| f * (1.0 + 1e-3 * gauss(&mut seed)))
             .collect();
         noisy.sort_by(f64::total_cmp);
-        let id = identify(
-            &file,
+        let id = identify::run(
+            &file.build().unwrap(),
             &minimal(noisy),
             &IdentifyOptions::default(),
-            &|_, _| {},
         )
         .unwrap();
         let within = |c: &rotorcrack::identify::CrackEstimate| {
@@ -354,7 +351,7 @@ fn crack_is_identified_from_simulated_signals() {
         max_peaks: 4,
     };
     let m = Measurements::from_sensor_peaks(&test.sensor_peaks(&signals, &options).unwrap());
-    let id = identify(&file, &m, &IdentifyOptions::default(), &|_, _| {}).unwrap();
+    let id = identify::run(&file.build().unwrap(), &m, &IdentifyOptions::default()).unwrap();
     let c = &id.cracks[0];
     eprintln!(
         "{} peaks {:?}\n → x {:.4} ± {:.4}, α/R {:.4} ± {:.4}, rms {:.2}",
@@ -391,7 +388,7 @@ fn two_cracks_on_a_symmetric_rotor_list_the_mirror() {
         cracks: CrackCount::Two,
         ..IdentifyOptions::default()
     };
-    let id = identify(&file, &m, &options, &|_, _| {}).unwrap();
+    let id = identify::run(&file.build().unwrap(), &m, &options).unwrap();
     let solutions: Vec<Vec<(f64, f64)>> = std::iter::once(&id.cracks)
         .chain(id.alternatives.iter().map(|a| &a.cracks))
         .map(|cs| cs.iter().map(|c| (c.position, c.depth_ratio)).collect())
@@ -456,7 +453,7 @@ fn spinning_peaks_with_whirl_labels_are_fitted() {
         peaks,
         ..Default::default()
     };
-    let id = identify(&file, &m, &IdentifyOptions::default(), &|_, _| {}).unwrap();
+    let id = identify::run(&file.build().unwrap(), &m, &IdentifyOptions::default()).unwrap();
     let c = &id.cracks[0];
     eprintln!(
         "spinning + standstill: x {:.6} d {:.6}, rms {:.1e}, {} solves",

@@ -1,9 +1,7 @@
 //! One-crack identification from standstill frequencies (`rotorcrack::identify`), on synthetic
 //! measurements made by the forward model with a seeded crack.
 
-mod common;
-
-use common::gauss;
+use crate::common::gauss;
 use rotorcrack::identify::{IdentifyOptions, Measurements, identify_one_crack};
 use rotorcrack::model::ModelFile;
 use rotorcrack::rotor::{CrackDefinition, Rotor};
@@ -49,7 +47,8 @@ fn noise_free_single_crack_is_recovered() {
             cracked_hz: frequencies(&file, Some((x, d)), 6),
             ..Default::default()
         };
-        let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
+        let id =
+            identify_one_crack(&file.build().unwrap(), &m, &IdentifyOptions::default()).unwrap();
         let c = &id.cracks[0];
         eprintln!(
             "truth ({x}, {d}): ({:.6} ± {:.2e}, {:.6} ± {:.2e}), rms {:.1e}, {} solves",
@@ -79,7 +78,7 @@ fn mirror_solution_of_a_symmetric_rotor_is_an_alternative() {
         cracked_hz: frequencies(&file, Some((0.3, 0.5)), 6),
         ..Default::default()
     };
-    let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
+    let id = identify_one_crack(&file.build().unwrap(), &m, &IdentifyOptions::default()).unwrap();
     let best = id.cracks[0].position;
     assert!(
         (best - 0.3).abs() < 1e-3 || (best - 0.7).abs() < 1e-3,
@@ -128,7 +127,9 @@ fn bad_measurements_are_named() {
     ];
     for (text, needle) in cases {
         let e = Measurements::from_json(text)
-            .and_then(|m| identify_one_crack(&file, &m, &IdentifyOptions::default()))
+            .and_then(|m| {
+                identify_one_crack(&file.build().unwrap(), &m, &IdentifyOptions::default())
+            })
             .unwrap_err()
             .to_string();
         assert!(e.contains(needle), "{text}: {e}");
@@ -144,7 +145,7 @@ fn bad_measurements_are_named() {
         cracked_hz: c,
         ..Default::default()
     };
-    let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
+    let id = identify_one_crack(&file.build().unwrap(), &m, &IdentifyOptions::default()).unwrap();
     assert!(
         id.warnings.iter().any(|w| w.contains("cracked_hz[3]")),
         "{:?}",
@@ -184,7 +185,8 @@ fn noise_trials(nfreq: usize) -> (usize, usize, usize) {
             cracked_hz: sorted,
             ..Default::default()
         };
-        let id = identify_one_crack(&file, &m, &IdentifyOptions::default()).unwrap();
+        let id =
+            identify_one_crack(&file.build().unwrap(), &m, &IdentifyOptions::default()).unwrap();
         // the truth, or the estimate of any listed alternative, within 3σ
         let within = |c: &rotorcrack::identify::CrackEstimate| {
             (c.position - x).abs() <= 3.0 * c.position_std

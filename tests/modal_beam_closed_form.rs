@@ -9,9 +9,7 @@
 //!
 //! Beam: steel E = 210 GPa, ν = 0.3, ρ = 7800 kg/m³, D = 0.1 m, L = 1.25 m, Cowper κ.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use nalgebra::{Matrix4, Vector4};
 use rotorcrack::modal::{Solver, analyse};
 use rotorcrack::rotor::EndCondition::{self, *};

@@ -10,9 +10,7 @@
 //!    only frequencies, for both the Krylov and the dense solver.
 //! 3. docs/physics.md §3 gate values (independent prototype): disk 20 kg, Id 0.5, Ip 1.0 kg m².
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use faer::c64;
 use rotorcrack::material::IsotropicProperties;
 use rotorcrack::modal::{Solver, Whirl, analyse};

@@ -3,9 +3,7 @@
 //! reference, for any number of modes asked, with repeated pairs, rigid-body modes, anisotropic
 //! bearings and cracks that do and do not couple the planes.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::modal::{Solver, analyse};
 use rotorcrack::rotor::{CrackDefinition, EndCondition::*, Rotor, RotorDefinition};

@@ -11,9 +11,7 @@
 //!   contradict the symmetry of any SS shaft (see `table2_two_cracks`).
 //! * docs/physics.md §7 sensitivities (homogeneous SS steel, L/D = 12.5, midspan open crack).
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use rotorcrack::crack::flexibility::{
     CrackCompliance, FlexibilityOptions, Opening, crack_compliance,
 };

@@ -10,9 +10,8 @@
 //!   (independent prototype, 25 elements, SS, L/D = 12.5, no disk), tolerance 0.5 %, and the trend
 //!   of the paper: ϖ falls as ΔT rises, more for lower k.
 
-mod common;
-
-use common::*;
+use crate::common::*;
+use crate::data::number;
 use rotorcrack::material::Constituent;
 use rotorcrack::modal::{Solver, analyse, frequency_parameter};
 use rotorcrack::rotor::EndCondition::{self, *};
@@ -108,41 +107,36 @@ fn varpi(def: rotorcrack::rotor::RotorDefinition) -> [f64; 3] {
 
 #[test]
 fn table3_healthy_graded_shaft_matches_prototype() {
-    let table: [(f64, CeramicAt, [[f64; 3]; 3]); 3] = [
-        (
-            0.5,
-            CeramicAt::Core,
-            [
-                [3.2041, 6.3358, 9.3398],
-                [3.0928, 6.1142, 9.0101],
-                [2.9460, 5.8241, 8.5828],
-            ],
-        ),
-        (
-            3.0,
-            CeramicAt::Core,
-            [
-                [3.1490, 6.2276, 9.1817],
-                [3.0800, 6.0902, 8.9773],
-                [2.9035, 5.7404, 8.4602],
-            ],
-        ),
-        (
-            0.5,
-            CeramicAt::Surface,
-            [
-                [3.2013, 6.3340, 9.3452],
-                [3.0242, 5.9842, 8.8302],
-                [2.9307, 5.7979, 8.5530],
-            ],
-        ),
-    ];
-    for (k, at, rows) in table {
-        for (rise, want) in [0.0, 300.0, 600.0].into_iter().zip(rows) {
+    let table = crate::data::load("table3_healthy_varpi.json");
+    let tolerance = number(&table["tolerance_relative"]);
+    let rises: Vec<f64> = table["temperature_rises_k"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(number)
+        .collect();
+    let cases = table["cases"].as_array().unwrap().iter().map(|c| {
+        let at = match c["ceramic_at"].as_str() {
+            Some("core") => CeramicAt::Core,
+            Some("surface") => CeramicAt::Surface,
+            other => panic!("ceramic_at {other:?}"),
+        };
+        let rows: Vec<Vec<f64>> = c["varpi"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r.as_array().unwrap().iter().map(number).collect())
+            .collect();
+        (number(&c["gradient_index"]), at, rows)
+    });
+    assert_eq!(cases.len(), 3);
+    for (k, at, rows) in cases {
+        assert_eq!(rows.len(), rises.len());
+        for (&rise, want) in rises.iter().zip(rows) {
             let got = varpi(graded_shaft(k, rise, at));
             for n in 0..3 {
                 assert!(
-                    rel(got[n], want[n]) < 5e-3,
+                    rel(got[n], want[n]) < tolerance,
                     "k={k} {at:?} ΔT={rise} mode {}: {} vs {}",
                     n + 1,
                     got[n],

@@ -4,12 +4,10 @@
 //! error. Frequencies that are returned are finite and ascending, and a supported rotor's modes
 //! are found.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use nalgebra::Matrix2;
 use proptest::prelude::*;
-use rotorcrack::campbell::{CampbellOptions, campbell};
+use rotorcrack::campbell::{self, CampbellOptions};
 use rotorcrack::crack::breathing::BreathingLaw;
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::modal::{Solver, analyse};
@@ -111,8 +109,8 @@ proptest! {
             }
         }
         let speeds: Vec<f64> = (0..6).map(|i| speed * i as f64 / 5.0 + i as f64).collect();
-        let options = CampbellOptions { modes: modes.min(4), orders: vec![1.0, 2.0], solver: Solver::Krylov };
-        if let Ok(c) = campbell(&rotor, &speeds, &options) {
+        let options = CampbellOptions { speeds_rad_s: speeds, modes: modes.min(4), orders: vec![1.0, 2.0], solver: Solver::Krylov };
+        if let Ok(c) = campbell::run(&rotor, &options) {
             for m in &c.modes {
                 prop_assert!(m.frequency_rad_s.iter().all(|x| x.is_finite()));
             }

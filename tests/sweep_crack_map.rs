@@ -4,7 +4,7 @@
 
 use rotorcrack::model::ModelFile;
 use rotorcrack::rotor::{CrackDefinition, Rotor};
-use rotorcrack::sweep::{SweepGrid, crack_map};
+use rotorcrack::sweep::{self, SweepGrid};
 
 fn grid() -> SweepGrid {
     SweepGrid {
@@ -20,12 +20,12 @@ fn grid() -> SweepGrid {
 fn grid_points_equal_direct_solves_and_threads_do_not_matter() {
     let file = ModelFile::default_model();
     let g = grid();
-    let parallel = crack_map(&file, &g, &|_| {}).unwrap();
+    let parallel = sweep::run(&file.build().unwrap(), &g).unwrap();
     let serial = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .unwrap()
-        .install(|| crack_map(&file, &g, &|_| {}).unwrap());
+        .install(|| sweep::run(&file.build().unwrap(), &g).unwrap());
     assert_eq!(parallel.points, serial.points);
     assert_eq!(parallel.points.len(), 4 * 2 * 2 * 2);
     // one point by hand: 0.65 L, α/R = 0.6, θ = 60°, ΔT = 300 K
@@ -73,7 +73,7 @@ fn grid_points_equal_direct_solves_and_threads_do_not_matter() {
 #[test]
 fn symmetric_rotor_gives_mirror_symmetric_maps() {
     let file = ModelFile::default_model();
-    let map = crack_map(&file, &grid(), &|_| {}).unwrap();
+    let map = sweep::run(&file.build().unwrap(), &grid()).unwrap();
     let mut worst: f64 = 0.0;
     for p in &map.points {
         let q = map
@@ -98,12 +98,14 @@ fn bad_grids_are_refused() {
     let file = ModelFile::default_model();
     let mut g = grid();
     g.positions = vec![];
-    assert!(crack_map(&file, &g, &|_| {}).is_err());
+    assert!(sweep::run(&file.build().unwrap(), &g).is_err());
     let mut g = grid();
     g.positions = vec![1.2];
-    let e = crack_map(&file, &g, &|_| {}).unwrap_err().to_string();
+    let e = sweep::run(&file.build().unwrap(), &g)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("crack"), "{e}");
     let mut g = grid();
     g.modes = 0;
-    assert!(crack_map(&file, &g, &|_| {}).is_err());
+    assert!(sweep::run(&file.build().unwrap(), &g).is_err());
 }

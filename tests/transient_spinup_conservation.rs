@@ -25,13 +25,11 @@ use rotorcrack::element::bearing::Bearing;
 use rotorcrack::rotor::{EndCondition, Rotor};
 use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment, Unbalance};
 
-mod common;
-
 fn free_rotor() -> Rotor {
-    let mut def = common::beam(1.0, 0.05, 20, [EndCondition::Free; 2]);
-    def.disks = vec![(0.6, common::disk(8.0, 0.08, 0.045))];
+    let mut def = crate::common::beam(1.0, 0.05, 20, [EndCondition::Free; 2]);
+    def.disks = vec![(0.6, crate::common::disk(8.0, 0.08, 0.045))];
     def.bearings = Vec::<(f64, Bearing)>::new();
-    common::build(def)
+    crate::common::build(def)
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

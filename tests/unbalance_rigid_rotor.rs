@@ -15,8 +15,7 @@
 use faer::c64;
 use rotorcrack::unbalance::{Unbalance, steady_state};
 
-mod common;
-use common::*;
+use crate::common::*;
 
 #[test]
 fn centre_unbalance_of_a_rigid_rotor_matches_the_closed_form() {

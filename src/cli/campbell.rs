@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde_json::json;
 
-use rotorcrack::campbell::{CampbellOptions, campbell};
+use rotorcrack::Result;
+use rotorcrack::campbell::{self, CampbellOptions};
 use rotorcrack::plot;
-use rotorcrack::{Error, Result};
 
 use super::common::*;
 
@@ -44,22 +44,16 @@ fn whirl_name(w: rotorcrack::modal::Whirl) -> String {
 
 pub fn run(a: CampbellArgs) -> Result<()> {
     let speeds_rpm = parse_grid(&a.speeds_rpm)?;
-    if a.orders.iter().any(|o| !(o.is_finite() && *o > 0.0)) {
-        return Err(Error::invalid(
-            "--orders",
-            format!("{:?}", a.orders),
-            "orders must be positive",
-        ));
-    }
     let (file, label) = load(&a.model)?;
     let rotor = file.build()?;
     let speeds: Vec<f64> = speeds_rpm.iter().map(|s| s * RAD_S_PER_RPM).collect();
     let opts = CampbellOptions {
+        speeds_rad_s: speeds,
         modes: a.modes,
         orders: a.orders.clone(),
         solver: a.solver.into(),
     };
-    let res = campbell(&rotor, &speeds, &opts)?;
+    let res = campbell::run(&rotor, &opts)?;
     let to_rpm = |v: f64| v / RAD_S_PER_RPM;
     if let Some(path) = &a.csv {
         write_campbell_csv(path, &speeds_rpm, &res)?;
@@ -109,7 +103,7 @@ pub fn run(a: CampbellArgs) -> Result<()> {
     println!("model: {label}");
     println!(
         "{} speeds from {} to {} rpm, {} tracked modes",
-        speeds.len(),
+        speeds_rpm.len(),
         speeds_rpm[0],
         speeds_rpm[speeds_rpm.len() - 1],
         res.modes.len()

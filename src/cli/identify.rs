@@ -9,7 +9,7 @@ use std::time::Instant;
 use clap::Args;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use rotorcrack::identify::{CrackCount, IdentifyOptions, Measurements, identify};
+use rotorcrack::identify::{self, CrackCount, IdentifyOptions, Measurements};
 use rotorcrack::{Error, Result as RcResult};
 
 use super::common::*;
@@ -73,7 +73,8 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
         b
     };
     let start = Instant::now();
-    let id = identify(&file, &measured, &options, &|done, total| {
+    let rotor = file.build()?;
+    let id = identify::run_with_progress(&rotor, &measured, &options, &|done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     })?;

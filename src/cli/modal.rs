@@ -4,7 +4,7 @@ use clap::Args;
 use serde_json::json;
 
 use rotorcrack::Result;
-use rotorcrack::modal::{analyse, frequency_parameter};
+use rotorcrack::modal::{self, ModalOptions, frequency_parameter};
 
 use super::common::*;
 
@@ -34,11 +34,13 @@ pub fn run(a: ModalArgs) -> Result<()> {
     check_speed_rpm("--speed-rpm", a.speed_rpm)?;
     let (file, label) = load(&a.model)?;
     let rotor = file.build()?;
-    let res = analyse(
+    let res = modal::run(
         &rotor,
-        a.speed_rpm * RAD_S_PER_RPM,
-        a.modes,
-        a.solver.into(),
+        &ModalOptions {
+            speed_rad_s: a.speed_rpm * RAD_S_PER_RPM,
+            modes: a.modes,
+            solver: a.solver.into(),
+        },
     )?;
     let params: Vec<f64> = res
         .modes

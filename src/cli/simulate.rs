@@ -10,15 +10,15 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
+use rotorcrack::analysis::stations;
 use rotorcrack::plot::{self, Panel, Profile};
 use rotorcrack::rotor::CrackDefinition;
 use rotorcrack::signal::{amplitude_spectrum, order_amplitude};
-use rotorcrack::transient::{InitialState, Outputs, SimulationOptions, Simulator, SpeedSegment};
+use rotorcrack::transient::{self, InitialState, SimulationOptions, TransientOptions};
 use rotorcrack::unbalance::Unbalance;
 use rotorcrack::{Error, Result};
 
 use super::common::*;
-use super::unbalance::unbalance_node;
 
 #[derive(Args)]
 pub struct SimulateArgs {
@@ -126,72 +126,61 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         def.cracks.push(parse_crack(c, def.length_m)?);
     }
     let rotor = rotorcrack::rotor::Rotor::new(def)?;
-    let steps = (a.duration / a.step).round();
-    if steps > 1e9 {
-        return Err(Error::invalid(
-            "--step",
-            a.step,
-            format!("{steps:e} steps are too many"),
-        ));
-    }
-    let steps = steps.max(1.0) as usize;
-    let h = a.duration / steps as f64;
-    // every kept sample is an `Outputs` (with its bearing and crack vectors), copied once more
-    // into the signal columns
-    let per_sample = std::mem::size_of::<Outputs>() as f64
-        + 16.0 * (rotor.bearing_nodes.len() + rotor.cracks.len()) as f64
-        + 64.0;
-    rotorcrack::memory::check(
-        "--sample-every",
-        a.sample_every,
-        &format!(
-            "keeping {} samples of {steps} steps",
-            steps / a.sample_every + 1
-        ),
-        per_sample * (steps / a.sample_every + 1) as f64,
-    )?;
     let (w0, w1) = (start_rpm * RAD_S_PER_RPM, stop_rpm * RAD_S_PER_RPM);
-    let accel = (w1 - w0) / a.duration;
-    let node = unbalance_node(&rotor);
-    let options = SimulationOptions {
-        gravity: !a.no_gravity,
-        unbalance: vec![Unbalance {
-            node,
-            amount_kg_m: a.unbalance_kg_m,
-            phase_rad: 0.0,
-        }],
-        damping_ratio: a.damping_ratio,
-        initial: InitialState::Static,
-        initial_speed_rad_s: w0,
+    let node = stations::reference_node(&rotor);
+    let options = TransientOptions {
+        simulation: SimulationOptions {
+            gravity: !a.no_gravity,
+            unbalance: vec![Unbalance {
+                node,
+                amount_kg_m: a.unbalance_kg_m,
+                phase_rad: 0.0,
+            }],
+            damping_ratio: a.damping_ratio,
+            initial: InitialState::Static,
+            initial_speed_rad_s: w0,
+        },
+        final_speed_rad_s: w1,
+        duration_s: a.duration,
+        step_s: a.step,
+        sample_every: a.sample_every,
     };
-    let mut sim = Simulator::new(&rotor, options)?;
     let bar = if a.quiet || a.json {
         ProgressBar::hidden()
     } else {
-        let b = ProgressBar::new(steps as u64);
+        let b = ProgressBar::new(0);
         b.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {eta} left")
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
         b
     };
-    let mut samples: Vec<Outputs> = vec![sim.outputs()];
     let start = Instant::now();
-    for k in 0..steps {
-        let seg = SpeedSegment {
-            start_rad_s: w0 + accel * (k as f64 * h),
-            acceleration_rad_s2: accel,
-        };
-        sim.step(h, seg, [0.0, 0.0])?;
-        if (k + 1) % a.sample_every == 0 {
-            samples.push(sim.outputs());
-        }
-        if k % 1000 == 0 {
-            bar.set_position(k as u64);
-        }
-    }
+    let recorded = transient::run_with_progress(&rotor, &options, &|done, planned| {
+        bar.set_length(planned as u64);
+        bar.set_position(done as u64);
+    })
+    .map_err(|e| match e {
+        // name the command's flags rather than the library's fields
+        Error::InvalidParameter {
+            field,
+            value,
+            reason,
+        } => Error::InvalidParameter {
+            field: format!("--{}", field.trim_end_matches("_s").replace('_', "-")),
+            value,
+            reason,
+        },
+        other => other,
+    })?;
     let wall = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
+    let (steps, h, accel) = (
+        recorded.steps,
+        recorded.step_s,
+        recorded.acceleration_rad_s2,
+    );
+    let samples = recorded.samples;
     let dt = h * a.sample_every as f64;
     let v: Vec<f64> = samples.iter().map(|o| o.probe_displacement_m[0]).collect();
     let w: Vec<f64> = samples.iter().map(|o| o.probe_displacement_m[1]).collect();
@@ -345,7 +334,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let mut out = std::io::stdout().lock();
     let _ = writeln!(
         out,
-        "model: {label}\n{steps} steps of {h:e} s ({:.3} s wall, {:.2} µs per step); speed {start_rpm}→{stop_rpm} rpm; \
+        "model: {label}\n{steps} steps of {h:e} s ({:.3} s wall with the set-up, {:.2} µs per step); speed {start_rpm}→{stop_rpm} rpm; \
          {} crack(s); gravity {}; unbalance {} kg·m at node {node}; damping ratio {}",
         wall,
         wall / steps as f64 * 1e6,

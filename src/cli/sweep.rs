@@ -10,7 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
 use rotorcrack::plot::{self, HeatPanel};
-use rotorcrack::sweep::{SweepGrid, crack_map};
+use rotorcrack::sweep::{self, SweepGrid};
 use rotorcrack::{Error, Result};
 
 use super::common::*;
@@ -98,7 +98,8 @@ pub fn run(a: SweepArgs) -> Result<()> {
         b
     };
     let start = Instant::now();
-    let map = crack_map(&file, &grid, &|done| bar.set_position(done as u64))?;
+    let rotor = file.build()?;
+    let map = sweep::run_with_progress(&rotor, &grid, &|done, _| bar.set_position(done as u64))?;
     let wall = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     if let Some(path) = &a.csv {

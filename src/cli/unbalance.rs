@@ -7,11 +7,9 @@ use std::path::PathBuf;
 use clap::Args;
 use serde_json::json;
 
-use rotorcrack::damping::RayleighDamping;
 use rotorcrack::plot::{self, Panel, Profile};
-use rotorcrack::rotor::Rotor;
-use rotorcrack::unbalance::{Phasor, Unbalance, steady_state};
-use rotorcrack::{Error, Result, mesh};
+use rotorcrack::unbalance::{self, Phasor, UnbalanceOptions};
+use rotorcrack::{Error, Result};
 
 use super::common::*;
 
@@ -39,32 +37,6 @@ pub struct UnbalanceArgs {
     json: bool,
 }
 
-/// Node where the unbalance sits and the response is reported: the first disk, else midspan.
-pub fn unbalance_node(rotor: &Rotor) -> usize {
-    match rotor.disk_nodes.first() {
-        Some(&n) => n,
-        None => mesh::nearest_node(&rotor.nodes_m, 0.5 * rotor.definition.length_m),
-    }
-}
-
-/// Named stations: the disks (or the midspan node) and the bearings.
-pub fn stations(rotor: &Rotor) -> Vec<(String, usize, Option<usize>)> {
-    let mut out: Vec<(String, usize, Option<usize>)> = if rotor.disk_nodes.is_empty() {
-        vec![("midspan".into(), unbalance_node(rotor), None)]
-    } else {
-        rotor
-            .disk_nodes
-            .iter()
-            .enumerate()
-            .map(|(i, &n)| (format!("disk{}", i + 1), n, None))
-            .collect()
-    };
-    for (i, &n) in rotor.bearing_nodes.iter().enumerate() {
-        out.push((format!("bearing{}", i + 1), n, Some(i)));
-    }
-    out
-}
-
 pub fn run(a: UnbalanceArgs) -> Result<()> {
     let speeds_rpm = parse_grid(&a.speeds_rpm)?;
     if !a.unbalance_kg_m.is_finite() {
@@ -76,81 +48,30 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
     }
     let (file, label) = load(&a.model)?;
     let rotor = file.build()?;
-    let structural = if a.damping_ratio != 0.0 {
-        Some(RayleighDamping::fit(&rotor, a.damping_ratio)?.matrix(&rotor)?)
-    } else {
-        None
-    };
-    let node = unbalance_node(&rotor);
-    let unbalance = [Unbalance {
-        node,
-        amount_kg_m: a.unbalance_kg_m,
-        phase_rad: 0.0,
-    }];
-    let stations = stations(&rotor);
-    let mut warnings = rotor.warnings.clone();
+    let options = UnbalanceOptions::at_reference_node(
+        &rotor,
+        speeds_rpm.iter().map(|r| r * RAD_S_PER_RPM).collect(),
+        a.unbalance_kg_m,
+        a.damping_ratio,
+    );
+    let node = options.unbalance[0].node;
+    let result = unbalance::run(&rotor, &options)?;
+    let warnings = result.warnings;
+    let stations: Vec<(String, usize, Option<usize>)> = result
+        .stations
+        .into_iter()
+        .map(|s| (s.name, s.node, s.bearing))
+        .collect();
     // rows[speed][station] = (v, w, force v, force w)
-    let mut rows = Vec::with_capacity(speeds_rpm.len());
-    for &rpm in &speeds_rpm {
-        let speed = rpm * RAD_S_PER_RPM;
-        let res = steady_state(&rotor, &unbalance, structural.as_ref(), speed)?;
-        for w in res.warnings {
-            if !warnings.contains(&w) {
-                warnings.push(w);
-            }
-        }
-        let bearings = rotor
-            .definition
-            .bearings
-            .iter()
-            .map(|(_, b)| b.at(speed))
-            .collect::<Result<Vec<_>>>()?;
-        let at = |n: usize, d: usize| {
-            rotor
-                .reduced(n, d)
-                .map_or(faer::c64::new(0.0, 0.0), |r| res.displacement[r])
-        };
-        let row: Vec<[Phasor; 4]> = stations
-            .iter()
-            .map(|(_, n, b)| {
-                let q = [at(*n, 0), at(*n, 1)];
-                let f = b.map(|i| {
-                    let c = &bearings[i];
-                    [0, 1].map(|r| {
-                        (0..2)
-                            .map(|s| {
-                                q[s] * faer::c64::new(
-                                    c.stiffness_n_m[(r, s)],
-                                    speed * c.damping_ns_m[(r, s)],
-                                )
-                            })
-                            .sum::<faer::c64>()
-                    })
-                });
-                let f = f.unwrap_or([faer::c64::new(0.0, 0.0); 2]);
-                [
-                    Phasor::of(q[0]),
-                    Phasor::of(q[1]),
-                    Phasor::of(f[0]),
-                    Phasor::of(f[1]),
-                ]
-            })
-            .collect();
-        rows.push(row);
-    }
-    if a.damping_ratio == 0.0
-        && rotor.definition.bearings.iter().all(|(_, b)| {
-            b.coefficients
-                .iter()
-                .all(|c| c.damping_ns_m.iter().all(|v| *v == 0.0))
+    let rows: Vec<Vec<[Phasor; 4]>> = result
+        .response
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|r| [r.v, r.w, r.force_v, r.force_w])
+                .collect()
         })
-    {
-        warnings.push(
-            "the model has no damping: amplitudes near critical speeds are unbounded \
-             (use --damping-ratio)"
-                .into(),
-        );
-    }
+        .collect();
     if let Some(path) = &a.csv {
         let mut text = String::from("speed_rpm");
         for (name, _, b) in &stations {

@@ -1,5 +1,4 @@
 //! Helpers shared by the integration tests: homogeneous beams and rotors built in code.
-#![allow(dead_code)]
 
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::element::disk::Disk;

@@ -33,8 +33,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::analysis::modal::{Plane, Whirl};
 use crate::error::{Error, Result};
-use crate::modal::{Plane, Whirl};
 
 /// One measured resonance.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -90,6 +90,42 @@ pub struct ModalResult {
     pub next_start: KrylovStart,
 }
 
+/// Options of a modal analysis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModalOptions {
+    /// Spin speed [rad/s] (finite, ≥ 0).
+    pub speed_rad_s: f64,
+    /// Number of modes, lowest by frequency (≥ 1).
+    pub modes: usize,
+    /// Eigen-solver.
+    pub solver: Solver,
+}
+
+impl Default for ModalOptions {
+    /// At rest, eight modes, the Krylov solver.
+    fn default() -> Self {
+        Self {
+            speed_rad_s: 0.0,
+            modes: 8,
+            solver: Solver::Krylov,
+        }
+    }
+}
+
+/// Natural modes of `rotor` as `options` ask (the analyses' common entry point; [`analyse`]
+/// is the same with positional arguments).
+pub fn run(rotor: &Rotor, options: &ModalOptions) -> Result<ModalResult> {
+    let speed = options.speed_rad_s;
+    if !(speed.is_finite() && speed >= 0.0) {
+        return Err(Error::invalid(
+            "speed_rad_s",
+            speed,
+            "speed must be finite and >= 0",
+        ));
+    }
+    analyse(rotor, speed, options.modes, options.solver)
+}
+
 /// Natural modes of `rotor` at `speed_rad_s`: the `count` lowest by frequency.
 pub fn analyse(
     rotor: &Rotor,

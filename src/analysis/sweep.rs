@@ -10,9 +10,9 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::analysis::modal::{Solver, analyse};
+use crate::analysis::{Progress, no_progress};
 use crate::error::{Error, Result};
-use crate::modal::{Solver, analyse};
-use crate::model::ModelFile;
 use crate::rotor::{CrackDefinition, Rotor};
 
 /// The grid of a crack map.
@@ -67,23 +67,14 @@ fn lowest(rotor: &Rotor, modes: usize) -> Result<Vec<f64>> {
     Ok(r.modes.iter().map(|m| m.frequency_hz).collect())
 }
 
-/// `file` with its graded material at `rise_k` above the reference temperature (unchanged for a
-/// homogeneous material at 0 K).
-pub(crate) fn at_temperature(file: &ModelFile, rise_k: f64) -> ModelFile {
-    let mut f = file.clone();
-    if rise_k != 0.0 || f.material.temperature_rise_k.is_some() {
-        f.material.temperature_rise_k = Some(rise_k);
-    }
-    f
+/// The crack map of `rotor` (its own cracks stay in both the cracked and the reference rotor).
+pub fn run(rotor: &Rotor, grid: &SweepGrid) -> Result<CrackMap> {
+    run_with_progress(rotor, grid, &no_progress)
 }
 
-/// Compute the map of `file` (its own cracks stay in both the cracked and the reference rotor),
-/// calling `progress` with the number of points done so far (from any thread).
-pub fn crack_map(
-    file: &ModelFile,
-    grid: &SweepGrid,
-    progress: &(dyn Fn(usize) + Sync),
-) -> Result<CrackMap> {
+/// [`run`], reporting (points done, points planned) from any thread.
+pub fn run_with_progress(rotor: &Rotor, grid: &SweepGrid, progress: Progress) -> Result<CrackMap> {
+    let base = &rotor.definition;
     if grid.modes == 0 {
         return Err(Error::invalid("modes", 0, "ask for at least one mode"));
     }
@@ -120,7 +111,7 @@ pub fn crack_map(
     let healthy_hz = grid
         .temperature_rises_k
         .par_iter()
-        .map(|&t| lowest(&at_temperature(file, t).build()?, grid.modes))
+        .map(|&t| lowest(&Rotor::new(base.at_temperature_rise(t)?)?, grid.modes))
         .collect::<Result<Vec<_>>>()?;
     let mut jobs = Vec::new();
     for (ti, &t) in grid.temperature_rises_k.iter().enumerate() {
@@ -136,14 +127,17 @@ pub fn crack_map(
     let points = jobs
         .par_iter()
         .map(|&(ti, t, o, d, x)| {
-            let mut def = at_temperature(file, t).definition()?;
+            let mut def = base.at_temperature_rise(t)?;
             def.cracks.push(CrackDefinition {
                 position_m: x * def.length_m,
                 depth_ratio: d,
                 orientation_rad: o.to_radians(),
             });
             let f = lowest(&Rotor::new(def)?, grid.modes)?;
-            progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
+            progress(
+                done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+                jobs.len(),
+            );
             Ok(SweepPoint {
                 position: x,
                 depth_ratio: d,

@@ -116,17 +116,37 @@ where
         problem: &mut Problem<O>,
         mut state: LmState,
     ) -> Result<(LmState, Option<KV>), ArgminError> {
-        let p = self.project(
-            &state
-                .take_param()
-                .ok_or_else(|| argmin::core::Error::msg("no start parameters"))?,
-        );
-        if p.len() != self.lower.len() || p.len() != self.upper.len() {
+        let start = state
+            .take_param()
+            .ok_or_else(|| argmin::core::Error::msg("no start parameters"))?;
+        if start.len() != self.lower.len() || start.len() != self.upper.len() {
             return Err(argmin::core::Error::msg(
                 "bounds and parameters differ in length",
             ));
         }
+        // (`clamp` would panic on a reversed or NaN box: refuse it first)
+        if self
+            .lower
+            .iter()
+            .zip(&self.upper)
+            .any(|(lo, hi)| lo.partial_cmp(hi).is_none_or(|o| o.is_gt()))
+        {
+            return Err(argmin::core::Error::msg(
+                "every lower bound must be a number no larger than its upper bound",
+            ));
+        }
+        if start.iter().any(|v| !v.is_finite()) {
+            return Err(argmin::core::Error::msg(
+                "the start parameters must be finite",
+            ));
+        }
+        let p = self.project(&start);
         let r = problem.apply(&p)?;
+        if r.iter().any(|v| !v.is_finite()) {
+            return Err(argmin::core::Error::msg(
+                "the residuals at the start are not finite",
+            ));
+        }
         let cost = chi2(&r);
         Ok((state.param(p).residuals(r).cost(cost), None))
     }

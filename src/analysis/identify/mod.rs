@@ -34,8 +34,9 @@ use nalgebra::DMatrix;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::analysis::{Progress, no_progress};
 use crate::error::{Error, Result};
-use crate::model::ModelFile;
+use crate::rotor::Rotor;
 pub use forward::{Forward, Parameterisation};
 pub use measurement::Measurements;
 
@@ -172,9 +173,6 @@ impl Default for IdentifyOptions {
 
 /// 95 % quantiles of χ² with 1…8 degrees of freedom.
 const CHI2_95: [f64; 8] = [3.84, 5.99, 7.81, 9.49, 11.07, 12.59, 14.07, 15.51];
-
-/// Progress of a long search: (local fits done, local fits planned).
-pub type Progress<'p> = &'p (dyn Fn(usize, usize) + Sync);
 
 /// A local solution.
 #[derive(Debug, Clone)]
@@ -359,7 +357,7 @@ type Minimum = (f64, f64, f64);
 
 /// The one-crack grid: χ² at every (x, α/R), θ = 180°, no temperature change.
 fn one_crack_grid(
-    file: &ModelFile,
+    rotor: &Rotor,
     measured: &Measurements,
     options: &IdentifyOptions,
     max_depth: f64,
@@ -370,7 +368,7 @@ fn one_crack_grid(
         temperature: false,
         max_depth,
     };
-    let (forward, _) = Forward::new(file, measured, param)?;
+    let (forward, _) = Forward::new(rotor, measured, param)?;
     let (nx, nd) = (options.grid_positions.max(3), options.grid_depths.max(2));
     let positions: Vec<f64> = (0..nx).map(|i| (i as f64 + 0.5) / nx as f64).collect();
     let depth_ratios: Vec<f64> = (0..nd)
@@ -467,9 +465,18 @@ fn starts_for(param: &Parameterisation, minima: &[Minimum], one_crack: &[Fit]) -
     starts
 }
 
-/// Identify cracks in the rotor of `file` from `measured`.
-pub fn identify(
-    file: &ModelFile,
+/// Identify cracks in `rotor` (the healthy model: its own cracks stay in) from `measured`.
+pub fn run(
+    rotor: &Rotor,
+    measured: &Measurements,
+    options: &IdentifyOptions,
+) -> Result<Identification> {
+    run_with_progress(rotor, measured, options, &no_progress)
+}
+
+/// [`run`], reporting (local fits done, local fits planned) from any thread.
+pub fn run_with_progress(
+    rotor: &Rotor,
     measured: &Measurements,
     options: &IdentifyOptions,
     progress: Progress,
@@ -494,20 +501,24 @@ pub fn identify(
         max_depth,
     };
     // validate against the largest model first: clear errors before any work
-    let (_, warnings) = Forward::new(file, measured, param_of(*counts.iter().max().unwrap_or(&1)))?;
+    let (_, warnings) = Forward::new(
+        rotor,
+        measured,
+        param_of(*counts.iter().max().unwrap_or(&1)),
+    )?;
     // partly open cracks at a fixed temperature: one compliance table for every forward model
-    let table = Forward::new(file, measured, param_of(1))?
+    let table = Forward::new(rotor, measured, param_of(1))?
         .0
         .orientation_table()?
         .map(std::sync::Arc::new);
     let forward_for = |param: Parameterisation| -> Result<Forward> {
-        let (mut f, _) = Forward::new(file, measured, param)?;
+        let (mut f, _) = Forward::new(rotor, measured, param)?;
         if let Some(t) = &table {
             f.use_table(t.clone());
         }
         Ok(f)
     };
-    let (cost_map, minima, grid_solves) = one_crack_grid(file, measured, options, max_depth)?;
+    let (cost_map, minima, grid_solves) = one_crack_grid(rotor, measured, options, max_depth)?;
     let mut solves = grid_solves;
     let mut candidates: Vec<(Parameterisation, Vec<Fit>, usize)> = Vec::new();
     let mut one_crack_fits: Vec<Fit> = Vec::new();
@@ -610,9 +621,9 @@ pub fn identify(
     })
 }
 
-/// One crack, θ = 180° (open): [`identify`] with the default options.
+/// One crack, θ = 180° (open): [`run`] with `cracks` set to one.
 pub fn identify_one_crack(
-    file: &ModelFile,
+    rotor: &Rotor,
     measured: &Measurements,
     options: &IdentifyOptions,
 ) -> Result<Identification> {
@@ -620,5 +631,5 @@ pub fn identify_one_crack(
         cracks: CrackCount::One,
         ..options.clone()
     };
-    identify(file, measured, &options, &|_, _| {})
+    run(rotor, measured, &options)
 }

@@ -8,9 +8,9 @@
 //! $b = 2\zeta/(\omega_a+\omega_b)$. Between the two the ratio dips slightly below ζ; above
 //! $\omega_b$ it grows linearly, which also damps the mesh's high modes.
 
+use crate::analysis::modal::{self, Solver};
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
-use crate::modal::{self, Solver};
 use crate::rotor::Rotor;
 
 /// Rayleigh damping fitted to one damping ratio.

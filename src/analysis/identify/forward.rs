@@ -18,16 +18,15 @@
 //! spinning data (complex modes), the Jacobian falls back to central differences of the
 //! eigen-solves.
 
+use crate::analysis::modal::{ModalResult, Solver, analyse};
 use crate::crack::depth_orientation::{
     DEFAULT_DEPTH_RANGE, DEFAULT_RESOLUTION, DepthOrientationTable,
 };
 use crate::crack::flexibility::{CrackCompliance, Opening, crack_compliance_cached};
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
-use crate::modal::{ModalResult, Solver, analyse};
-use crate::model::ModelFile;
 use crate::rotor::{CrackDefinition, Rotor};
-use crate::sweep::at_temperature;
+use crate::section::ShaftMaterial;
 
 use super::measurement::{MeasuredPeak, Measurements, PlaneLabel, WhirlLabel, plane_of, whirl_of};
 
@@ -141,13 +140,13 @@ struct Evaluated {
 /// The forward problem.
 #[derive(Debug)]
 pub struct Forward<'a> {
-    /// The rotor model (its own cracks stay in).
-    pub file: &'a ModelFile,
+    /// The healthy rotor model (its own cracks stay in).
+    pub rotor: &'a Rotor,
     /// The unknowns.
     pub param: Parameterisation,
     /// What was measured.
     pub targets: Targets,
-    /// Temperature rise of the file itself [K].
+    /// Temperature rise of the model itself [K].
     base_rise_k: f64,
     /// Eigen-solves so far.
     pub solves: std::sync::atomic::AtomicUsize,
@@ -257,12 +256,12 @@ fn solve(rotor: &Rotor, peaks: &[MeasuredPeak]) -> Result<(BySpeed, Vec<f64>)> {
 impl<'a> Forward<'a> {
     /// Set up the problem: validate, solve the healthy model once for the baselines.
     pub fn new(
-        file: &'a ModelFile,
+        rotor: &'a Rotor,
         measured: &Measurements,
         param: Parameterisation,
     ) -> Result<(Self, Vec<String>)> {
         let warnings = measured.validate(param.len().max(1))?;
-        if param.temperature && file.material.kind != crate::model::MaterialKind::Graded {
+        if param.temperature && !matches!(rotor.definition.material, ShaftMaterial::Graded(_)) {
             return Err(Error::invalid(
                 "--fit-temperature",
                 "homogeneous material",
@@ -271,8 +270,7 @@ impl<'a> Forward<'a> {
             ));
         }
         let peaks = measured.all_peaks();
-        let healthy = file.build()?;
-        let (_, baseline_hz) = solve(&healthy, &peaks)?;
+        let (_, baseline_hz) = solve(rotor, &peaks)?;
         let (mut target, mut sigma) = (Vec::new(), Vec::new());
         for (p, f0) in peaks.iter().zip(&baseline_hz) {
             let rel_c = measured.std_of(p) / p.cracked_hz;
@@ -296,7 +294,7 @@ impl<'a> Forward<'a> {
             .collect();
         Ok((
             Self {
-                file,
+                rotor,
                 param,
                 targets: Targets {
                     peaks,
@@ -305,7 +303,7 @@ impl<'a> Forward<'a> {
                     sigma,
                     baseline_hz,
                 },
-                base_rise_k: file.material.temperature_rise_k.unwrap_or(0.0),
+                base_rise_k: rotor.definition.temperature_rise_k(),
                 solves: std::sync::atomic::AtomicUsize::new(0),
                 recent: std::sync::Mutex::new(Vec::new()),
                 table: None,
@@ -317,7 +315,8 @@ impl<'a> Forward<'a> {
     /// Two fitted cracks closer than one shaft diameter: outside the model's validity (it treats
     /// cracks as non-interacting), so such solutions are not reported.
     pub fn cracks_interact(&self, p: &[f64]) -> bool {
-        let (l, d) = (self.file.shaft.length_m, self.file.shaft.diameter_m);
+        let def = &self.rotor.definition;
+        let (l, d) = (def.length_m, def.diameter_m);
         (0..self.param.cracks).any(|a| {
             (0..a).any(|b| {
                 let (xa, _, _) = self.param.crack(p, a);
@@ -329,11 +328,13 @@ impl<'a> Forward<'a> {
 
     /// The cracked rotor at parameters `p`.
     pub fn rotor(&self, p: &[f64]) -> Result<Rotor> {
-        let file = match self.param.temperature(p) {
-            Some(rise) => at_temperature(self.file, self.base_rise_k + rise),
-            None => self.file.clone(),
+        let mut def = match self.param.temperature(p) {
+            Some(rise) => self
+                .rotor
+                .definition
+                .at_temperature_rise(self.base_rise_k + rise)?,
+            None => self.rotor.definition.clone(),
         };
-        let mut def = file.definition()?;
         for c in 0..self.param.cracks {
             let (x, depth, theta) = self.param.crack(p, c);
             def.cracks.push(CrackDefinition {
@@ -371,7 +372,7 @@ impl<'a> Forward<'a> {
         if !self.param.orientation || self.param.temperature {
             return Ok(None);
         }
-        let def = self.file.definition()?;
+        let def = &self.rotor.definition;
         DepthOrientationTable::new(
             &def.material,
             0.5 * def.diameter_m,

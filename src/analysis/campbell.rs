@@ -11,11 +11,11 @@ use faer::c64;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::error::{Error, Result};
-use crate::modal::refine::{refine_pair, split_pair};
-use crate::modal::{
+use crate::analysis::modal::refine::{refine_pair, split_pair};
+use crate::analysis::modal::{
     Mode, Plane, Solver, Whirl, analyse, analyse_system_from, make_mode, mark_degenerate_pairs,
 };
+use crate::error::{Error, Result};
 use crate::rotor::Rotor;
 
 /// A mode counts as unstable when its log decrement is below `-LOG_DEC_TOLERANCE`; values within
@@ -30,6 +30,8 @@ pub const CONTINUATION_MAC: f64 = 0.9;
 /// Options of a Campbell sweep.
 #[derive(Debug, Clone)]
 pub struct CampbellOptions {
+    /// Spin speeds [rad/s]: at least two, finite, ≥ 0 and strictly increasing.
+    pub speeds_rad_s: Vec<f64>,
     /// Number of modes to track.
     pub modes: usize,
     /// Excitation orders $r$ for critical speeds ($\omega = r\Omega$); 1 is synchronous (1X).
@@ -41,6 +43,7 @@ pub struct CampbellOptions {
 impl Default for CampbellOptions {
     fn default() -> Self {
         Self {
+            speeds_rad_s: Vec::new(),
             modes: 8,
             orders: vec![1.0],
             solver: Solver::Krylov,
@@ -160,12 +163,16 @@ pub fn mac(a: &[c64], b: &[c64]) -> f64 {
     }
 }
 
-/// Run a Campbell sweep over `speeds_rad_s` (strictly increasing, at least two).
-pub fn campbell(
-    rotor: &Rotor,
-    speeds_rad_s: &[f64],
-    options: &CampbellOptions,
-) -> Result<Campbell> {
+/// Run a Campbell sweep over `options.speeds_rad_s`.
+pub fn run(rotor: &Rotor, options: &CampbellOptions) -> Result<Campbell> {
+    let speeds_rad_s = &options.speeds_rad_s[..];
+    if options.orders.iter().any(|o| !(o.is_finite() && *o > 0.0)) {
+        return Err(Error::invalid(
+            "orders",
+            format!("{:?}", options.orders),
+            "excitation orders must be finite and positive",
+        ));
+    }
     if speeds_rad_s.len() < 2 {
         return Err(Error::invalid(
             "speeds",
@@ -369,7 +376,7 @@ fn refine_tracked(
 }
 
 /// Continue every tracked mode from the previous speed to `speed` (one band LU per mode, see
-/// [`crate::modal::refine`]); `None` when any mode cannot be continued unambiguously, and the
+/// [`crate::analysis::modal::refine`]); `None` when any mode cannot be continued unambiguously, and the
 /// speed must be solved in full.
 fn continue_modes(
     rotor: &Rotor,

@@ -12,7 +12,7 @@
 //!   $F_v = u(\Omega^2\cos\phi + \dot\Omega\sin\phi)$, $F_w = u(\Omega^2\sin\phi - \dot\Omega\cos\phi)$
 //!   (the eccentric mass's acceleration);
 //! * gravity along −Y: $F_g = -g\,M\,\mathbf 1_v$ (consistent mass times g on every v DOF);
-//! * $C_s$: optional Rayleigh damping ([`crate::damping`]).
+//! * $C_s$: optional Rayleigh damping ([`crate::analysis::damping`]).
 //!
 //! **Integrator**: Newmark's average acceleration ($\beta = 1/4$, $\gamma = 1/2$), chosen because it
 //! is unconditionally stable, second order and adds no numerical damping: with $C = 0$ and
@@ -28,19 +28,21 @@
 //! $Z = U^TW$: $(I + \Delta X Z)c = \Delta X U^Ty$, $x = y - Wc$.
 
 pub mod breathing;
+pub mod record;
 pub mod ring_down;
+
+pub use record::{TransientOptions, TransientRun, run, run_with_progress};
 
 use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
 
-use crate::damping::RayleighDamping;
+use crate::analysis::damping::RayleighDamping;
+pub use crate::analysis::unbalance::Unbalance;
 use crate::element::DOF_PER_NODE;
 use crate::element::bearing::BearingCoefficients;
 use crate::error::{Error, Result};
 use crate::linalg::banded::{Banded, BandedLu, mul_add_pair};
-use crate::mesh;
 use crate::rotor::Rotor;
-pub use crate::unbalance::Unbalance;
 use breathing::Breathing;
 
 /// Standard gravity [m/s²].
@@ -235,10 +237,7 @@ impl Simulator {
                 .collect();
             mass.mul_add(-GRAVITY_M_S2, &ones, &mut gravity_force);
         }
-        let probe_node = match rotor.disk_nodes.first() {
-            Some(&node) => node,
-            None => mesh::nearest_node(&rotor.nodes_m, 0.5 * rotor.definition.length_m),
-        };
+        let probe_node = crate::analysis::stations::reference_node(rotor);
         let breathing = Breathing::new(rotor)?;
         let basis = breathing.basis(n);
         let m4 = 4 * breathing.element_count();

@@ -1,0 +1,268 @@
+//! Steady-state unbalance response in the frequency domain (what ROSS calls the unbalance
+//! response): at constant spin speed Ω the unbalance force is harmonic at Ω,
+//! $F = \mathrm{Re}(\hat F e^{i\Omega t})$ with $\hat F_v = u\Omega^2 e^{i\varphi_u}$ and
+//! $\hat F_w = -iu\Omega^2 e^{i\varphi_u}$, and the linear steady response solves
+//! $$\left(K - \Omega^2 M + i\Omega(C + C_s + \Omega G)\right)\hat q = \hat F,$$
+//! one complex band LU per speed. A DOF then moves as $|\hat q|\cos(\Omega t + \arg\hat q)$.
+//!
+//! This is exact for an uncracked rotor (or one whose stiffness does not turn with the shaft)
+//! and the oracle the time integrator ([`crate::analysis::transient`]) is tested against. A cracked shaft's
+//! stiffness rotates with it, so its steady response is periodic, not harmonic: here its cracks
+//! are frozen at their orientation, and [`steady_state`] says so in its warning.
+
+use faer::c64;
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::damping::RayleighDamping;
+use crate::analysis::stations::{self, Station};
+use crate::error::{Error, Result};
+use crate::linalg::banded::Banded;
+use crate::linalg::complex_band::QuadraticBand;
+use crate::rotor::Rotor;
+
+/// An unbalance at one node.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Unbalance {
+    /// Node index.
+    pub node: usize,
+    /// Mass times eccentricity $me$ [kg m].
+    pub amount_kg_m: f64,
+    /// Angle of the unbalance from +Y towards +Z at zero shaft angle [rad].
+    pub phase_rad: f64,
+}
+
+/// Amplitude and phase of a harmonic quantity $A\cos(\Omega t + \phi)$.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Phasor {
+    /// Amplitude $A \ge 0$ (unit of the quantity).
+    pub amplitude: f64,
+    /// Phase φ [deg] in (−180, 180].
+    pub phase_deg: f64,
+}
+
+impl Phasor {
+    /// From a complex amplitude.
+    pub fn of(z: c64) -> Self {
+        Self {
+            amplitude: z.norm(),
+            phase_deg: z.im.atan2(z.re).to_degrees(),
+        }
+    }
+}
+
+/// Steady response at one speed.
+#[derive(Debug, Clone)]
+pub struct SteadyState {
+    /// Spin speed [rad/s].
+    pub speed_rad_s: f64,
+    /// Complex amplitudes on the free DOFs.
+    pub displacement: Vec<c64>,
+    /// Remarks (frozen cracks).
+    pub warnings: Vec<String>,
+}
+
+/// Steady response of `rotor` to `unbalance` at `speed_rad_s`, with optional structural damping
+/// `structural` ($C_s$, e.g. [`crate::analysis::damping::RayleighDamping::matrix`]).
+pub fn steady_state(
+    rotor: &Rotor,
+    unbalance: &[Unbalance],
+    structural: Option<&Banded>,
+    speed_rad_s: f64,
+) -> Result<SteadyState> {
+    let t = rotor.quadratic_band(speed_rad_s)?;
+    let t = match structural {
+        Some(s) => QuadraticBand::new(
+            t.mass.clone(),
+            Banded::combination(&[(1.0, &t.damping), (1.0, s)])?,
+            t.stiffness.clone(),
+        )?,
+        None => t,
+    };
+    let n = rotor.dof_count();
+    let mut f = vec![c64::new(0.0, 0.0); n];
+    let w2 = speed_rad_s * speed_rad_s;
+    for (i, u) in unbalance.iter().enumerate() {
+        if u.node >= rotor.node_count() || !u.amount_kg_m.is_finite() || !u.phase_rad.is_finite() {
+            return Err(Error::invalid(
+                format!("unbalance[{i}]"),
+                format!("node {} amount {}", u.node, u.amount_kg_m),
+                "node must exist and the amount be finite",
+            ));
+        }
+        let e = c64::new(u.phase_rad.cos(), u.phase_rad.sin()) * (u.amount_kg_m * w2);
+        if let Some(r) = rotor.reduced(u.node, 0) {
+            f[r] += e;
+        }
+        if let Some(r) = rotor.reduced(u.node, 1) {
+            f[r] += e * c64::new(0.0, -1.0);
+        }
+    }
+    let lu = t.factor(c64::new(0.0, speed_rad_s)).map_err(|_| {
+        Error::Unsolvable(format!(
+            "the rotor has an undamped natural frequency at {speed_rad_s} rad/s: \
+             the steady response is unbounded (add damping)"
+        ))
+    })?;
+    lu.solve_in_place(&mut f);
+    let mut warnings = Vec::new();
+    if !rotor.cracks.is_empty() {
+        warnings.push(
+            "cracks are frozen at their orientation: the steady response of a rotating cracked \
+             shaft is periodic, not harmonic (use `simulate` for it)"
+                .to_string(),
+        );
+    }
+    Ok(SteadyState {
+        speed_rad_s,
+        displacement: f,
+        warnings,
+    })
+}
+
+/// Options of an unbalance-response sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnbalanceOptions {
+    /// Spin speeds [rad/s] (finite, ≥ 0; any order).
+    pub speeds_rad_s: Vec<f64>,
+    /// The unbalances (empty: none, a zero response).
+    pub unbalance: Vec<Unbalance>,
+    /// Structural Rayleigh damping ratio fitted at the first two bending modes (0: none).
+    pub damping_ratio: f64,
+}
+
+impl UnbalanceOptions {
+    /// `amount_kg_m` at angle 0 on "the disk" ([`stations::reference_node`]) over `speeds_rad_s`.
+    pub fn at_reference_node(
+        rotor: &Rotor,
+        speeds_rad_s: Vec<f64>,
+        amount_kg_m: f64,
+        damping_ratio: f64,
+    ) -> Self {
+        Self {
+            speeds_rad_s,
+            unbalance: vec![Unbalance {
+                node: stations::reference_node(rotor),
+                amount_kg_m,
+                phase_rad: 0.0,
+            }],
+            damping_ratio,
+        }
+    }
+}
+
+/// The response of one station at one speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StationResponse {
+    /// Displacement along Y [m].
+    pub v: Phasor,
+    /// Displacement along Z [m].
+    pub w: Phasor,
+    /// Bearing force along Y [N] (zero amplitude at stations without a bearing).
+    pub force_v: Phasor,
+    /// Bearing force along Z [N].
+    pub force_w: Phasor,
+}
+
+/// The response of a sweep at the named stations ([`stations::named`]).
+#[derive(Debug, Clone)]
+pub struct UnbalanceResponse {
+    /// Spin speeds [rad/s], as asked.
+    pub speeds_rad_s: Vec<f64>,
+    /// The stations reported: the disks (or midspan) and the bearings.
+    pub stations: Vec<Station>,
+    /// `response[speed][station]`.
+    pub response: Vec<Vec<StationResponse>>,
+    /// Remarks: the rotor's, frozen cracks, no damping at all.
+    pub warnings: Vec<String>,
+}
+
+/// Steady unbalance response of `rotor` over `options.speeds_rad_s` at the named stations, with
+/// the bearing forces $\hat f = (K_b + i\Omega C_b)\hat q$ at the bearing stations.
+pub fn run(rotor: &Rotor, options: &UnbalanceOptions) -> Result<UnbalanceResponse> {
+    if let Some(s) = options
+        .speeds_rad_s
+        .iter()
+        .find(|s| !(s.is_finite() && **s >= 0.0))
+    {
+        return Err(Error::invalid(
+            "speeds_rad_s",
+            s,
+            "speeds must be finite and >= 0",
+        ));
+    }
+    let ratio = options.damping_ratio;
+    if !ratio.is_finite() {
+        return Err(Error::invalid("damping_ratio", ratio, "must be finite"));
+    }
+    let structural = if ratio != 0.0 {
+        Some(RayleighDamping::fit(rotor, ratio)?.matrix(rotor)?)
+    } else {
+        None
+    };
+    let stations = stations::named(rotor);
+    let mut warnings = rotor.warnings.clone();
+    let mut response = Vec::with_capacity(options.speeds_rad_s.len());
+    for &speed in &options.speeds_rad_s {
+        let res = steady_state(rotor, &options.unbalance, structural.as_ref(), speed)?;
+        for w in res.warnings {
+            if !warnings.contains(&w) {
+                warnings.push(w);
+            }
+        }
+        let bearings = rotor
+            .definition
+            .bearings
+            .iter()
+            .map(|(_, b)| b.at(speed))
+            .collect::<Result<Vec<_>>>()?;
+        let at = |n: usize, d: usize| {
+            rotor
+                .reduced(n, d)
+                .map_or(c64::new(0.0, 0.0), |r| res.displacement[r])
+        };
+        let row = stations
+            .iter()
+            .map(|st| {
+                let q = [at(st.node, 0), at(st.node, 1)];
+                let f = st.bearing.map_or([c64::new(0.0, 0.0); 2], |i| {
+                    let c = &bearings[i];
+                    [0, 1].map(|r| {
+                        (0..2)
+                            .map(|s| {
+                                q[s] * c64::new(
+                                    c.stiffness_n_m[(r, s)],
+                                    speed * c.damping_ns_m[(r, s)],
+                                )
+                            })
+                            .sum::<c64>()
+                    })
+                });
+                StationResponse {
+                    v: Phasor::of(q[0]),
+                    w: Phasor::of(q[1]),
+                    force_v: Phasor::of(f[0]),
+                    force_w: Phasor::of(f[1]),
+                }
+            })
+            .collect();
+        response.push(row);
+    }
+    let undamped_bearings = rotor.definition.bearings.iter().all(|(_, b)| {
+        b.coefficients
+            .iter()
+            .all(|c| c.damping_ns_m.iter().all(|v| *v == 0.0))
+    });
+    if ratio == 0.0 && undamped_bearings {
+        warnings.push(
+            "the model has no damping: amplitudes near critical speeds are unbounded \
+             (use --damping-ratio)"
+                .into(),
+        );
+    }
+    Ok(UnbalanceResponse {
+        speeds_rad_s: options.speeds_rad_s.clone(),
+        stations,
+        response,
+        warnings,
+    })
+}

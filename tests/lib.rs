@@ -1,0 +1,30 @@
+//! The integration tests of rotorcrack, as one crate (one binary to link against faer, instead
+//! of one per file). Each module holds the tests of one claim, named after it; `common` builds
+//! the small rotors several of them share, and `data` reads the reference values of
+//! `tests/data/` (the paper's tables, closed forms), which the docs quote from the same files.
+//!
+//! Run one group with a filter: `cargo test --release --test suite campbell_`.
+
+mod common;
+mod data;
+
+mod campbell_analytic;
+mod campbell_continuation;
+mod cli;
+mod crack_position_smoothness;
+mod crack_properties;
+mod identify_cracks;
+mod identify_lm_errors;
+mod identify_one_crack;
+mod modal_beam_closed_form;
+mod modal_rotating_analytic;
+mod modal_solvers_agree;
+mod model_file;
+mod paper_gayen_cracks;
+mod paper_gayen_tables;
+mod random_rotors;
+mod spectrum_free_decay;
+mod sweep_crack_map;
+mod transient_newmark;
+mod transient_spinup_conservation;
+mod unbalance_rigid_rotor;
