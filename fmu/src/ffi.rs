@@ -1,12 +1,14 @@
 //! The FMI 2.0 Co-Simulation C API (`fmi2Functions.h`), exported unmangled.
 //!
-//! Every entry point
+//! Every entry point that acts on an instance
+//! * is checked against the FMI 2.0 calling-sequence table ([`crate::calls`]) before it runs,
+//!   in one wrapper (`with_component`), which also maps every outcome to its status;
 //! * checks its pointers (NULL arrays with a nonzero length, unknown component or state
 //!   handles) and returns `fmi2Error` with a message instead of dereferencing them;
 //! * looks the component up in the registry of live instances, so a freed, foreign or garbage
 //!   handle is refused (and `fmi2FreeInstance` twice is harmless); the registry holds
 //!   addresses only, no model data: instances share nothing;
-//! * runs inside `catch_unwind`, so a panic (a bug) becomes `fmi2Error` with a message and
+//! * runs inside `catch_unwind`, so a panic (a bug) becomes `fmi2Fatal` with a message and
 //!   never unwinds into the master;
 //! * reports failures through the master's logger, always with `"%s"` as the format string.
 //!
@@ -14,7 +16,7 @@
 //! The master must pass pointers that are valid for the lengths it gives (as the standard
 //! requires); what can be checked without that (NULL, handles) is checked.
 
-#![allow(non_snake_case, clippy::missing_safety_doc)]
+#![allow(non_snake_case)]
 
 use std::collections::HashSet;
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
@@ -22,6 +24,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 use std::sync::{Mutex, Once};
 
+use crate::calls::Call;
 use crate::instance::{Failure, Instance, Mode, Snapshot, Status};
 use crate::variables::{self, LOG_CATEGORIES};
 
@@ -114,34 +117,58 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// Run `f` on the live component `c`, logging failures; returns the FMI status.
+/// Run `f` on the live component `c` as the FMI entry point `call`: the handle is looked up in
+/// the registry, the call checked against the calling-sequence table ([`crate::calls`]) before
+/// `f` runs, a panic inside caught, and the outcome mapped to the FMI status in one place:
+///
+/// * `Ok(status)`: that status (OK or Warning);
+/// * `Err(failure)` with `fmi2Error`: logged, and the instance enters the error state (the
+///   standard: "the simulation cannot be continued with this FMU instance");
+/// * `Err(failure)` with `fmi2Discard`: logged; the instance chose its state (stepFailed);
+/// * a caught panic (a bug): logged, `fmi2Fatal`, and the instance accepts nothing but free.
 fn with_component(
     c: *mut c_void,
+    call: Call,
     f: impl FnOnce(&mut Component) -> Result<Status, Failure>,
 ) -> c_int {
     if c.is_null() || !live().as_ref().is_some_and(|s| s.contains(&(c as usize))) {
         return ERROR;
     }
-    // SAFETY: `c` is a live component created by fmi2Instantiate (checked above)
+    // SAFETY: `c` is a live component created by fmi2Instantiate (checked above) and the
+    // master calls one instance from one thread at a time (FMI 2.0 section 2.1.5)
     let comp = unsafe { &mut *(c as *mut Component) };
     quiet_panics();
-    let result = catch_unwind(AssertUnwindSafe(|| f(comp)));
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        comp.instance.check(call)?;
+        f(comp)
+    }));
+    // SAFETY: as above; the closure's borrow has ended
     let comp = unsafe { &mut *(c as *mut Component) };
     let status = match result {
         Ok(Ok(s)) => s,
         Ok(Err(e)) => {
+            if e.status == Status::Error {
+                comp.instance.fail(e.message.clone());
+            }
             comp.flush();
-            comp.log(e.status, "logStatusError", &e.message);
+            let category = match e.status {
+                Status::Discard => "logStatusDiscard",
+                Status::Fatal => "logStatusFatal",
+                _ => "logStatusError",
+            };
+            comp.log(e.status, category, &e.message);
             e.status
         }
         Err(p) => {
             let msg = format!(
-                "internal error (a bug in RotorCrack, please report it): {}",
+                "{}: internal error (a bug in RotorCrack, please report it): {}; the instance \
+                 can only be freed",
+                call.name(),
                 panic_text(p.as_ref())
             );
-            comp.instance.fail(msg.clone());
-            comp.log(Status::Error, "logStatusError", &msg);
-            Status::Error
+            comp.instance.fatal();
+            comp.log(Status::Fatal, "logStatusFatal", &msg);
+            Status::Fatal
         }
     };
     comp.flush();
@@ -153,6 +180,9 @@ fn done(r: Result<(), Failure>) -> Result<Status, Failure> {
 }
 
 /// A slice from a C array, refusing NULL with a nonzero length.
+///
+/// # Safety
+/// `p` must point to `n` valid elements when it is not NULL (the master's obligation).
 unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
     if n == 0 {
         return Ok(&[]);
@@ -160,10 +190,14 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Fai
     if p.is_null() {
         return Err(Failure::error(format!("{what} is NULL with length {n}")));
     }
-    // SAFETY: non-null; the master guarantees n valid elements
+    // SAFETY: non-null; the caller guarantees n valid elements
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
 
+/// A mutable slice from a C array, refusing NULL with a nonzero length.
+///
+/// # Safety
+/// As [`slice`], and nothing else may access the elements while the slice lives.
 unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Failure> {
     if n == 0 {
         return Ok(&mut []);
@@ -171,10 +205,40 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T
     if p.is_null() {
         return Err(Failure::error(format!("{what} is NULL with length {n}")));
     }
-    // SAFETY: non-null; the master guarantees n valid elements
+    // SAFETY: non-null; the caller guarantees n valid, unaliased elements
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
 
+/// The value references and values of a setter: `vr[nvr]`, `value[nvr]`.
+///
+/// # Safety
+/// As [`slice`] for both arrays.
+unsafe fn set_arrays<'a, T>(
+    vr: *const u32,
+    nvr: usize,
+    value: *const T,
+) -> Result<(&'a [u32], &'a [T]), Failure> {
+    // SAFETY: forwarded from the caller
+    unsafe { Ok((slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)) }
+}
+
+/// The value references and the output array of a getter: `vr[nvr]`, `value[nvr]`.
+///
+/// # Safety
+/// As [`slice`] and [`slice_mut`].
+unsafe fn get_arrays<'a, T>(
+    vr: *const u32,
+    nvr: usize,
+    value: *mut T,
+) -> Result<(&'a [u32], &'a mut [T]), Failure> {
+    // SAFETY: forwarded from the caller
+    unsafe { Ok((slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)) }
+}
+
+/// A NUL-terminated UTF-8 string.
+///
+/// # Safety
+/// `p` must be NULL or point to a NUL-terminated string that outlives the returned slice.
 unsafe fn text<'a>(p: *const c_char, what: &str) -> Result<&'a str, Failure> {
     if p.is_null() {
         return Err(Failure::error(format!("{what} is NULL")));
@@ -183,6 +247,19 @@ unsafe fn text<'a>(p: *const c_char, what: &str) -> Result<&'a str, Failure> {
     unsafe { CStr::from_ptr(p) }
         .to_str()
         .map_err(|_| Failure::error(format!("{what} is not valid UTF-8")))
+}
+
+/// Write through an out-pointer, refusing NULL.
+///
+/// # Safety
+/// `p` must be NULL or valid for a write of one `T`.
+unsafe fn write_out<T>(p: *mut T, value: T, what: &str) -> Result<(), Failure> {
+    if p.is_null() {
+        return Err(Failure::error(format!("{what} is NULL")));
+    }
+    // SAFETY: non-null; valid by contract
+    unsafe { p.write(value) };
+    Ok(())
 }
 
 /// `file:///dir/` or `file:/dir` (percent-encoded) to a path.
@@ -210,16 +287,23 @@ fn resource_path(uri: &str) -> Option<PathBuf> {
     Some(PathBuf::from(String::from_utf8(out).ok()?))
 }
 
+/// `fmi2GetTypesPlatform`.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
 
+/// `fmi2GetVersion`.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
 
+/// `fmi2Instantiate`: a new instance, or NULL with the reason logged.
+///
+/// # Safety
+/// `functions` is NULL or points to callbacks that outlive the instance; the strings are NULL
+/// or NUL-terminated.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: *const c_char,
@@ -237,6 +321,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         // SAFETY: non-null; the master owns the callback struct for the instance's lifetime
         let f = unsafe { &*functions };
+        // SAFETY: NULL or NUL-terminated (the master's obligation)
         let name = unsafe { text(instance_name, "instanceName") }
             .unwrap_or("")
             .to_string();
@@ -266,6 +351,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             );
         }
         let expected = variables::guid();
+        // SAFETY: as for the name
         match unsafe { text(guid, "fmuGUID") } {
             Ok(g) if g == expected => {}
             Ok(g) => {
@@ -279,6 +365,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let resources = if resource_location.is_null() {
             None
         } else {
+            // SAFETY: as for the name
             match unsafe { text(resource_location, "fmuResourceLocation") } {
                 Ok(uri) => resource_path(uri),
                 Err(e) => return refuse(&comp, format!("fmi2Instantiate: {}", e.message)),
@@ -297,6 +384,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
     made.unwrap_or(std::ptr::null_mut())
 }
 
+/// `fmi2FreeInstance`: in any state; NULL, foreign and freed handles are ignored.
+///
+/// # Safety
+/// `c` is NULL or a value returned by fmi2Instantiate.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
     if c.is_null() {
@@ -311,12 +402,25 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
         // registry, so this is the only owner
         let comp = unsafe { Box::from_raw(c as *mut Component) };
         for s in &comp.states {
+            // SAFETY: every registered state was made by Box::into_raw in `register_state`
+            // and is owned by this instance alone
             drop(unsafe { Box::from_raw(*s as *mut Snapshot) });
         }
         drop(comp);
     }));
 }
 
+// Every entry point below is `unsafe extern "C"`.
+//
+// # Safety
+// The master passes a component returned by fmi2Instantiate (anything else is refused by the
+// registry) and arrays valid for the lengths it gives, as the standard requires; NULL arrays
+// with a nonzero length and NULL out-pointers are refused with fmi2Error.
+
+/// `fmi2SetDebugLogging`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: *mut c_void,
@@ -324,10 +428,12 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n: usize,
     categories: *const *const c_char,
 ) -> c_int {
-    with_component(c, |comp| {
+    with_component(c, Call::SetDebugLogging, |comp| {
+        // SAFETY: `categories` holds `n` pointers (the master's obligation)
         let names = unsafe { slice(categories, n, "categories") }?;
         let mut enabled = vec![n == 0; LOG_CATEGORIES.len()];
         for &p in names {
+            // SAFETY: each category is a NUL-terminated string
             let name = unsafe { text(p, "category") }?;
             match LOG_CATEGORIES.iter().position(|(c, _)| *c == name) {
                 Some(i) => enabled[i] = true,
@@ -349,6 +455,10 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     })
 }
 
+/// `fmi2SetupExperiment`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetupExperiment(
     c: *mut c_void,
@@ -358,7 +468,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stop_time_defined: c_int,
     stop_time: f64,
 ) -> c_int {
-    with_component(c, |comp| {
+    with_component(c, Call::SetupExperiment, |comp| {
         done(
             comp.instance
                 .setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time)),
@@ -366,36 +476,54 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     })
 }
 
+/// `fmi2EnterInitializationMode`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int {
-    with_component(c, |comp| done(comp.instance.enter_initialization()))
+    with_component(c, Call::EnterInitializationMode, |comp| {
+        done(comp.instance.enter_initialization())
+    })
 }
 
+/// `fmi2ExitInitializationMode`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int {
-    with_component(c, |comp| done(comp.instance.exit_initialization()))
+    with_component(c, Call::ExitInitializationMode, |comp| {
+        done(comp.instance.exit_initialization())
+    })
 }
 
+/// `fmi2Terminate`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> c_int {
-    with_component(c, |comp| done(comp.instance.terminate()))
+    with_component(c, Call::Terminate, |comp| done(comp.instance.terminate()))
 }
 
+/// `fmi2Reset`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> c_int {
-    with_component(c, |comp| {
+    with_component(c, Call::Reset, |comp| {
         comp.instance.reset();
         comp.log(Status::Ok, "logEvents", "reset to the start values");
         Ok(Status::Ok)
     })
 }
 
-fn failing(comp: &mut Component, e: Failure) -> Failure {
-    // a bad argument also puts the instance into the error state
-    comp.instance.fail(e.message.clone());
-    e
-}
-
+/// `fmi2GetReal`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetReal(
     c: *mut c_void,
@@ -403,24 +531,27 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut f64,
 ) -> c_int {
-    with_component(c, |comp| {
-        let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
-        let out = unsafe { slice_mut(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
-        comp.instance.get_reals(vrs, out)?;
-        Ok(Status::Ok)
+    with_component(c, Call::GetReal, |comp| {
+        // SAFETY: arrays of `nvr` elements (the master's obligation)
+        let (vrs, out) = unsafe { get_arrays(vr, nvr, value) }?;
+        done(comp.instance.get_reals(vrs, out))
     })
 }
 
 /// The model has no Integer variables: an empty request succeeds, any reference is an error.
-fn no_integers(comp: &mut Component, vrs: &[u32]) -> Result<Status, Failure> {
+fn no_integers(vrs: &[u32]) -> Result<Status, Failure> {
     match vrs.first() {
         None => Ok(Status::Ok),
-        Some(v) => Err(comp.instance.fail(format!(
+        Some(v) => Err(Failure::error(format!(
             "RotorCrack has no Integer variables (value reference {v})"
         ))),
     }
 }
 
+/// `fmi2GetInteger`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetInteger(
     c: *mut c_void,
@@ -428,13 +559,17 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut c_int,
 ) -> c_int {
-    with_component(c, |comp| {
-        let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
-        let _ = unsafe { slice_mut(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
-        no_integers(comp, vrs)
+    with_component(c, Call::GetInteger, |_| {
+        // SAFETY: arrays of `nvr` elements (the master's obligation)
+        let (vrs, _) = unsafe { get_arrays(vr, nvr, value) }?;
+        no_integers(vrs)
     })
 }
 
+/// `fmi2GetBoolean`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBoolean(
     c: *mut c_void,
@@ -442,9 +577,9 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut c_int,
 ) -> c_int {
-    with_component(c, |comp| {
-        let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
-        let out = unsafe { slice_mut(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
+    with_component(c, Call::GetBoolean, |comp| {
+        // SAFETY: arrays of `nvr` elements (the master's obligation)
+        let (vrs, out) = unsafe { get_arrays(vr, nvr, value) }?;
         for (v, o) in vrs.iter().zip(out.iter_mut()) {
             *o = comp.instance.get_boolean(*v)? as c_int;
         }
@@ -452,6 +587,10 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     })
 }
 
+/// `fmi2GetString`: the strings stay valid until the next call on the instance.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetString(
     c: *mut c_void,
@@ -459,9 +598,9 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut *const c_char,
 ) -> c_int {
-    with_component(c, |comp| {
-        let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
-        let out = unsafe { slice_mut(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
+    with_component(c, Call::GetString, |comp| {
+        // SAFETY: arrays of `nvr` elements (the master's obligation)
+        let (vrs, out) = unsafe { get_arrays(vr, nvr, value) }?;
         let mut strings = Vec::with_capacity(nvr);
         for v in vrs {
             strings.push(c_text(&comp.instance.get_string(*v)?));
@@ -474,6 +613,10 @@ pub unsafe extern "C" fn fmi2GetString(
     })
 }
 
+/// `fmi2SetReal`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetReal(
     c: *mut c_void,
@@ -481,9 +624,9 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const f64,
 ) -> c_int {
-    with_component(c, |comp| {
-        let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
-        let vals = unsafe { slice(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
+    with_component(c, Call::SetReal, |comp| {
+        // SAFETY: arrays of `nvr` elements (the master's obligation)
+        let (vrs, vals) = unsafe { set_arrays(vr, nvr, value) }?;
         for (v, x) in vrs.iter().zip(vals) {
             comp.instance.set_real(*v, *x)?;
         }
@@ -491,6 +634,10 @@ pub unsafe extern "C" fn fmi2SetReal(
     })
 }
 
+/// `fmi2SetInteger`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetInteger(
     c: *mut c_void,
@@ -498,13 +645,17 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const c_int,
 ) -> c_int {
-    with_component(c, |comp| {
-        let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
-        let _ = unsafe { slice(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
-        no_integers(comp, vrs)
+    with_component(c, Call::SetInteger, |_| {
+        // SAFETY: arrays of `nvr` elements (the master's obligation)
+        let (vrs, _) = unsafe { set_arrays(vr, nvr, value) }?;
+        no_integers(vrs)
     })
 }
 
+/// `fmi2SetBoolean`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetBoolean(
     c: *mut c_void,
@@ -512,9 +663,9 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const c_int,
 ) -> c_int {
-    with_component(c, |comp| {
-        let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
-        let vals = unsafe { slice(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
+    with_component(c, Call::SetBoolean, |comp| {
+        // SAFETY: arrays of `nvr` elements (the master's obligation)
+        let (vrs, vals) = unsafe { set_arrays(vr, nvr, value) }?;
         for (v, x) in vrs.iter().zip(vals) {
             comp.instance.set_boolean(*v, *x != 0)?;
         }
@@ -522,6 +673,10 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     })
 }
 
+/// `fmi2SetString`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetString(
     c: *mut c_void,
@@ -529,17 +684,19 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const *const c_char,
 ) -> c_int {
-    with_component(c, |comp| {
-        let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
-        let vals = unsafe { slice(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
+    with_component(c, Call::SetString, |comp| {
+        // SAFETY: arrays of `nvr` elements (the master's obligation)
+        let (vrs, vals) = unsafe { set_arrays(vr, nvr, value) }?;
         for (v, p) in vrs.iter().zip(vals) {
-            let s = unsafe { text(*p, "string value") }.map_err(|e| failing(comp, e))?;
+            // SAFETY: each value is a NUL-terminated string
+            let s = unsafe { text(*p, "string value") }?;
             comp.instance.set_string(*v, s)?;
         }
         Ok(Status::Ok)
     })
 }
 
+/// The snapshot behind an FMU state handle of this instance.
 fn own_state(comp: &Component, s: *mut c_void) -> Result<&'static mut Snapshot, Failure> {
     if s.is_null() {
         return Err(Failure::error("FMU state is NULL"));
@@ -549,7 +706,8 @@ fn own_state(comp: &Component, s: *mut c_void) -> Result<&'static mut Snapshot, 
             "FMU state was not created by this instance, or was freed",
         ));
     }
-    // SAFETY: created by Box::into_raw below and still registered
+    // SAFETY: created by Box::into_raw in `register_state` and still registered to this
+    // instance, which is the only one that frees it
     Ok(unsafe { &mut *(s as *mut Snapshot) })
 }
 
@@ -559,70 +717,89 @@ fn register_state(comp: &mut Component, snap: Snapshot) -> *mut c_void {
     p
 }
 
+/// `fmi2GetFMUstate`: a new state when `*state` is NULL, else the given one overwritten.
+///
+/// # Safety
+/// See the note above the entry points; `state` is valid for a read and a write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void) -> c_int {
-    with_component(c, |comp| {
+    with_component(c, Call::GetFmuState, |comp| {
         if state.is_null() {
-            return Err(failing(comp, Failure::error("FMUstate is NULL")));
+            return Err(Failure::error("FMUstate is NULL"));
         }
         let snap = comp.instance.snapshot()?;
-        // SAFETY: non-null out-pointer
+        // SAFETY: non-null out-pointer, valid by contract
         let current = unsafe { *state };
         if current.is_null() {
             let p = register_state(comp, snap);
+            // SAFETY: as above
             unsafe { *state = p };
         } else {
-            let s = own_state(comp, current).map_err(|e| failing(comp, e))?;
-            *s = snap;
+            *own_state(comp, current)? = snap;
         }
         Ok(Status::Ok)
     })
 }
 
+/// `fmi2SetFMUstate`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, state: *mut c_void) -> c_int {
-    with_component(c, |comp| {
-        let s = own_state(comp, state)
-            .map_err(|e| failing(comp, e))?
-            .clone();
+    with_component(c, Call::SetFmuState, |comp| {
+        let s = own_state(comp, state)?.clone();
         done(comp.instance.restore(&s))
     })
 }
 
+/// `fmi2FreeFMUstate`: a NULL `*state` is a no-op.
+///
+/// # Safety
+/// See the note above the entry points; `state` is valid for a read and a write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: *mut c_void, state: *mut *mut c_void) -> c_int {
-    with_component(c, |comp| {
+    with_component(c, Call::FreeFmuState, |comp| {
         if state.is_null() {
-            return Err(failing(comp, Failure::error("FMUstate is NULL")));
+            return Err(Failure::error("FMUstate is NULL"));
         }
+        // SAFETY: non-null, valid by contract
         let current = unsafe { *state };
         if current.is_null() {
             return Ok(Status::Ok);
         }
-        own_state(comp, current).map_err(|e| failing(comp, e))?;
+        own_state(comp, current)?;
         comp.states.remove(&(current as usize));
+        // SAFETY: created by Box::into_raw in `register_state`, just unregistered: the only owner
         drop(unsafe { Box::from_raw(current as *mut Snapshot) });
+        // SAFETY: as above
         unsafe { *state = std::ptr::null_mut() };
         Ok(Status::Ok)
     })
 }
 
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     c: *mut c_void,
     state: *mut c_void,
     size: *mut usize,
 ) -> c_int {
-    with_component(c, |comp| {
-        let s = own_state(comp, state).map_err(|e| failing(comp, e))?;
-        if size.is_null() {
-            return Err(failing(comp, Failure::error("size is NULL")));
-        }
-        unsafe { *size = s.to_bytes().len() };
+    with_component(c, Call::SerializedFmuStateSize, |comp| {
+        let n = own_state(comp, state)?.to_bytes().len();
+        // SAFETY: `size` is valid for a write when not NULL
+        unsafe { write_out(size, n, "size") }?;
         Ok(Status::Ok)
     })
 }
 
+/// `fmi2SerializeFMUstate`: the bytes, padded with spaces to `size`.
+///
+/// # Safety
+/// See the note above the entry points; `bytes` is valid for `size` bytes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: *mut c_void,
@@ -630,27 +807,27 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut c_char,
     size: usize,
 ) -> c_int {
-    with_component(c, |comp| {
-        let data = own_state(comp, state)
-            .map_err(|e| failing(comp, e))?
-            .to_bytes();
+    with_component(c, Call::SerializeFmuState, |comp| {
+        let data = own_state(comp, state)?.to_bytes();
         if size < data.len() {
-            return Err(failing(
-                comp,
-                Failure::error(format!(
-                    "serialisation buffer of {size} bytes is too small ({} needed)",
-                    data.len()
-                )),
-            ));
+            return Err(Failure::error(format!(
+                "serialisation buffer of {size} bytes is too small ({} needed)",
+                data.len()
+            )));
         }
-        let out = unsafe { slice_mut(bytes as *mut u8, size, "serializedState") }
-            .map_err(|e| failing(comp, e))?;
+        // SAFETY: `size` valid bytes (the master's obligation)
+        let out = unsafe { slice_mut(bytes as *mut u8, size, "serializedState") }?;
         out[..data.len()].copy_from_slice(&data);
         out[data.len()..].iter_mut().for_each(|b| *b = b' ');
         Ok(Status::Ok)
     })
 }
 
+/// `fmi2DeSerializeFMUstate`: into `*state` when it is a state of this instance, else a new one.
+///
+/// # Safety
+/// See the note above the entry points; `bytes` holds `size` bytes, `state` is valid for a read
+/// and a write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: *mut c_void,
@@ -658,29 +835,37 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut *mut c_void,
 ) -> c_int {
-    with_component(c, |comp| {
+    with_component(c, Call::DeSerializeFmuState, |comp| {
         if state.is_null() {
-            return Err(failing(comp, Failure::error("FMUstate is NULL")));
+            return Err(Failure::error("FMUstate is NULL"));
         }
-        let data = unsafe { slice(bytes as *const u8, size, "serializedState") }
-            .map_err(|e| failing(comp, e))?;
-        let snap = Snapshot::from_bytes(data).map_err(|e| failing(comp, Failure::error(e)))?;
+        // SAFETY: `size` valid bytes (the master's obligation)
+        let data = unsafe { slice(bytes as *const u8, size, "serializedState") }?;
+        let snap = Snapshot::from_bytes(data).map_err(Failure::error)?;
+        // SAFETY: non-null, valid by contract
         let current = unsafe { *state };
         if !current.is_null() && comp.states.contains(&(current as usize)) {
             *own_state(comp, current)? = snap;
         } else {
             let p = register_state(comp, snap);
+            // SAFETY: as above
             unsafe { *state = p };
         }
         Ok(Status::Ok)
     })
 }
 
-/// A function the FMU does not provide: `fmi2Error` with a message, the instance unchanged.
-fn not_provided(c: *mut c_void, what: &'static str) -> c_int {
-    with_component(c, |_| Err(Failure::error(what)))
+/// A function the FMU does not provide: allowed by the table, then `fmi2Error` with `why`.
+fn not_provided(c: *mut c_void, call: Call, why: &'static str) -> c_int {
+    with_component(c, call, |_| {
+        Err(Failure::error(format!("{}: {why}", call.name())))
+    })
 }
 
+/// `fmi2GetDirectionalDerivative`: not provided.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: *mut c_void,
@@ -693,11 +878,15 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 ) -> c_int {
     not_provided(
         c,
-        "fmi2GetDirectionalDerivative: RotorCrack provides no directional derivatives \
-         (providesDirectionalDerivative=\"false\")",
+        Call::GetDirectionalDerivative,
+        "RotorCrack provides no directional derivatives (providesDirectionalDerivative=\"false\")",
     )
 }
 
+/// `fmi2SetRealInputDerivatives`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: *mut c_void,
@@ -706,10 +895,11 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     order: *const c_int,
     value: *const f64,
 ) -> c_int {
-    with_component(c, |comp| {
-        let vrs = unsafe { slice(vr, nvr, "vr") }.map_err(|e| failing(comp, e))?;
-        let orders = unsafe { slice(order, nvr, "order") }.map_err(|e| failing(comp, e))?;
-        let vals = unsafe { slice(value, nvr, "value") }.map_err(|e| failing(comp, e))?;
+    with_component(c, Call::SetRealInputDerivatives, |comp| {
+        // SAFETY: arrays of `nvr` elements (the master's obligation)
+        let (vrs, vals) = unsafe { set_arrays(vr, nvr, value) }?;
+        // SAFETY: as above
+        let orders = unsafe { slice(order, nvr, "order") }?;
         for ((v, o), x) in vrs.iter().zip(orders).zip(vals) {
             comp.instance.set_input_derivative(*v, *o, *x)?;
         }
@@ -717,6 +907,10 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     })
 }
 
+/// `fmi2GetRealOutputDerivatives`: not provided.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: *mut c_void,
@@ -727,11 +921,16 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 ) -> c_int {
     not_provided(
         c,
-        "fmi2GetRealOutputDerivatives: RotorCrack provides no output derivatives \
-         (maxOutputDerivativeOrder=\"0\")",
+        Call::GetRealOutputDerivatives,
+        "RotorCrack provides no output derivatives (maxOutputDerivativeOrder=\"0\")",
     )
 }
 
+/// `fmi2DoStep`: synchronous; `fmi2Discard` (state of the step's start kept) when the step
+/// cannot be completed.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2DoStep(
     c: *mut c_void,
@@ -739,7 +938,7 @@ pub unsafe extern "C" fn fmi2DoStep(
     communication_step_size: f64,
     _no_set_fmu_state_prior: c_int,
 ) -> c_int {
-    with_component(c, |comp| {
+    with_component(c, Call::DoStep, |comp| {
         done(
             comp.instance
                 .do_step(current_communication_point, communication_step_size),
@@ -747,68 +946,90 @@ pub unsafe extern "C" fn fmi2DoStep(
     })
 }
 
+/// `fmi2CancelStep`: never allowed (there is no step in progress).
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: *mut c_void) -> c_int {
-    not_provided(
-        c,
-        "fmi2CancelStep: fmi2DoStep never returns fmi2Pending (canRunAsynchronuously=\"false\")",
-    )
+    with_component(c, Call::CancelStep, |_| Ok(Status::Ok))
 }
 
+/// `fmi2GetStatus`: there is no pending step to report on.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStatus(c: *mut c_void, _kind: c_int, _value: *mut c_int) -> c_int {
     not_provided(
         c,
-        "fmi2GetStatus: there is no pending step to report on (fmi2DoStep is synchronous)",
+        Call::GetStatus,
+        "there is no pending step to report on (fmi2DoStep is synchronous)",
     )
 }
 
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: *mut c_void, kind: c_int, value: *mut f64) -> c_int {
-    with_component(c, |comp| {
+    with_component(c, Call::GetRealStatus, |comp| {
         if kind != LAST_SUCCESSFUL_TIME {
             return Err(Failure::error(format!(
                 "fmi2GetRealStatus: only fmi2LastSuccessfulTime ({LAST_SUCCESSFUL_TIME}) is a Real status, not {kind}"
             )));
         }
-        if value.is_null() {
-            return Err(Failure::error("fmi2GetRealStatus: value is NULL"));
-        }
-        unsafe { *value = comp.instance.time_s() };
+        // SAFETY: `value` is valid for a write when not NULL
+        unsafe { write_out(value, comp.instance.time_s(), "fmi2GetRealStatus: value") }?;
         Ok(Status::Ok)
     })
 }
 
+/// `fmi2GetIntegerStatus`: FMI 2.0 defines none.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(
     c: *mut c_void,
     _kind: c_int,
     _value: *mut c_int,
 ) -> c_int {
-    not_provided(c, "fmi2GetIntegerStatus: FMI 2.0 defines no Integer status")
+    not_provided(
+        c,
+        Call::GetIntegerStatus,
+        "FMI 2.0 defines no Integer status",
+    )
 }
 
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` (the FMU never asks the master to stop).
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: *mut c_void,
     kind: c_int,
     value: *mut c_int,
 ) -> c_int {
-    with_component(c, |comp| {
+    with_component(c, Call::GetBooleanStatus, |comp| {
         if kind != TERMINATED {
             return Err(Failure::error(format!(
                 "fmi2GetBooleanStatus: only fmi2Terminated ({TERMINATED}) is a Boolean status, not {kind}"
             )));
         }
-        if value.is_null() {
-            return Err(Failure::error("fmi2GetBooleanStatus: value is NULL"));
-        }
-        // the FMU never asks the master to stop
-        unsafe { *value = (comp.instance.mode() == Mode::Terminated) as c_int };
+        let terminated = (comp.instance.mode() == Mode::Terminated) as c_int;
+        // SAFETY: `value` is valid for a write when not NULL
+        unsafe { write_out(value, terminated, "fmi2GetBooleanStatus: value") }?;
         Ok(Status::Ok)
     })
 }
 
+/// `fmi2GetStringStatus`: there is no pending step to describe.
+///
+/// # Safety
+/// See the note above the entry points.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStringStatus(
     c: *mut c_void,
@@ -817,7 +1038,8 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 ) -> c_int {
     not_provided(
         c,
-        "fmi2GetStringStatus: there is no pending step to describe (fmi2DoStep is synchronous)",
+        Call::GetStringStatus,
+        "there is no pending step to describe (fmi2DoStep is synchronous)",
     )
 }
 

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use rotorcrack::mesh;
+use rotorcrack::analysis::stations;
 use rotorcrack::model::ModelFile;
 use rotorcrack::rotor::{CrackDefinition, Rotor};
 use rotorcrack::transient::{
@@ -14,6 +14,7 @@ use rotorcrack::transient::{
 };
 use rotorcrack::unbalance::Unbalance;
 
+use crate::calls::Call;
 use crate::variables::{self, Causality, Kind, Start, vr};
 
 /// FMI 2.0 status codes.
@@ -49,24 +50,52 @@ impl Failure {
             message: message.into(),
         }
     }
+
+    /// An `fmi2Discard`: the call could not be completed, the instance's state is intact.
+    pub fn discard(message: impl Into<String>) -> Self {
+        Self {
+            status: Status::Discard,
+            message: message.into(),
+        }
+    }
 }
 
 /// Result of an instance call.
 pub type CallResult<T = ()> = Result<T, Failure>;
 
-/// The FMI 2.0 co-simulation state machine.
+/// The FMI 2.0 co-simulation state machine (the states of the calling-sequence table that a
+/// synchronous FMU reaches; which call is allowed where is [`crate::calls`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Mode {
     /// After `fmi2Instantiate` or `fmi2Reset`.
     Instantiated,
     /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
     Initialization,
-    /// Stepping (`fmi2DoStep`).
-    StepMode,
+    /// Ready for the next `fmi2DoStep` (the standard's stepComplete).
+    StepComplete,
+    /// After `fmi2DoStep` returned `fmi2Discard`: the state is that of the step's start.
+    StepFailed,
     /// After `fmi2Terminate`.
     Terminated,
-    /// After a call returned `fmi2Error`: only reset, free or a state restore.
+    /// After a call returned `fmi2Error`: getters, reset, free or a state restore.
     Error,
+    /// After an internal error (a caught panic): only free.
+    Fatal,
+}
+
+impl Mode {
+    /// The standard's name of the state.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Instantiated => "Instantiated",
+            Mode::Initialization => "Initialization Mode",
+            Mode::StepComplete => "stepComplete",
+            Mode::StepFailed => "stepFailed",
+            Mode::Terminated => "Terminated",
+            Mode::Error => "Error",
+            Mode::Fatal => "Fatal",
+        }
+    }
 }
 
 /// One crack given by parameters.
@@ -199,16 +228,6 @@ pub struct Instance {
     pub log: Vec<LogLine>,
 }
 
-/// Modes in which variables can be read: the FMI 2.0 state table also allows getters in the
-/// error state, for debugging.
-const READABLE: &[Mode] = &[
-    Mode::Instantiated,
-    Mode::Initialization,
-    Mode::StepMode,
-    Mode::Terminated,
-    Mode::Error,
-];
-
 /// Start-time tolerance of `fmi2DoStep` and stop-time overshoot allowance (relative).
 const TIME_TOLERANCE: f64 = 1e-9;
 
@@ -241,24 +260,29 @@ impl Instance {
         Failure::error(message)
     }
 
-    fn require(&mut self, allowed: &[Mode], call: &str) -> CallResult {
-        if allowed.contains(&self.mode) {
+    /// Check `call` against the calling-sequence table ([`crate::calls`]); a refused call
+    /// puts the instance into the error state, as the standard's reference implementation does.
+    pub fn check(&mut self, call: Call) -> CallResult {
+        if call.allowed_in(self.mode) {
             return Ok(());
         }
-        let why = if self.mode == Mode::Error {
-            format!(
-                "{call} refused: the instance is in the error state after an earlier error; \
-                 call fmi2Reset or restore a saved FMU state"
-            )
-        } else {
-            format!("{call} is not allowed in mode {:?}", self.mode)
-        };
+        let why = call.refusal(self.mode);
+        if self.mode == Mode::Fatal {
+            return Err(Failure {
+                status: Status::Fatal,
+                message: why,
+            });
+        }
         Err(self.fail(why))
+    }
+
+    /// Enter the fatal state after an internal error: every later call but free is refused.
+    pub fn fatal(&mut self) {
+        self.mode = Mode::Fatal;
     }
 
     /// `fmi2SetupExperiment`.
     pub fn setup_experiment(&mut self, start_s: f64, stop_s: Option<f64>) -> CallResult {
-        self.require(&[Mode::Instantiated], "fmi2SetupExperiment")?;
         if !start_s.is_finite() {
             return Err(self.fail(format!("startTime {start_s} is not finite")));
         }
@@ -276,16 +300,14 @@ impl Instance {
 
     /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization(&mut self) -> CallResult {
-        self.require(&[Mode::Instantiated], "fmi2EnterInitializationMode")?;
         self.mode = Mode::Initialization;
         Ok(())
     }
 
     /// `fmi2ExitInitializationMode`: builds the model (parameters are fixed from here on).
     pub fn exit_initialization(&mut self) -> CallResult {
-        self.require(&[Mode::Initialization], "fmi2ExitInitializationMode")?;
         self.ensure_model()?;
-        self.mode = Mode::StepMode;
+        self.mode = Mode::StepComplete;
         self.log.push((
             Status::Ok,
             "logEvents",
@@ -300,7 +322,6 @@ impl Instance {
 
     /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> CallResult {
-        self.require(&[Mode::StepMode], "fmi2Terminate")?;
         self.mode = Mode::Terminated;
         Ok(())
     }
@@ -365,10 +386,7 @@ impl Instance {
             }
         }
         let rotor = Rotor::new(def).map_err(|e| e.to_string())?;
-        let node = match rotor.disk_nodes.first() {
-            Some(&n) => n,
-            None => mesh::nearest_node(&rotor.nodes_m, 0.5 * rotor.definition.length_m),
-        };
+        let node = stations::reference_node(&rotor);
         let options = SimulationOptions {
             gravity: p.gravity,
             unbalance: vec![Unbalance {
@@ -426,8 +444,6 @@ impl Instance {
             Causality::Parameter => {
                 if matches!(self.mode, Mode::Instantiated | Mode::Initialization) {
                     Ok(())
-                } else if self.mode == Mode::Error {
-                    self.require(&[], "setting a variable")
                 } else {
                     Err(self.fail(format!(
                         "{} is a fixed parameter: it can only be set before the end of \
@@ -436,10 +452,8 @@ impl Instance {
                     )))
                 }
             }
-            Causality::Input => self.require(
-                &[Mode::Instantiated, Mode::Initialization, Mode::StepMode],
-                "setting an input",
-            ),
+            // the calling-sequence table already allowed the setter in this state
+            Causality::Input => Ok(()),
         }
     }
 
@@ -504,10 +518,6 @@ impl Instance {
 
     /// `fmi2SetRealInputDerivatives`: order 1 of `speed_rad_s` makes the next step a ramp.
     pub fn set_input_derivative(&mut self, v: u32, order: i32, value: f64) -> CallResult {
-        self.require(
-            &[Mode::Instantiated, Mode::Initialization, Mode::StepMode],
-            "fmi2SetRealInputDerivatives",
-        )?;
         if v != vr::SPEED || order != 1 {
             return Err(self.fail(format!(
                 "input derivatives are supported for speed_rad_s (vr {}) of order 1 only, \
@@ -534,7 +544,6 @@ impl Instance {
     /// One Real variable; `outputs` holds the model's outputs once they were needed.
     fn read_real(&mut self, v: u32, outputs: &mut Option<Outputs>) -> CallResult<f64> {
         let var = self.variable(v, Kind::Real)?;
-        self.require(READABLE, "fmi2GetReal")?;
         let p = &self.params;
         let param = match v {
             vr::CRACK1_DEPTH => Some(p.cracks[0].depth_ratio),
@@ -601,7 +610,6 @@ impl Instance {
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, v: u32) -> CallResult<bool> {
         self.variable(v, Kind::Boolean)?;
-        self.require(READABLE, "fmi2GetBoolean")?;
         Ok(if v == vr::GRAVITY {
             self.params.gravity
         } else {
@@ -612,13 +620,11 @@ impl Instance {
     /// `fmi2GetString`.
     pub fn get_string(&mut self, v: u32) -> CallResult<String> {
         self.variable(v, Kind::String)?;
-        self.require(READABLE, "fmi2GetString")?;
         Ok(self.params.model_file.clone())
     }
 
     /// `fmi2DoStep` from `t_s` over `h_s`.
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> CallResult {
-        self.require(&[Mode::StepMode], "fmi2DoStep")?;
         if !(h_s.is_finite() && h_s > 0.0) {
             return Err(self.fail(format!(
                 "communicationStepSize {h_s} must be positive and finite"
@@ -646,8 +652,22 @@ impl Instance {
         let force = [self.inputs[1], self.inputs[2]];
         let max_step = self.params.max_internal_step_s;
         let m = self.model.as_mut().expect("built at initialisation");
+        let before = m.sim.state().clone();
         if let Err(e) = m.sim.advance(h_s, max_step, segment, force) {
-            return Err(self.fail(format!("step from t = {t_s} s failed: {e}")));
+            // the step could not be completed: back to its start, so that the master can
+            // retry with a shorter step or restore a saved state (fmi2Discard, stepFailed)
+            return match m.sim.set_state(before) {
+                Ok(()) => {
+                    self.mode = Mode::StepFailed;
+                    Err(Failure::discard(format!(
+                        "the step from t = {t_s} s over {h_s} s could not be completed ({e}); \
+                         the state is that of t = {t_s} s"
+                    )))
+                }
+                Err(restore) => Err(self.fail(format!(
+                    "step from t = {t_s} s failed: {e}; the state could not be restored: {restore}"
+                ))),
+            };
         }
         // the speed input is continuous: after a ramp it holds the value reached
         if self.speed_derivative != 0.0 {
@@ -662,12 +682,9 @@ impl Instance {
         self.time_s
     }
 
-    /// `fmi2GetFMUstate`.
+    /// `fmi2GetFMUstate` (in any state but Fatal; before initialisation the model is built
+    /// from the parameters set so far).
     pub fn snapshot(&mut self) -> CallResult<Snapshot> {
-        self.require(
-            &[Mode::Initialization, Mode::StepMode, Mode::Terminated],
-            "fmi2GetFMUstate",
-        )?;
         self.ensure_model()?;
         let m = self.model.as_ref().expect("built above");
         Ok(Snapshot {
@@ -680,17 +697,11 @@ impl Instance {
         })
     }
 
-    /// `fmi2SetFMUstate`.
+    /// `fmi2SetFMUstate` (in any state but Fatal): an FMU state is the whole state of the
+    /// instance, its parameters included, so restoring one adopts them (rebuilding the model
+    /// when they differ from the current ones).
     pub fn restore(&mut self, s: &Snapshot) -> CallResult {
-        if self.mode == Mode::Instantiated {
-            return Err(self.fail(
-                "fmi2SetFMUstate needs an initialised instance (enter initialisation mode first)",
-            ));
-        }
-        if s.parameters != self.params {
-            return Err(self
-                .fail("fmi2SetFMUstate: the state belongs to an instance with other parameters"));
-        }
+        self.params = s.parameters.clone();
         self.ensure_model()?;
         let m = self.model.as_mut().expect("built above");
         if let Err(e) = m.sim.set_state(s.state.clone()) {

@@ -6,8 +6,10 @@
 //! 1. [`ffi`]: the C entry points (`fmi2Instantiate`, `fmi2DoStep`, …). Pointer checks, the
 //!    registry of live handles, `catch_unwind`, status codes, the master's logger. The only
 //!    module of the project with `unsafe`.
+//!    Every entry point passes through one wrapper that checks the call against [`calls`],
+//!    the FMI 2.0 calling-sequence table, before it runs, and maps outcomes to statuses.
 //! 2. [`instance`]: one instance in safe Rust: the FMI state machine (Instantiated →
-//!    Initialization → StepMode → Terminated, and Error), parameters and inputs by value
+//!    Initialization Mode → stepComplete ⇄ stepFailed → Terminated; Error, Fatal), parameters and inputs by value
 //!    reference, the model built at the end of initialisation, `doStep`, FMU states.
 //! 3. [`variables`]: the table of variables, the single source of value references, and the
 //!    `modelDescription.xml` written from it (by `cargo xtask fmu`).
@@ -17,6 +19,7 @@
 //! [`rotorcrack::rotor::Rotor`] and a [`rotorcrack::transient::Simulator`]; `fmi2DoStep(t, h)`
 //! → `Simulator::advance(h, max_internal_step_s, …)`.
 
+pub mod calls;
 pub mod ffi;
 pub mod instance;
 pub mod variables;

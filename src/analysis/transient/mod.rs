@@ -45,6 +45,13 @@ use crate::linalg::banded::{Banded, BandedLu, mul_add_pair};
 use crate::rotor::Rotor;
 use breathing::Breathing;
 
+/// Internal steps shorter than this [s] are taken as a Taylor step of the current motion
+/// instead of a Newmark step: below it the effective matrix's $(4/h^2)M$ exceeds the stiffness
+/// of the paper rotor's mesh by more than 10¹⁷, so K and D no longer change the solution, and
+/// below 1e-154 s it overflows. Over such a step the state moves by less than 1e-12 of its
+/// velocity and acceleration terms: the Taylor step's error, O(h³), is below rounding.
+pub const SHORTEST_IMPLICIT_STEP_S: f64 = 1e-12;
+
 /// Standard gravity [m/s²].
 pub const GRAVITY_M_S2: f64 = 9.80665;
 
@@ -473,6 +480,24 @@ impl Simulator {
         let accel = segment.acceleration_rad_s2;
         let speed1 = segment.start_rad_s + accel * h;
         let angle1 = self.state.angle_rad + segment.start_rad_s * h + 0.5 * accel * h * h;
+        if h < SHORTEST_IMPLICIT_STEP_S {
+            // (4/h²)M would swamp K and D below rounding, and overflows for h < 1e-154: a
+            // step this short moves the state by the Taylor terms of its current motion
+            let st = &mut self.state;
+            let current = st
+                .displacement
+                .iter_mut()
+                .zip(st.velocity.iter_mut())
+                .zip(&st.acceleration);
+            for ((u, v), a) in current {
+                *u += h * *v + 0.5 * h * h * a;
+                *v += h * a;
+            }
+            st.time_s += h;
+            st.angle_rad = angle1;
+            st.speed_rad_s = speed1;
+            return Ok(());
+        }
         self.effective(speed1, accel, h)?;
         let mut rhs = std::mem::take(&mut self.rhs);
         let mut tmp = std::mem::take(&mut self.tmp);

@@ -1,0 +1,271 @@
+//! Which FMI call is allowed in which state: the FMI 2.0 Co-Simulation calling-sequence table
+//! (FMI 2.0.x, section 4.2.4), written once, checked by the C shell before any entry point
+//! runs, and shared by every ABI layer of this FMU.
+//!
+//! The states of the table that this FMU reaches: Instantiated, Initialization Mode,
+//! stepComplete, stepFailed (after a `fmi2Discard` from `fmi2DoStep`), Terminated, Error and
+//! Fatal. `fmi2DoStep` is synchronous, so stepInProgress and stepCanceled never occur.
+//! The one deliberate extension (getters in Instantiated) is marked where it is made.
+//! `fmi2GetTypesPlatform`, `fmi2GetVersion` and `fmi2Instantiate` need no instance, and
+//! `fmi2FreeInstance` is accepted in every state (freeing is what a master does after an error,
+//! and refusing it would leak the instance); they are not in the table.
+
+use crate::instance::Mode;
+use Mode::*;
+
+/// An FMI entry point that acts on an instance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Call {
+    /// `fmi2SetDebugLogging`.
+    SetDebugLogging,
+    /// `fmi2SetupExperiment`.
+    SetupExperiment,
+    /// `fmi2EnterInitializationMode`.
+    EnterInitializationMode,
+    /// `fmi2ExitInitializationMode`.
+    ExitInitializationMode,
+    /// `fmi2Terminate`.
+    Terminate,
+    /// `fmi2Reset`.
+    Reset,
+    /// `fmi2GetReal`.
+    GetReal,
+    /// `fmi2GetInteger`.
+    GetInteger,
+    /// `fmi2GetBoolean`.
+    GetBoolean,
+    /// `fmi2GetString`.
+    GetString,
+    /// `fmi2SetReal`.
+    SetReal,
+    /// `fmi2SetInteger`.
+    SetInteger,
+    /// `fmi2SetBoolean`.
+    SetBoolean,
+    /// `fmi2SetString`.
+    SetString,
+    /// `fmi2GetFMUstate`.
+    GetFmuState,
+    /// `fmi2SetFMUstate`.
+    SetFmuState,
+    /// `fmi2FreeFMUstate`.
+    FreeFmuState,
+    /// `fmi2SerializedFMUstateSize`.
+    SerializedFmuStateSize,
+    /// `fmi2SerializeFMUstate`.
+    SerializeFmuState,
+    /// `fmi2DeSerializeFMUstate`.
+    DeSerializeFmuState,
+    /// `fmi2GetDirectionalDerivative`.
+    GetDirectionalDerivative,
+    /// `fmi2SetRealInputDerivatives`.
+    SetRealInputDerivatives,
+    /// `fmi2GetRealOutputDerivatives`.
+    GetRealOutputDerivatives,
+    /// `fmi2DoStep`.
+    DoStep,
+    /// `fmi2CancelStep`.
+    CancelStep,
+    /// `fmi2GetStatus`.
+    GetStatus,
+    /// `fmi2GetRealStatus`.
+    GetRealStatus,
+    /// `fmi2GetIntegerStatus`.
+    GetIntegerStatus,
+    /// `fmi2GetBooleanStatus`.
+    GetBooleanStatus,
+    /// `fmi2GetStringStatus`.
+    GetStringStatus,
+}
+
+/// Every call of the table, for tests that walk it.
+pub const ALL_CALLS: [Call; 30] = [
+    Call::SetDebugLogging,
+    Call::SetupExperiment,
+    Call::EnterInitializationMode,
+    Call::ExitInitializationMode,
+    Call::Terminate,
+    Call::Reset,
+    Call::GetReal,
+    Call::GetInteger,
+    Call::GetBoolean,
+    Call::GetString,
+    Call::SetReal,
+    Call::SetInteger,
+    Call::SetBoolean,
+    Call::SetString,
+    Call::GetFmuState,
+    Call::SetFmuState,
+    Call::FreeFmuState,
+    Call::SerializedFmuStateSize,
+    Call::SerializeFmuState,
+    Call::DeSerializeFmuState,
+    Call::GetDirectionalDerivative,
+    Call::SetRealInputDerivatives,
+    Call::GetRealOutputDerivatives,
+    Call::DoStep,
+    Call::CancelStep,
+    Call::GetStatus,
+    Call::GetRealStatus,
+    Call::GetIntegerStatus,
+    Call::GetBooleanStatus,
+    Call::GetStringStatus,
+];
+
+/// Every state an instance can be in.
+pub const ALL_MODES: [Mode; 7] = [
+    Instantiated,
+    Initialization,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+];
+
+// The rows of the table (stepInProgress and stepCanceled left out: never reached).
+const ANY_BUT_FATAL: &[Mode] = &[
+    Instantiated,
+    Initialization,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+];
+const AFTER_INSTANTIATION: &[Mode] = &[Initialization, StepComplete, StepFailed, Terminated, Error];
+const SETTABLE: &[Mode] = &[Instantiated, Initialization, StepComplete];
+const AFTER_A_STEP: &[Mode] = &[StepComplete, StepFailed, Terminated, Error];
+const STATUS: &[Mode] = &[StepComplete, StepFailed, Terminated];
+
+impl Call {
+    /// The C name of the entry point.
+    pub fn name(self) -> &'static str {
+        match self {
+            Call::SetDebugLogging => "fmi2SetDebugLogging",
+            Call::SetupExperiment => "fmi2SetupExperiment",
+            Call::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Call::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Call::Terminate => "fmi2Terminate",
+            Call::Reset => "fmi2Reset",
+            Call::GetReal => "fmi2GetReal",
+            Call::GetInteger => "fmi2GetInteger",
+            Call::GetBoolean => "fmi2GetBoolean",
+            Call::GetString => "fmi2GetString",
+            Call::SetReal => "fmi2SetReal",
+            Call::SetInteger => "fmi2SetInteger",
+            Call::SetBoolean => "fmi2SetBoolean",
+            Call::SetString => "fmi2SetString",
+            Call::GetFmuState => "fmi2GetFMUstate",
+            Call::SetFmuState => "fmi2SetFMUstate",
+            Call::FreeFmuState => "fmi2FreeFMUstate",
+            Call::SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
+            Call::SerializeFmuState => "fmi2SerializeFMUstate",
+            Call::DeSerializeFmuState => "fmi2DeSerializeFMUstate",
+            Call::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            Call::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            Call::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Call::DoStep => "fmi2DoStep",
+            Call::CancelStep => "fmi2CancelStep",
+            Call::GetStatus => "fmi2GetStatus",
+            Call::GetRealStatus => "fmi2GetRealStatus",
+            Call::GetIntegerStatus => "fmi2GetIntegerStatus",
+            Call::GetBooleanStatus => "fmi2GetBooleanStatus",
+            Call::GetStringStatus => "fmi2GetStringStatus",
+        }
+    }
+
+    /// The states in which the standard allows this call.
+    pub fn allowed(self) -> &'static [Mode] {
+        match self {
+            Call::SetDebugLogging | Call::Reset => ANY_BUT_FATAL,
+            Call::GetFmuState
+            | Call::SetFmuState
+            | Call::FreeFmuState
+            | Call::SerializedFmuStateSize
+            | Call::SerializeFmuState
+            | Call::DeSerializeFmuState => ANY_BUT_FATAL,
+            Call::SetupExperiment | Call::EnterInitializationMode => &[Instantiated],
+            Call::ExitInitializationMode => &[Initialization],
+            Call::Terminate => &[StepComplete, StepFailed],
+            // One extension of the standard's row (which starts at Initialization Mode): the
+            // getters also answer in Instantiated, for parameters and inputs, so that a master
+            // can read back the start values it set (and this FMU's earlier releases allowed
+            // it); outputs are refused there by the instance, with a message, since no model
+            // exists before initialisation.
+            Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => ANY_BUT_FATAL,
+            Call::GetDirectionalDerivative => AFTER_INSTANTIATION,
+            // Integer, Boolean and String variables are not continuous-time: in Co-Simulation
+            // the table allows them in the same states as Real ones
+            Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => SETTABLE,
+            Call::SetRealInputDerivatives => SETTABLE,
+            Call::GetRealOutputDerivatives => AFTER_A_STEP,
+            Call::DoStep => &[StepComplete],
+            // only in stepInProgress, which a synchronous doStep never leaves the FMU in
+            Call::CancelStep => &[],
+            Call::GetStatus
+            | Call::GetRealStatus
+            | Call::GetIntegerStatus
+            | Call::GetBooleanStatus
+            | Call::GetStringStatus => STATUS,
+        }
+    }
+
+    /// Whether the call is allowed in `mode`.
+    pub fn allowed_in(self, mode: Mode) -> bool {
+        self.allowed().contains(&mode)
+    }
+
+    /// Why the call is refused in `mode` (for the master's log).
+    pub fn refusal(self, mode: Mode) -> String {
+        match mode {
+            Error => format!(
+                "{} refused: the instance is in the error state after an earlier error; call \
+                 fmi2Reset or restore a saved FMU state (fmi2SetFMUstate)",
+                self.name()
+            ),
+            Fatal => format!(
+                "{} refused: the instance stopped after an internal error; free it",
+                self.name()
+            ),
+            _ => format!(
+                "{} is not allowed in the {} state (FMI 2.0 calling sequence: allowed in {})",
+                self.name(),
+                mode.name(),
+                if self.allowed().is_empty() {
+                    "no state this FMU reaches: fmi2DoStep is synchronous and never returns \
+                     fmi2Pending"
+                        .to_string()
+                } else {
+                    self.allowed()
+                        .iter()
+                        .map(|m| m.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                }
+            ),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_table_matches_the_standard_for_its_landmarks() {
+        // rows of section 4.2.4 that masters lean on
+        assert!(Call::SetFmuState.allowed_in(Instantiated));
+        assert!(Call::SetFmuState.allowed_in(Error));
+        assert!(!Call::GetDirectionalDerivative.allowed_in(Instantiated));
+        assert!(Call::GetReal.allowed_in(Error));
+        assert!(Call::SetReal.allowed_in(Instantiated));
+        assert!(!Call::SetReal.allowed_in(Terminated));
+        assert!(Call::DoStep.allowed_in(StepComplete));
+        assert!(!Call::DoStep.allowed_in(StepFailed));
+        assert!(Call::Terminate.allowed_in(StepFailed));
+        assert!(Call::GetRealStatus.allowed_in(StepFailed));
+        for call in ALL_CALLS {
+            assert!(!call.allowed_in(Fatal), "{call:?}");
+        }
+    }
+}
