@@ -49,8 +49,7 @@
 //! * \[NelsonMcVaugh] H. D. Nelson, J. M. McVaugh, *The dynamics of rotor-bearing systems using
 //!   finite elements*, J. Eng. Ind. 98 (1976) 593–600.
 //! * \[Cowper] G. R. Cowper, *The shear coefficient in Timoshenko's beam theory*, J. Appl. Mech. 33 (1966).
-// Units are written in brackets, "[m]", "[rad/s]": text, not intra-doc links.
-#![allow(rustdoc::broken_intra_doc_links)]
+
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 

@@ -1,7 +1,7 @@
 //! Constituent materials with temperature-dependent properties (paper Eq. 1).
 //!
 //! $C(T) = C_0\,(C_{-1}T^{-1} + 1 + C_1T + C_2T^2 + C_3T^3)$ with $T$ in kelvin. The SUS304 and ZrO2
-//! coefficient sets are those of the paper's reference [20] (Reddy & Chin) as listed in
+//! coefficient sets are those of the paper's reference \[20\] (Reddy & Chin) as listed in
 //! [docs/physics.md](docs/physics.md) §1; the densities are the paper's (8166 and 5700 kg/m³).
 
 use serde::{Deserialize, Serialize};
@@ -17,7 +17,7 @@ pub const REFERENCE_TEMPERATURE_K: f64 = 300.0;
 pub struct TemperatureLaw {
     /// $C_0$, in the unit of the property.
     pub c0: f64,
-    /// $C_{-1}$ [K].
+    /// $C_{-1}$ \[K\].
     #[serde(default)]
     pub c_minus1: f64,
     /// $C_1$ [1/K].
@@ -58,7 +58,7 @@ impl TemperatureLaw {
 pub struct Constituent {
     /// Name used in model files and reports.
     pub name: String,
-    /// Young's modulus [Pa].
+    /// Young's modulus \[Pa\].
     pub youngs_modulus_pa: TemperatureLaw,
     /// Poisson's ratio [-].
     pub poisson_ratio: TemperatureLaw,
@@ -75,7 +75,7 @@ pub struct Constituent {
 /// Properties of an isotropic material at one temperature.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct IsotropicProperties {
-    /// Young's modulus [Pa].
+    /// Young's modulus \[Pa\].
     pub youngs_modulus_pa: f64,
     /// Poisson's ratio [-].
     pub poisson_ratio: f64,
@@ -84,7 +84,7 @@ pub struct IsotropicProperties {
 }
 
 impl IsotropicProperties {
-    /// Shear modulus $G = E / (2(1+\nu))$ [Pa].
+    /// Shear modulus $G = E / (2(1+\nu))$ \[Pa\].
     pub fn shear_modulus_pa(&self) -> f64 {
         self.youngs_modulus_pa / (2.0 * (1.0 + self.poisson_ratio))
     }

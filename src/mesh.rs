@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 
-/// Node positions [m] for a shaft of `length_m` divided into `elements` elements, with nodes at
+/// Node positions \[m\] for a shaft of `length_m` divided into `elements` elements, with nodes at
 /// every position in `stations_m` (each in [0, length]).
 ///
 /// The stations split the shaft into segments; each segment gets at least one element and the
@@ -104,12 +104,12 @@ mod tests {
 }
 
 /// Where a crack sits in the mesh: the element that contains it and its distance from that
-/// element's right node [m].
+/// element's right node \[m\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CrackSite {
     /// Element index.
     pub element: usize,
-    /// Distance from the element's right node [m].
+    /// Distance from the element's right node \[m\].
     pub distance_from_node2_m: f64,
 }
 

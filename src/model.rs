@@ -53,7 +53,7 @@ pub struct CrackSpec {
     pub position: f64,
     /// Depth α/R ∈ [0, 1).
     pub depth_ratio: f64,
-    /// The paper's θ [deg]: 180 = fully open (default), 0 = closed by the static load.
+    /// The paper's θ \[deg\]: 180 = fully open (default), 0 = closed by the static load.
     #[serde(default = "default_orientation")]
     pub orientation_deg: f64,
 }
@@ -87,9 +87,9 @@ pub struct CrackModelSpec {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ShaftSpec {
-    /// Length [m].
+    /// Length \[m\].
     pub length_m: f64,
-    /// Outer diameter [m].
+    /// Outer diameter \[m\].
     pub diameter_m: f64,
     /// Number of elements (the mesh adds a node at every disk and bearing).
     pub elements: i64,
@@ -135,7 +135,7 @@ pub enum ConstituentSpec {
 pub struct MaterialSpec {
     /// `"homogeneous"` or `"graded"`.
     pub kind: MaterialKind,
-    /// Homogeneous: Young's modulus [Pa].
+    /// Homogeneous: Young's modulus \[Pa\].
     pub youngs_modulus_pa: Option<f64>,
     /// Homogeneous: Poisson's ratio [-].
     pub poisson_ratio: Option<f64>,
@@ -155,7 +155,7 @@ pub struct MaterialSpec {
     pub gradient_index: Option<f64>,
     /// Graded: `"core"` (default) or `"surface"`.
     pub ceramic_at: Option<CeramicAt>,
-    /// Graded: uniform temperature rise above 300 K [K].
+    /// Graded: uniform temperature rise above 300 K \[K\].
     pub temperature_rise_k: Option<f64>,
 }
 
@@ -165,7 +165,7 @@ pub struct MaterialSpec {
 pub struct DiskSpec {
     /// Position as a fraction of the shaft length.
     pub position: f64,
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass_kg: f64,
     /// Polar moment of inertia [kg m²].
     #[serde(default)]
@@ -197,7 +197,7 @@ impl Default for Coefficient {
 pub struct BearingSpec {
     /// Position as a fraction of the shaft length.
     pub position: f64,
-    /// Speeds [rpm] of a coefficient table (strictly increasing); coefficients given as arrays
+    /// Speeds \[rpm\] of a coefficient table (strictly increasing); coefficients given as arrays
     /// are interpolated linearly in between. Outside the table is an error.
     #[serde(default)]
     pub speeds_rpm: Option<Vec<f64>>,

@@ -14,7 +14,7 @@ use crate::model::ModelFile;
 use crate::rotor::{CrackDefinition, CrackModel, EndCondition, Rotor, RotorDefinition};
 use crate::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial, ShearCoefficient};
 
-/// Shaft radius of the paper's rotor [m].
+/// Shaft radius of the paper's rotor \[m\].
 pub const RADIUS_M: f64 = 0.05;
 
 /// The paper's graded SS/ZrO2 material (power law, ceramic core) at ΔT = `rise_k`.
@@ -82,7 +82,7 @@ fn ss_shaft(length_m: f64, elements: usize, material: ShaftMaterial) -> RotorDef
 pub struct Table3Column {
     /// Gradient index.
     pub gradient_index: f64,
-    /// Temperature rise [K].
+    /// Temperature rise \[K\].
     pub rise_k: f64,
     /// The paper's values.
     pub paper: [f64; 3],
@@ -260,9 +260,9 @@ pub fn fig4(gradient_indices: &[f64], speeds_rad_s: &[f64]) -> Result<Vec<(f64, 
 /// One point of Fig. 5.
 #[derive(Debug, Clone, Copy)]
 pub struct Fig5Point {
-    /// Temperature rise [K].
+    /// Temperature rise \[K\].
     pub rise_k: f64,
-    /// Orientation of crack 2 [deg].
+    /// Orientation of crack 2 \[deg\].
     pub theta2_deg: f64,
     /// % reduction of the mode polarised nearest to V (ω_1V) against the healthy rotor.
     pub reduction_v_pct: f64,

@@ -53,7 +53,7 @@ fn format_of(path: &Path) -> Result<Format> {
     }
 }
 
-/// Campbell diagram: frequency [Hz] against speed [rpm]; forward whirl blue, backward red,
+/// Campbell diagram: frequency \[Hz\] against speed \[rpm\]; forward whirl blue, backward red,
 /// planar grey; excitation lines $r\Omega$ in black; critical speeds (1X, non-backward) marked.
 pub fn campbell(result: &Campbell, orders: &[f64], title: &str, path: &Path) -> Result<()> {
     register_font();
@@ -218,7 +218,7 @@ pub struct Panel {
     pub curves: Vec<Profile>,
 }
 
-/// Two-panel profile plot (paper Fig. 2): Young's modulus [GPa] and Poisson's ratio against r/R.
+/// Two-panel profile plot (paper Fig. 2): Young's modulus \[GPa\] and Poisson's ratio against r/R.
 pub fn profiles(youngs_gpa: Vec<Profile>, poisson: Vec<Profile>, path: &Path) -> Result<()> {
     panels(
         vec![

@@ -45,9 +45,9 @@ pub enum EndCondition {
 /// Everything needed to build a rotor, in SI units with positions in metres.
 #[derive(Debug, Clone)]
 pub struct RotorDefinition {
-    /// Shaft length [m].
+    /// Shaft length \[m\].
     pub length_m: f64,
-    /// Shaft outer diameter [m].
+    /// Shaft outer diameter \[m\].
     pub diameter_m: f64,
     /// Requested number of shaft elements (the mesh may add nodes at stations, see [`mesh`]).
     pub elements: usize,
@@ -55,9 +55,9 @@ pub struct RotorDefinition {
     pub material: ShaftMaterial,
     /// Shear coefficient rule.
     pub shear: ShearCoefficient,
-    /// Disks with their axial position [m].
+    /// Disks with their axial position \[m\].
     pub disks: Vec<(f64, Disk)>,
-    /// Bearings with their axial position [m].
+    /// Bearings with their axial position \[m\].
     pub bearings: Vec<(f64, Bearing)>,
     /// Left and right end conditions.
     pub ends: [EndCondition; 2],
@@ -68,7 +68,7 @@ pub struct RotorDefinition {
 }
 
 impl RotorDefinition {
-    /// Uniform temperature rise of the shaft over the 300 K reference [K] (0 for a homogeneous
+    /// Uniform temperature rise of the shaft over the 300 K reference \[K\] (0 for a homogeneous
     /// material, which does not depend on temperature).
     pub fn temperature_rise_k(&self) -> f64 {
         match &self.material {
@@ -102,11 +102,11 @@ impl RotorDefinition {
 /// One transverse crack.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CrackDefinition {
-    /// Axial position [m], strictly inside the shaft.
+    /// Axial position \[m\], strictly inside the shaft.
     pub position_m: f64,
     /// Depth ratio α/R ∈ [0, 1).
     pub depth_ratio: f64,
-    /// The paper's θ [rad]: crack-mouth angle from the position where the static (−Y) bending
+    /// The paper's θ \[rad\]: crack-mouth angle from the position where the static (−Y) bending
     /// load closes it, towards +Z; π is fully open.
     pub orientation_rad: f64,
 }
@@ -127,7 +127,7 @@ pub struct PlacedCrack {
     pub definition: CrackDefinition,
     /// Element that contains it.
     pub element: usize,
-    /// Distance from the element's right node [m].
+    /// Distance from the element's right node \[m\].
     pub distance_from_node2_m: f64,
     /// Fully open compliance in the crack frame.
     pub open_compliance: CrackCompliance,
@@ -155,7 +155,7 @@ pub struct SystemMatrices {
 pub struct Rotor {
     /// The definition the rotor was built from.
     pub definition: RotorDefinition,
-    /// Node positions [m].
+    /// Node positions \[m\].
     pub nodes_m: Vec<f64>,
     /// Effective section (uniform along the shaft).
     pub section: SectionProperties,
@@ -525,7 +525,7 @@ impl Rotor {
     }
 }
 
-/// Working memory per free DOF of a model and one analysis on it [bytes]: the three band
+/// Working memory per free DOF of a model and one analysis on it \[bytes\]: the three band
 /// matrices of the rotor and the two of a speed (row and diagonal copies, 240 B each at
 /// half-bandwidth 7), a band factorisation and a Krylov basis of a few dozen vectors, mode shapes.
 pub const BYTES_PER_DOF: f64 = 4096.0;

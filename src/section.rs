@@ -71,7 +71,7 @@ pub struct GradedMaterial {
     pub gradient_index: f64,
     /// Which constituent is at the axis.
     pub ceramic_at: CeramicAt,
-    /// Uniform absolute temperature [K] ($T_0 + \Delta T$, the paper's conservative choice).
+    /// Uniform absolute temperature \[K\] ($T_0 + \Delta T$, the paper's conservative choice).
     pub temperature_k: f64,
 }
 
@@ -312,13 +312,13 @@ impl ShaftMaterial {
 /// Effective properties of a solid circular section (docs/physics.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SectionProperties {
-    /// Outer radius [m].
+    /// Outer radius \[m\].
     pub radius_m: f64,
-    /// Axial rigidity $EA$ [N].
+    /// Axial rigidity $EA$ \[N\].
     pub ea_n: f64,
     /// Bending rigidity $EI$ [N m²].
     pub ei_n_m2: f64,
-    /// Shear rigidity without the shear coefficient, $GA$ [N].
+    /// Shear rigidity without the shear coefficient, $GA$ \[N\].
     pub ga_n: f64,
     /// Shear coefficient $\kappa$ [-].
     pub shear_coefficient: f64,
@@ -372,7 +372,7 @@ impl SectionProperties {
         })
     }
 
-    /// $\kappa G A$ [N].
+    /// $\kappa G A$ \[N\].
     pub fn kappa_ga_n(&self) -> f64 {
         self.shear_coefficient * self.ga_n
     }

@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 /// One-sided amplitude spectrum.
 #[derive(Debug, Clone)]
 pub struct Spectrum {
-    /// Bin frequencies [Hz], from 0 to the Nyquist frequency.
+    /// Bin frequencies \[Hz\], from 0 to the Nyquist frequency.
     pub frequencies_hz: Vec<f64>,
     /// Amplitude per bin (unit of the signal), Hann window with its coherent gain removed.
     pub amplitudes: Vec<f64>,
@@ -95,9 +95,9 @@ pub fn order_amplitude(angles_rad: &[f64], samples: &[f64], order: f64) -> f64 {
 /// One spectral peak.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Peak {
-    /// Interpolated frequency [Hz].
+    /// Interpolated frequency \[Hz\].
     pub frequency_hz: f64,
-    /// Standard deviation of the frequency [Hz]: noise (from the spectrum's noise floor) and
+    /// Standard deviation of the frequency \[Hz\]: noise (from the spectrum's noise floor) and
     /// the interpolation's bias bound, added in quadrature.
     pub std_hz: f64,
     /// Amplitude of the component, corrected for the window's scalloping (unit of the signal).
@@ -106,7 +106,7 @@ pub struct Peak {
     pub snr: f64,
 }
 
-/// Resonance peaks per named sensor: (sensor name, [(frequency [Hz], standard deviation [Hz])]).
+/// Resonance peaks per named sensor: (sensor name, [(frequency \[Hz\], standard deviation \[Hz\])]).
 pub type SensorPeaks = Vec<(String, Vec<(f64, f64)>)>;
 
 /// Which local maxima count as peaks.
@@ -114,7 +114,7 @@ pub type SensorPeaks = Vec<(String, Vec<(f64, f64)>)>;
 pub struct PeakOptions {
     /// Ignore peaks lower than this fraction of the largest (Hann side lobes are below 0.03).
     pub min_relative: f64,
-    /// Ignore peaks below this frequency [Hz] (the mean and slow drift).
+    /// Ignore peaks below this frequency \[Hz\] (the mean and slow drift).
     pub min_frequency_hz: f64,
     /// Keep at most this many, the highest.
     pub max_peaks: usize,

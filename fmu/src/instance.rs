@@ -105,7 +105,7 @@ pub struct CrackParameters {
     pub depth_ratio: f64,
     /// Fraction of the shaft length.
     pub position: f64,
-    /// θ₀ [deg].
+    /// θ₀ \[deg\].
     pub orientation_deg: f64,
 }
 
@@ -118,7 +118,7 @@ pub struct Parameters {
     pub cracks: [CrackParameters; 2],
     /// Gradient index override (None: the model file's).
     pub gradient_index: Option<f64>,
-    /// Temperature rise override [K] (None: the model file's).
+    /// Temperature rise override \[K\] (None: the model file's).
     pub temperature_rise_k: Option<f64>,
     /// Unbalance [kg m].
     pub unbalance_kg_m: f64,
@@ -126,7 +126,7 @@ pub struct Parameters {
     pub gravity: bool,
     /// Rayleigh damping ratio.
     pub damping_ratio: f64,
-    /// Longest internal step [s].
+    /// Longest internal step \[s\].
     pub max_internal_step_s: f64,
     /// Start from rest instead of the static equilibrium.
     pub start_at_rest: bool,
@@ -186,7 +186,7 @@ pub struct Snapshot {
     pub parameters: Parameters,
     /// Mode at the time of the snapshot.
     pub mode: Mode,
-    /// Communication time [s].
+    /// Communication time \[s\].
     pub time_s: f64,
     /// Inputs (speed, force v, force w).
     pub inputs: [f64; 3],
@@ -677,7 +677,7 @@ impl Instance {
         Ok(())
     }
 
-    /// Communication time [s].
+    /// Communication time \[s\].
     pub fn time_s(&self) -> f64 {
         self.time_s
     }

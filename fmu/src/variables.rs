@@ -426,7 +426,7 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ),
 ];
 
-/// Default experiment: (start, stop, step) [s].
+/// Default experiment: (start, stop, step) \[s\].
 pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 1.0, 1e-3);
 
 /// The variable with value reference `vr`.

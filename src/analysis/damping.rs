@@ -22,7 +22,7 @@ pub struct RayleighDamping {
     pub frequencies_rad_s: [f64; 2],
     /// Mass-proportional coefficient $a$ [1/s].
     pub mass_coefficient_1_s: f64,
-    /// Stiffness-proportional coefficient $b$ [s].
+    /// Stiffness-proportional coefficient $b$ \[s\].
     pub stiffness_coefficient_s: f64,
 }
 

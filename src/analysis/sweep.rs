@@ -22,9 +22,9 @@ pub struct SweepGrid {
     pub positions: Vec<f64>,
     /// Depth ratios α/R in [0, 1).
     pub depth_ratios: Vec<f64>,
-    /// Orientations θ [deg] (180: fully open).
+    /// Orientations θ \[deg\] (180: fully open).
     pub orientations_deg: Vec<f64>,
-    /// Uniform temperature rises [K] (graded shafts; `[0]` otherwise).
+    /// Uniform temperature rises \[K\] (graded shafts; `[0]` otherwise).
     pub temperature_rises_k: Vec<f64>,
     /// Lowest modes to report.
     pub modes: usize,
@@ -37,11 +37,11 @@ pub struct SweepPoint {
     pub position: f64,
     /// α/R.
     pub depth_ratio: f64,
-    /// θ [deg].
+    /// θ \[deg\].
     pub orientation_deg: f64,
-    /// Temperature rise [K].
+    /// Temperature rise \[K\].
     pub temperature_rise_k: f64,
-    /// Natural frequencies [Hz], lowest first.
+    /// Natural frequencies \[Hz\], lowest first.
     pub frequencies_hz: Vec<f64>,
     /// The same over the frequencies without the crack at this temperature.
     pub ratios: Vec<f64>,
@@ -50,7 +50,7 @@ pub struct SweepPoint {
 /// A computed map.
 #[derive(Debug, Clone, Serialize)]
 pub struct CrackMap {
-    /// Frequencies without the added crack [Hz], one list per temperature rise (grid order).
+    /// Frequencies without the added crack \[Hz\], one list per temperature rise (grid order).
     pub healthy_hz: Vec<Vec<f64>>,
     /// Points, with the position varying fastest, then depth, orientation and temperature.
     pub points: Vec<SweepPoint>,

@@ -27,7 +27,7 @@ pub struct Unbalance {
     pub node: usize,
     /// Mass times eccentricity $me$ [kg m].
     pub amount_kg_m: f64,
-    /// Angle of the unbalance from +Y towards +Z at zero shaft angle [rad].
+    /// Angle of the unbalance from +Y towards +Z at zero shaft angle \[rad\].
     pub phase_rad: f64,
 }
 
@@ -36,7 +36,7 @@ pub struct Unbalance {
 pub struct Phasor {
     /// Amplitude $A \ge 0$ (unit of the quantity).
     pub amplitude: f64,
-    /// Phase φ [deg] in (−180, 180].
+    /// Phase φ \[deg\] in (−180, 180].
     pub phase_deg: f64,
 }
 
@@ -153,13 +153,13 @@ impl UnbalanceOptions {
 /// The response of one station at one speed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct StationResponse {
-    /// Displacement along Y [m].
+    /// Displacement along Y \[m\].
     pub v: Phasor,
-    /// Displacement along Z [m].
+    /// Displacement along Z \[m\].
     pub w: Phasor,
-    /// Bearing force along Y [N] (zero amplitude at stations without a bearing).
+    /// Bearing force along Y \[N\] (zero amplitude at stations without a bearing).
     pub force_v: Phasor,
-    /// Bearing force along Z [N].
+    /// Bearing force along Z \[N\].
     pub force_w: Phasor,
 }
 

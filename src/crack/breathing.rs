@@ -45,9 +45,9 @@ impl BreathingLaw {
 /// One crack of an element at its current orientation, as the breathing laws need it.
 #[derive(Debug, Clone, Copy)]
 pub struct CrackState {
-    /// Current orientation θ [rad] (θ₀ plus the shaft's rotation).
+    /// Current orientation θ \[rad\] (θ₀ plus the shaft's rotation).
     pub orientation_rad: f64,
-    /// Distance from the element's right node [m].
+    /// Distance from the element's right node \[m\].
     pub distance_from_node2_m: f64,
     /// Fully open compliance, crack frame.
     pub open: CrackCompliance,

@@ -18,7 +18,7 @@ use crate::error::{Error, Result};
 pub struct CrackInElement {
     /// Compliance on $(F_Y, F_Z, M_Y, M_Z)$ at the crack section.
     pub compliance: Matrix4<f64>,
-    /// Distance from the element's right node [m], in $[0, \ell]$.
+    /// Distance from the element's right node \[m\], in $[0, \ell]$.
     pub distance_from_node2_m: f64,
 }
 

@@ -113,7 +113,7 @@ pub enum Opening {
     /// The part in tension under the static load along −Y, for the crack mouth at angle
     /// `orientation_rad` from +Y towards +Z.
     Partial {
-        /// Orientation θ [rad].
+        /// Orientation θ \[rad\].
         orientation_rad: f64,
     },
 }

@@ -5,7 +5,7 @@ use nalgebra::SMatrix;
 /// A rigid disk attached to one node.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Disk {
-    /// Mass $m_d$ [kg].
+    /// Mass $m_d$ \[kg\].
     pub mass_kg: f64,
     /// Polar mass moment of inertia $I_p$ [kg m²].
     pub polar_inertia_kg_m2: f64,

@@ -17,7 +17,7 @@ const W_PLANE: [usize; 4] = [1, 2, 5, 6];
 /// A uniform shaft element of length `length_m` with the given section.
 #[derive(Debug, Clone, Copy)]
 pub struct ShaftElement {
-    /// Element length [m].
+    /// Element length \[m\].
     pub length_m: f64,
     /// Effective section properties.
     pub section: SectionProperties,

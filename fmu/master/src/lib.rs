@@ -3,7 +3,7 @@
 //! A small FMI 2.0 Co-Simulation importer: [`Fmu::open`] unpacks an `.fmu` into a temporary
 //! folder and reads its `modelDescription.xml`; [`Fmu::instantiate`] loads
 //! `binaries/linux64/<modelIdentifier>.so` (libloading) and returns a [`Slave`] whose methods
-//! are the FMI calls, each turning a status above `fmi2Warning` into an [`Error`] that carries
+//! are the FMI calls, each turning a status above `fmi2Warning` into an [`enum@Error`] that carries
 //! the messages the FMU logged. Any FMI 2.0 CS FMU for x86-64 Linux works, not only ours.
 //!
 //! The FMU's logger is variadic in C; stable Rust cannot define a variadic function, so the

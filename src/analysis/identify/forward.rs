@@ -2,8 +2,8 @@
 //! the measured peaks, the weighted residuals, and their Jacobian.
 //!
 //! Parameters, in order: for each crack its position (fraction of the length), depth ratio
-//! α/R and, when fitted, orientation θ [rad]; then, when fitted, the uniform temperature rise
-//! [K]. Residuals are relative frequency shifts weighted by their uncertainty,
+//! α/R and, when fitted, orientation θ \[rad\]; then, when fitted, the uniform temperature rise
+//! \[K\]. Residuals are relative frequency shifts weighted by their uncertainty,
 //! $r_i = (\omega_i(p)/\omega_{i,0} - \tilde\omega_i/\tilde\omega_{i,0})/\sigma_i$, with the measured
 //! baseline $\tilde\omega_{i,0}$ when given, else the model's healthy frequencies at the file's
 //! temperature.
@@ -30,7 +30,7 @@ use crate::section::ShaftMaterial;
 
 use super::measurement::{MeasuredPeak, Measurements, PlaneLabel, WhirlLabel, plane_of, whirl_of};
 
-/// Lowest and highest temperature rise searched [K] (the constituents' property polynomials are
+/// Lowest and highest temperature rise searched \[K\] (the constituents' property polynomials are
 /// fitted over roughly 300–1100 K).
 pub const TEMPERATURE_RISE_BOUNDS_K: (f64, f64) = (-100.0, 800.0);
 
@@ -97,7 +97,7 @@ impl Parameterisation {
         out
     }
 
-    /// (position, depth ratio, orientation [rad]) of crack `c`.
+    /// (position, depth ratio, orientation \[rad\]) of crack `c`.
     pub fn crack(&self, p: &[f64], c: usize) -> (f64, f64, f64) {
         let k = c * self.per_crack();
         let theta = if self.orientation {
@@ -108,7 +108,7 @@ impl Parameterisation {
         (p[k], p[k + 1], theta)
     }
 
-    /// Fitted temperature rise [K] (None when not fitted).
+    /// Fitted temperature rise \[K\] (None when not fitted).
     pub fn temperature(&self, p: &[f64]) -> Option<f64> {
         self.temperature.then(|| p[self.len() - 1])
     }
@@ -125,7 +125,7 @@ pub struct Targets {
     pub target: Vec<f64>,
     /// Standard deviation of each ratio.
     pub sigma: Vec<f64>,
-    /// Model frequency of each peak without the fitted cracks, at the file's temperature [Hz].
+    /// Model frequency of each peak without the fitted cracks, at the file's temperature \[Hz\].
     pub baseline_hz: Vec<f64>,
 }
 
@@ -388,7 +388,7 @@ impl<'a> Forward<'a> {
         self.table = Some(table);
     }
 
-    /// Matched model frequencies [Hz] at `p` (one eigen-solve per speed).
+    /// Matched model frequencies \[Hz\] at `p` (one eigen-solve per speed).
     pub fn frequencies(&self, p: &[f64]) -> Result<Vec<f64>> {
         Ok(self.evaluate(p)?.hz.clone())
     }

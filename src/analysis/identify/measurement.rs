@@ -40,12 +40,12 @@ use crate::error::{Error, Result};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MeasuredPeak {
-    /// Frequency of the cracked rotor [Hz].
+    /// Frequency of the cracked rotor \[Hz\].
     pub cracked_hz: f64,
-    /// Frequency of the healthy rotor [Hz], if measured.
+    /// Frequency of the healthy rotor \[Hz\], if measured.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub healthy_hz: Option<f64>,
-    /// Standard deviation of the frequencies [Hz].
+    /// Standard deviation of the frequencies \[Hz\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub std_hz: Option<f64>,
     /// Bending plane of the mode (standstill).
@@ -54,7 +54,7 @@ pub struct MeasuredPeak {
     /// Whirl direction of the mode (spinning).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub whirl: Option<WhirlLabel>,
-    /// Spin speed of the measurement [rpm].
+    /// Spin speed of the measurement \[rpm\].
     #[serde(default)]
     pub speed_rpm: f64,
 }
@@ -82,16 +82,16 @@ pub enum WhirlLabel {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Measurements {
-    /// Spin speed of the minimal form's frequencies [rpm].
+    /// Spin speed of the minimal form's frequencies \[rpm\].
     #[serde(default)]
     pub speed_rpm: f64,
     /// Standard deviation of a measured frequency relative to its value (the default of
     /// peaks without `std_hz`).
     pub relative_std: f64,
-    /// Measured frequencies of the healthy rotor [Hz], ascending (minimal form, optional).
+    /// Measured frequencies of the healthy rotor \[Hz\], ascending (minimal form, optional).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub healthy_hz: Option<Vec<f64>>,
-    /// Measured frequencies of the cracked rotor [Hz], ascending (minimal form).
+    /// Measured frequencies of the cracked rotor \[Hz\], ascending (minimal form).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub cracked_hz: Vec<f64>,
     /// The peaks one by one (full form).
@@ -155,7 +155,7 @@ impl Measurements {
     }
 
     /// Standstill measurements from the resonance peaks of several sensors: (sensor name,
-    /// [(frequency [Hz], standard deviation [Hz])]). Sensor names give the plane as in a
+    /// [(frequency \[Hz\], standard deviation \[Hz\])]). Sensor names give the plane as in a
     /// spectrum file (see the module documentation); one resonance seen by several sensors of a
     /// plane (or of all, when unlabelled) counts once.
     pub fn from_sensor_peaks(sensors: &[(String, Vec<(f64, f64)>)]) -> Self {
@@ -348,7 +348,7 @@ impl Measurements {
         Ok(warnings)
     }
 
-    /// Standard deviation of a peak's frequency [Hz].
+    /// Standard deviation of a peak's frequency \[Hz\].
     pub fn std_of(&self, p: &MeasuredPeak) -> f64 {
         p.std_hz.unwrap_or(self.relative_std * p.cracked_hz)
     }

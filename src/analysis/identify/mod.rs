@@ -62,9 +62,9 @@ pub struct CrackEstimate {
     pub depth_ratio: f64,
     /// Standard deviation of the depth ratio.
     pub depth_ratio_std: f64,
-    /// Orientation θ [deg] in [0, 360) (None: not identifiable).
+    /// Orientation θ \[deg\] in [0, 360) (None: not identifiable).
     pub orientation_deg: Option<f64>,
-    /// Standard deviation of the orientation [deg] (None: not identifiable).
+    /// Standard deviation of the orientation \[deg\] (None: not identifiable).
     pub orientation_deg_std: Option<f64>,
     /// What the data determine.
     pub identifiable: Identifiable,
@@ -97,15 +97,15 @@ pub struct Identification {
     pub cracks: Vec<CrackEstimate>,
     /// Other solutions the data cannot rule out.
     pub alternatives: Vec<Alternative>,
-    /// Fitted uniform temperature rise [K] (with `fit_temperature`).
+    /// Fitted uniform temperature rise \[K\] (with `fit_temperature`).
     pub temperature_rise_k: Option<f64>,
-    /// Its standard deviation [K].
+    /// Its standard deviation \[K\].
     pub temperature_rise_k_std: Option<f64>,
     /// RMS of the weighted residuals of the best estimate (≈ 1 when the noise is as stated).
     pub residual_rms: f64,
-    /// Measured cracked frequencies [Hz] (peak order of the file).
+    /// Measured cracked frequencies \[Hz\] (peak order of the file).
     pub measured_hz: Vec<f64>,
-    /// Fitted model frequencies [Hz].
+    /// Fitted model frequencies \[Hz\].
     pub fitted_hz: Vec<f64>,
     /// Eigen-solves of cracked rotors the fit needed.
     pub forward_solves: usize,
@@ -171,6 +171,36 @@ impl Default for IdentifyOptions {
     }
 }
 
+/// Iterations of one local Levenberg–Marquardt fit. Starts come from the grid's minima, near a
+/// solution, where LM converges quadratically; a fit still moving after 60 is crawling along a
+/// bound or a flat valley, which another start covers, and is judged by its χ² as it stands.
+const LOCAL_FIT_ITERATIONS: u64 = 60;
+
+/// A position standard deviation at or beyond this fraction of the length says nothing: the
+/// 3σ band would cover most of the shaft.
+const POSITION_STD_UNINFORMATIVE: f64 = 0.25;
+
+/// A position is meaningful only for a crack deeper than this many depth standard deviations
+/// (a crack of depth ≈ 0 has no position).
+const DEPTH_SIGMAS_FOR_A_POSITION: f64 = 2.0;
+
+/// A depth-ratio standard deviation at or beyond this is as wide as the admissible range
+/// (0 … 0.95): no information.
+const DEPTH_STD_UNINFORMATIVE: f64 = 0.5;
+
+/// An orientation standard deviation at or beyond this \[deg\] leaves the quadrant unknown
+/// (± 45° spans a quarter turn): reported as not identifiable.
+const ORIENTATION_STD_UNINFORMATIVE_DEG: f64 = 45.0;
+
+/// Spacing of the orientation starts when the orientation is fitted \[deg\]: seven starts, 45°
+/// to 315°, at least one in every quarter turn, so that the closed, open and both partly open
+/// ranges of the breathing law (around 90° and 270°) each hold a start.
+const ORIENTATION_START_STEP_DEG: f64 = 45.0;
+
+/// Second-crack start depths of a two-crack fit, as fractions of the depth bound: one shallow
+/// and one mid-range start per position.
+const SECOND_CRACK_START_DEPTHS: [f64; 2] = [0.25, 0.5];
+
 /// 95 % quantiles of χ² with 1…8 degrees of freedom.
 const CHI2_95: [f64; 8] = [3.84, 5.99, 7.81, 9.49, 11.07, 12.59, 14.07, 15.51];
 
@@ -188,7 +218,7 @@ fn local_fit(forward: &Forward, start: Vec<f64>) -> Result<Fit> {
     let (lo, hi) = forward.param.bounds();
     let solver = lm::BoundedLevenbergMarquardt::new(lo, hi);
     let result = Executor::new(forward::ArgminProblem(forward), solver)
-        .configure(|s| s.param(start).max_iters(60))
+        .configure(|s| s.param(start).max_iters(LOCAL_FIT_ITERATIONS))
         .run()
         .map_err(|e| match e.downcast::<Error>() {
             Ok(ours) => ours,
@@ -240,7 +270,8 @@ fn estimates(param: &Parameterisation, fit: &Fit) -> Vec<CrackEstimate> {
             } else {
                 f64::INFINITY
             };
-            let orientation_known = param.orientation && st.is_finite() && st < 45.0;
+            let orientation_known =
+                param.orientation && st.is_finite() && st < ORIENTATION_STD_UNINFORMATIVE_DEG;
             CrackEstimate {
                 position: x,
                 position_std: sx,
@@ -251,8 +282,10 @@ fn estimates(param: &Parameterisation, fit: &Fit) -> Vec<CrackEstimate> {
                 identifiable: Identifiable {
                     // a position is meaningless without a crack, and a std beyond the shaft
                     // tells nothing
-                    position: sx.is_finite() && sx < 0.25 && depth > 2.0 * sd,
-                    depth_ratio: sd.is_finite() && sd < 0.5,
+                    position: sx.is_finite()
+                        && sx < POSITION_STD_UNINFORMATIVE
+                        && depth > DEPTH_SIGMAS_FOR_A_POSITION * sd,
+                    depth_ratio: sd.is_finite() && sd < DEPTH_STD_UNINFORMATIVE,
                     orientation: orientation_known,
                 },
             }
@@ -405,7 +438,7 @@ fn one_crack_grid(
 /// Orientations tried at every start when orientation is fitted [rad].
 fn orientation_starts() -> Vec<f64> {
     (0..7)
-        .map(|k| (45.0 + 45.0 * k as f64).to_radians())
+        .map(|k| (ORIENTATION_START_STEP_DEG * (1.0 + k as f64)).to_radians())
         .collect()
 }
 
@@ -436,7 +469,7 @@ fn starts_for(param: &Parameterisation, minima: &[Minimum], one_crack: &[Fit]) -
                     if (x2 - first.0).abs() < 0.05 {
                         continue;
                     }
-                    for d2 in [0.25 * param.max_depth, 0.5 * param.max_depth] {
+                    for d2 in SECOND_CRACK_START_DEPTHS.map(|f| f * param.max_depth) {
                         bases.push(vec![first, (x2, d2)]);
                     }
                 }

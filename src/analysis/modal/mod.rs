@@ -33,7 +33,7 @@ pub enum Plane {
     Inclined,
 }
 
-/// A planar mode within this angle [deg] of Y or Z is labelled V or H.
+/// A planar mode within this angle \[deg\] of Y or Z is labelled V or H.
 pub const PLANE_TOLERANCE_DEG: f64 = 0.5;
 
 /// Which eigen-solver to use.
@@ -54,7 +54,7 @@ pub struct Mode {
     pub eigenvalue_re: f64,
     /// Damped natural frequency $\omega$ [rad/s].
     pub frequency_rad_s: f64,
-    /// Damped natural frequency [Hz].
+    /// Damped natural frequency \[Hz\].
     pub frequency_hz: f64,
     /// Logarithmic decrement $\delta = -2\pi\xi/\omega$ [-].
     pub log_dec: f64,
@@ -67,7 +67,7 @@ pub struct Mode {
     /// Plane of a planar mode: vertical (V, motion along Y), horizontal (H, along Z) or inclined;
     /// `None` for whirling modes and members of a repeated pair.
     pub plane: Option<Plane>,
-    /// Direction of motion of a planar mode [deg], from +Y towards +Z, in [0, 180).
+    /// Direction of motion of a planar mode \[deg\], from +Y towards +Z, in [0, 180).
     pub polarisation_deg: Option<f64>,
     /// Complex mode shape on all DOFs (constrained ones are zero), normalised so that the largest
     /// translation is 1.

@@ -45,7 +45,7 @@ use crate::linalg::banded::{Banded, BandedLu, mul_add_pair};
 use crate::rotor::Rotor;
 use breathing::Breathing;
 
-/// Internal steps shorter than this [s] are taken as a Taylor step of the current motion
+/// Internal steps shorter than this \[s\] are taken as a Taylor step of the current motion
 /// instead of a Newmark step: below it the effective matrix's $(4/h^2)M$ exceeds the stiffness
 /// of the paper rotor's mesh by more than 10¹⁷, so K and D no longer change the solution, and
 /// below 1e-154 s it overflows. Over such a step the state moves by less than 1e-12 of its
@@ -96,9 +96,9 @@ impl Default for SimulationOptions {
 /// The integrator's state: everything a rollback needs (the factorisation is derived from it).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct State {
-    /// Time [s].
+    /// Time \[s\].
     pub time_s: f64,
-    /// Shaft angle φ [rad].
+    /// Shaft angle φ \[rad\].
     pub angle_rad: f64,
     /// Spin speed at `time_s` [rad/s].
     pub speed_rad_s: f64,
@@ -132,17 +132,17 @@ impl SpeedSegment {
 /// What the simulator reports at one instant.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Outputs {
-    /// Time [s].
+    /// Time \[s\].
     pub time_s: f64,
-    /// Shaft angle [rad].
+    /// Shaft angle \[rad\].
     pub angle_rad: f64,
     /// Spin speed [rad/s].
     pub speed_rad_s: f64,
-    /// Probe node (the first disk, else the node nearest midspan): $v, w$ [m].
+    /// Probe node (the first disk, else the node nearest midspan): $v, w$ \[m\].
     pub probe_displacement_m: [f64; 2],
     /// Probe node: $\dot v, \dot w$ [m/s].
     pub probe_velocity_m_s: [f64; 2],
-    /// Force each bearing transmits to its support along Y and Z, $K_b q + C_b\dot q$ [N]
+    /// Force each bearing transmits to its support along Y and Z, $K_b q + C_b\dot q$ \[N\]
     /// (positive along +Y/+Z when the journal moves that way).
     pub bearing_force_n: Vec<[f64; 2]>,
     /// Opening of each crack in [0, 1] (rotor order).
@@ -697,7 +697,7 @@ impl Simulator {
         Ok(y)
     }
 
-    /// Mechanical energy $\frac12\dot q^TM\dot q + \frac12 q^TK(\varphi)q$ [J] (gravity's work excluded).
+    /// Mechanical energy $\frac12\dot q^TM\dot q + \frac12 q^TK(\varphi)q$ \[J\] (gravity's work excluded).
     pub fn energy(&self) -> Result<f64> {
         let st = &self.state;
         let mut mv = vec![0.0; st.velocity.len()];

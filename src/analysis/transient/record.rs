@@ -20,9 +20,9 @@ pub struct TransientOptions {
     /// Speed at the end [rad/s]: equal to the initial speed for a constant-speed run, else a
     /// linear ramp between the two.
     pub final_speed_rad_s: f64,
-    /// Simulated time [s] (> 0).
+    /// Simulated time \[s\] (> 0).
     pub duration_s: f64,
-    /// Requested integration step [s] (> 0; rounded so that a whole number of steps fills the
+    /// Requested integration step \[s\] (> 0; rounded so that a whole number of steps fills the
     /// duration).
     pub step_s: f64,
     /// Keep every this many steps (≥ 1).
@@ -32,7 +32,7 @@ pub struct TransientOptions {
 /// A recorded simulation.
 #[derive(Debug, Clone, Serialize)]
 pub struct TransientRun {
-    /// The integration step used [s].
+    /// The integration step used \[s\].
     pub step_s: f64,
     /// Steps taken.
     pub steps: usize,

@@ -12,13 +12,13 @@ use crate::signal::{PeakOptions, SensorPeaks, find_peaks};
 pub struct RingDown {
     /// Rayleigh damping ratio of the two lowest modes.
     pub damping_ratio: f64,
-    /// Force of the pulse at the probe node along Y and Z [N].
+    /// Force of the pulse at the probe node along Y and Z \[N\].
     pub pulse_n: [f64; 2],
-    /// Duration of the pulse [s] (a whole number of steps).
+    /// Duration of the pulse \[s\] (a whole number of steps).
     pub pulse_s: f64,
-    /// Length of the record after the pulse [s].
+    /// Length of the record after the pulse \[s\].
     pub record_s: f64,
-    /// Integration step [s].
+    /// Integration step \[s\].
     pub step_s: f64,
     /// Keep every this many steps.
     pub sample_every: usize,
@@ -41,11 +41,11 @@ impl Default for RingDown {
 /// The sampled probe signals.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RingDownSignals {
-    /// Sample interval [s].
+    /// Sample interval \[s\].
     pub sample_interval_s: f64,
-    /// Probe displacement along Y [m].
+    /// Probe displacement along Y \[m\].
     pub v_m: Vec<f64>,
-    /// Probe displacement along Z [m].
+    /// Probe displacement along Z \[m\].
     pub w_m: Vec<f64>,
 }
 
@@ -108,7 +108,7 @@ impl RingDown {
     }
 
     /// The resonance peaks of `signals` per sensor (`disk.v_m`, `disk.w_m`: the V and H planes)
-    /// as (frequency [Hz], standard deviation [Hz]), each frequency corrected to the natural
+    /// as (frequency \[Hz\], standard deviation \[Hz\]), each frequency corrected to the natural
     /// frequency behind it ([`RingDown::natural_frequency_hz`]) and its deviation scaled alike.
     pub fn sensor_peaks(
         &self,
@@ -130,7 +130,7 @@ impl RingDown {
         Ok(out)
     }
 
-    /// The natural frequency [Hz] behind a peak of this test's signals at `peak_hz`: average
+    /// The natural frequency \[Hz\] behind a peak of this test's signals at `peak_hz`: average
     /// acceleration rings at (2/h)·atan(ωh/2) instead of ω, so ω = (2/h)·tan(ω_peak h/2). A real
     /// measurement has no such error; synthetic signals must have it taken out.
     pub fn natural_frequency_hz(&self, peak_hz: f64) -> f64 {
