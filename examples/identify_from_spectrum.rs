@@ -13,7 +13,7 @@ use rotorcrack::transient::ring_down::RingDown;
 fn main() -> rotorcrack::Result<()> {
     // the default rotor with its disk off midspan, so that the two sides are told apart
     let mut file = ModelFile::default_model();
-    file.disks[0].position = 0.4;
+    file.disks[0].position = Some(0.4);
     let (position, depth_ratio) = (0.3, 0.6);
     let mut def = file.definition()?;
     def.cracks.push(CrackDefinition {

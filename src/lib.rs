@@ -20,7 +20,8 @@
 //!
 //! **The model**
 //! * [`material`]: temperature-dependent constituents (paper Eq. 1).
-//! * [`section`]: graded circular sections and their effective EI, ρA, κGA (Eqs. 2–3).
+//! * [`section`]: graded circular sections, solid or tubes, and their effective EI, ρA, κGA (Eqs. 2–3).
+//! * [`geometry`]: the shaft as segments (stepped, hollow, conical, layered).
 //! * [`element`]: the Timoshenko shaft element, rigid disk, bearing.
 //! * [`crack`]: crack-face flexibility (fracture mechanics), breathing law, cracked element,
 //!   the fast compliance tables.
@@ -62,6 +63,7 @@ pub mod quadrature;
 // the model
 pub mod crack;
 pub mod element;
+pub mod geometry;
 pub mod material;
 pub mod mesh;
 pub mod model;

@@ -134,16 +134,31 @@ pub fn node_positions_with_cracks(
         return Ok((base, Vec::new()));
     }
     let h = length_m / elements as f64;
-    let merge = 1e-3 * h;
     let mut hard: Vec<f64> = vec![0.0, length_m];
     hard.extend_from_slice(stations_m);
     hard.sort_by(f64::total_cmp);
+    dedicate_crack_elements(base, &hard, length_m, cracks_m, |_| h)
+}
+
+/// Give each crack of `cracks_m` its own element in the `base` mesh (see
+/// [`node_positions_with_cracks`]); `hard` are the nodes that must stay (shaft ends, piece
+/// boundaries, stations) and `nominal(x)` the nominal element length where a crack at `x` lies.
+fn dedicate_crack_elements(
+    base: Vec<f64>,
+    hard: &[f64],
+    length_m: f64,
+    cracks_m: &[f64],
+    nominal: impl Fn(f64) -> f64,
+) -> Result<(Vec<f64>, Vec<CrackSite>)> {
     let mut order: Vec<usize> = (0..cracks_m.len()).collect();
     order.sort_by(|&a, &b| cracks_m[a].total_cmp(&cracks_m[b]));
-    // interval [lo, hi] of every crack (in input order)
+    // interval [lo, hi] of every crack (in input order) and its merge distance
     let mut intervals = vec![(0.0, 0.0); cracks_m.len()];
+    let mut merges = vec![0.0; cracks_m.len()];
     for (k, &i) in order.iter().enumerate() {
         let x = cracks_m[i];
+        let h = nominal(x);
+        merges[i] = 1e-3 * h;
         let left_hard = hard
             .iter()
             .copied()
@@ -167,7 +182,8 @@ pub fn node_positions_with_cracks(
     let inside = |p: f64| {
         intervals
             .iter()
-            .any(|&(lo, hi)| p > lo - merge && p < hi + merge)
+            .zip(&merges)
+            .any(|(&(lo, hi), &merge)| p > lo - merge && p < hi + merge)
     };
     let is_hard = |p: f64| hard.iter().any(|&s| (s - p).abs() <= 1e-12 * length_m);
     let mut nodes: Vec<f64> = base
@@ -194,4 +210,66 @@ pub fn node_positions_with_cracks(
         })
         .collect();
     Ok((nodes, sites))
+}
+
+/// Node positions of a shaft made of `pieces` (length \[m\], requested elements) from left to
+/// right, with a node at every piece boundary and station and an element dedicated to each
+/// crack (as [`node_positions_with_cracks`], whose nominal element length `h` is here that of
+/// the piece holding the crack). One piece gives exactly [`node_positions_with_cracks`].
+pub fn segmented_nodes(
+    pieces: &[(f64, usize)],
+    stations_m: &[f64],
+    cracks_m: &[f64],
+) -> Result<(Vec<f64>, Vec<CrackSite>)> {
+    if let [(length_m, elements)] = pieces {
+        return node_positions_with_cracks(*length_m, *elements, stations_m, cracks_m);
+    }
+    if pieces.is_empty() {
+        return Err(Error::invalid(
+            "shaft.segment",
+            "none",
+            "give at least one segment",
+        ));
+    }
+    let mut starts = vec![0.0];
+    for (len, _) in pieces {
+        starts.push(starts[starts.len() - 1] + len);
+    }
+    let length_m = starts[pieces.len()];
+    let merge = 1e-9 * length_m;
+    for &x in stations_m.iter().chain(cracks_m) {
+        if !(x.is_finite() && (-merge..=length_m + merge).contains(&x)) {
+            return Err(Error::invalid(
+                "station",
+                x,
+                format!("must lie on the shaft, 0..{length_m} m"),
+            ));
+        }
+    }
+    // the base mesh: each piece meshed with the stations inside it
+    let mut base = vec![0.0];
+    for (i, &(len, elements)) in pieces.iter().enumerate() {
+        let (a, b) = (starts[i], starts[i + 1]);
+        let inside: Vec<f64> = stations_m
+            .iter()
+            .filter(|&&x| x > a + merge && x < b - merge)
+            .map(|&x| x - a)
+            .collect();
+        let local = node_positions(len, elements, &inside)?;
+        base.extend(local[1..].iter().map(|x| a + x));
+    }
+    *base.last_mut().expect("nodes") = length_m;
+    if cracks_m.is_empty() {
+        return Ok((base, Vec::new()));
+    }
+    let mut hard: Vec<f64> = starts.clone();
+    hard.extend_from_slice(stations_m);
+    hard.sort_by(f64::total_cmp);
+    let nominal = |x: f64| {
+        let i = starts[1..pieces.len()]
+            .partition_point(|&s| s <= x)
+            .min(pieces.len() - 1);
+        pieces[i].0 / pieces[i].1 as f64
+    };
+    dedicate_crack_elements(base, &hard, length_m, cracks_m, nominal)
 }

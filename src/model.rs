@@ -13,6 +13,7 @@ use crate::crack::flexibility::{FlexibilityOptions, PlaneCondition};
 use crate::element::bearing::{Bearing, BearingCoefficients};
 use crate::element::disk::Disk;
 use crate::error::{Error, Result};
+use crate::geometry::{Segment, Tube};
 use crate::material::{Constituent, IsotropicProperties, REFERENCE_TEMPERATURE_K, TemperatureLaw};
 use crate::rotor::{CrackDefinition, CrackModel, EndCondition, Rotor, RotorDefinition};
 use crate::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial, ShearCoefficient};
@@ -26,8 +27,11 @@ pub const DEFAULT_MODEL_TOML: &str = include_str!("../examples/models/paper_roto
 pub struct ModelFile {
     /// Shaft geometry and mesh.
     pub shaft: ShaftSpec,
-    /// Shaft material.
+    /// Shaft material (the default of every segment that names none).
     pub material: MaterialSpec,
+    /// Named materials for segments and layers: `[materials.NAME]`, the keys of `[material]`.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub materials: std::collections::BTreeMap<String, MaterialSpec>,
     /// Rigid disks.
     #[serde(default, rename = "disk")]
     pub disks: Vec<DiskSpec>,
@@ -49,8 +53,12 @@ pub struct ModelFile {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CrackSpec {
-    /// Position as a fraction of the shaft length, in (0, 1).
-    pub position: f64,
+    /// Position as a fraction of the shaft length, in (0, 1) (or `position_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<f64>,
+    /// Position from the left end \[m\] (instead of `position`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position_m: Option<f64>,
     /// Depth α/R ∈ [0, 1).
     pub depth_ratio: f64,
     /// The paper's θ \[deg\]: 180 = fully open (default), 0 = closed by the static load.
@@ -87,15 +95,126 @@ pub struct CrackModelSpec {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ShaftSpec {
+    /// Length \[m\] (the uniform shorthand).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_m: Option<f64>,
+    /// Outer diameter \[m\] (the uniform shorthand).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter_m: Option<f64>,
+    /// Number of elements (the uniform shorthand; the mesh adds a node at every disk and bearing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elements: Option<i64>,
+    /// `"cowper"` (default), `"hutchinson"` or a number.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear_coefficient: Option<ShearSpec>,
+    /// The shaft as segments from left to right (`[[shaft.segment]]`), instead of the
+    /// shorthand.
+    #[serde(default, rename = "segment", skip_serializing_if = "Vec::is_empty")]
+    pub segments: Vec<SegmentSpec>,
+}
+
+/// `[[shaft.segment]]`: a solid, hollow or conical piece of the shaft.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentSpec {
     /// Length \[m\].
     pub length_m: f64,
+    /// Outer diameter \[m\] (a cone: `outer_diameter_left_m` and `outer_diameter_right_m`).
+    #[serde(flatten)]
+    pub diameters: DiameterSpec,
+    /// Elements of the segment (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elements: Option<i64>,
+    /// Name of a `[materials.NAME]` table (default: `[material]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
+    /// Concentric layers on the segment (`[[shaft.segment.layer]]`): sleeves, hubs.
+    #[serde(default, rename = "layer", skip_serializing_if = "Vec::is_empty")]
+    pub layers: Vec<LayerSpec>,
+}
+
+/// The diameters of a segment or layer: constant, or left and right for a cone.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct DiameterSpec {
     /// Outer diameter \[m\].
-    pub diameter_m: f64,
-    /// Number of elements (the mesh adds a node at every disk and bearing).
-    pub elements: i64,
-    /// `"cowper"` (default), `"hutchinson"` or a number.
-    #[serde(default)]
-    pub shear_coefficient: Option<ShearSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outer_diameter_m: Option<f64>,
+    /// Outer diameter at the left end \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outer_diameter_left_m: Option<f64>,
+    /// Outer diameter at the right end \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outer_diameter_right_m: Option<f64>,
+    /// Bore diameter \[m\] (default 0: solid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_diameter_m: Option<f64>,
+    /// Bore diameter at the left end \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_diameter_left_m: Option<f64>,
+    /// Bore diameter at the right end \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_diameter_right_m: Option<f64>,
+}
+
+/// `[[shaft.segment.layer]]`: a concentric tube of another material on a segment.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerSpec {
+    /// Diameters of the layer.
+    #[serde(flatten)]
+    pub diameters: DiameterSpec,
+    /// Name of a `[materials.NAME]` table.
+    pub material: String,
+}
+
+impl DiameterSpec {
+    /// (outer left, outer right), (inner left, inner right) \[m\]; `field` names the owner.
+    fn resolve(&self, field: &str) -> Result<([f64; 2], [f64; 2])> {
+        let pair = |name: &str,
+                    both: Option<f64>,
+                    left: Option<f64>,
+                    right: Option<f64>,
+                    default: Option<f64>|
+         -> Result<[f64; 2]> {
+            match (both, left, right) {
+                (Some(d), None, None) => Ok([d, d]),
+                (None, Some(l), Some(r)) => Ok([l, r]),
+                (None, None, None) => default.map(|d| [d, d]).ok_or_else(|| {
+                    Error::invalid(
+                        format!("{field}.{name}_diameter_m"),
+                        "missing",
+                        format!(
+                            "give {name}_diameter_m, or {name}_diameter_left_m and \
+                             {name}_diameter_right_m for a cone"
+                        ),
+                    )
+                }),
+                _ => Err(Error::invalid(
+                    format!("{field}.{name}_diameter_m"),
+                    "ambiguous",
+                    format!(
+                        "give either {name}_diameter_m or both {name}_diameter_left_m and \
+                         {name}_diameter_right_m"
+                    ),
+                )),
+            }
+        };
+        let outer = pair(
+            "outer",
+            self.outer_diameter_m,
+            self.outer_diameter_left_m,
+            self.outer_diameter_right_m,
+            None,
+        )?;
+        let inner = pair(
+            "inner",
+            self.inner_diameter_m,
+            self.inner_diameter_left_m,
+            self.inner_diameter_right_m,
+            Some(0.0),
+        )?;
+        Ok((outer, inner))
+    }
 }
 
 /// Shear coefficient in the file.
@@ -163,8 +282,12 @@ pub struct MaterialSpec {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DiskSpec {
-    /// Position as a fraction of the shaft length.
-    pub position: f64,
+    /// Position as a fraction of the shaft length (or `position_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<f64>,
+    /// Position from the left end \[m\] (instead of `position`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position_m: Option<f64>,
     /// Mass \[kg\].
     pub mass_kg: f64,
     /// Polar moment of inertia [kg m²].
@@ -195,8 +318,12 @@ impl Default for Coefficient {
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BearingSpec {
-    /// Position as a fraction of the shaft length.
-    pub position: f64,
+    /// Position as a fraction of the shaft length (or `position_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<f64>,
+    /// Position from the left end \[m\] (instead of `position`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position_m: Option<f64>,
     /// Speeds \[rpm\] of a coefficient table (strictly increasing); coefficients given as arrays
     /// are interpolated linearly in between. Outside the table is an error.
     #[serde(default)]
@@ -274,15 +401,54 @@ impl ModelFile {
     /// Validate and convert to a rotor definition (SI, positions in metres).
     pub fn definition(&self) -> Result<RotorDefinition> {
         let s = &self.shaft;
-        positive("shaft.length_m", s.length_m)?;
-        positive("shaft.diameter_m", s.diameter_m)?;
-        if s.elements < 1 {
-            return Err(Error::invalid(
-                "shaft.elements",
-                s.elements,
-                "at least 1 element is needed",
-            ));
-        }
+        let segments = self.segments()?;
+        let (length, diameter, elements) = if segments.is_empty() {
+            let need = |name: &str, v: Option<f64>| {
+                v.ok_or_else(|| {
+                    Error::invalid(
+                        format!("shaft.{name}"),
+                        "missing",
+                        "give length_m, diameter_m and elements, or [[shaft.segment]] tables",
+                    )
+                })
+            };
+            let (l, d) = (
+                need("length_m", s.length_m)?,
+                need("diameter_m", s.diameter_m)?,
+            );
+            positive("shaft.length_m", l)?;
+            positive("shaft.diameter_m", d)?;
+            let n = s.elements.ok_or_else(|| {
+                Error::invalid(
+                    "shaft.elements",
+                    "missing",
+                    "give length_m, diameter_m and elements, or [[shaft.segment]] tables",
+                )
+            })?;
+            if n < 1 {
+                return Err(Error::invalid(
+                    "shaft.elements",
+                    n,
+                    "at least 1 element is needed",
+                ));
+            }
+            (l, d, n as usize)
+        } else {
+            if s.length_m.is_some() || s.diameter_m.is_some() || s.elements.is_some() {
+                return Err(Error::invalid(
+                    "shaft",
+                    "length_m/diameter_m/elements and [[shaft.segment]]",
+                    "give either the uniform shorthand or segments, not both",
+                ));
+            }
+            let total: f64 = segments.iter().map(|g| g.length_m).sum();
+            let widest = segments
+                .iter()
+                .flat_map(|g| g.body.outer_diameter_m)
+                .fold(0.0, f64::max);
+            let count = segments.iter().map(|g| g.elements).sum();
+            (total, widest, count)
+        };
         let shear = match &s.shear_coefficient {
             None => ShearCoefficient::Cowper,
             Some(ShearSpec::Value(v)) => {
@@ -302,13 +468,12 @@ impl ModelFile {
             },
         };
         let material = self.material.build()?;
-        let length = s.length_m;
         let disks = self
             .disks
             .iter()
             .enumerate()
             .map(|(i, d)| {
-                fraction(&format!("disk[{i}].position"), d.position)?;
+                let x = station(&format!("disk[{i}]"), d.position, d.position_m, length)?;
                 for (name, v) in [
                     ("mass_kg", d.mass_kg),
                     ("polar_inertia_kg_m2", d.polar_inertia_kg_m2),
@@ -323,7 +488,7 @@ impl ModelFile {
                     }
                 }
                 Ok((
-                    d.position * length,
+                    x,
                     Disk {
                         mass_kg: d.mass_kg,
                         polar_inertia_kg_m2: d.polar_inertia_kg_m2,
@@ -336,18 +501,35 @@ impl ModelFile {
             .bearings
             .iter()
             .enumerate()
-            .map(|(i, b)| Ok((b.position * length, b.build(i)?)))
+            .map(|(i, b)| {
+                let x = station(&format!("bearing[{i}]"), b.position, b.position_m, length)?;
+                Ok((x, b.build(i)?))
+            })
             .collect::<Result<Vec<_>>>()?;
         // crack ranges are checked by the rotor, the one place for file and API users
         let cracks = self
             .cracks
             .iter()
-            .map(|c| CrackDefinition {
-                position_m: c.position * length,
-                depth_ratio: c.depth_ratio,
-                orientation_rad: c.orientation_deg.to_radians(),
+            .enumerate()
+            .map(|(i, c)| {
+                let position_m = match (c.position, c.position_m) {
+                    (Some(f), None) => f * length,
+                    (None, Some(x)) => x,
+                    _ => {
+                        return Err(Error::invalid(
+                            format!("crack[{i}].position"),
+                            "missing or twice",
+                            "give position (a fraction of the length) or position_m, once",
+                        ));
+                    }
+                };
+                Ok(CrackDefinition {
+                    position_m,
+                    depth_ratio: c.depth_ratio,
+                    orientation_rad: c.orientation_deg.to_radians(),
+                })
             })
-            .collect();
+            .collect::<Result<Vec<_>>>()?;
         let crack_model = self
             .crack_model
             .as_ref()
@@ -356,8 +538,8 @@ impl ModelFile {
             .unwrap_or_default();
         Ok(RotorDefinition {
             length_m: length,
-            diameter_m: s.diameter_m,
-            elements: s.elements as usize,
+            diameter_m: diameter,
+            elements,
             material,
             shear,
             disks,
@@ -365,7 +547,93 @@ impl ModelFile {
             ends: [self.ends.left, self.ends.right],
             cracks,
             crack_model,
+            segments,
         })
+    }
+
+    /// A named material (`[materials.NAME]`), or `[material]` for `None`.
+    fn material_named(&self, name: Option<&str>, field: &str) -> Result<ShaftMaterial> {
+        match name {
+            None => self.material.build(),
+            Some(n) => match self.materials.get(n) {
+                Some(m) => m.build().map_err(|e| match e {
+                    Error::InvalidParameter {
+                        field: f,
+                        value,
+                        reason,
+                    } => Error::InvalidParameter {
+                        field: f.replacen("material.", &format!("materials.{n}."), 1),
+                        value,
+                        reason,
+                    },
+                    other => other,
+                }),
+                None => Err(Error::invalid(
+                    format!("{field}.material"),
+                    n,
+                    format!(
+                        "no [materials.{n}] table (known: {})",
+                        if self.materials.is_empty() {
+                            "none".to_string()
+                        } else {
+                            self.materials
+                                .keys()
+                                .cloned()
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        }
+                    ),
+                )),
+            },
+        }
+    }
+
+    /// The `[[shaft.segment]]` tables as geometry (empty for the uniform shorthand).
+    fn segments(&self) -> Result<Vec<Segment>> {
+        self.shaft
+            .segments
+            .iter()
+            .enumerate()
+            .map(|(i, g)| {
+                let field = format!("shaft.segment[{i}]");
+                let elements = g.elements.unwrap_or(1);
+                if elements < 1 {
+                    return Err(Error::invalid(
+                        format!("{field}.elements"),
+                        elements,
+                        "at least 1 element is needed",
+                    ));
+                }
+                let (outer, inner) = g.diameters.resolve(&field)?;
+                let body = Tube {
+                    outer_diameter_m: outer,
+                    inner_diameter_m: inner,
+                    material: self.material_named(g.material.as_deref(), &field)?,
+                };
+                let layers = g
+                    .layers
+                    .iter()
+                    .enumerate()
+                    .map(|(k, l)| {
+                        let lf = format!("{field}.layer[{k}]");
+                        let (outer, inner) = l.diameters.resolve(&lf)?;
+                        Ok(Tube {
+                            outer_diameter_m: outer,
+                            inner_diameter_m: inner,
+                            material: self.material_named(Some(&l.material), &lf)?,
+                        })
+                    })
+                    .collect::<Result<Vec<_>>>()?;
+                let segment = Segment {
+                    length_m: g.length_m,
+                    elements: elements as usize,
+                    body,
+                    layers,
+                };
+                segment.validate(i)?;
+                Ok(segment)
+            })
+            .collect()
     }
 
     /// Validate, mesh and assemble.
@@ -379,6 +647,32 @@ fn positive(field: &str, v: f64) -> Result<()> {
         Ok(())
     } else {
         Err(Error::invalid(field, v, "must be positive and finite"))
+    }
+}
+
+/// A station's axial position \[m\] from `position` (a fraction of `length_m`) or `position_m`.
+fn station(
+    field: &str,
+    fraction_of_length: Option<f64>,
+    metres: Option<f64>,
+    length_m: f64,
+) -> Result<f64> {
+    match (fraction_of_length, metres) {
+        (Some(f), None) => {
+            fraction(&format!("{field}.position"), f)?;
+            Ok(f * length_m)
+        }
+        (None, Some(x)) if x.is_finite() && (0.0..=length_m).contains(&x) => Ok(x),
+        (None, Some(x)) => Err(Error::invalid(
+            format!("{field}.position_m"),
+            x,
+            format!("must lie on the shaft, in [0, {length_m}] m"),
+        )),
+        _ => Err(Error::invalid(
+            format!("{field}.position"),
+            "missing or twice",
+            "give position (a fraction of the length) or position_m, once",
+        )),
     }
 }
 
@@ -526,7 +820,6 @@ fn constituent(field: &str, spec: Option<&ConstituentSpec>, default: &str) -> Re
 
 impl BearingSpec {
     fn build(&self, i: usize) -> Result<Bearing> {
-        fraction(&format!("bearing[{i}].position"), self.position)?;
         let names = [
             "kvv_n_m", "kvw_n_m", "kwv_n_m", "kww_n_m", "cvv_ns_m", "cvw_ns_m", "cwv_ns_m",
             "cww_ns_m",

@@ -74,6 +74,7 @@ fn ss_shaft(length_m: f64, elements: usize, material: ShaftMaterial) -> RotorDef
         ends: [EndCondition::SimplySupported, EndCondition::SimplySupported],
         cracks: vec![],
         crack_model: CrackModel::default(),
+        segments: Vec::new(),
     }
 }
 

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::crack::breathing::{BreathingLaw, CrackState, element_kernel};
 use crate::crack::element::equilibrium_matrix;
 use crate::crack::flexibility::{
-    CrackCompliance, FlexibilityOptions, Opening, crack_compliance_cached,
+    CrackCompliance, FlexibilityOptions, Opening, crack_compliance_tube_cached,
 };
 use crate::element::DOF_PER_NODE;
 use crate::element::bearing::{Bearing, BearingCoefficients};
@@ -22,6 +22,7 @@ use crate::element::disk::Disk;
 use crate::element::shaft::ElementMatrix;
 use crate::element::shaft::ShaftElement;
 use crate::error::{Error, Result};
+use crate::geometry::{self, Segment, Tube};
 use crate::linalg::banded::{Band, BandAssembler, Banded};
 use crate::linalg::complex_band::QuadraticBand;
 use crate::material::REFERENCE_TEMPERATURE_K;
@@ -65,9 +66,34 @@ pub struct RotorDefinition {
     pub cracks: Vec<CrackDefinition>,
     /// Crack flexibility and breathing model (shared by all cracks).
     pub crack_model: CrackModel,
+    /// The shaft as segments from left to right ([`crate::geometry`]). Empty: one solid
+    /// cylinder of `diameter_m` and `material` meshed with `elements` (the uniform shorthand).
+    /// Given: they are the shaft, `length_m` must be their total length, `diameter_m` their
+    /// largest outer diameter (used for the crack-interaction distance), and `material` and
+    /// `elements` are not used.
+    pub segments: Vec<Segment>,
 }
 
 impl RotorDefinition {
+    /// The shaft's segments: the given ones, or the one solid cylinder of the uniform shorthand.
+    pub fn shaft_segments(&self) -> Vec<Segment> {
+        if self.segments.is_empty() {
+            vec![Segment {
+                length_m: self.length_m,
+                elements: self.elements,
+                body: Tube::solid(self.diameter_m, self.material.clone()),
+                layers: Vec::new(),
+            }]
+        } else {
+            self.segments.clone()
+        }
+    }
+
+    /// True for the uniform solid shorthand (no segments given).
+    pub fn is_uniform(&self) -> bool {
+        self.segments.is_empty()
+    }
+
     /// Uniform temperature rise of the shaft over the 300 K reference \[K\] (0 for a homogeneous
     /// material, which does not depend on temperature).
     pub fn temperature_rise_k(&self) -> f64 {
@@ -91,6 +117,17 @@ impl RotorDefinition {
                 ));
             }
             ShaftMaterial::Graded(g) => {
+                g.temperature_k = REFERENCE_TEMPERATURE_K + rise_k;
+                g.validate()?;
+            }
+        }
+        // every graded tube of a segmented shaft is at the same uniform temperature
+        for tube in def
+            .segments
+            .iter_mut()
+            .flat_map(|s| std::iter::once(&mut s.body).chain(s.layers.iter_mut()))
+        {
+            if let ShaftMaterial::Graded(g) = &mut tube.material {
                 g.temperature_k = REFERENCE_TEMPERATURE_K + rise_k;
                 g.validate()?;
             }
@@ -131,6 +168,24 @@ pub struct PlacedCrack {
     pub distance_from_node2_m: f64,
     /// Fully open compliance in the crack frame.
     pub open_compliance: CrackCompliance,
+    /// Segment of the shaft that holds it (its body's material is the cracked one).
+    pub segment: usize,
+    /// Outer radius of the cracked section at the crack \[m\].
+    pub radius_m: f64,
+    /// Bore ratio r_i/r_o of the cracked section at the crack (0: solid).
+    pub bore_ratio: f64,
+}
+
+/// The sections of one shaft element: its segment's body at the element's middle and the
+/// layers on it.
+#[derive(Debug, Clone)]
+pub struct ElementSections {
+    /// Index of the segment.
+    pub segment: usize,
+    /// The body's section (the one cracks cut).
+    pub body: SectionProperties,
+    /// The layers' sections.
+    pub layers: Vec<SectionProperties>,
 }
 
 /// Global matrices at one speed, on the free DOFs, in band storage (all four in one band).
@@ -157,8 +212,12 @@ pub struct Rotor {
     pub definition: RotorDefinition,
     /// Node positions \[m\].
     pub nodes_m: Vec<f64>,
-    /// Effective section (uniform along the shaft).
+    /// Section of the first element's body (for the uniform shorthand, the shaft's only one).
     pub section: SectionProperties,
+    /// The shaft's segments (the uniform shorthand as one).
+    pub shaft: Vec<Segment>,
+    /// Sections of every element, left to right.
+    pub element_sections: Vec<ElementSections>,
     /// Node index of each disk (same order as the definition).
     pub disk_nodes: Vec<usize>,
     /// Node index of each bearing (same order as the definition).
@@ -192,14 +251,45 @@ impl Rotor {
         source: Option<ComplianceSource>,
     ) -> Result<Self> {
         let d = &definition;
-        if !(d.diameter_m.is_finite() && d.diameter_m > 0.0) {
+        if d.is_uniform() && !(d.diameter_m.is_finite() && d.diameter_m > 0.0) {
             return Err(Error::invalid(
                 "shaft.diameter_m",
                 d.diameter_m,
                 "must be positive and finite",
             ));
         }
-        let section = SectionProperties::new(&d.material, 0.5 * d.diameter_m, d.shear)?;
+        let shaft = d.shaft_segments();
+        for (i, seg) in shaft.iter().enumerate() {
+            if !d.is_uniform() {
+                seg.validate(i)?;
+            }
+        }
+        let starts = geometry::segment_starts(&shaft);
+        let total = starts[shaft.len()];
+        if !d.is_uniform() && (total - d.length_m).abs() > 1e-9 * total {
+            return Err(Error::invalid(
+                "shaft.length_m",
+                d.length_m,
+                format!("must equal the segments' total length, {total} m"),
+            ));
+        }
+        // one section per cylindrical segment, computed once (a cone is evaluated per element)
+        let cylinders: Vec<Option<(SectionProperties, Vec<SectionProperties>)>> = shaft
+            .iter()
+            .map(|seg| {
+                let tubes = std::iter::once(&seg.body).chain(&seg.layers);
+                if tubes.clone().any(Tube::is_conical) {
+                    return Ok(None);
+                }
+                let body = seg.body.section_at(0.0, d.shear)?;
+                let layers = seg
+                    .layers
+                    .iter()
+                    .map(|l| l.section_at(0.0, d.shear))
+                    .collect::<Result<Vec<_>>>()?;
+                Ok(Some((body, layers)))
+            })
+            .collect::<Result<_>>()?;
         for (i, (x, disk)) in d.disks.iter().enumerate() {
             check_station(&format!("disk[{i}].position"), *x, d.length_m)?;
             for (name, v) in [
@@ -238,16 +328,41 @@ impl Rotor {
             .map(|p| p.0)
             .chain(d.bearings.iter().map(|p| p.0))
             .collect();
-        let warnings = validate_cracks(d)?;
+        let warnings = validate_cracks(d, &shaft, &starts)?;
+        let requested = shaft
+            .iter()
+            .fold(0usize, |n, s| n.saturating_add(s.elements));
         check_memory(
-            d.elements,
-            d.elements
-                .saturating_add(2 + stations.len())
+            requested,
+            requested
+                .saturating_add(1 + shaft.len() + stations.len())
                 .saturating_add(2usize.saturating_mul(d.cracks.len())),
         )?;
         let crack_positions: Vec<f64> = d.cracks.iter().map(|c| c.position_m).collect();
-        let (nodes_m, crack_sites) =
-            mesh::node_positions_with_cracks(d.length_m, d.elements, &stations, &crack_positions)?;
+        let pieces: Vec<(f64, usize)> = shaft.iter().map(|s| (s.length_m, s.elements)).collect();
+        let (nodes_m, crack_sites) = mesh::segmented_nodes(&pieces, &stations, &crack_positions)?;
+        let element_sections = (0..nodes_m.len() - 1)
+            .map(|e| {
+                let (i, t) = geometry::locate(&starts, 0.5 * (nodes_m[e] + nodes_m[e + 1]));
+                let (body, layers) = match &cylinders[i] {
+                    Some((b, l)) => (*b, l.clone()),
+                    None => (
+                        shaft[i].body.section_at(t, d.shear)?,
+                        shaft[i]
+                            .layers
+                            .iter()
+                            .map(|l| l.section_at(t, d.shear))
+                            .collect::<Result<Vec<_>>>()?,
+                    ),
+                };
+                Ok(ElementSections {
+                    segment: i,
+                    body,
+                    layers,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let section = element_sections[0].body;
         let n_nodes = nodes_m.len();
         let n_all = n_nodes * DOF_PER_NODE;
 
@@ -280,19 +395,31 @@ impl Rotor {
             reduced_index[g] = Some(r);
         }
         let n = free_dofs.len();
-        let cracks = place_cracks(d, &crack_sites, &section, source)?;
+        let cracks = place_cracks(d, &shaft, &starts, &crack_sites, &element_sections, source)?;
         let element = |e: usize| -> Result<[ElementMatrix; 3]> {
+            let length_m = nodes_m[e + 1] - nodes_m[e];
             let el = ShaftElement {
-                length_m: nodes_m[e + 1] - nodes_m[e],
-                section,
+                length_m,
+                section: element_sections[e].body,
             };
             let here: Vec<&PlacedCrack> = cracks.iter().filter(|c| c.element == e).collect();
-            let ke = if here.is_empty() {
+            let mut ke = if here.is_empty() {
                 el.stiffness()
             } else {
-                cracked_element_stiffness(&el, &here, d, &section, source)?
+                cracked_element_stiffness(&el, &here, d, &shaft, source)?
             };
-            Ok([ke, el.mass(), el.gyroscopic()])
+            let (mut me, mut ge) = (el.mass(), el.gyroscopic());
+            // layers on the same nodes: their element matrices add (as ROSS's do)
+            for layer in &element_sections[e].layers {
+                let l = ShaftElement {
+                    length_m,
+                    section: *layer,
+                };
+                ke += l.stiffness();
+                me += l.mass();
+                ge += l.gyroscopic();
+            }
+            Ok([ke, me, ge])
         };
         // The band: an element couples the free DOFs of its two nodes (disks lie inside one
         // node, bearings couple v and w of one node: offset 1), so the half-bandwidth is the
@@ -343,6 +470,8 @@ impl Rotor {
             band,
             nodes_m,
             section,
+            shaft,
+            element_sections,
             disk_nodes,
             bearing_nodes,
             free_dofs,
@@ -468,11 +597,10 @@ impl Rotor {
         for e in elements {
             let el = ShaftElement {
                 length_m: self.nodes_m[e + 1] - self.nodes_m[e],
-                section: self.section,
+                section: self.element_sections[e].body,
             };
             let here: Vec<&PlacedCrack> = self.cracks.iter().filter(|c| c.element == e).collect();
-            let k_ref =
-                cracked_element_stiffness(&el, &here, &self.definition, &self.section, None)?;
+            let k_ref = cracked_element_stiffness(&el, &here, &self.definition, &self.shaft, None)?;
             let turned: Vec<PlacedCrack> = here
                 .iter()
                 .map(|c| {
@@ -485,7 +613,7 @@ impl Rotor {
                 &el,
                 &turned.iter().collect::<Vec<_>>(),
                 &self.definition,
-                &self.section,
+                &self.shaft,
                 None,
             )?;
             let mut result = Ok(());
@@ -590,7 +718,7 @@ fn check_station(field: &str, x_m: f64, length_m: f64) -> Result<()> {
 }
 
 /// Check crack parameters before meshing; returns remarks for cracks closer than one diameter.
-fn validate_cracks(d: &RotorDefinition) -> Result<Vec<String>> {
+fn validate_cracks(d: &RotorDefinition, shaft: &[Segment], starts: &[f64]) -> Result<Vec<String>> {
     d.crack_model.flexibility.validate()?;
     let mut warnings = Vec::new();
     for (i, c) in d.cracks.iter().enumerate() {
@@ -627,7 +755,11 @@ fn validate_cracks(d: &RotorDefinition) -> Result<Vec<String>> {
                     ),
                 ));
             }
-            if gap < d.diameter_m {
+            let local = |x: f64| {
+                let (k, t) = geometry::locate(starts, x);
+                shaft[k].body.diameters_at(t).0
+            };
+            if gap < local(x).max(local(o.position_m)) {
                 warnings.push(format!(
                     "crack[{j}] and crack[{i}] are {gap:.3} m apart, less than one diameter: the model treats them as non-interacting"
                 ));
@@ -640,19 +772,22 @@ fn validate_cracks(d: &RotorDefinition) -> Result<Vec<String>> {
 /// A source of crack compliances: (depth ratio, opening) → crack-frame compliance.
 pub type ComplianceSource<'a> = &'a (dyn Fn(f64, Opening) -> Result<CrackCompliance> + Sync);
 
-/// The compliance of a crack of `depth_ratio` from `source`, else by memoised quadrature.
+/// The compliance of crack `c` at `depth_ratio` from `source`, else by memoised quadrature on
+/// its own section.
 fn compliance_of(
     d: &RotorDefinition,
-    section: &SectionProperties,
+    shaft: &[Segment],
+    c: &PlacedCrack,
     depth_ratio: f64,
     opening: Opening,
     source: Option<ComplianceSource>,
 ) -> Result<CrackCompliance> {
     match source {
         Some(f) => f(depth_ratio, opening),
-        None => crack_compliance_cached(
-            &d.material,
-            section.radius_m,
+        None => crack_compliance_tube_cached(
+            &shaft[c.segment].body.material,
+            c.radius_m,
+            c.bore_ratio,
             depth_ratio,
             opening,
             &d.crack_model.flexibility,
@@ -661,22 +796,45 @@ fn compliance_of(
 }
 
 /// Put every crack into the element that contains it and compute its open compliance.
+///
+/// A crack cuts the body of the segment its element lies in, at the local diameters (a crack
+/// exactly at a step belongs to the element right of it, like a crack at any station, and so
+/// to the segment on the right; place it a little to the left to crack the other side).
 fn place_cracks(
     d: &RotorDefinition,
+    shaft: &[Segment],
+    starts: &[f64],
     sites: &[mesh::CrackSite],
-    section: &SectionProperties,
+    sections: &[ElementSections],
     source: Option<ComplianceSource>,
 ) -> Result<Vec<PlacedCrack>> {
     let mut placed = Vec::with_capacity(d.cracks.len());
     for (i, c) in d.cracks.iter().enumerate() {
-        let open_compliance = compliance_of(d, section, c.depth_ratio, Opening::Full, source)?;
         let site = sites[i];
-        placed.push(PlacedCrack {
+        let segment = sections[site.element].segment;
+        let t = ((c.position_m - starts[segment]) / shaft[segment].length_m).clamp(0.0, 1.0);
+        let (outer, inner) = shaft[segment].body.diameters_at(t);
+        let mut crack = PlacedCrack {
             definition: *c,
             element: site.element,
             distance_from_node2_m: site.distance_from_node2_m,
-            open_compliance,
-        });
+            open_compliance: CrackCompliance::default(),
+            segment,
+            radius_m: 0.5 * outer,
+            bore_ratio: inner / outer,
+        };
+        crack.open_compliance =
+            compliance_of(d, shaft, &crack, c.depth_ratio, Opening::Full, source).map_err(|e| {
+                match e {
+                    Error::InvalidParameter { value, reason, .. } => Error::InvalidParameter {
+                        field: format!("crack[{i}].depth_ratio"),
+                        value,
+                        reason,
+                    },
+                    other => other,
+                }
+            })?;
+        placed.push(crack);
     }
     Ok(placed)
 }
@@ -686,7 +844,7 @@ fn cracked_element_stiffness(
     el: &ShaftElement,
     cracks: &[&PlacedCrack],
     d: &RotorDefinition,
-    section: &SectionProperties,
+    shaft: &[Segment],
     source: Option<ComplianceSource>,
 ) -> Result<ElementMatrix> {
     let law = d.crack_model.breathing;
@@ -697,7 +855,8 @@ fn cracked_element_stiffness(
             let partial = if law == BreathingLaw::Partial {
                 compliance_of(
                     d,
-                    section,
+                    shaft,
+                    c,
                     c.definition.depth_ratio,
                     Opening::Partial {
                         orientation_rad: theta,

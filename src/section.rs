@@ -46,6 +46,39 @@ pub enum ShearCoefficient {
 }
 
 impl ShearCoefficient {
+    /// Shear coefficient of a tube with bore ratio `m` = r_i/r_o ∈ [0, 1) for an area-averaged
+    /// Poisson ratio `nu`; `m = 0` is [`ShearCoefficient::evaluate`] exactly.
+    ///
+    /// Cowper (1966), hollow circle: $\kappa = 6(1+\nu)(1+m^2)^2 / ((7+6\nu)(1+m^2)^2 + (20+12\nu)m^2)$
+    /// (the formula ROSS uses). Hutchinson (2001), hollow circle with $a = r_o$, $b = r_i$:
+    /// $\kappa = 6(a^2+b^2)^2(1+\nu)^2 / (7a^4+34a^2b^2+7b^4 + \nu(12a^4+48a^2b^2+12b^4) + \nu^2(4a^4+16a^2b^2+4b^4))$.
+    /// Both reduce to their solid forms at m = 0 and give 1/2 for a thin wall at ν = 0.
+    /// For graded tubes the area-averaged ν is used, as for graded solid sections: the formulas
+    /// are for homogeneous sections, and the averaged ν keeps a graded section's κ between
+    /// those of its two constituents.
+    pub fn evaluate_tube(&self, nu: f64, m: f64) -> f64 {
+        if m == 0.0 {
+            return self.evaluate(nu);
+        }
+        match *self {
+            ShearCoefficient::Cowper => {
+                let q = (1.0 + m * m).powi(2);
+                6.0 * (1.0 + nu) * q / ((7.0 + 6.0 * nu) * q + (20.0 + 12.0 * nu) * m * m)
+            }
+            ShearCoefficient::Hutchinson => {
+                let b2 = m * m;
+                let b4 = b2 * b2;
+                6.0 * (1.0 + b2).powi(2) * (1.0 + nu).powi(2)
+                    / (7.0
+                        + 34.0 * b2
+                        + 7.0 * b4
+                        + nu * (12.0 + 48.0 * b2 + 12.0 * b4)
+                        + nu * nu * (4.0 + 16.0 * b2 + 4.0 * b4))
+            }
+            ShearCoefficient::Value(k) => k,
+        }
+    }
+
     /// Shear coefficient for an area-averaged Poisson ratio `nu`.
     pub fn evaluate(&self, nu: f64) -> f64 {
         match *self {
@@ -309,7 +342,7 @@ impl ShaftMaterial {
     }
 }
 
-/// Effective properties of a solid circular section (docs/physics.md §2).
+/// Effective properties of a circular section, solid or a tube (docs/physics.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SectionProperties {
     /// Outer radius \[m\].
@@ -368,6 +401,68 @@ impl SectionProperties {
             shear_coefficient: kappa,
             mass_per_length_kg_m: 2.0 * pi * r * r * rho_s,
             diametral_inertia_per_length_kg_m: pi * r.powi(4) * rho_s3,
+            mean_poisson_ratio: mean_nu,
+        })
+    }
+
+    /// Integrate a tube of outer radius `outer_radius_m` and bore `inner_radius_m` (0: solid,
+    /// the same numbers as [`SectionProperties::new`]) made of `material`. A graded material
+    /// follows its law through the wall: its normalised radius runs from 0 at the bore to 1 at
+    /// the surface, so "ceramic at the core" puts the ceramic at the bore.
+    pub fn tube(
+        material: &ShaftMaterial,
+        outer_radius_m: f64,
+        inner_radius_m: f64,
+        shear: ShearCoefficient,
+    ) -> Result<Self> {
+        if inner_radius_m == 0.0 {
+            return Self::new(material, outer_radius_m, shear);
+        }
+        let (ro, ri) = (outer_radius_m, inner_radius_m);
+        if !(ro.is_finite() && ro > 0.0) {
+            return Err(Error::invalid(
+                "outer_diameter_m",
+                2.0 * ro,
+                "must be positive and finite",
+            ));
+        }
+        if !(ri.is_finite() && ri > 0.0 && ri < ro) {
+            return Err(Error::invalid(
+                "inner_diameter_m",
+                2.0 * ri,
+                format!("must lie in [0, {}) m, below the outer diameter", 2.0 * ro),
+            ));
+        }
+        material.validate()?;
+        let pi = std::f64::consts::PI;
+        let wall = ro - ri;
+        // integrals over the wall coordinate w ∈ [0, 1], r = ri + w (ro − ri), dA = 2π r dr
+        let r_of = |w: f64| ri + w * wall;
+        let quad = |f: &dyn Fn(f64) -> f64| integrate_adaptive(f, 0.0, 1.0, 1e-13, 1e-300);
+        let e_r = quad(&|w| material.local(w).youngs_modulus_pa * r_of(w))?;
+        let e_r3 = quad(&|w| material.local(w).youngs_modulus_pa * r_of(w).powi(3))?;
+        let g_r = quad(&|w| material.local(w).shear_modulus_pa() * r_of(w))?;
+        let rho_r = quad(&|w| material.local(w).density_kg_m3 * r_of(w))?;
+        let rho_r3 = quad(&|w| material.local(w).density_kg_m3 * r_of(w).powi(3))?;
+        let nu_r = quad(&|w| material.local(w).poisson_ratio * r_of(w))?;
+        let area = pi * (ro * ro - ri * ri);
+        let mean_nu = 2.0 * pi * wall * nu_r / area;
+        let kappa = shear.evaluate_tube(mean_nu, ri / ro);
+        if !(kappa.is_finite() && kappa > 0.0) {
+            return Err(Error::invalid(
+                "shaft.shear_coefficient",
+                kappa,
+                "must be positive",
+            ));
+        }
+        Ok(Self {
+            radius_m: ro,
+            ea_n: 2.0 * pi * wall * e_r,
+            ei_n_m2: pi * wall * e_r3,
+            ga_n: 2.0 * pi * wall * g_r,
+            shear_coefficient: kappa,
+            mass_per_length_kg_m: 2.0 * pi * wall * rho_r,
+            diametral_inertia_per_length_kg_m: pi * wall * rho_r3,
             mean_poisson_ratio: mean_nu,
         })
     }

@@ -14,7 +14,7 @@ use rotorcrack::rotor::{CrackDefinition, Rotor};
 /// The paper rotor with its disk moved off midspan (no mirror symmetry).
 fn asymmetric() -> ModelFile {
     let mut f = ModelFile::default_model();
-    f.disks[0].position = 0.4;
+    f.disks[0].position = Some(0.4);
     f
 }
 
@@ -268,7 +268,7 @@ fn orientation_of_a_partly_open_crack_on_an_anisotropic_rotor() {
 fn finer_mesh_measurements_fit_the_coarser_model() {
     let file = asymmetric();
     let mut fine = file.clone();
-    fine.shaft.elements = 60;
+    fine.shaft.elements = Some(60);
     let (mut covered, trials) = (0, 40);
     let mut seed = 0x1234_5678_9abc_def1u64;
     let mut worst_clean: (f64, f64) = (0.0, 0.0);

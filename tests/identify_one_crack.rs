@@ -9,7 +9,7 @@ use rotorcrack::rotor::{CrackDefinition, Rotor};
 /// The paper rotor with its disk moved off midspan (no mirror symmetry).
 fn asymmetric() -> ModelFile {
     let mut f = ModelFile::default_model();
-    f.disks[0].position = 0.4;
+    f.disks[0].position = Some(0.4);
     f
 }
 

@@ -179,11 +179,36 @@ impl CrackCompliance {
     }
 }
 
-/// Compliance of a crack of relative depth `depth_ratio` = α/R ∈ [0, 1] in a shaft of radius
-/// `radius_m` made of `material`.
+/// Compliance of a crack of relative depth `depth_ratio` = α/R ∈ [0, 1] in a solid shaft of
+/// radius `radius_m` made of `material`.
 pub fn crack_compliance(
     material: &ShaftMaterial,
     radius_m: f64,
+    depth_ratio: f64,
+    opening: Opening,
+    options: &FlexibilityOptions,
+) -> Result<CrackCompliance> {
+    crack_compliance_tube(material, radius_m, 0.0, depth_ratio, opening, options)
+}
+
+/// Compliance of a crack of relative depth `depth_ratio` = α/R (R the outer radius) in a tube of
+/// outer radius `radius_m` and bore ratio `bore_ratio` = r_i/R ∈ [0, 1) (0: solid, exactly
+/// [`crack_compliance`]).
+///
+/// The strip integration runs over the material only (docs/physics.md §4): a strip that the
+/// bore cuts is the wall above it, of height $\bar h = \sqrt{1-\bar x^2} - \sqrt{m^2-\bar x^2}$,
+/// whose bending stress $\sigma = M t/I$ varies linearly from the surface to the bore; it is
+/// split into the strip's membrane part (mean over the wall, Tada's tension factor $F_1$) and
+/// its bending part (half the difference, $F_2$). A solid strip has no membrane part, so at
+/// m = 0 the formula is the solid one term by term. The section constants are the tube's:
+/// $I = \pi R^4 (1 - m^4)/4$ for the moments and $A = \pi R^2 (1 - m^2)$ for the shear forces.
+/// A crack whose front reaches the bore (α/R ≥ 1 − m, a through-wall crack) is refused: the
+/// strip model of a part-through crack no longer applies. A graded material follows its law
+/// through the wall (0 at the bore, 1 at the surface), as in [`crate::section`].
+pub fn crack_compliance_tube(
+    material: &ShaftMaterial,
+    radius_m: f64,
+    bore_ratio: f64,
     depth_ratio: f64,
     opening: Opening,
     options: &FlexibilityOptions,
@@ -198,6 +223,25 @@ pub fn crack_compliance(
     }
     if !(radius_m.is_finite() && radius_m > 0.0) {
         return Err(Error::invalid("radius", radius_m, "must be positive"));
+    }
+    let m = bore_ratio;
+    if !(m.is_finite() && (0.0..1.0).contains(&m)) {
+        return Err(Error::invalid(
+            "bore ratio",
+            m,
+            "r_i/r_o must lie in [0, 1)",
+        ));
+    }
+    if m > 0.0 && depth_ratio >= 1.0 - m {
+        return Err(Error::invalid(
+            "depth_ratio",
+            depth_ratio,
+            format!(
+                "the crack reaches the bore (depth ratio ≥ 1 − r_i/r_o = {:.6}): a through-wall \
+                 crack is outside the part-through strip model",
+                1.0 - m
+            ),
+        ));
     }
     if depth_ratio == 0.0 {
         return Ok(CrackCompliance::default());
@@ -279,7 +323,19 @@ pub fn crack_compliance(
             let phi = pm + ph * xi;
             let (x, top) = phi.sin_cos();
             let Some((y0, y1)) = limits(x) else { continue };
-            let h = 2.0 * top;
+            // the strip's material: surface to bore (t_in > 0) or surface to surface (solid)
+            let t_in = if x.abs() < m {
+                (m * m - x * x).sqrt()
+            } else {
+                -top
+            };
+            let h = top - t_in;
+            // bending stress M t / I over the strip: membrane (mean) and bending (half range)
+            let (c_membrane, c_bending) = if t_in > 0.0 {
+                (0.5 * (top + t_in), 0.5 * (top - t_in))
+            } else {
+                (0.0, top)
+            };
             // Inner variable u ∈ [0, 1] with ȳ = y0 + Δ u³: a graded E(r) such as (1 − r/R)^k
             // has a singular derivative at the surface (ȳ = 0), which the cubic map smooths out.
             let dy = y1 - y0;
@@ -291,7 +347,7 @@ pub fn crack_compliance(
                 let s = y / h;
                 let t = top - y;
                 let r = (x * x + t * t).sqrt().min(1.0);
-                let p = profile.at(r);
+                let p = profile.at(if m > 0.0 { (r - m) / (1.0 - m) } else { r });
                 let e = p.youngs_modulus_pa;
                 let inv_e_prime = match options.plane {
                     PlaneCondition::Stress => 1.0 / e,
@@ -304,15 +360,25 @@ pub fn crack_compliance(
                 acc[1] += w * ks2 * (1.0 + p.poisson_ratio) * giii * giii / e;
                 acc[2] += wm * x * x * g1 * g1;
                 // K_I from M_ξ carries the sign of −t (compression on the crack side for M_ξ > 0)
-                acc[3] -= wm * x * top * g1 * g2;
-                acc[4] += wm * top * top * g2 * g2;
+                if c_membrane == 0.0 {
+                    // a solid strip (written as before the bore was added: the same rounding)
+                    acc[3] -= wm * x * top * g1 * g2;
+                    acc[4] += wm * top * top * g2 * g2;
+                } else {
+                    let f_xi = c_membrane * g1 + c_bending * g2;
+                    acc[3] -= wm * x * f_xi * g1;
+                    acc[4] += wm * f_xi * f_xi;
+                }
             }
         }
     }
     let pi = std::f64::consts::PI;
     let r = radius_m;
-    let shear = 2.0 / (pi * r) * options.compliance_scale;
-    let moment = 32.0 / (pi * r.powi(3)) * options.compliance_scale;
+    // the tube's A and I relative to the solid's (1 at m = 0)
+    let (area_ratio, inertia_ratio) = (1.0 - m * m, 1.0 - m.powi(4));
+    let shear = 2.0 / (pi * r) * options.compliance_scale / (area_ratio * area_ratio);
+    let moment =
+        32.0 / (pi * r.powi(3)) * options.compliance_scale / (inertia_ratio * inertia_ratio);
     Ok(CrackCompliance {
         c11: shear * acc[0],
         c22: shear * acc[1],
@@ -333,9 +399,21 @@ pub fn crack_compliance_cached(
     opening: Opening,
     options: &FlexibilityOptions,
 ) -> Result<CrackCompliance> {
+    crack_compliance_tube_cached(material, radius_m, 0.0, depth_ratio, opening, options)
+}
+
+/// [`crack_compliance_tube`] with the memo of [`crack_compliance_cached`].
+pub fn crack_compliance_tube_cached(
+    material: &ShaftMaterial,
+    radius_m: f64,
+    bore_ratio: f64,
+    depth_ratio: f64,
+    opening: Opening,
+    options: &FlexibilityOptions,
+) -> Result<CrackCompliance> {
     use std::collections::HashMap;
     use std::sync::{Mutex, OnceLock};
-    type Key = [u64; 16];
+    type Key = [u64; 17];
     static MEMO: OnceLock<Mutex<HashMap<Key, CrackCompliance>>> = OnceLock::new();
     let m = material.profile().key_bits();
     let (tag, theta) = match opening {
@@ -363,12 +441,20 @@ pub fn crack_compliance_cached(
         options.shear_factor.to_bits(),
         options.compliance_scale.to_bits(),
         options.quadrature_points as u64,
+        bore_ratio.to_bits(),
     ];
     let memo = MEMO.get_or_init(|| Mutex::new(HashMap::new()));
     if let Some(c) = memo.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
         return Ok(*c);
     }
-    let c = crack_compliance(material, radius_m, depth_ratio, opening, options)?;
+    let c = crack_compliance_tube(
+        material,
+        radius_m,
+        bore_ratio,
+        depth_ratio,
+        opening,
+        options,
+    )?;
     let mut map = memo.lock().unwrap_or_else(|e| e.into_inner());
     if map.len() >= 4096 {
         map.clear();

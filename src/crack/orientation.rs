@@ -22,7 +22,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use super::flexibility::{CrackCompliance, FlexibilityOptions, Opening, crack_compliance};
+use super::flexibility::{CrackCompliance, FlexibilityOptions, Opening, crack_compliance_tube};
 use crate::error::{Error, Result};
 use crate::quadrature::{barycentric, chebyshev_points};
 use crate::section::ShaftMaterial;
@@ -71,6 +71,19 @@ impl OrientationTable {
         options: &FlexibilityOptions,
         resolution: (usize, usize),
     ) -> Result<Self> {
+        Self::for_tube(material, radius_m, 0.0, depth_ratio, options, resolution)
+    }
+
+    /// As [`OrientationTable::new`] for a crack in a tube of bore ratio `bore_ratio` = r_i/R
+    /// (the crack face, and so the kinks of the opening, are those of the solid section).
+    pub fn for_tube(
+        material: &ShaftMaterial,
+        radius_m: f64,
+        bore_ratio: f64,
+        depth_ratio: f64,
+        options: &FlexibilityOptions,
+        resolution: (usize, usize),
+    ) -> Result<Self> {
         let (count, points) = resolution;
         if !(4..=200).contains(&points) || !(1..=64).contains(&count) {
             return Err(Error::invalid(
@@ -80,9 +93,10 @@ impl OrientationTable {
             ));
         }
         let at = |theta: f64| {
-            crack_compliance(
+            crack_compliance_tube(
                 material,
                 radius_m,
+                bore_ratio,
                 depth_ratio,
                 Opening::Partial {
                     orientation_rad: theta,
@@ -169,6 +183,7 @@ impl OrientationTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::crack::flexibility::crack_compliance;
     use crate::crack::test_support::graded;
 
     /// The table against the direct quadrature at angles all round, for shallow to deep cracks;

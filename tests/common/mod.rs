@@ -33,6 +33,7 @@ pub fn beam(
         ends,
         cracks: vec![],
         crack_model: Default::default(),
+        segments: Vec::new(),
     }
 }
 

@@ -343,7 +343,8 @@ impl<'a> Forward<'a> {
                 orientation_rad: theta,
             });
         }
-        let Some(table) = self.table.as_deref() else {
+        // the table holds the compliances of the uniform solid shaft's section only
+        let Some(table) = self.table.as_deref().filter(|_| def.is_uniform()) else {
             return Rotor::new(def);
         };
         let (material, radius_m, options) = (
@@ -369,7 +370,8 @@ impl<'a> Forward<'a> {
     /// (0.3–0.5 ms) would be the cost of the fit; the table (built once, 0.4 s on two cores)
     /// answers in ≈ 4 µs within 2e-7 of the open compliance. None when it does not apply.
     pub fn orientation_table(&self) -> Result<Option<DepthOrientationTable>> {
-        if !self.param.orientation || self.param.temperature {
+        if !self.param.orientation || self.param.temperature || !self.rotor.definition.is_uniform()
+        {
             return Ok(None);
         }
         let def = &self.rotor.definition;

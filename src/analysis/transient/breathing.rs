@@ -12,7 +12,7 @@ use nalgebra::{Matrix4, SMatrix};
 
 use crate::crack::breathing::{BreathingLaw, CrackState, element_kernel};
 use crate::crack::element::equilibrium_matrix;
-use crate::crack::flexibility::{CrackCompliance, Opening, crack_compliance_cached};
+use crate::crack::flexibility::{CrackCompliance, Opening, crack_compliance_tube_cached};
 use crate::crack::orientation::{OrientationTable, default_resolution};
 use crate::element::DOF_PER_NODE;
 use crate::element::shaft::ShaftElement;
@@ -64,7 +64,7 @@ impl Breathing {
         for e in element_ids {
             let element = ShaftElement {
                 length_m: rotor.nodes_m[e + 1] - rotor.nodes_m[e],
-                section: rotor.section,
+                section: rotor.element_sections[e].body,
             };
             let mut dofs = [None; 8];
             for (a, d) in dofs.iter_mut().enumerate() {
@@ -78,9 +78,10 @@ impl Breathing {
                 .map(|(index, c)| {
                     let depth = c.definition.depth_ratio;
                     let table = if law == BreathingLaw::Partial {
-                        Some(OrientationTable::new(
-                            &def.material,
-                            rotor.section.radius_m,
+                        Some(OrientationTable::for_tube(
+                            &rotor.shaft[c.segment].body.material,
+                            c.radius_m,
+                            c.bore_ratio,
                             depth,
                             &def.crack_model.flexibility,
                             default_resolution(depth),
@@ -115,10 +116,12 @@ impl Breathing {
                         distance_from_node2_m: c.distance_from_node2_m,
                         open: c.open,
                         partial: if law == BreathingLaw::Partial {
-                            crack_compliance_cached(
-                                &def.material,
-                                rotor.section.radius_m,
-                                rotor.cracks[c.index].definition.depth_ratio,
+                            let placed = &rotor.cracks[c.index];
+                            crack_compliance_tube_cached(
+                                &rotor.shaft[placed.segment].body.material,
+                                placed.radius_m,
+                                placed.bore_ratio,
+                                placed.definition.depth_ratio,
                                 Opening::Partial {
                                     orientation_rad: c.orientation0_rad,
                                 },

@@ -55,6 +55,7 @@ pub fn plain_shaft(elements: usize, on_bearings: bool) -> RotorDefinition {
         ends,
         cracks: vec![],
         crack_model: Default::default(),
+        segments: Vec::new(),
     }
 }
 
