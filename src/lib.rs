@@ -26,7 +26,7 @@
 //! * [`crack`]: crack-face flexibility (fracture mechanics), breathing law, cracked element,
 //!   the fast compliance tables.
 //! * [`mesh`], [`rotor`]: node placement, assembly into band matrices on the free DOFs.
-//! * [`model`]: the TOML/JSON model file and its validation.
+//! * [`model`]: the TOML/JSON model file and its validation; [`ross`]: ROSS saved rotors in and out.
 //!
 //! **Analyses** ([`analysis`], each `run(&Rotor, &Options) -> Result<Output>`)
 //! * [`modal`], [`campbell`], [`unbalance`], [`transient`], [`sweep`], [`identify`],
@@ -67,6 +67,7 @@ pub mod geometry;
 pub mod material;
 pub mod mesh;
 pub mod model;
+pub mod ross;
 pub mod rotor;
 pub mod section;
 

@@ -325,7 +325,8 @@ pub struct BearingSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub position_m: Option<f64>,
     /// Speeds \[rpm\] of a coefficient table (strictly increasing); coefficients given as arrays
-    /// are interpolated linearly in between. Outside the table is an error.
+    /// are interpolated as ROSS does (linear, quadratic, then a cubic spline through the
+    /// points) and extrapolated outside the table, with a warning.
     #[serde(default)]
     pub speeds_rpm: Option<Vec<f64>>,
     /// $k_{vv}$ [N/m].
@@ -352,6 +353,22 @@ pub struct BearingSpec {
     /// $c_{ww}$ [N s/m].
     #[serde(default)]
     pub cww_ns_m: Coefficient,
+    /// Added mass $m_{vv}$ \[kg\] (one value: the mass matrix does not depend on speed).
+    #[serde(default)]
+    pub mvv_kg: Coefficient,
+    /// Added mass $m_{vw}$ \[kg\].
+    #[serde(default)]
+    pub mvw_kg: Coefficient,
+    /// Added mass $m_{wv}$ \[kg\].
+    #[serde(default)]
+    pub mwv_kg: Coefficient,
+    /// Added mass $m_{ww}$ \[kg\].
+    #[serde(default)]
+    pub mww_kg: Coefficient,
+    /// `"bearing"` (default) or `"seal"`: the same element (coefficients to a rigid casing);
+    /// the kind is kept for output and export.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
 }
 
 /// `[ends]`.
@@ -369,12 +386,20 @@ pub struct EndsSpec {
 impl ModelFile {
     /// Parse TOML text.
     pub fn from_toml(text: &str) -> Result<Self> {
-        toml::from_str(text).map_err(|e| Error::ModelFile(e.to_string()))
+        toml::from_str(text).or_else(|e| Self::from_ross_or(text, false, e.to_string()))
     }
 
     /// Parse JSON text.
     pub fn from_json(text: &str) -> Result<Self> {
-        serde_json::from_str(text).map_err(|e| Error::ModelFile(e.to_string()))
+        serde_json::from_str(text).or_else(|e| Self::from_ross_or(text, true, e.to_string()))
+    }
+
+    /// A ROSS saved rotor ([`crate::ross`], recognised by its content), else the parse error.
+    fn from_ross_or(text: &str, json: bool, error: String) -> Result<Self> {
+        match crate::ross::parse(text, json) {
+            Ok(v) if crate::ross::is_ross(&v) => crate::ross::from_value(&v),
+            _ => Err(Error::ModelFile(error)),
+        }
     }
 
     /// Read a `.toml` or `.json` file (decided by the extension; anything else is read as TOML).
@@ -914,9 +939,54 @@ impl BearingSpec {
             .as_ref()
             .map(|s| s.iter().map(|v| v * std::f64::consts::PI / 30.0).collect())
             .unwrap_or_default();
+        let mut mass = [0.0; 4];
+        for (k, (name, coef)) in [
+            ("mvv_kg", &self.mvv_kg),
+            ("mvw_kg", &self.mvw_kg),
+            ("mwv_kg", &self.mwv_kg),
+            ("mww_kg", &self.mww_kg),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let v = match coef {
+                Coefficient::Value(v) => *v,
+                // a table of one repeated value is a constant
+                Coefficient::Table(vals) if vals.windows(2).all(|w| w[0] == w[1]) => {
+                    vals.first().copied().unwrap_or(0.0)
+                }
+                Coefficient::Table(vals) => {
+                    return Err(Error::invalid(
+                        format!("bearing[{i}].{name}"),
+                        format!("{vals:?}"),
+                        "speed-dependent added mass is not modelled (the mass matrix does not \
+                         depend on speed): give one value",
+                    ));
+                }
+            };
+            if !v.is_finite() {
+                return Err(Error::invalid(
+                    format!("bearing[{i}].{name}"),
+                    v,
+                    "must be finite",
+                ));
+            }
+            mass[k] = v;
+        }
+        if let Some(kind) = &self.kind
+            && kind != "bearing"
+            && kind != "seal"
+        {
+            return Err(Error::invalid(
+                format!("bearing[{i}].kind"),
+                kind,
+                "expected \"bearing\" or \"seal\"",
+            ));
+        }
         Ok(Bearing {
             speeds_rad_s,
             coefficients,
+            mass_kg: Matrix2::new(mass[0], mass[1], mass[2], mass[3]),
         })
     }
 }

@@ -454,6 +454,21 @@ impl Rotor {
             });
             result?;
         }
+        // bearings' and seals' added mass: speed-independent, on the node's v and w
+        for ((_, b), &node) in d.bearings.iter().zip(&bearing_nodes) {
+            for r in 0..2 {
+                for c in 0..2 {
+                    let m = b.mass_kg[(r, c)];
+                    if let (Some(ra), Some(rb), true) = (
+                        reduced_index[node * DOF_PER_NODE + r],
+                        reduced_index[node * DOF_PER_NODE + c],
+                        m != 0.0,
+                    ) {
+                        mass.add(ra, rb, m)?;
+                    }
+                }
+            }
+        }
         for ((_, disk), &node) in d.disks.iter().zip(&disk_nodes) {
             let (md, gd) = (disk.mass(), disk.gyroscopic());
             let mut result = Ok(());
@@ -640,6 +655,41 @@ impl Rotor {
     /// The free-DOF part of a full vector (inverse of [`Rotor::expand`]).
     pub fn restrict<T: Copy>(&self, full: &[T]) -> Vec<T> {
         self.free_dofs.iter().map(|&g| full[g]).collect()
+    }
+
+    /// Remarks about analysing at `speeds_rad_s`: bearing or seal coefficient tables that
+    /// are extrapolated at some of them (one line per bearing).
+    pub fn speed_warnings(&self, speeds_rad_s: &[f64]) -> Vec<String> {
+        let rpm = |w: f64| w * 30.0 / std::f64::consts::PI;
+        self.definition
+            .bearings
+            .iter()
+            .enumerate()
+            .filter_map(|(i, (_, b))| {
+                let outside: Vec<f64> = speeds_rad_s
+                    .iter()
+                    .copied()
+                    .filter(|&w| b.outside_table(w))
+                    .collect();
+                let (first, last) = (outside.first()?, outside.last()?);
+                let at = if outside.len() == 1 {
+                    format!("{:.1} rpm is", rpm(*first))
+                } else {
+                    format!(
+                        "{} of the speeds ({:.1}..{:.1} rpm) are",
+                        outside.len(),
+                        rpm(*first),
+                        rpm(*last)
+                    )
+                };
+                Some(format!(
+                    "bearing[{i}]: {at} outside its coefficient table ({:.1}..{:.1} rpm): the \
+                     coefficients there are extrapolated from the end of the table",
+                    rpm(b.speeds_rad_s[0]),
+                    rpm(b.speeds_rad_s[b.speeds_rad_s.len() - 1])
+                ))
+            })
+            .collect()
     }
 
     /// True when nothing holds the shaft laterally (no bearing and no supported end).

@@ -35,6 +35,7 @@ fn threshold_with_speed_dependent_cross_coupling() {
                 damping_ns_m: nalgebra::Matrix2::new(c, 0.0, 0.0, c),
             },
         ],
+        mass_kg: nalgebra::Matrix2::zeros(),
     };
     let (rotor, m_tot) = rigid_rotor(vec![(0.0, b.clone()), (1.0, b)]);
     let omega_n = (2.0 * k / m_tot).sqrt();

@@ -23,6 +23,7 @@ mod model_file;
 mod paper_gayen_cracks;
 mod paper_gayen_tables;
 mod random_rotors;
+mod ross_import;
 mod shaft_segments;
 mod spectrum_free_decay;
 mod sweep_crack_map;

@@ -114,24 +114,35 @@ fn bearing_tables_are_checked() {
         "position = 1.0\nspeeds_rpm = [100.0, 0.0]\nkvv_n_m = [1.0e7, 2.0e7]",
     );
     assert!(err_of(&decreasing).contains("strictly increasing"));
-    // outside the table is an error at analysis time, not an extrapolation
+    // outside the table the coefficients are extrapolated (as ROSS does) and the analysis
+    // says so in a warning
     let ok = with(
         "position = 1.0\nkvv_n_m = 1.7513e7",
         "position = 1.0\nspeeds_rpm = [0.0, 1000.0]\nkvv_n_m = [1.0e7, 2.0e7]",
     );
     let rotor = ModelFile::from_toml(&ok).unwrap().build().unwrap();
-    let e = rotorcrack::modal::analyse(
+    let r = rotorcrack::modal::analyse(
         &rotor,
         2000.0 * std::f64::consts::PI / 30.0,
         2,
         rotorcrack::modal::Solver::Krylov,
     )
-    .unwrap_err();
+    .unwrap();
     assert!(
-        e.to_string()
-            .contains("outside the bearing coefficient table"),
-        "{e}"
+        r.warnings
+            .iter()
+            .any(|w| w.contains("bearing[1]") && w.contains("extrapolated")),
+        "{:?}",
+        r.warnings
     );
+    let inside = rotorcrack::modal::analyse(
+        &rotor,
+        500.0 * std::f64::consts::PI / 30.0,
+        2,
+        rotorcrack::modal::Solver::Krylov,
+    )
+    .unwrap();
+    assert!(inside.warnings.iter().all(|w| !w.contains("extrapolated")));
 }
 
 #[test]

@@ -198,7 +198,7 @@ pub fn run(rotor: &Rotor, options: &CampbellOptions) -> Result<Campbell> {
         16.0 * speeds_rad_s.len() as f64 * count as f64 * (rotor.node_count() * 4) as f64,
     )?;
     let candidates = count + 1;
-    let mut warnings = Vec::new();
+    let mut warnings = rotor.speed_warnings(speeds_rad_s);
     let mut modes: Vec<TrackedMode> = Vec::new();
     let mut min_dec = Vec::with_capacity(speeds_rad_s.len());
     let mut start = crate::linalg::krylov::KrylovStart::default();

@@ -201,6 +201,7 @@ pub fn run(rotor: &Rotor, options: &UnbalanceOptions) -> Result<UnbalanceRespons
     };
     let stations = stations::named(rotor);
     let mut warnings = rotor.warnings.clone();
+    warnings.extend(rotor.speed_warnings(&options.speeds_rad_s));
     let mut response = Vec::with_capacity(options.speeds_rad_s.len());
     for &speed in &options.speeds_rad_s {
         let res = steady_state(rotor, &options.unbalance, structural.as_ref(), speed)?;

@@ -14,7 +14,8 @@ pub const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
 
 #[derive(Args)]
 pub struct ModelArg {
-    /// Model file (.toml or .json). Without it, the embedded paper rotor is used.
+    /// Model file (.toml or .json), or a ROSS saved rotor. Without it, the embedded paper rotor
+    /// is used.
     model: Option<PathBuf>,
 }
 

@@ -11,6 +11,7 @@ pub mod identify;
 pub mod lfc;
 pub mod material;
 pub mod modal;
+pub mod ross;
 pub mod simulate;
 pub mod spectrum;
 pub mod sweep;
@@ -57,6 +58,11 @@ pub enum Command {
     /// Run an FMI 2.0 co-simulation FMU (this project's or any other) with the built-in
     /// master and write its outputs as CSV.
     Cosim(cosim::CosimArgs),
+    /// Read a rotor saved by ROSS 2.x (TOML or JSON) and write it as a rotorcrack model file.
+    /// (Every command also takes a ROSS file directly as its MODEL.)
+    ImportRoss(ross::ImportArgs),
+    /// Write the model as a ROSS 2.x rotor file that `ross.Rotor.load` reads.
+    ExportRoss(ross::ExportArgs),
     /// Time the solvers on the model and print the figures.
     Bench(bench::BenchArgs),
 }
@@ -74,6 +80,8 @@ pub fn run(cli: Cli) -> rotorcrack::Result<()> {
         Command::Identify(a) => identify::run(a),
         Command::Spectrum(a) => spectrum::run(a),
         Command::Cosim(a) => cosim::run(a),
+        Command::ImportRoss(a) => ross::import(a),
+        Command::ExportRoss(a) => ross::export(a),
         Command::Bench(a) => bench::run(a),
     }
 }

@@ -1,6 +1,17 @@
-//! Linear bearing: full 2×2 stiffness and damping on the node's translations $(v, w)$, either
-//! constant or tabulated against spin speed (linear interpolation inside the table; outside it is
-//! an error, never an extrapolation).
+//! Linear bearing or seal: full 2×2 stiffness, damping and added-mass coefficients on the
+//! node's translations $(v, w)$, stiffness and damping either constant or tabulated against
+//! spin speed.
+//!
+//! Between table speeds the coefficients follow the curve ROSS uses, so that the same file
+//! gives the same rotor in both tools: linear through two points, the parabola through three,
+//! and from four points on a cubic spline through the points with not-a-knot ends (what
+//! FITPACK's interpolating spline is; ROSS's `UnivariateSpline` with its smoothing factor
+//! passes through the points to round-off for coefficients of realistic size). At a table speed
+//! the value is the tabulated one. Outside the table the end pieces are extrapolated, as ROSS
+//! does, and [`Bearing::outside_table`] lets every analysis warn about it.
+//!
+//! A seal is the same element (ROSS's `SealElement`): coefficients between the shaft and a
+//! rigid casing.
 
 use nalgebra::Matrix2;
 
@@ -9,7 +20,7 @@ use crate::error::{Error, Result};
 /// Eight bearing coefficients at one speed.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BearingCoefficients {
-    /// Stiffness $[k_{vv}, k_{vw}; k_{wv}, k_{ww}]$ [N/m].
+    /// Stiffness $[k_{vv}, k_{vw}; k_{wv}, k_{ww}]$ \[N/m\].
     pub stiffness_n_m: Matrix2<f64>,
     /// Damping $[c_{vv}, c_{vw}; c_{wv}, c_{ww}]$ [N s/m].
     pub damping_ns_m: Matrix2<f64>,
@@ -18,48 +29,190 @@ pub struct BearingCoefficients {
 /// A bearing: one set of coefficients, or a table of coefficients against speed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bearing {
-    /// Speeds of the table [rad/s], strictly increasing; empty for constant coefficients.
+    /// Speeds of the table \[rad/s\], strictly increasing; empty for constant coefficients.
     pub speeds_rad_s: Vec<f64>,
     /// Coefficients, one per table speed (exactly one if the table is empty).
     pub coefficients: Vec<BearingCoefficients>,
+    /// Added mass $[m_{vv}, m_{vw}; m_{wv}, m_{ww}]$ \[kg\] (speed-independent).
+    pub mass_kg: Matrix2<f64>,
 }
 
 impl Bearing {
-    /// Speed-independent bearing.
+    /// Speed-independent bearing without added mass.
     pub fn constant(c: BearingCoefficients) -> Self {
         Self {
             speeds_rad_s: Vec::new(),
             coefficients: vec![c],
+            mass_kg: Matrix2::zeros(),
         }
     }
 
-    /// Coefficients at spin speed `speed_rad_s`.
+    /// True when `speed_rad_s` lies outside a coefficient table (beyond a rounding-level
+    /// tolerance): the coefficients there are extrapolated.
+    pub fn outside_table(&self, speed_rad_s: f64) -> bool {
+        let s = &self.speeds_rad_s;
+        if s.len() < 2 {
+            return false;
+        }
+        let (lo, hi) = (s[0], s[s.len() - 1]);
+        let tol = 1e-9 * hi.abs().max(1.0);
+        speed_rad_s < lo - tol || speed_rad_s > hi + tol
+    }
+
+    /// Coefficients at spin speed `speed_rad_s` (interpolated in a table, extrapolated outside
+    /// it; see the module notes).
     pub fn at(&self, speed_rad_s: f64) -> Result<BearingCoefficients> {
-        if self.speeds_rad_s.is_empty() {
-            return Ok(self.coefficients[0]);
+        if !speed_rad_s.is_finite() {
+            return Err(Error::invalid("speed", speed_rad_s, "must be finite"));
         }
         let s = &self.speeds_rad_s;
-        let (lo, hi) = (s[0], s[s.len() - 1]);
-        // allow a rounding-level overshoot at the ends of the table
-        let tol = 1e-9 * hi.abs().max(1.0);
-        if speed_rad_s < lo - tol || speed_rad_s > hi + tol {
-            return Err(Error::Unsolvable(format!(
-                "speed {:.6} rpm is outside the bearing coefficient table ({:.6}..{:.6} rpm)",
-                speed_rad_s * 30.0 / std::f64::consts::PI,
-                lo * 30.0 / std::f64::consts::PI,
-                hi * 30.0 / std::f64::consts::PI
-            )));
-        }
-        if s.len() == 1 {
+        if s.len() <= 1 {
             return Ok(self.coefficients[0]);
         }
-        let x = speed_rad_s.clamp(lo, hi);
-        let j = s.partition_point(|&v| v <= x).clamp(1, s.len() - 1);
-        let t = (x - s[j - 1]) / (s[j] - s[j - 1]);
-        let (a, b) = (&self.coefficients[j - 1], &self.coefficients[j]);
-        Ok(BearingCoefficients {
-            stiffness_n_m: a.stiffness_n_m * (1.0 - t) + b.stiffness_n_m * t,
-            damping_ns_m: a.damping_ns_m * (1.0 - t) + b.damping_ns_m * t,
-        })
+        // every coefficient is interpolated the same way: one weight per table point
+        let w = weights(s, speed_rad_s);
+        let mut out = BearingCoefficients::default();
+        for (c, wi) in self.coefficients.iter().zip(&w) {
+            out.stiffness_n_m += c.stiffness_n_m * *wi;
+            out.damping_ns_m += c.damping_ns_m * *wi;
+        }
+        // exact at the table points (the weights are 1 and 0 there up to rounding)
+        if let Some(i) = s.iter().position(|&v| v == speed_rad_s) {
+            return Ok(self.coefficients[i]);
+        }
+        Ok(out)
+    }
+}
+
+/// Weights $w_i(x)$ with $f(x) = \sum_i w_i f_i$ for the interpolant through the points
+/// $(s_i, f_i)$: linear (2 points), quadratic (3) or the not-a-knot cubic spline (≥ 4), which is
+/// linear in the data.
+fn weights(s: &[f64], x: f64) -> Vec<f64> {
+    let n = s.len();
+    match n {
+        2 => {
+            let t = (x - s[0]) / (s[1] - s[0]);
+            vec![1.0 - t, t]
+        }
+        3 => (0..3)
+            .map(|i| {
+                (0..3)
+                    .filter(|&j| j != i)
+                    .map(|j| (x - s[j]) / (s[i] - s[j]))
+                    .product()
+            })
+            .collect(),
+        _ => (0..n)
+            .map(|i| {
+                let mut unit = vec![0.0; n];
+                unit[i] = 1.0;
+                not_a_knot_spline(s, &unit, x)
+            })
+            .collect(),
+    }
+}
+
+/// Value at `x` of the cubic spline through `(s, f)` (n ≥ 4) with not-a-knot end conditions;
+/// outside the data the end cubics continue.
+fn not_a_knot_spline(s: &[f64], f: &[f64], x: f64) -> f64 {
+    let n = s.len();
+    let h: Vec<f64> = s.windows(2).map(|w| w[1] - w[0]).collect();
+    // unknown second derivatives M_0 … M_{n-1}; interior rows
+    // h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1} = 6 (Δ_i − Δ_{i-1})
+    let delta: Vec<f64> = (0..n - 1).map(|i| (f[i + 1] - f[i]) / h[i]).collect();
+    let mut a = vec![vec![0.0; n]; n];
+    let mut b = vec![0.0; n];
+    for i in 1..n - 1 {
+        a[i][i - 1] = h[i - 1];
+        a[i][i] = 2.0 * (h[i - 1] + h[i]);
+        a[i][i + 1] = h[i];
+        b[i] = 6.0 * (delta[i] - delta[i - 1]);
+    }
+    // not-a-knot: the third derivative is continuous at s_1 and s_{n-2}
+    a[0][0] = h[1];
+    a[0][1] = -(h[0] + h[1]);
+    a[0][2] = h[0];
+    a[n - 1][n - 3] = h[n - 2];
+    a[n - 1][n - 2] = -(h[n - 3] + h[n - 2]);
+    a[n - 1][n - 1] = h[n - 3];
+    let m = solve_dense(a, b);
+    let i = s[1..n - 1].partition_point(|&v| v <= x).min(n - 2);
+    let (hi, t0, t1) = (h[i], x - s[i], s[i + 1] - x);
+    m[i] * t1.powi(3) / (6.0 * hi)
+        + m[i + 1] * t0.powi(3) / (6.0 * hi)
+        + (f[i] / hi - m[i] * hi / 6.0) * t1
+        + (f[i + 1] / hi - m[i + 1] * hi / 6.0) * t0
+}
+
+/// Gaussian elimination with partial pivoting of a small dense system.
+fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
+    let n = b.len();
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
+            .unwrap_or(k);
+        a.swap(k, p);
+        b.swap(k, p);
+        let (pivot_row, bk) = (a[k].clone(), b[k]);
+        for (row, bi) in a.iter_mut().zip(b.iter_mut()).skip(k + 1) {
+            let f = row[k] / pivot_row[k];
+            if f != 0.0 {
+                for (x, p) in row.iter_mut().zip(&pivot_row).skip(k) {
+                    *x -= f * p;
+                }
+                *bi -= f * bk;
+            }
+        }
+    }
+    let mut x = vec![0.0; n];
+    for k in (0..n).rev() {
+        let sum: f64 = (k + 1..n).map(|j| a[k][j] * x[j]).sum();
+        x[k] = (b[k] - sum) / a[k][k];
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(speeds: &[f64], k: impl Fn(f64) -> f64) -> Bearing {
+        Bearing {
+            speeds_rad_s: speeds.to_vec(),
+            coefficients: speeds
+                .iter()
+                .map(|&s| BearingCoefficients {
+                    stiffness_n_m: Matrix2::new(k(s), 0.0, 0.0, k(s)),
+                    damping_ns_m: Matrix2::zeros(),
+                })
+                .collect(),
+            mass_kg: Matrix2::zeros(),
+        }
+    }
+
+    #[test]
+    fn exact_at_the_table_points_and_exact_for_cubics() {
+        let cubic = |s: f64| 1e7 + 3e4 * s - 20.0 * s * s + 0.01 * s.powi(3);
+        let speeds = [100.0, 250.0, 300.0, 500.0, 700.0, 1000.0];
+        let b = table(&speeds, cubic);
+        for &s in &speeds {
+            assert_eq!(b.at(s).unwrap().stiffness_n_m[(0, 0)], cubic(s));
+        }
+        // a not-a-knot spline reproduces a cubic everywhere, extrapolation included
+        for x in [0.0, 120.0, 433.3, 999.0, 1300.0] {
+            let got = b.at(x).unwrap().stiffness_n_m[(0, 0)];
+            assert!((got - cubic(x)).abs() < 1e-7 * cubic(x).abs(), "{x}: {got}");
+        }
+        assert!(b.outside_table(1300.0) && b.outside_table(0.0) && !b.outside_table(433.3));
+    }
+
+    #[test]
+    fn two_and_three_points_are_linear_and_quadratic() {
+        let lin = table(&[0.0, 100.0], |s| 1e6 + 10.0 * s);
+        assert!((lin.at(30.0).unwrap().stiffness_n_m[(0, 0)] - 1.0003e6).abs() < 1e-6);
+        let quad = table(&[0.0, 100.0, 300.0], |s| 1e6 + 10.0 * s + 0.5 * s * s);
+        let x = 170.0;
+        let want = 1e6 + 10.0 * x + 0.5 * x * x;
+        assert!((quad.at(x).unwrap().stiffness_n_m[(0, 0)] - want).abs() < 1e-6 * want);
     }
 }

@@ -134,7 +134,9 @@ pub fn analyse(
     solver: Solver,
 ) -> Result<ModalResult> {
     let sys = rotor.system(speed_rad_s)?;
-    analyse_system(rotor, &sys, count, solver)
+    let mut res = analyse_system(rotor, &sys, count, solver)?;
+    res.warnings.extend(rotor.speed_warnings(&[speed_rad_s]));
+    Ok(res)
 }
 
 /// As [`analyse`] with matrices already assembled (lets callers modify them, e.g. cracks).
