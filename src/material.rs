@@ -117,6 +117,26 @@ impl IsotropicProperties {
         }
         Ok(())
     }
+
+    /// The properties of E and G given separately (ROSS files): `poisson_ratio` = E/(2G) − 1
+    /// only needs a positive shear modulus, ν > −1. Mass-only layers of ROSS models carry
+    /// E = G (ν = −0.5) or E > 3G (ν > 0.5): valid element data, not isotropic solids.
+    pub fn validate_elastic(&self, field: &str) -> Result<()> {
+        let strict = Self {
+            poisson_ratio: 0.0,
+            ..*self
+        };
+        strict.validate(field)?;
+        let nu = self.poisson_ratio;
+        if !(nu.is_finite() && nu > -1.0) {
+            return Err(Error::invalid(
+                format!("{field}.shear_modulus_pa"),
+                self.shear_modulus_pa(),
+                "must be positive and finite",
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Constituent {

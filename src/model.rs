@@ -256,8 +256,12 @@ pub struct MaterialSpec {
     pub kind: MaterialKind,
     /// Homogeneous: Young's modulus \[Pa\].
     pub youngs_modulus_pa: Option<f64>,
-    /// Homogeneous: Poisson's ratio [-].
+    /// Homogeneous: Poisson's ratio [-] (or `shear_modulus_pa`).
     pub poisson_ratio: Option<f64>,
+    /// Homogeneous: shear modulus \[Pa\] instead of `poisson_ratio` (ν = E/(2G) − 1, as ROSS
+    /// stores materials; any positive G is accepted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear_modulus_pa: Option<f64>,
     /// Homogeneous: density [kg/m³].
     pub density_kg_m3: Option<f64>,
     /// Graded: metal constituent.
@@ -714,7 +718,8 @@ fn fraction(field: &str, v: f64) -> Result<()> {
 }
 
 impl MaterialSpec {
-    fn build(&self) -> Result<ShaftMaterial> {
+    /// Validate and convert to a shaft material.
+    pub fn build(&self) -> Result<ShaftMaterial> {
         match self.kind {
             MaterialKind::Homogeneous => {
                 for (name, set) in [
@@ -747,16 +752,54 @@ impl MaterialSpec {
                         )
                     })
                 };
-                let p = IsotropicProperties {
-                    youngs_modulus_pa: need("youngs_modulus_pa", self.youngs_modulus_pa)?,
-                    poisson_ratio: need("poisson_ratio", self.poisson_ratio)?,
-                    density_kg_m3: need("density_kg_m3", self.density_kg_m3)?,
+                let e = need("youngs_modulus_pa", self.youngs_modulus_pa)?;
+                let density_kg_m3 = need("density_kg_m3", self.density_kg_m3)?;
+                let p = match (self.poisson_ratio, self.shear_modulus_pa) {
+                    (Some(nu), None) => {
+                        let p = IsotropicProperties {
+                            youngs_modulus_pa: e,
+                            poisson_ratio: nu,
+                            density_kg_m3,
+                        };
+                        p.validate("material")?;
+                        p
+                    }
+                    (None, Some(g)) => {
+                        if !(g.is_finite() && g > 0.0) {
+                            return Err(Error::invalid(
+                                "material.shear_modulus_pa",
+                                g,
+                                "must be positive and finite",
+                            ));
+                        }
+                        let p = IsotropicProperties {
+                            youngs_modulus_pa: e,
+                            poisson_ratio: e / (2.0 * g) - 1.0,
+                            density_kg_m3,
+                        };
+                        p.validate_elastic("material")?;
+                        p
+                    }
+                    (None, None) => {
+                        return Err(Error::invalid(
+                            "material.poisson_ratio",
+                            "missing",
+                            "required for kind = \"homogeneous\" (or shear_modulus_pa)",
+                        ));
+                    }
+                    (Some(_), Some(_)) => {
+                        return Err(Error::invalid(
+                            "material.shear_modulus_pa",
+                            "given with poisson_ratio",
+                            "give poisson_ratio or shear_modulus_pa, not both",
+                        ));
+                    }
                 };
-                p.validate("material")?;
                 Ok(ShaftMaterial::Homogeneous(p))
             }
             MaterialKind::Graded => {
                 for (name, set) in [
+                    ("shear_modulus_pa", self.shear_modulus_pa.is_some()),
                     ("youngs_modulus_pa", self.youngs_modulus_pa.is_some()),
                     ("poisson_ratio", self.poisson_ratio.is_some()),
                     ("density_kg_m3", self.density_kg_m3.is_some()),

@@ -15,7 +15,8 @@
 //!   ball or roller bearings, ...), bearings linked to another node (`n_link`), axial force or
 //!   torque on an element, element Rayleigh damping (`alpha`, `beta`), elements without shear
 //!   effects, rotary inertia or gyroscopic terms (rotorcrack's element always has all three),
-//!   and a material whose E/G gives a Poisson ratio outside (−1, 0.5).
+//!   A material keeps its E and G as given (`shear_modulus_pa`): ν = E/(2G) − 1 may lie
+//!   outside (0, 0.5) for the mass-only layers real files contain.
 //!
 //! **Out** ([`to_toml`]): one `ShaftElement` per mesh element (layers as further elements on
 //! the same `n`), disks, bearings and seals on their nodes, in the form `Rotor.load` reads.
@@ -219,15 +220,13 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
     let mut materials: BTreeMap<String, MaterialSpec> = BTreeMap::new();
     let mut material_of = |m: &(String, f64, f64, f64), owner: &str| -> Result<String> {
         let (n, rho, e, g) = m;
-        let nu = e / (2.0 * g) - 1.0;
-        if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
+        // G as given: ν = E/(2G) − 1 may lie outside (0, 0.5) for mass-only layers
+        let spec = MaterialSpec::homogeneous_e_g(*e, *g, *rho);
+        if let Err(err) = spec.build() {
             return Err(Error::ModelFile(format!(
-                "ROSS element {owner:?}: material {n:?} with E = {e} Pa and G_s = {g} Pa has \
-                 ν = E/(2G) − 1 = {nu:.4}, outside (−1, 0.5), which rotorcrack's isotropic \
-                 material does not accept"
+                "ROSS element {owner:?}: material {n:?}: {err}"
             )));
         }
-        let spec = MaterialSpec::homogeneous(*e, nu, *rho);
         let base: String = n
             .chars()
             .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
@@ -582,12 +581,17 @@ pub fn rotor_from_text(text: &str, json: bool) -> Result<Rotor> {
 }
 
 impl MaterialSpec {
-    /// A homogeneous material table.
-    pub fn homogeneous(youngs_modulus_pa: f64, poisson_ratio: f64, density_kg_m3: f64) -> Self {
+    /// A homogeneous material table of E, G and ρ (as ROSS stores materials).
+    pub fn homogeneous_e_g(
+        youngs_modulus_pa: f64,
+        shear_modulus_pa: f64,
+        density_kg_m3: f64,
+    ) -> Self {
         Self {
             kind: MaterialKind::Homogeneous,
             youngs_modulus_pa: Some(youngs_modulus_pa),
-            poisson_ratio: Some(poisson_ratio),
+            poisson_ratio: None,
+            shear_modulus_pa: Some(shear_modulus_pa),
             density_kg_m3: Some(density_kg_m3),
             metal: None,
             ceramic: None,
@@ -604,6 +608,7 @@ impl MaterialSpec {
         self.kind == other.kind
             && self.youngs_modulus_pa == other.youngs_modulus_pa
             && self.poisson_ratio == other.poisson_ratio
+            && self.shear_modulus_pa == other.shear_modulus_pa
             && self.density_kg_m3 == other.density_kg_m3
     }
 }

@@ -273,23 +273,33 @@ impl Rotor {
                 format!("must equal the segments' total length, {total} m"),
             ));
         }
-        // one section per cylindrical segment, computed once (a cone is evaluated per element)
-        let cylinders: Vec<Option<(SectionProperties, Vec<SectionProperties>)>> = shaft
-            .iter()
-            .map(|seg| {
-                let tubes = std::iter::once(&seg.body).chain(&seg.layers);
-                if tubes.clone().any(Tube::is_conical) {
-                    return Ok(None);
+        // one section per cylindrical segment, computed once and shared by the segments with
+        // the same tubes (a cone is evaluated per element)
+        type Sections = (SectionProperties, Vec<SectionProperties>);
+        let mut cylinders: Vec<Option<Sections>> = Vec::with_capacity(shaft.len());
+        for (i, seg) in shaft.iter().enumerate() {
+            let tubes = std::iter::once(&seg.body).chain(&seg.layers);
+            if tubes.clone().any(Tube::is_conical) {
+                cylinders.push(None);
+                continue;
+            }
+            let same = (0..i).find(|&j| {
+                cylinders[j].is_some() && shaft[j].body == seg.body && shaft[j].layers == seg.layers
+            });
+            let sections = match same {
+                Some(j) => cylinders[j].clone(),
+                None => {
+                    let body = seg.body.section_at(0.0, d.shear)?;
+                    let layers = seg
+                        .layers
+                        .iter()
+                        .map(|l| l.section_at(0.0, d.shear))
+                        .collect::<Result<Vec<_>>>()?;
+                    Some((body, layers))
                 }
-                let body = seg.body.section_at(0.0, d.shear)?;
-                let layers = seg
-                    .layers
-                    .iter()
-                    .map(|l| l.section_at(0.0, d.shear))
-                    .collect::<Result<Vec<_>>>()?;
-                Ok(Some((body, layers)))
-            })
-            .collect::<Result<_>>()?;
+            };
+            cylinders.push(sections);
+        }
         for (i, (x, disk)) in d.disks.iter().enumerate() {
             check_station(&format!("disk[{i}].position"), *x, d.length_m)?;
             for (name, v) in [

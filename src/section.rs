@@ -336,7 +336,9 @@ impl ShaftMaterial {
     /// Validate parameters.
     pub fn validate(&self) -> Result<()> {
         match self {
-            ShaftMaterial::Homogeneous(p) => p.validate("material"),
+            // (the model file checks ν against (−1, 0.5) where a user types it; here the
+            // elastic constants only need to be positive)
+            ShaftMaterial::Homogeneous(p) => p.validate_elastic("material"),
             ShaftMaterial::Graded(g) => g.validate(),
         }
     }

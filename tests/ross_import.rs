@@ -139,3 +139,34 @@ fn elements_rotorcrack_cannot_represent_are_refused_by_name() {
         .to_string();
     assert!(e.contains("unknown field"), "{e}");
 }
+
+#[test]
+fn materials_keep_their_shear_modulus_as_given() {
+    // ROSS stores E and G: mass-only layers carry E = G (ν = −0.5) or E > 3G (ν > 0.5); such a
+    // file is valid and is read with G as given, not refused
+    let base = std::fs::read_to_string(data("uniform.toml")).unwrap();
+    let odd = base
+        .replacen("G_s = 79400000000.0", "G_s = 205000000000.0", 1)
+        .replacen("G_s = 79400000000.0", "G_s = 51250000000.0", 1);
+    assert_ne!(odd, base);
+    let file = ModelFile::from_toml(&odd).unwrap();
+    let gs: Vec<f64> = file
+        .materials
+        .values()
+        .filter_map(|m| m.shear_modulus_pa)
+        .collect();
+    assert!(gs.contains(&205e9) && gs.contains(&51.25e9), "{gs:?}");
+    let rotor = file.build().unwrap();
+    let modes = analyse(&rotor, 0.0, 4, Solver::Krylov).unwrap();
+    assert!(modes.modes.iter().all(|m| m.frequency_rad_s.is_finite()));
+    // a model file's own poisson_ratio stays checked against (−1, 0.5)
+    let e = ModelFile::from_toml(
+        "[shaft]\nlength_m = 1.0\ndiameter_m = 0.05\nelements = 4\n[material]\n\
+         kind = \"homogeneous\"\nyoungs_modulus_pa = 2e11\npoisson_ratio = 0.7\ndensity_kg_m3 = 7800.0\n",
+    )
+    .unwrap()
+    .build()
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("poisson_ratio"), "{e}");
+}

@@ -413,3 +413,91 @@ fn model_file_segments_materials_and_errors() {
         assert!(e.contains(needle), "{needle}: {e}");
     }
 }
+
+fn stepped_compressor() -> ModelFile {
+    ModelFile::from_path(
+        &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("examples/models/stepped_compressor.toml"),
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_crack_is_identified_on_the_stepped_hollow_rotor() {
+    use rotorcrack::identify::{self, IdentifyOptions, Measurements};
+    let file = stepped_compressor();
+    let healthy = file.build().unwrap();
+    // a crack in the hollow body (bore ratio 0.38: the deepest crack that stays in the wall
+    // is α/R < 0.62)
+    let mut def = file.definition().unwrap();
+    def.cracks.push(CrackDefinition {
+        position_m: 0.3 * def.length_m,
+        depth_ratio: 0.4,
+        orientation_rad: std::f64::consts::PI,
+    });
+    let cracked = analyse(&build(def), 0.0, 8, Solver::Krylov).unwrap();
+    let base = analyse(&healthy, 0.0, 8, Solver::Krylov).unwrap();
+    let measured = Measurements {
+        relative_std: 1e-3,
+        healthy_hz: Some(base.modes.iter().map(|m| m.frequency_hz).collect()),
+        cracked_hz: cracked.modes.iter().map(|m| m.frequency_hz).collect(),
+        ..Default::default()
+    };
+    let id = identify::run(&healthy, &measured, &IdentifyOptions::default()).unwrap();
+    let c = &id.cracks[0];
+    println!(
+        "stepped rotor: position {:.5} ± {:.5}, depth {:.5} ± {:.5}",
+        c.position, c.position_std, c.depth_ratio, c.depth_ratio_std
+    );
+    assert!((c.position - 0.3).abs() < 1e-3, "{c:?}");
+    assert!((c.depth_ratio - 0.4).abs() < 1e-3, "{c:?}");
+}
+
+#[test]
+fn a_crack_map_of_the_stepped_rotor_and_a_depth_past_the_bore() {
+    use rotorcrack::sweep::{self, SweepGrid};
+    let rotor = stepped_compressor().build().unwrap();
+    let grid = |depths: Vec<f64>| SweepGrid {
+        positions: vec![0.1, 0.3, 0.5, 0.7, 0.9],
+        depth_ratios: depths,
+        orientations_deg: vec![180.0],
+        temperature_rises_k: vec![0.0],
+        modes: 4,
+    };
+    let map = sweep::run(&rotor, &grid(vec![0.05, 0.3])).unwrap();
+    assert_eq!(map.points.len(), 10);
+    for p in &map.points {
+        assert!(p.ratios.iter().all(|r| r.is_finite()));
+        if p.depth_ratio == 0.05 {
+            assert!(p.ratios.iter().all(|r| (r - 1.0).abs() < 5e-3), "{p:?}");
+        }
+    }
+    // α/R = 0.7 reaches the bore of the hollow body (at 0.3 and 0.5 L): refused by name
+    let e = sweep::run(&rotor, &grid(vec![0.7]))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bore"), "{e}");
+}
+
+#[test]
+fn a_shallow_crack_in_a_tube_scales_with_the_surface_stress() {
+    // Independent limit: for a crack much shallower than the wall, every strip sees the
+    // surface stress σ = M R / I and the edge-crack factor F(0) = 1.122 whatever its height, so
+    // the opening compliance of a tube is the solid's times (I_solid / I_tube)² = 1/(1 − m⁴)²;
+    // the shear compliances likewise scale with (A_solid / A_tube)² = 1/(1 − m²)².
+    let mat = ShaftMaterial::Homogeneous(steel());
+    let o = FlexibilityOptions::default();
+    let depth = 0.002;
+    let solid = crack_compliance(&mat, 0.05, depth, Opening::Full, &o).unwrap();
+    for m in [0.5, 0.8, 0.95] {
+        let tube = crack_compliance_tube(&mat, 0.05, m, depth, Opening::Full, &o).unwrap();
+        let moment = tube.c44 / solid.c44;
+        let shear = tube.c11 / solid.c11;
+        let (want_m, want_s) = (1.0 / (1.0 - m.powi(4)).powi(2), 1.0 / (1.0 - m * m).powi(2));
+        println!(
+            "bore ratio {m}: c44 ratio {moment:.4} (limit {want_m:.4}), c11 ratio {shear:.4} (limit {want_s:.4})"
+        );
+        assert!(rel(moment, want_m) < 0.02, "m = {m}: {moment} vs {want_m}");
+        assert!(rel(shear, want_s) < 0.02, "m = {m}: {shear} vs {want_s}");
+    }
+}

@@ -341,3 +341,51 @@ fn a_tiny_legal_step_succeeds_and_a_state_restores_before_initialisation() {
         fmi2FreeInstance(b);
     }
 }
+
+#[test]
+fn real_rotor_model_files_run_in_the_fmu() {
+    // a segmented model file and a ROSS saved rotor, given as model_file
+    let callbacks = Callbacks {
+        logger,
+        allocate: std::ptr::null(),
+        free: std::ptr::null(),
+        step_finished: std::ptr::null(),
+        env: std::ptr::null_mut(),
+    };
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    for file in [
+        "examples/models/stepped_compressor.toml",
+        "tests/data/ross/stepped_hollow.toml",
+    ] {
+        let path = std::ffi::CString::new(root.join(file).to_str().unwrap()).unwrap();
+        let c = instantiate(&callbacks);
+        // SAFETY: live instance, valid arrays and strings
+        unsafe {
+            assert_eq!(
+                fmi2SetString(c, [vr::MODEL_FILE].as_ptr(), 1, [path.as_ptr()].as_ptr()),
+                OK
+            );
+            let speed = 300.0;
+            assert_eq!(fmi2SetReal(c, [vr::SPEED].as_ptr(), 1, &speed), OK);
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(fmi2EnterInitializationMode(c), OK);
+            assert_eq!(fmi2ExitInitializationMode(c), OK, "{file}: {}", last_log());
+            for k in 0..20 {
+                assert_eq!(
+                    fmi2DoStep(c, k as f64 * 1e-3, 1e-3, 1),
+                    OK,
+                    "{file}: {}",
+                    last_log()
+                );
+            }
+            let mut v = [f64::NAN; 3];
+            let refs = [vr::DISK_V, vr::BEARING1_FV, vr::ANGLE];
+            assert_eq!(fmi2GetReal(c, refs.as_ptr(), 3, v.as_mut_ptr()), OK);
+            assert!(v.iter().all(|x| x.is_finite()), "{file}: {v:?}");
+            assert!((v[2] - 300.0 * 0.02).abs() < 1e-9, "{file}: angle {}", v[2]);
+            // gravity is on by default: the first bearing carries part of the weight
+            assert!(v[1].abs() > 1.0, "{file}: bearing force {}", v[1]);
+            fmi2FreeInstance(c);
+        }
+    }
+}

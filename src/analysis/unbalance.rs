@@ -128,6 +128,8 @@ pub struct UnbalanceOptions {
     pub unbalance: Vec<Unbalance>,
     /// Structural Rayleigh damping ratio fitted at the first two bending modes (0: none).
     pub damping_ratio: f64,
+    /// Mesh nodes to report besides the disks and bearings (stations `node<N>`).
+    pub extra_nodes: Vec<usize>,
 }
 
 impl UnbalanceOptions {
@@ -146,6 +148,7 @@ impl UnbalanceOptions {
                 phase_rad: 0.0,
             }],
             damping_ratio,
+            extra_nodes: Vec::new(),
         }
     }
 }
@@ -199,7 +202,21 @@ pub fn run(rotor: &Rotor, options: &UnbalanceOptions) -> Result<UnbalanceRespons
     } else {
         None
     };
-    let stations = stations::named(rotor);
+    let mut stations = stations::named(rotor);
+    for &node in &options.extra_nodes {
+        if node >= rotor.node_count() {
+            return Err(Error::invalid(
+                "extra_nodes",
+                node,
+                format!("the mesh has nodes 0..{}", rotor.node_count() - 1),
+            ));
+        }
+        stations.push(Station {
+            name: format!("node{node}"),
+            node,
+            bearing: None,
+        });
+    }
     let mut warnings = rotor.warnings.clone();
     warnings.extend(rotor.speed_warnings(&options.speeds_rad_s));
     let mut response = Vec::with_capacity(options.speeds_rad_s.len());

@@ -23,6 +23,12 @@ pub struct UnbalanceArgs {
     /// Unbalance m·e at the first disk (midspan without disks) [kg m].
     #[arg(long, default_value_t = 1e-4)]
     unbalance_kg_m: f64,
+    /// Put the unbalance on this disk instead (1 = the first disk of the model).
+    #[arg(long)]
+    unbalance_disk: Option<usize>,
+    /// Also report the response at this mesh node (0 = the left end; repeat for several).
+    #[arg(long)]
+    at_node: Vec<usize>,
     /// Rayleigh damping ratio fitted at the first two bending frequencies (0: bearings only).
     #[arg(long, default_value_t = 0.0)]
     damping_ratio: f64,
@@ -48,12 +54,37 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
     }
     let (file, label) = load(&a.model)?;
     let rotor = file.build()?;
-    let options = UnbalanceOptions::at_reference_node(
+    let mut options = UnbalanceOptions::at_reference_node(
         &rotor,
         speeds_rpm.iter().map(|r| r * RAD_S_PER_RPM).collect(),
         a.unbalance_kg_m,
         a.damping_ratio,
     );
+    if let Some(k) = a.unbalance_disk {
+        options.unbalance[0].node = match k.checked_sub(1).and_then(|i| rotor.disk_nodes.get(i)) {
+            Some(&n) => n,
+            None => {
+                return Err(Error::invalid(
+                    "--unbalance-disk",
+                    k,
+                    format!(
+                        "the model has {} disk(s), numbered from 1",
+                        rotor.disk_nodes.len()
+                    ),
+                ));
+            }
+        };
+    }
+    for &n in &a.at_node {
+        if n >= rotor.node_count() {
+            return Err(Error::invalid(
+                "--at-node",
+                n,
+                format!("the mesh has nodes 0..{}", rotor.node_count() - 1),
+            ));
+        }
+    }
+    options.extra_nodes = a.at_node.clone();
     let node = options.unbalance[0].node;
     let result = unbalance::run(&rotor, &options)?;
     let warnings = result.warnings;

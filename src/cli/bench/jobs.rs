@@ -293,6 +293,68 @@ pub fn identification(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
     Ok(jobs)
 }
 
+/// Real rotors: a 100-element ROSS file read, built and solved; the same shaft as segments
+/// and as the uniform shorthand.
+pub fn real_rotors(_rotor: &Rotor) -> Result<Vec<Job<'_>>> {
+    use rotorcrack::model::ModelFile;
+    let shorthand = |elements: usize| {
+        format!(
+            "[shaft]\nlength_m = 1.5\ndiameter_m = 0.08\nelements = {elements}\n\
+             [material]\nkind = \"homogeneous\"\nyoungs_modulus_pa = 2.1e11\n\
+             poisson_ratio = 0.3\ndensity_kg_m3 = 7800.0\n\
+             [[disk]]\nposition = 0.4\nmass_kg = 10.0\npolar_inertia_kg_m2 = 0.1\n\
+             diametral_inertia_kg_m2 = 0.05\n\
+             [[bearing]]\nposition = 0.0\nkvv_n_m = 1e7\nkww_n_m = 1.5e7\ncvv_ns_m = 1e3\n\
+             cww_ns_m = 1e3\n\
+             [[bearing]]\nposition = 1.0\nkvv_n_m = 1e7\nkww_n_m = 1.5e7\ncvv_ns_m = 1e3\n\
+             cww_ns_m = 1e3\n"
+        )
+    };
+    let ross_text = rotorcrack::ross::to_toml(&ModelFile::from_toml(&shorthand(100))?)?;
+    let speed = 3000.0 * RAD_S_PER_RPM;
+    let uniform = ModelFile::from_toml(&shorthand(100))?;
+    // the same shaft as four segments meshed as the shorthand is (disk at 0.4 L = 0.6 m)
+    let mut segmented = uniform.clone();
+    segmented.shaft = ModelFile::from_toml(
+        "[shaft]\n\
+         [[shaft.segment]]\nlength_m = 0.3\nouter_diameter_m = 0.08\nelements = 20\n\
+         [[shaft.segment]]\nlength_m = 0.3\nouter_diameter_m = 0.08\nelements = 20\n\
+         [[shaft.segment]]\nlength_m = 0.45\nouter_diameter_m = 0.08\nelements = 30\n\
+         [[shaft.segment]]\nlength_m = 0.45\nouter_diameter_m = 0.08\nelements = 30\n\
+         [material]\nkind = \"homogeneous\"\nyoungs_modulus_pa = 2.1e11\n\
+         poisson_ratio = 0.3\ndensity_kg_m3 = 7800.0\n",
+    )?
+    .shaft;
+    let solve = move |f: &ModelFile| -> Result<()> {
+        analyse(&f.build()?, speed, 8, Solver::Krylov).map(|_| ())
+    };
+    Ok(vec![
+        Job::new(
+            "ROSS file of 100 elements: read, build, 8 damped modes at 3000 rpm",
+            Some(20.0 * MILLISECOND),
+            move || {
+                analyse(
+                    &ModelFile::from_toml(&ross_text)?.build()?,
+                    speed,
+                    8,
+                    Solver::Krylov,
+                )
+                .map(|_| ())
+            },
+        ),
+        Job::new(
+            "100 elements as the uniform shorthand: build + 8 damped modes",
+            None,
+            move || solve(&uniform),
+        ),
+        Job::new(
+            "the same as four segments: build + 8 damped modes",
+            None,
+            move || solve(&segmented),
+        ),
+    ])
+}
+
 /// A 19 × 8 crack map of 4 modes.
 pub fn sweep(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
     let grid = SweepGrid {

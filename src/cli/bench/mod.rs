@@ -99,13 +99,14 @@ pub fn run(a: BenchArgs) -> Result<()> {
         "job", "median", "min", "target"
     );
     let mut missed = Vec::new();
-    let topics: [Topic; 6] = [
+    let topics: [Topic; 7] = [
         jobs::crack,
         jobs::modal,
         jobs::campbell,
         jobs::time_response,
         jobs::identification,
         jobs::sweep,
+        jobs::real_rotors,
     ];
     for topic in topics {
         for mut job in topic(&rotor)? {
