@@ -344,6 +344,18 @@ impl ShaftMaterial {
     }
 }
 
+fn positive_shear_coefficient(kappa: f64) -> Result<()> {
+    if kappa.is_finite() && kappa > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            "shaft.shear_coefficient",
+            kappa,
+            "must be positive",
+        ))
+    }
+}
+
 /// Effective properties of a circular section, solid or a tube (docs/physics.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SectionProperties {
@@ -388,13 +400,7 @@ impl SectionProperties {
         let nu_s = quad(&|s| material.local(s).poisson_ratio * s)?;
         let mean_nu = 2.0 * nu_s;
         let kappa = shear.evaluate(mean_nu);
-        if !(kappa.is_finite() && kappa > 0.0) {
-            return Err(Error::invalid(
-                "shaft.shear_coefficient",
-                kappa,
-                "must be positive",
-            ));
-        }
+        positive_shear_coefficient(kappa)?;
         Ok(Self {
             radius_m: r,
             ea_n: 2.0 * pi * r * r * e_s,
@@ -450,13 +456,7 @@ impl SectionProperties {
         let area = pi * (ro * ro - ri * ri);
         let mean_nu = 2.0 * pi * wall * nu_r / area;
         let kappa = shear.evaluate_tube(mean_nu, ri / ro);
-        if !(kappa.is_finite() && kappa > 0.0) {
-            return Err(Error::invalid(
-                "shaft.shear_coefficient",
-                kappa,
-                "must be positive",
-            ));
-        }
+        positive_shear_coefficient(kappa)?;
         Ok(Self {
             radius_m: ro,
             ea_n: 2.0 * pi * wall * e_r,

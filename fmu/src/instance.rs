@@ -228,6 +228,17 @@ pub struct Instance {
     pub log: Vec<LogLine>,
 }
 
+/// A number for a message: plain where that reads well, else in exponent form (1e300 is not
+/// written as 301 digits).
+pub fn shown(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-4..1e7).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// Start-time tolerance of `fmi2DoStep` and stop-time overshoot allowance (relative).
 const TIME_TOLERANCE: f64 = 1e-9;
 
@@ -284,13 +295,15 @@ impl Instance {
     /// `fmi2SetupExperiment`.
     pub fn setup_experiment(&mut self, start_s: f64, stop_s: Option<f64>) -> CallResult {
         if !start_s.is_finite() {
-            return Err(self.fail(format!("startTime {start_s} is not finite")));
+            return Err(self.fail(format!("startTime {} is not finite", shown(start_s))));
         }
         if let Some(stop) = stop_s
             && !(stop.is_finite() && stop >= start_s)
         {
             return Err(self.fail(format!(
-                "stopTime {stop} must be finite and not before startTime {start_s}"
+                "stopTime {} must be finite and not before startTime {}",
+                shown(stop),
+                shown(start_s)
             )));
         }
         self.time_s = start_s;
@@ -357,6 +370,22 @@ impl Instance {
             ModelFile::default_model()
         } else {
             let path = PathBuf::from(&p.model_file);
+            // a relative name is a file of the FMU's resources/ and must stay inside it (an
+            // absolute path is the user's explicit choice)
+            if !path.is_absolute()
+                && path.components().any(|c| {
+                    !matches!(
+                        c,
+                        std::path::Component::Normal(_) | std::path::Component::CurDir
+                    )
+                })
+            {
+                return Err(format!(
+                    "model_file {:?}: a relative name must name a file inside the FMU's \
+                     resources/ folder (no \"..\"); give an absolute path for a file elsewhere",
+                    p.model_file
+                ));
+            }
             let path = match (&self.resources, path.is_absolute()) {
                 (Some(dir), false) => dir.join(path),
                 _ => path,
@@ -462,17 +491,18 @@ impl Instance {
         let var = self.variable(v, Kind::Real)?;
         self.check_settable(var)?;
         if !value.is_finite() {
-            return Err(self.fail(format!("{} = {value}: must be finite", var.name)));
+            return Err(self.fail(format!("{} = {}: must be finite", var.name, shown(value))));
         }
         let out_of = |lo: Option<f64>, hi: Option<f64>| {
             lo.is_some_and(|l| value < l) || hi.is_some_and(|h| value > h)
         };
         if out_of(var.min, var.max) {
             return Err(self.fail(format!(
-                "{} = {value} is outside [{}, {}]",
+                "{} = {} is outside [{}, {}]",
                 var.name,
-                var.min.map_or("-inf".into(), |m| m.to_string()),
-                var.max.map_or("inf".into(), |m| m.to_string())
+                shown(value),
+                var.min.map_or("-inf".into(), shown),
+                var.max.map_or("inf".into(), shown)
             )));
         }
         let p = &mut self.params;
@@ -526,7 +556,7 @@ impl Instance {
             )));
         }
         if !value.is_finite() {
-            return Err(self.fail(format!("speed derivative {value} must be finite")));
+            return Err(self.fail(format!("speed derivative {} must be finite", shown(value))));
         }
         self.speed_derivative = value;
         Ok(())
@@ -627,7 +657,8 @@ impl Instance {
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> CallResult {
         if !(h_s.is_finite() && h_s > 0.0) {
             return Err(self.fail(format!(
-                "communicationStepSize {h_s} must be positive and finite"
+                "communicationStepSize {} must be positive and finite",
+                shown(h_s)
             )));
         }
         let tol = TIME_TOLERANCE * self.time_s.abs().max(1.0);

@@ -53,6 +53,17 @@ struct Callbacks {
     env: *mut c_void,
 }
 
+/// Callbacks with the test's logger and no memory functions.
+fn callbacks() -> Callbacks {
+    Callbacks {
+        logger,
+        allocate: std::ptr::null(),
+        free: std::ptr::null(),
+        step_finished: std::ptr::null(),
+        env: std::ptr::null_mut(),
+    }
+}
+
 fn last_log() -> String {
     LOG.with(|l| l.borrow().last().cloned().unwrap_or_default())
 }
@@ -226,13 +237,7 @@ const NOT_PROVIDED: [Call; 5] = [
 
 #[test]
 fn every_call_in_every_state_follows_the_fmi2_calling_sequence() {
-    let callbacks = Callbacks {
-        logger,
-        allocate: std::ptr::null(),
-        free: std::ptr::null(),
-        step_finished: std::ptr::null(),
-        env: std::ptr::null_mut(),
-    };
+    let callbacks = callbacks();
     let mut checked = 0;
     for mode in ALL_MODES {
         for call in ALL_CALLS {
@@ -279,13 +284,7 @@ fn every_call_in_every_state_follows_the_fmi2_calling_sequence() {
 
 #[test]
 fn a_tiny_legal_step_succeeds_and_a_state_restores_before_initialisation() {
-    let callbacks = Callbacks {
-        logger,
-        allocate: std::ptr::null(),
-        free: std::ptr::null(),
-        step_finished: std::ptr::null(),
-        env: std::ptr::null_mut(),
-    };
+    let callbacks = callbacks();
     let a = in_mode(&callbacks, Mode::StepComplete).unwrap();
     let mut v = [0.0];
     // SAFETY: live instances, valid arrays
@@ -345,13 +344,7 @@ fn a_tiny_legal_step_succeeds_and_a_state_restores_before_initialisation() {
 #[test]
 fn real_rotor_model_files_run_in_the_fmu() {
     // a segmented model file and a ROSS saved rotor, given as model_file
-    let callbacks = Callbacks {
-        logger,
-        allocate: std::ptr::null(),
-        free: std::ptr::null(),
-        step_finished: std::ptr::null(),
-        env: std::ptr::null_mut(),
-    };
+    let callbacks = callbacks();
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     for file in [
         "examples/models/stepped_compressor.toml",
@@ -387,5 +380,33 @@ fn real_rotor_model_files_run_in_the_fmu() {
             assert!(v[1].abs() > 1.0, "{file}: bearing force {}", v[1]);
             fmi2FreeInstance(c);
         }
+    }
+}
+
+#[test]
+fn a_relative_model_file_cannot_leave_resources_and_huge_numbers_read_well() {
+    let callbacks = callbacks();
+    let c = instantiate(&callbacks);
+    let escape = c"../../../../etc/passwd";
+    // SAFETY: live instance, valid arrays and strings
+    unsafe {
+        assert_eq!(
+            fmi2SetString(c, [vr::MODEL_FILE].as_ptr(), 1, [escape.as_ptr()].as_ptr()),
+            OK
+        );
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        LOG.with(|l| l.borrow_mut().clear());
+        assert_eq!(fmi2ExitInitializationMode(c), ERROR);
+        let log = LOG.with(|l| l.borrow().join("\n"));
+        assert!(log.contains("resources/") && log.contains(".."), "{log}");
+        assert!(!log.contains("root:"), "the file's content leaked: {log}");
+        fmi2FreeInstance(c);
+        let c = instantiate(&callbacks);
+        let huge = 1e300;
+        assert_eq!(fmi2SetReal(c, [vr::CRACK1_DEPTH].as_ptr(), 1, &huge), ERROR);
+        let log = last_log();
+        assert!(log.contains("1e300") && log.len() < 300, "{log}");
+        fmi2FreeInstance(c);
     }
 }
