@@ -357,7 +357,7 @@ pub struct BearingSpec {
     /// $c_{ww}$ [N s/m].
     #[serde(default)]
     pub cww_ns_m: Coefficient,
-    /// Added mass $m_{vv}$ \[kg\] (one value: the mass matrix does not depend on speed).
+    /// Added mass $m_{vv}$ \[kg\] (one value, or one per table speed).
     #[serde(default)]
     pub mvv_kg: Coefficient,
     /// Added mass $m_{vw}$ \[kg\].
@@ -982,7 +982,9 @@ impl BearingSpec {
             .as_ref()
             .map(|s| s.iter().map(|v| v * std::f64::consts::PI / 30.0).collect())
             .unwrap_or_default();
+        // added mass: constant, or one value per table speed
         let mut mass = [0.0; 4];
+        let mut mass_table: Vec<[f64; 4]> = Vec::new();
         for (k, (name, coef)) in [
             ("mvv_kg", &self.mvv_kg),
             ("mvw_kg", &self.mvw_kg),
@@ -992,29 +994,44 @@ impl BearingSpec {
         .into_iter()
         .enumerate()
         {
-            let v = match coef {
-                Coefficient::Value(v) => *v,
-                // a table of one repeated value is a constant
-                Coefficient::Table(vals) if vals.windows(2).all(|w| w[0] == w[1]) => {
-                    vals.first().copied().unwrap_or(0.0)
-                }
+            let values: Vec<f64> = match coef {
+                Coefficient::Value(v) => vec![*v],
                 Coefficient::Table(vals) => {
-                    return Err(Error::invalid(
-                        format!("bearing[{i}].{name}"),
-                        format!("{vals:?}"),
-                        "speed-dependent added mass is not modelled (the mass matrix does not \
-                         depend on speed): give one value",
-                    ));
+                    if self.speeds_rpm.is_none() || vals.len() != rows {
+                        return Err(Error::invalid(
+                            format!("bearing[{i}].{name}"),
+                            format!("{} values", vals.len()),
+                            format!("an array needs speeds_rpm and {rows} values, one per speed"),
+                        ));
+                    }
+                    vals.clone()
                 }
             };
-            if !v.is_finite() {
+            if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
                 return Err(Error::invalid(
                     format!("bearing[{i}].{name}"),
-                    v,
+                    bad,
                     "must be finite",
                 ));
             }
-            mass[k] = v;
+            if values.windows(2).all(|w| w[0] == w[1]) {
+                mass[k] = values[0];
+            } else {
+                if mass_table.is_empty() {
+                    mass_table = vec![[0.0; 4]; rows];
+                }
+                for (row, v) in mass_table.iter_mut().zip(&values) {
+                    row[k] = *v;
+                }
+            }
+        }
+        // a table holds every entry: the constant ones repeat
+        for row in mass_table.iter_mut() {
+            for k in 0..4 {
+                if mass[k] != 0.0 {
+                    row[k] = mass[k];
+                }
+            }
         }
         if let Some(kind) = &self.kind
             && kind != "bearing"
@@ -1030,6 +1047,10 @@ impl BearingSpec {
             speeds_rad_s,
             coefficients,
             mass_kg: Matrix2::new(mass[0], mass[1], mass[2], mass[3]),
+            mass_table_kg: mass_table
+                .iter()
+                .map(|m| Matrix2::new(m[0], m[1], m[2], m[3]))
+                .collect(),
         })
     }
 }

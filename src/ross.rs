@@ -553,7 +553,14 @@ pub fn to_toml(file: &ModelFile) -> Result<String> {
         }
         let rows = b.coefficients.len();
         for (name, r, c) in [("mxx", 0, 0), ("mxy", 0, 1), ("myx", 1, 0), ("myy", 1, 1)] {
-            let v = vec![format!("{:?}", b.mass_kg[(r, c)]); rows];
+            let v: Vec<String> = if b.mass_table_kg.len() == rows {
+                b.mass_table_kg
+                    .iter()
+                    .map(|m| format!("{:?}", m[(r, c)]))
+                    .collect()
+            } else {
+                vec![format!("{:?}", b.mass_kg[(r, c)]); rows]
+            };
             let _ = writeln!(out, "{name} = [{}]", v.join(", "));
         }
         let zeros = vec!["0.0"; rows].join(", ");

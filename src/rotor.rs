@@ -464,8 +464,14 @@ impl Rotor {
             });
             result?;
         }
-        // bearings' and seals' added mass: speed-independent, on the node's v and w
-        for ((_, b), &node) in d.bearings.iter().zip(&bearing_nodes) {
+        // bearings' and seals' constant added mass, on the node's v and w (a mass that depends
+        // on speed is added per speed by `Rotor::mass_at`)
+        for ((_, b), &node) in d
+            .bearings
+            .iter()
+            .zip(&bearing_nodes)
+            .filter(|((_, b), _)| !b.has_speed_dependent_mass())
+        {
             for r in 0..2 {
                 for c in 0..2 {
                     let m = b.mass_kg[(r, c)];
@@ -573,11 +579,43 @@ impl Rotor {
         Ok(out)
     }
 
+    /// True when a bearing's or seal's added mass depends on speed: the mass matrix is then
+    /// [`Rotor::mass_at`] a speed, not [`Rotor::mass_band`].
+    pub fn has_speed_dependent_mass(&self) -> bool {
+        self.definition
+            .bearings
+            .iter()
+            .any(|(_, b)| b.has_speed_dependent_mass())
+    }
+
+    /// The mass matrix at `speed_rad_s`: [`Rotor::mass_band`] plus the speed-dependent added
+    /// masses of bearings and seals (shared, not copied, when there are none).
+    pub fn mass_at(&self, speed_rad_s: f64) -> Result<Arc<Banded>> {
+        if !self.has_speed_dependent_mass() {
+            return Ok(self.mass.clone());
+        }
+        let mut mass = (*self.mass).clone();
+        for ((_, b), &node) in self.definition.bearings.iter().zip(&self.bearing_nodes) {
+            if !b.has_speed_dependent_mass() {
+                continue;
+            }
+            let m = b.mass_at(speed_rad_s);
+            for r in 0..2 {
+                for c in 0..2 {
+                    if let (Some(ra), Some(rb)) = (self.reduced(node, r), self.reduced(node, c)) {
+                        mass.add(ra, rb, m[(r, c)])?;
+                    }
+                }
+            }
+        }
+        Ok(Arc::new(mass))
+    }
+
     /// All matrices at spin speed `speed_rad_s` (bearing coefficients evaluated there).
     pub fn system(&self, speed_rad_s: f64) -> Result<SystemMatrices> {
         let (stiffness, damping) = self.stiffness_damping_band(speed_rad_s)?;
         Ok(SystemMatrices {
-            mass: self.mass.clone(),
+            mass: self.mass_at(speed_rad_s)?,
             stiffness,
             damping,
             gyroscopic: self.gyroscopic.clone(),
@@ -597,7 +635,7 @@ impl Rotor {
             (1.0, &bearing_damping),
             (speed_rad_s, self.gyroscopic_band()),
         ])?;
-        QuadraticBand::new(self.mass_band().clone(), damping, stiffness)
+        QuadraticBand::new((*self.mass_at(speed_rad_s)?).clone(), damping, stiffness)
     }
 
     /// System matrices with the shaft turned by `rotation_rad` from its reference position:

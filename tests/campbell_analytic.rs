@@ -36,6 +36,7 @@ fn threshold_with_speed_dependent_cross_coupling() {
             },
         ],
         mass_kg: nalgebra::Matrix2::zeros(),
+        mass_table_kg: vec![],
     };
     let (rotor, m_tot) = rigid_rotor(vec![(0.0, b.clone()), (1.0, b)]);
     let omega_n = (2.0 * k / m_tot).sqrt();

@@ -501,3 +501,43 @@ fn a_shallow_crack_in_a_tube_scales_with_the_surface_stress() {
         assert!(rel(shear, want_s) < 0.02, "m = {m}: {shear} vs {want_s}");
     }
 }
+
+#[test]
+fn tabulated_added_mass_acts_at_its_speed() {
+    let with_mass = |m: &str| {
+        format!(
+            "[shaft]\nlength_m = 1.0\ndiameter_m = 0.05\nelements = 10\n[material]\n\
+             kind = \"homogeneous\"\nyoungs_modulus_pa = 2.1e11\npoisson_ratio = 0.3\n\
+             density_kg_m3 = 7800.0\n\
+             [[bearing]]\nposition = 0.0\nkvv_n_m = 1e7\nkww_n_m = 1e7\ncvv_ns_m = 300.0\ncww_ns_m = 300.0\n\
+             [[bearing]]\nposition = 1.0\nspeeds_rpm = [0.0, 1000.0, 2000.0]\n\
+             kvv_n_m = [1e7, 1e7, 1e7]\nkww_n_m = 1e7\ncvv_ns_m = 300.0\ncww_ns_m = 300.0\n{m}"
+        )
+    };
+    let table = ModelFile::from_toml(&with_mass("mvv_kg = [0.0, 4.0, 9.0]\nmww_kg = 2.0\n"))
+        .unwrap()
+        .build()
+        .unwrap();
+    assert!(table.has_speed_dependent_mass());
+    let speed = 1000.0 * std::f64::consts::PI / 30.0;
+    let constant = ModelFile::from_toml(&with_mass("mvv_kg = 4.0\nmww_kg = 2.0\n"))
+        .unwrap()
+        .build()
+        .unwrap();
+    let (a, b) = (
+        analyse(&table, speed, 4, Solver::Krylov).unwrap(),
+        analyse(&constant, speed, 4, Solver::Krylov).unwrap(),
+    );
+    for (x, y) in a.modes.iter().zip(&b.modes) {
+        assert!(rel(x.frequency_rad_s, y.frequency_rad_s) < 1e-12);
+    }
+    // at another speed the mass differs, and so do the frequencies
+    let other = analyse(&table, 2.0 * speed, 4, Solver::Krylov).unwrap();
+    let other_constant = analyse(&constant, 2.0 * speed, 4, Solver::Krylov).unwrap();
+    assert!(other.modes[0].frequency_rad_s < other_constant.modes[0].frequency_rad_s);
+    // the time response takes a speed-independent mass only, and says so
+    let e = rotorcrack::transient::Simulator::new(&table, Default::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("added mass"), "{e}");
+}

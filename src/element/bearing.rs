@@ -33,8 +33,10 @@ pub struct Bearing {
     pub speeds_rad_s: Vec<f64>,
     /// Coefficients, one per table speed (exactly one if the table is empty).
     pub coefficients: Vec<BearingCoefficients>,
-    /// Added mass $[m_{vv}, m_{vw}; m_{wv}, m_{ww}]$ \[kg\] (speed-independent).
+    /// Added mass $[m_{vv}, m_{vw}; m_{wv}, m_{ww}]$ \[kg\] when it does not depend on speed.
     pub mass_kg: Matrix2<f64>,
+    /// Added mass at each table speed \[kg\] when it does (empty: `mass_kg` holds).
+    pub mass_table_kg: Vec<Matrix2<f64>>,
 }
 
 impl Bearing {
@@ -44,7 +46,28 @@ impl Bearing {
             speeds_rad_s: Vec::new(),
             coefficients: vec![c],
             mass_kg: Matrix2::zeros(),
+            mass_table_kg: Vec::new(),
         }
+    }
+
+    /// Whether the added mass changes with speed.
+    pub fn has_speed_dependent_mass(&self) -> bool {
+        !self.mass_table_kg.is_empty()
+    }
+
+    /// Added mass at `speed_rad_s` \[kg\], interpolated like the other coefficients.
+    pub fn mass_at(&self, speed_rad_s: f64) -> Matrix2<f64> {
+        let s = &self.speeds_rad_s;
+        if self.mass_table_kg.is_empty() || s.len() <= 1 {
+            return self.mass_table_kg.first().copied().unwrap_or(self.mass_kg);
+        }
+        if let Some(i) = s.iter().position(|&v| v == speed_rad_s) {
+            return self.mass_table_kg[i];
+        }
+        weights(s, speed_rad_s)
+            .iter()
+            .zip(&self.mass_table_kg)
+            .fold(Matrix2::zeros(), |acc, (w, m)| acc + m * *w)
     }
 
     /// True when `speed_rad_s` lies outside a coefficient table (beyond a rounding-level
@@ -187,6 +210,7 @@ mod tests {
                 })
                 .collect(),
             mass_kg: Matrix2::zeros(),
+            mass_table_kg: Vec::new(),
         }
     }
 

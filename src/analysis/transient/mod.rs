@@ -222,6 +222,14 @@ impl Simulator {
         } else {
             None
         };
+        if rotor.has_speed_dependent_mass() {
+            return Err(Error::invalid(
+                "bearing added mass",
+                "tabulated against speed",
+                "the time response takes a speed-independent mass matrix: give the bearings' \
+                 and seals' added mass as one value each",
+            ));
+        }
         let mass = rotor.mass_band().clone();
         let gyroscopic = rotor.gyroscopic_band().clone();
         let mut k_st = Banded::zeros(n, gyroscopic.band());
