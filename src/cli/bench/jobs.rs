@@ -1,6 +1,6 @@
 //! The benchmark jobs, one function per topic. Each sets up its data once and returns the jobs
 //! whose closures own it. Targets are the figures promised in the issues that asked for the
-//! work (README, "Performance"); a job without a target is reported for comparison only.
+//! work (docs/performance.md); a job without a target is reported for comparison only.
 
 use std::f64::consts::PI;
 
