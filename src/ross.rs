@@ -26,13 +26,11 @@ use std::fmt::Write as _;
 
 use serde_json::Value;
 
-use crate::element::DOF_PER_NODE;
 use crate::error::{Error, Result};
 use crate::model::{
     BearingSpec, Coefficient, DiameterSpec, DiskSpec, EndsSpec, LayerSpec, MaterialKind,
     MaterialSpec, ModelFile, SegmentSpec, ShaftSpec, ShearSpec,
 };
-use crate::rotor::Rotor;
 use crate::section::ShaftMaterial;
 
 /// Staircase elements per conical ROSS element (the midpoint rule's O(h²) error: 1/64 of one
@@ -577,14 +575,7 @@ pub fn to_toml(file: &ModelFile) -> Result<String> {
             frequency.join(", ")
         );
     }
-    // every node the elements reference exists: n ranges over the mesh
-    debug_assert!(rotor.nodes_m.len() * DOF_PER_NODE >= rotor.dof_count());
     Ok(out)
-}
-
-/// Build a rotor straight from a ROSS file's text (convenience for tests and the FMU).
-pub fn rotor_from_text(text: &str, json: bool) -> Result<Rotor> {
-    from_text(text, json)?.build()
 }
 
 impl MaterialSpec {

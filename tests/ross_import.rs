@@ -19,7 +19,8 @@ fn data(name: &str) -> std::path::PathBuf {
         .join(name)
 }
 
-/// (frequency [rad/s], log dec) of the lowest `count` modes at each reference speed.
+/// Check the lowest modes of `name` against ROSS's at each reference speed; returns the worst
+/// relative differences (frequency, log dec).
 fn compare(name: &str) -> (f64, f64) {
     let reference = crate::data::load(&format!("ross/{name}_modes.json"));
     let file = ModelFile::from_path(&data(&format!("{name}.toml"))).unwrap();
@@ -129,10 +130,9 @@ fn elements_rotorcrack_cannot_represent_are_refused_by_name() {
         "scale_factor = 1\nn_link = 11\ntag = \"Bearing 0\"",
         1,
     );
-    if linked != base {
-        let e = ModelFile::from_toml(&linked).unwrap_err().to_string();
-        assert!(e.contains("n_link"), "{e}");
-    }
+    assert_ne!(linked, base, "the bearing table to edit was not found");
+    let e = ModelFile::from_toml(&linked).unwrap_err().to_string();
+    assert!(e.contains("n_link"), "{e}");
     // a model file that is neither rotorcrack's nor ROSS's keeps rotorcrack's parse error
     let e = ModelFile::from_toml("[shaft]\nlength = 1.0\n")
         .unwrap_err()

@@ -250,8 +250,7 @@ fn a_layer_adds_its_matrices() {
         u.iter().zip(&mu).map(|(a, b)| a * b).sum::<f64>()
     };
     // on free ends (all DOFs kept) the rigid translation's mass is ρAL for any shear parameter
-    let mut free_solid = beam(5.0, 0.1, 40, [Free; 2]);
-    free_solid.ends = [Free; 2];
+    let free_solid = beam(5.0, 0.1, 40, [Free; 2]);
     let mut free_layered = with_layer(5.0);
     free_layered.ends = [Free; 2];
     let (ms, ml) = (

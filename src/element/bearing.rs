@@ -92,16 +92,16 @@ impl Bearing {
         if s.len() <= 1 {
             return Ok(self.coefficients[0]);
         }
+        // exact at the table points (the weights are 1 and 0 there only up to rounding)
+        if let Some(i) = s.iter().position(|&v| v == speed_rad_s) {
+            return Ok(self.coefficients[i]);
+        }
         // every coefficient is interpolated the same way: one weight per table point
         let w = weights(s, speed_rad_s);
         let mut out = BearingCoefficients::default();
         for (c, wi) in self.coefficients.iter().zip(&w) {
             out.stiffness_n_m += c.stiffness_n_m * *wi;
             out.damping_ns_m += c.damping_ns_m * *wi;
-        }
-        // exact at the table points (the weights are 1 and 0 there up to rounding)
-        if let Some(i) = s.iter().position(|&v| v == speed_rad_s) {
-            return Ok(self.coefficients[i]);
         }
         Ok(out)
     }
@@ -125,31 +125,29 @@ fn weights(s: &[f64], x: f64) -> Vec<f64> {
                     .product()
             })
             .collect(),
-        _ => (0..n)
-            .map(|i| {
-                let mut unit = vec![0.0; n];
-                unit[i] = 1.0;
-                not_a_knot_spline(s, &unit, x)
-            })
-            .collect(),
+        _ => not_a_knot_weights(s, x),
     }
 }
 
-/// Value at `x` of the cubic spline through `(s, f)` (n ≥ 4) with not-a-knot end conditions;
-/// outside the data the end cubics continue.
-fn not_a_knot_spline(s: &[f64], f: &[f64], x: f64) -> f64 {
+/// Weights at `x` of the cubic spline through the points `s` (n ≥ 4) with not-a-knot end
+/// conditions; outside the data the end cubics continue. The spline is linear in the data, so
+/// the second derivatives for all n unit data sets come from one elimination with n
+/// right-hand sides.
+fn not_a_knot_weights(s: &[f64], x: f64) -> Vec<f64> {
     let n = s.len();
     let h: Vec<f64> = s.windows(2).map(|w| w[1] - w[0]).collect();
     // unknown second derivatives M_0 … M_{n-1}; interior rows
-    // h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1} = 6 (Δ_i − Δ_{i-1})
-    let delta: Vec<f64> = (0..n - 1).map(|i| (f[i + 1] - f[i]) / h[i]).collect();
+    // h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1} = 6 (Δ_i − Δ_{i-1}),
+    // and for the data e_j the right-hand side of row i is 6 (Δ_i − Δ_{i-1}) of e_j
     let mut a = vec![vec![0.0; n]; n];
-    let mut b = vec![0.0; n];
+    let mut rhs = vec![vec![0.0; n]; n];
     for i in 1..n - 1 {
         a[i][i - 1] = h[i - 1];
         a[i][i] = 2.0 * (h[i - 1] + h[i]);
         a[i][i + 1] = h[i];
-        b[i] = 6.0 * (delta[i] - delta[i - 1]);
+        rhs[i][i - 1] = 6.0 / h[i - 1];
+        rhs[i][i] = -6.0 / h[i - 1] - 6.0 / h[i];
+        rhs[i][i + 1] = 6.0 / h[i];
     }
     // not-a-knot: the third derivative is continuous at s_1 and s_{n-2}
     a[0][0] = h[1];
@@ -158,39 +156,50 @@ fn not_a_knot_spline(s: &[f64], f: &[f64], x: f64) -> f64 {
     a[n - 1][n - 3] = h[n - 2];
     a[n - 1][n - 2] = -(h[n - 3] + h[n - 2]);
     a[n - 1][n - 1] = h[n - 3];
-    let m = solve_dense(a, b);
+    let m = solve_dense(a, rhs);
     let i = s[1..n - 1].partition_point(|&v| v <= x).min(n - 2);
     let (hi, t0, t1) = (h[i], x - s[i], s[i + 1] - x);
-    m[i] * t1.powi(3) / (6.0 * hi)
-        + m[i + 1] * t0.powi(3) / (6.0 * hi)
-        + (f[i] / hi - m[i] * hi / 6.0) * t1
-        + (f[i + 1] / hi - m[i + 1] * hi / 6.0) * t0
+    (0..n)
+        .map(|j| {
+            let (fi, fi1) = (f64::from(u8::from(j == i)), f64::from(u8::from(j == i + 1)));
+            m[i][j] * t1.powi(3) / (6.0 * hi)
+                + m[i + 1][j] * t0.powi(3) / (6.0 * hi)
+                + (fi / hi - m[i][j] * hi / 6.0) * t1
+                + (fi1 / hi - m[i + 1][j] * hi / 6.0) * t0
+        })
+        .collect()
 }
 
-/// Gaussian elimination with partial pivoting of a small dense system.
-fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
-    let n = b.len();
+/// Gaussian elimination with partial pivoting of a small dense system with several right-hand
+/// sides (`b` holds one row per equation).
+fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
+    let n = a.len();
     for k in 0..n {
         let p = (k..n)
             .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
             .unwrap_or(k);
         a.swap(k, p);
         b.swap(k, p);
-        let (pivot_row, bk) = (a[k].clone(), b[k]);
+        let (pivot_row, pivot_rhs) = (a[k].clone(), b[k].clone());
         for (row, bi) in a.iter_mut().zip(b.iter_mut()).skip(k + 1) {
             let f = row[k] / pivot_row[k];
             if f != 0.0 {
                 for (x, p) in row.iter_mut().zip(&pivot_row).skip(k) {
                     *x -= f * p;
                 }
-                *bi -= f * bk;
+                for (y, p) in bi.iter_mut().zip(&pivot_rhs) {
+                    *y -= f * p;
+                }
             }
         }
     }
-    let mut x = vec![0.0; n];
+    let cols = b.first().map_or(0, Vec::len);
+    let mut x = vec![vec![0.0; cols]; n];
     for k in (0..n).rev() {
-        let sum: f64 = (k + 1..n).map(|j| a[k][j] * x[j]).sum();
-        x[k] = (b[k] - sum) / a[k][k];
+        for c in 0..cols {
+            let sum: f64 = (k + 1..n).map(|j| a[k][j] * x[j][c]).sum();
+            x[k][c] = (b[k][c] - sum) / a[k][k];
+        }
     }
     x
 }
