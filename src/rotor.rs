@@ -407,29 +407,7 @@ impl Rotor {
         let n = free_dofs.len();
         let cracks = place_cracks(d, &shaft, &starts, &crack_sites, &element_sections, source)?;
         let element = |e: usize| -> Result<[ElementMatrix; 3]> {
-            let length_m = nodes_m[e + 1] - nodes_m[e];
-            let el = ShaftElement {
-                length_m,
-                section: element_sections[e].body,
-            };
-            let here: Vec<&PlacedCrack> = cracks.iter().filter(|c| c.element == e).collect();
-            let mut ke = if here.is_empty() {
-                el.stiffness()
-            } else {
-                cracked_element_stiffness(&el, &here, d, &shaft, source)?
-            };
-            let (mut me, mut ge) = (el.mass(), el.gyroscopic());
-            // layers on the same nodes: their element matrices add (as ROSS's do)
-            for layer in &element_sections[e].layers {
-                let l = ShaftElement {
-                    length_m,
-                    section: *layer,
-                };
-                ke += l.stiffness();
-                me += l.mass();
-                ge += l.gyroscopic();
-            }
-            Ok([ke, me, ge])
+            element_matrices(d, &shaft, &nodes_m, &element_sections, &cracks, e, source)
         };
         // The band: an element couples the free DOFs of its two nodes (disks lie inside one
         // node, bearings couple v and w of one node: offset 1), so the half-bandwidth is the
@@ -524,6 +502,44 @@ impl Rotor {
     /// Number of mesh nodes.
     pub fn node_count(&self) -> usize {
         self.nodes_m.len()
+    }
+
+    /// Number of shaft elements.
+    pub fn element_count(&self) -> usize {
+        self.nodes_m.len() - 1
+    }
+
+    /// Stiffness matrix of shaft element `e` as assembled (its cracks and layers in), on
+    /// $[v_1, w_1, \beta_1, \Gamma_1, v_2, w_2, \beta_2, \Gamma_2]$; the reduced index of each
+    /// of those DOFs is [`Rotor::element_dofs`].
+    pub fn element_stiffness(&self, e: usize) -> Result<ElementMatrix> {
+        if e >= self.element_count() {
+            return Err(Error::invalid(
+                "element",
+                e,
+                format!("the mesh has {} elements", self.element_count()),
+            ));
+        }
+        let [ke, _, _] = element_matrices(
+            &self.definition,
+            &self.shaft,
+            &self.nodes_m,
+            &self.element_sections,
+            &self.cracks,
+            e,
+            None,
+        )?;
+        Ok(ke)
+    }
+
+    /// Reduced indices of the eight DOFs of element `e` (None: constrained).
+    pub fn element_dofs(&self, e: usize) -> [Option<usize>; 8] {
+        std::array::from_fn(|a| {
+            self.reduced_index
+                .get(e * DOF_PER_NODE + a)
+                .copied()
+                .flatten()
+        })
     }
 
     /// Reduced index of global DOF `4·node + local`, if it is free.
@@ -786,6 +802,41 @@ fn check_memory(elements: usize, max_nodes: usize) -> Result<()> {
 
 /// Call `f(a, b, ra, rb)` for every pair of local DOFs `a`, `b` < `count` of the block starting
 /// at global DOF `base` whose global DOFs are both free (`ra`, `rb` their reduced indices).
+/// Stiffness (with its cracks), mass and gyroscopic matrices of shaft element `e`, its layers
+/// added (they share the element's nodes, as ROSS's do).
+fn element_matrices(
+    d: &RotorDefinition,
+    shaft: &[Segment],
+    nodes_m: &[f64],
+    element_sections: &[ElementSections],
+    cracks: &[PlacedCrack],
+    e: usize,
+    source: Option<ComplianceSource>,
+) -> Result<[ElementMatrix; 3]> {
+    let length_m = nodes_m[e + 1] - nodes_m[e];
+    let el = ShaftElement {
+        length_m,
+        section: element_sections[e].body,
+    };
+    let here: Vec<&PlacedCrack> = cracks.iter().filter(|c| c.element == e).collect();
+    let mut ke = if here.is_empty() {
+        el.stiffness()
+    } else {
+        cracked_element_stiffness(&el, &here, d, shaft, source)?
+    };
+    let (mut me, mut ge) = (el.mass(), el.gyroscopic());
+    for layer in &element_sections[e].layers {
+        let l = ShaftElement {
+            length_m,
+            section: *layer,
+        };
+        ke += l.stiffness();
+        me += l.mass();
+        ge += l.gyroscopic();
+    }
+    Ok([ke, me, ge])
+}
+
 fn for_free_pairs(
     reduced_index: &[Option<usize>],
     base: usize,

@@ -407,3 +407,63 @@ fn identify_json_has_estimates_alternatives_and_fit() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("cracked_hz"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `identify --map` on the shipped two-crack measurement (16 frequencies of the offset-disk
+/// rotor, open cracks at 0.25 L and 0.7 L): the JSON lists every element, flags places within
+/// a few elements of both cracks, and the plot is written; `--cracks auto` then recovers both
+/// cracks, saying that the damage map started its fits.
+#[test]
+fn identify_map_on_the_shipped_files() {
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/models/paper_rotor_offset_disk.toml"
+    );
+    let measured = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/measurements/offset_disk_two_cracks.json"
+    );
+    let dir = std::env::temp_dir().join(format!("rc_map_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("map.png");
+    let v = json(&[
+        "identify",
+        model,
+        "--measured",
+        measured,
+        "--map",
+        "--json",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(v["elements"].as_array().unwrap().len(), 25);
+    let places: Vec<f64> = v["places"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["position"].as_f64().unwrap())
+        .collect();
+    for crack in [0.25, 0.7] {
+        assert!(
+            places.iter().any(|p| (p - crack).abs() < 0.06),
+            "no place near {crack}: {places:?}"
+        );
+    }
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    let out = rotorcrack(&[
+        "identify",
+        model,
+        "--measured",
+        measured,
+        "--cracks",
+        "auto",
+        "--quiet",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(
+        text.contains("started from the damage map's places"),
+        "{text}"
+    );
+    assert!(text.contains("crack 2: position 0.7000"), "{text}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -14,6 +14,7 @@ mod cli;
 mod crack_position_smoothness;
 mod crack_properties;
 mod identify_cracks;
+mod identify_damage_map;
 mod identify_lm_errors;
 mod identify_one_crack;
 mod modal_beam_closed_form;

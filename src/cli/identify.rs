@@ -40,9 +40,124 @@ pub struct IdentifyArgs {
     #[arg(long)]
     json: bool,
     /// Draw the cost (log10 χ²) over position × depth with the estimate (black) and the
-    /// alternatives (white) marked, to this .png or .svg file.
+    /// alternatives (white) marked (with --map: the loss per element), to this .png or .svg file.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Instead of fitting cracks, map the stiffness loss of every element in each plane (an
+    /// L1-sparse fit by clarabel, λ by the discrepancy principle) and list the damaged places
+    /// with the equivalent open-crack depth (standstill peaks).
+    #[arg(long)]
+    map: bool,
+}
+
+/// `identify --map`.
+fn run_map(
+    a: &IdentifyArgs,
+    label: &str,
+    rotor: &rotorcrack::rotor::Rotor,
+    measured: &Measurements,
+) -> RcResult<()> {
+    let start = Instant::now();
+    let map = identify::damage_map(rotor, measured, &identify::DamageMapOptions::default())?;
+    let wall = start.elapsed().as_secs_f64();
+    if let Some(path) = &a.plot {
+        let stairs = |loss: &dyn Fn(&identify::damage_map::ElementLoss) -> f64| -> Vec<(f64, f64)> {
+            map.elements
+                .iter()
+                .flat_map(|e| {
+                    let (l, r) = (e.middle - 0.5 * e.length, e.middle + 0.5 * e.length);
+                    [(l, loss(e)), (r, loss(e))]
+                })
+                .collect()
+        };
+        rotorcrack::plot::panels(
+            vec![rotorcrack::plot::Panel {
+                title: format!(
+                    "stiffness loss per element ({} place{} flagged)",
+                    map.places.len(),
+                    if map.places.len() == 1 { "" } else { "s" }
+                ),
+                x_label: "position x/L [-]".into(),
+                y_label: "stiffness loss [-]".into(),
+                curves: vec![
+                    rotorcrack::plot::Profile {
+                        label: "V plane (along Y)".into(),
+                        points: stairs(&|e| e.loss_v),
+                    },
+                    rotorcrack::plot::Profile {
+                        label: "H plane (along Z)".into(),
+                        points: stairs(&|e| e.loss_h),
+                    },
+                ],
+            }],
+            path,
+        )?;
+    }
+    if a.json {
+        let mut doc = serde_json::to_value(&map).expect("plain data");
+        doc["model"] = label.into();
+        doc["wall_s"] = wall.into();
+        print_json(&doc);
+        return Ok(());
+    }
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(
+        out,
+        "model: {label}\ndamage map from {} standstill frequencies in {wall:.3} s: λ = {:.4e} ({}); \
+         χ² {:.2} linear, {:.2} eigen-model, target {:.2}; {} linearisation(s)",
+        map.frequencies,
+        map.lambda,
+        map.lambda_choice,
+        map.chi2_linear,
+        map.chi2,
+        map.chi2_target,
+        map.linearisations
+    );
+    let _ = writeln!(
+        out,
+        "{:>7} {:>7} {:>17} {:>17} {:>7}",
+        "element", "x/L", "loss V ± std", "loss H ± std", "flagged"
+    );
+    for e in &map.elements {
+        let _ = writeln!(
+            out,
+            "{:>7} {:>7.3} {:>8.4} ± {:<6.4} {:>8.4} ± {:<6.4} {:>7}",
+            e.element,
+            e.middle,
+            e.loss_v,
+            e.loss_v_std,
+            e.loss_h,
+            e.loss_h_std,
+            if e.flagged { "*" } else { "" }
+        );
+    }
+    if map.places.is_empty() {
+        let _ = writeln!(out, "no damaged place: no loss stands above the noise");
+    }
+    for (i, p) in map.places.iter().enumerate() {
+        let depth = match p.equivalent_depth_ratio {
+            Some(d) => format!("{d:.3}"),
+            None => "beyond 0.95".to_string(),
+        };
+        let _ = writeln!(
+            out,
+            "place {}: x/L {:.3} (elements {}–{}, {:.3}–{:.3} of L), largest loss {:.3}, added \
+             flexibility V {:.3e} / H {:.3e} rad/(N m), equivalent open crack α/R {depth}",
+            i + 1,
+            p.position,
+            p.elements.0,
+            p.elements.1,
+            p.extent.0,
+            p.extent.1,
+            p.largest_loss,
+            p.added_flexibility_v_rad_per_n_m,
+            p.added_flexibility_h_rad_per_n_m
+        );
+    }
+    for w in &map.warnings {
+        let _ = writeln!(out, "warning: {w}");
+    }
+    Ok(())
 }
 
 pub fn run(a: IdentifyArgs) -> RcResult<()> {
@@ -62,7 +177,7 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
         fit_orientation: a.fit_orientation,
         ..IdentifyOptions::default()
     };
-    let bar = if a.quiet || a.json {
+    let bar = if a.quiet || a.json || a.map {
         ProgressBar::hidden()
     } else {
         let b = ProgressBar::new(0);
@@ -74,6 +189,9 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
     };
     let start = Instant::now();
     let rotor = file.build()?;
+    if a.map {
+        return run_map(&a, &label, &rotor, &measured);
+    }
     let id = identify::run_with_progress(&rotor, &measured, &options, &|done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
@@ -140,6 +258,18 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
             flag(c.identifiable.depth_ratio)
         );
     };
+    if !id.map_starts.is_empty() {
+        let at: Vec<String> = id
+            .map_starts
+            .iter()
+            .map(|(x, d)| format!("{x:.3} L (α/R {d:.2})"))
+            .collect();
+        let _ = writeln!(
+            out,
+            "local fits started from the damage map's places at {} and the coarse grid",
+            at.join(", ")
+        );
+    }
     if id.cracks.is_empty() {
         let _ = writeln!(out, "no crack: the healthy model explains the data best");
     }

@@ -23,7 +23,7 @@ pub struct CrackInElement {
 }
 
 /// Load transfer from node-2 loads to the section at distance `d` from node 2.
-fn transfer(d: f64) -> Matrix4<f64> {
+pub(crate) fn transfer(d: f64) -> Matrix4<f64> {
     #[rustfmt::skip]
     let b = Matrix4::new(
         1.0, 0.0, 0.0, 0.0,

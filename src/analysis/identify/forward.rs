@@ -160,7 +160,10 @@ pub struct Forward<'a> {
 }
 
 /// Model frequency [Hz] of each peak, matched by speed and label (see the measurement module).
-fn match_peaks(peaks: &[MeasuredPeak], results: &[(f64, ModalResult)]) -> Result<Vec<usize>> {
+pub(super) fn match_peaks(
+    peaks: &[MeasuredPeak],
+    results: &[(f64, ModalResult)],
+) -> Result<Vec<usize>> {
     let mut out = vec![0; peaks.len()];
     for (speed_rpm, res) in results {
         let mut idx: Vec<usize> = (0..peaks.len())
@@ -222,7 +225,7 @@ const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
 
 /// Modes to compute at a speed for `k` peaks there (labelled peaks need the modes of one plane
 /// or whirl, about every second one).
-fn modes_needed(k: usize, labelled: bool) -> usize {
+pub(super) fn modes_needed(k: usize, labelled: bool) -> usize {
     if labelled { 2 * k + 2 } else { k }
 }
 

@@ -25,6 +25,7 @@
 //! the crack is on, and — at 0.1 % noise and eight frequencies — position better than about 1 %
 //! of the length (docs/physics.md §7).
 
+pub mod damage_map;
 pub mod forward;
 pub mod lm;
 pub mod measurement;
@@ -37,6 +38,7 @@ use serde::Serialize;
 use crate::analysis::{Progress, no_progress};
 use crate::error::{Error, Result};
 use crate::rotor::Rotor;
+pub use damage_map::{DamageMap, DamageMapOptions, damage_map};
 pub use forward::{Forward, Parameterisation};
 pub use measurement::Measurements;
 
@@ -113,6 +115,9 @@ pub struct Identification {
     pub model_selection: Vec<ModelChoice>,
     /// Remarks (measurement warnings).
     pub warnings: Vec<String>,
+    /// Places flagged by the damage map that started the local fits (position, equivalent
+    /// depth ratio); empty when the map was not used or flagged nothing.
+    pub map_starts: Vec<(f64, f64)>,
     /// χ² of the global stage's grid (for a map of the cost; not serialised).
     #[serde(skip)]
     pub cost_map: CostMap,
@@ -156,6 +161,10 @@ pub struct IdentifyOptions {
     pub fit_orientation: bool,
     /// Fit a uniform temperature rise with the cracks (graded shafts).
     pub fit_temperature: bool,
+    /// With two cracks or `Auto`: start the local fits from the places the damage map
+    /// ([`damage_map()`]) flags, instead of a fixed grid of second-crack positions (standstill
+    /// peaks; without flagged places the grid is used).
+    pub map_starts: bool,
 }
 
 impl Default for IdentifyOptions {
@@ -167,6 +176,7 @@ impl Default for IdentifyOptions {
             cracks: CrackCount::One,
             fit_orientation: false,
             fit_temperature: false,
+            map_starts: true,
         }
     }
 }
@@ -200,6 +210,10 @@ const ORIENTATION_START_STEP_DEG: f64 = 45.0;
 /// Second-crack start depths of a two-crack fit, as fractions of the depth bound: one shallow
 /// and one mid-range start per position.
 const SECOND_CRACK_START_DEPTHS: [f64; 2] = [0.25, 0.5];
+
+/// Flagged places of the damage map tried as starts, strongest first (pairs of four: six
+/// two-crack starts).
+const MAP_PLACES_TRIED: usize = 4;
 
 /// 95 % quantiles of χ² with 1…8 degrees of freedom.
 const CHI2_95: [f64; 8] = [3.84, 5.99, 7.81, 9.49, 11.07, 12.59, 14.07, 15.51];
@@ -443,7 +457,12 @@ fn orientation_starts() -> Vec<f64> {
 }
 
 /// Starts of a parameterisation from the one-crack minima (and the one-crack fits for two).
-fn starts_for(param: &Parameterisation, minima: &[Minimum], one_crack: &[Fit]) -> Vec<Vec<f64>> {
+fn starts_for(
+    param: &Parameterisation,
+    minima: &[Minimum],
+    one_crack: &[Fit],
+    places: &[(f64, f64)],
+) -> Vec<Vec<f64>> {
     let thetas = if param.orientation {
         orientation_starts()
     } else {
@@ -456,6 +475,9 @@ fn starts_for(param: &Parameterisation, minima: &[Minimum], one_crack: &[Fit]) -
             for &(_, x, d) in minima.iter().take(6) {
                 bases.push(vec![(x, d)]);
             }
+            for &place in places {
+                bases.push(vec![place]);
+            }
         }
         _ => {
             let firsts: Vec<(f64, f64)> = if one_crack.is_empty() {
@@ -463,8 +485,22 @@ fn starts_for(param: &Parameterisation, minima: &[Minimum], one_crack: &[Fit]) -
             } else {
                 one_crack.iter().take(2).map(|f| (f.p[0], f.p[1])).collect()
             };
+            // the map's places, pairwise and each with the best one-crack fits
+            for (i, &a) in places.iter().enumerate() {
+                for &b in &places[i + 1..] {
+                    bases.push(vec![a, b]);
+                }
+                for &first in &firsts {
+                    if (first.0 - a.0).abs() >= 0.05 {
+                        bases.push(vec![first, a]);
+                    }
+                }
+            }
+            // and the coarse grid of second cracks (the map may flag one place of two; with two
+            // or more places flagged, every second grid position is enough)
+            let grid_step = if places.len() >= 2 { 2 } else { 1 };
             for first in firsts {
-                for i in 1..10 {
+                for i in (1..10).step_by(grid_step) {
                     let x2 = 0.1 * i as f64;
                     if (x2 - first.0).abs() < 0.05 {
                         continue;
@@ -552,6 +588,27 @@ pub fn run_with_progress(
         Ok(f)
     };
     let (cost_map, minima, grid_solves) = one_crack_grid(rotor, measured, options, max_depth)?;
+    // the damage map's places as starts (a map that does not apply, e.g. spinning peaks, is
+    // simply not used)
+    let places: Vec<(f64, f64)> = if options.map_starts && options.cracks != CrackCount::One {
+        damage_map::damage_map(rotor, measured, &DamageMapOptions::default())
+            .map(|map| {
+                map.places
+                    .iter()
+                    .take(MAP_PLACES_TRIED)
+                    .map(|p| {
+                        let depth = p.equivalent_depth_ratio.unwrap_or(0.5 * max_depth);
+                        (
+                            p.position.clamp(1e-3, 1.0 - 1e-3),
+                            depth.clamp(0.05, max_depth),
+                        )
+                    })
+                    .collect()
+            })
+            .unwrap_or_default()
+    } else {
+        Vec::new()
+    };
     let mut solves = grid_solves;
     let mut candidates: Vec<(Parameterisation, Vec<Fit>, usize)> = Vec::new();
     let mut one_crack_fits: Vec<Fit> = Vec::new();
@@ -566,7 +623,7 @@ pub fn run_with_progress(
                 jacobian: vec![vec![]; r.len()],
             }]
         } else {
-            let starts = starts_for(&param, &minima, &one_crack_fits);
+            let starts = starts_for(&param, &minima, &one_crack_fits, &places);
             fit_all(&forward, starts, progress)?
         };
         solves += forward.solves.load(std::sync::atomic::Ordering::Relaxed);
@@ -650,6 +707,7 @@ pub fn run_with_progress(
         forward_solves: solves + 1,
         model_selection,
         warnings,
+        map_starts: places,
         cost_map,
     })
 }

@@ -14,7 +14,8 @@ use rotorcrack::crack::flexibility::{
     FlexibilityOptions, Opening, crack_compliance, crack_compliance_cached,
 };
 use rotorcrack::crack::table::ComplianceTable;
-use rotorcrack::identify::{self, CrackCount, IdentifyOptions, Measurements};
+use rotorcrack::identify::damage_map::Regularisation;
+use rotorcrack::identify::{self, CrackCount, DamageMapOptions, IdentifyOptions, Measurements};
 use rotorcrack::modal::{Solver, analyse};
 use rotorcrack::rotor::{CrackDefinition, Rotor};
 use rotorcrack::sweep::{self, SweepGrid};
@@ -281,6 +282,11 @@ pub fn identification(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
             ..IdentifyOptions::default()
         };
         let solves = identify::run(rotor, &measured, &options)?.forward_solves;
+        let grid_only = IdentifyOptions {
+            map_starts: false,
+            ..options.clone()
+        };
+        let measured_grid = measured.clone();
         jobs.push(
             Job::new(
                 format!("identify {name} from 8 frequencies ({solves} eigen-solves)"),
@@ -289,7 +295,57 @@ pub fn identification(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
             )
             .repeat_at_most(5),
         );
+        if count == CrackCount::Two {
+            jobs.push(
+                Job::new(
+                    format!("identify {name} from 8 frequencies, grid starts only (no map)"),
+                    None,
+                    move || identify::run(rotor, &measured_grid, &grid_only).map(|_| ()),
+                )
+                .repeat_at_most(5),
+            );
+        }
     }
+    // the damage map of the two-crack case from 16 frequencies
+    let mut def = rotor.definition.clone();
+    for (x, d) in [(0.25, 0.6), (0.7, 0.4)] {
+        def.cracks.push(crack_at(rotor, x, d, PI));
+    }
+    let cracked = analyse(&Rotor::new(def)?, 0.0, 16, Solver::Krylov)?;
+    let measured = Measurements {
+        relative_std: 1e-3,
+        cracked_hz: cracked.modes.iter().map(|m| m.frequency_hz).collect(),
+        ..Default::default()
+    };
+    let full = identify::damage_map(rotor, &measured, &DamageMapOptions::default())?;
+    let one_solve = DamageMapOptions {
+        regularisation: Regularisation::Fixed(full.lambda),
+        bootstrap_samples: 0,
+        relinearisations: 0,
+        ..DamageMapOptions::default()
+    };
+    let measured2 = measured.clone();
+    jobs.push(Job::new(
+        format!(
+            "damage map, {} elements, 16 frequencies: sensitivities + one QP at a given λ",
+            rotor.element_count()
+        ),
+        Some(20.0 * MILLISECOND),
+        move || identify::damage_map(rotor, &measured, &one_solve).map(|_| ()),
+    ));
+    jobs.push(
+        Job::new(
+            format!(
+                "damage map, whole (λ by discrepancy, {} linearisations, 40 bootstrap QPs)",
+                full.linearisations
+            ),
+            None,
+            move || {
+                identify::damage_map(rotor, &measured2, &DamageMapOptions::default()).map(|_| ())
+            },
+        )
+        .repeat_at_most(5),
+    );
     Ok(jobs)
 }
 
