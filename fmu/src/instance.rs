@@ -192,6 +192,9 @@ pub struct Snapshot {
     pub inputs: [f64; 3],
     /// First derivative of the speed input [rad/s²].
     pub speed_derivative: f64,
+    /// First derivatives of the force inputs [N/s].
+    #[serde(default)]
+    pub force_derivative: [f64; 2],
     /// Integrator state.
     pub state: State,
 }
@@ -221,6 +224,7 @@ pub struct Instance {
     params: Parameters,
     inputs: [f64; 3],
     speed_derivative: f64,
+    force_derivative: [f64; 2],
     model: Option<Model>,
     time_s: f64,
     stop_time_s: Option<f64>,
@@ -252,6 +256,7 @@ impl Instance {
             params: Parameters::default(),
             inputs: [0.0; 3],
             speed_derivative: 0.0,
+            force_derivative: [0.0; 2],
             model: None,
             time_s: 0.0,
             stop_time_s: None,
@@ -546,19 +551,40 @@ impl Instance {
         Ok(())
     }
 
-    /// `fmi2SetRealInputDerivatives`: order 1 of `speed_rad_s` makes the next step a ramp.
+    /// `fmi2SetRealInputDerivatives`: order 1 of any Real input (`speed_rad_s`,
+    /// `disk.force_v_n`, `disk.force_w_n`) makes the following steps a ramp of it, until set
+    /// again (the input then goes on from the value the ramp reached).
     pub fn set_input_derivative(&mut self, v: u32, order: i32, value: f64) -> CallResult {
-        if v != vr::SPEED || order != 1 {
+        let slot = match v {
+            vr::SPEED => 0,
+            vr::FORCE_V => 1,
+            vr::FORCE_W => 2,
+            _ => {
+                return Err(self.fail(format!(
+                    "input derivatives are defined for the Real inputs only (vr {}, {}, {}), \
+                     not vr {v}",
+                    vr::SPEED,
+                    vr::FORCE_V,
+                    vr::FORCE_W
+                )));
+            }
+        };
+        if order != 1 {
             return Err(self.fail(format!(
-                "input derivatives are supported for speed_rad_s (vr {}) of order 1 only, \
-                 not vr {v} order {order}",
-                vr::SPEED
+                "input derivatives of order 1 are supported (a ramp over the step), not \
+                 order {order} of vr {v}"
             )));
         }
         if !value.is_finite() {
-            return Err(self.fail(format!("speed derivative {} must be finite", shown(value))));
+            return Err(self.fail(format!(
+                "input derivative {} of vr {v} must be finite",
+                shown(value)
+            )));
         }
-        self.speed_derivative = value;
+        match slot {
+            0 => self.speed_derivative = value,
+            k => self.force_derivative[k - 1] = value,
+        }
         Ok(())
     }
 
@@ -621,6 +647,7 @@ impl Instance {
         let o = outputs.get_or_insert_with(|| m.sim.outputs());
         let bearing = |i: usize, k: usize| o.bearing_force_n.get(i).map_or(0.0, |f| f[k]);
         let opening = |i: usize| m.crack_index[i].map_or(0.0, |c| o.crack_opening[c]);
+        let journal = |v: &[[f64; 2]], i: usize, k: usize| v.get(i).map_or(0.0, |q| q[k]);
         Ok(match v {
             vr::DISK_V => o.probe_displacement_m[0],
             vr::DISK_W => o.probe_displacement_m[1],
@@ -633,6 +660,14 @@ impl Instance {
             vr::ANGLE => o.angle_rad,
             vr::CRACK1_OPENING => opening(0),
             vr::CRACK2_OPENING => opening(1),
+            vr::BEARING1_V => journal(&o.bearing_displacement_m, 0, 0),
+            vr::BEARING1_W => journal(&o.bearing_displacement_m, 0, 1),
+            vr::BEARING1_VDOT => journal(&o.bearing_velocity_m_s, 0, 0),
+            vr::BEARING1_WDOT => journal(&o.bearing_velocity_m_s, 0, 1),
+            vr::BEARING2_V => journal(&o.bearing_displacement_m, 1, 0),
+            vr::BEARING2_W => journal(&o.bearing_displacement_m, 1, 1),
+            vr::BEARING2_VDOT => journal(&o.bearing_velocity_m_s, 1, 0),
+            vr::BEARING2_WDOT => journal(&o.bearing_velocity_m_s, 1, 1),
             _ => return Err(self.fail(format!("{} cannot be read", var.name))),
         })
     }
@@ -684,7 +719,10 @@ impl Instance {
         let max_step = self.params.max_internal_step_s;
         let m = self.model.as_mut().expect("built at initialisation");
         let before = m.sim.state().clone();
-        if let Err(e) = m.sim.advance(h_s, max_step, segment, force) {
+        if let Err(e) = m
+            .sim
+            .advance_ramp(h_s, max_step, segment, force, self.force_derivative)
+        {
             // the step could not be completed: back to its start, so that the master can
             // retry with a shorter step or restore a saved state (fmi2Discard, stepFailed)
             return match m.sim.set_state(before) {
@@ -700,9 +738,14 @@ impl Instance {
                 ))),
             };
         }
-        // the speed input is continuous: after a ramp it holds the value reached
+        // the inputs are continuous: after a ramp each holds the value reached
         if self.speed_derivative != 0.0 {
             self.inputs[0] = m.sim.state().speed_rad_s;
+        }
+        for k in 0..2 {
+            if self.force_derivative[k] != 0.0 {
+                self.inputs[1 + k] += self.force_derivative[k] * h_s;
+            }
         }
         self.time_s = t_s + h_s;
         Ok(())
@@ -724,6 +767,7 @@ impl Instance {
             time_s: self.time_s,
             inputs: self.inputs,
             speed_derivative: self.speed_derivative,
+            force_derivative: self.force_derivative,
             state: m.sim.state().clone(),
         })
     }
@@ -742,6 +786,7 @@ impl Instance {
         self.time_s = s.time_s;
         self.inputs = s.inputs;
         self.speed_derivative = s.speed_derivative;
+        self.force_derivative = s.force_derivative;
         Ok(())
     }
 }

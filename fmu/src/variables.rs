@@ -95,6 +95,14 @@ pub mod vr {
     pub const ANGLE: u32 = 38;
     pub const CRACK1_OPENING: u32 = 39;
     pub const CRACK2_OPENING: u32 = 40;
+    pub const BEARING1_V: u32 = 41;
+    pub const BEARING1_W: u32 = 42;
+    pub const BEARING1_VDOT: u32 = 43;
+    pub const BEARING1_WDOT: u32 = 44;
+    pub const BEARING2_V: u32 = 45;
+    pub const BEARING2_W: u32 = 46;
+    pub const BEARING2_VDOT: u32 = 47;
+    pub const BEARING2_WDOT: u32 = 48;
 }
 
 const fn real(
@@ -368,6 +376,78 @@ pub const VARIABLES: &[Variable] = &[
         "Force bearing 2 transmits to its support along Z",
     ),
     real(
+        "bearing1.v_m",
+        vr::BEARING1_V,
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Journal displacement at bearing 1 along Y (to couple an external bearing model)",
+    ),
+    real(
+        "bearing1.w_m",
+        vr::BEARING1_W,
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Journal displacement at bearing 1 along Z (to couple an external bearing model)",
+    ),
+    real(
+        "bearing1.vdot_m_s",
+        vr::BEARING1_VDOT,
+        O,
+        Some("m/s"),
+        None,
+        NONE,
+        "Journal velocity at bearing 1 along Y (to couple an external bearing model)",
+    ),
+    real(
+        "bearing1.wdot_m_s",
+        vr::BEARING1_WDOT,
+        O,
+        Some("m/s"),
+        None,
+        NONE,
+        "Journal velocity at bearing 1 along Z (to couple an external bearing model)",
+    ),
+    real(
+        "bearing2.v_m",
+        vr::BEARING2_V,
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Journal displacement at bearing 2 along Y (to couple an external bearing model)",
+    ),
+    real(
+        "bearing2.w_m",
+        vr::BEARING2_W,
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Journal displacement at bearing 2 along Z (to couple an external bearing model)",
+    ),
+    real(
+        "bearing2.vdot_m_s",
+        vr::BEARING2_VDOT,
+        O,
+        Some("m/s"),
+        None,
+        NONE,
+        "Journal velocity at bearing 2 along Y (to couple an external bearing model)",
+    ),
+    real(
+        "bearing2.wdot_m_s",
+        vr::BEARING2_WDOT,
+        O,
+        Some("m/s"),
+        None,
+        NONE,
+        "Journal velocity at bearing 2 along Z (to couple an external bearing model)",
+    ),
+    real(
         "angle_rad",
         vr::ANGLE,
         O,
@@ -551,10 +631,15 @@ fn description_body(guid: &str) -> String {
         .filter(|(_, v)| v.causality == Causality::Output)
         .map(|(i, _)| i + 1)
         .collect();
-    for section in ["Outputs", "InitialUnknowns"] {
+    // no output has direct feedthrough: each is a function of the state, which the inputs
+    // change only through a step (so `dependencies=""` and a master finds no algebraic loop);
+    // at initialisation the outputs depend on the parameters and start values, so the
+    // attribute is left out there (meaning "on all of them")
+    let no_feedthrough = r#" dependencies="""#;
+    for (section, dependencies) in [("Outputs", no_feedthrough), ("InitialUnknowns", "")] {
         let _ = writeln!(x, "    <{section}>");
         for i in &outputs {
-            let _ = writeln!(x, r#"      <Unknown index="{i}"/>"#);
+            let _ = writeln!(x, r#"      <Unknown index="{i}"{dependencies}/>"#);
         }
         let _ = writeln!(x, "    </{section}>");
     }

@@ -431,3 +431,117 @@ def test_messages_with_printf_conversions_reach_the_logger_literally(unzipped, m
     expect_error(s.exitInitializationMode)
     assert name in rec.text()
     s.freeInstance()
+
+
+def test_outputs_have_no_direct_feedthrough(unzipped):
+    """ModelStructure: every output lists dependencies="" (no direct feedthrough, so a master
+    coupling an output back to an input finds no algebraic loop); InitialUnknowns keep the
+    default (at initialisation the outputs depend on the parameters)."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(os.path.join(unzipped, "modelDescription.xml")).getroot()
+    outputs = root.find("ModelStructure/Outputs")
+    unknowns = list(outputs)
+    assert len(unknowns) >= len(OUTPUTS)
+    assert all(u.get("dependencies") == "" for u in unknowns)
+    assert all(u.get("dependencies") is None for u in root.find("ModelStructure/InitialUnknowns"))
+
+
+def test_a_speed_set_after_initialisation_equals_its_start_value(unzipped, md):
+    """A speed given as a start value and the same speed set right after
+    fmi2ExitInitializationMode give the same trajectory (the first step starts from the
+    acceleration consistent with the speed it is given), bit for bit."""
+    a = slave(unzipped, md, "start")
+    initialise(a, md, dict(CRACKED, speed_rad_s=300.0))
+    b = slave(unzipped, md, "after")
+    initialise(b, md, CRACKED)
+    b.setReal([vr(md, "speed_rad_s")], [300.0])
+    t = 0.0
+    for _ in range(50):
+        a.doStep(t, 1e-3)
+        b.doStep(t, 1e-3)
+        t += 1e-3
+    assert outputs(a, md) == outputs(b, md)
+    a.freeInstance()
+    b.freeInstance()
+
+
+def test_force_derivatives_make_a_ramp_and_fmpy_interpolates_inputs(unzipped, md):
+    """fmi2SetRealInputDerivatives for a force: a ramp from 0 over one step of 0.01 s at
+    1e5 N/s gives the same state as the master setting the ramp's values every 0.1 ms with
+    their derivative; the input then holds the value the ramp reached. fmpy's
+    simulate_fmu(set_input_derivatives=True) no longer meets an fmi2Error from the FMU; it stops in
+    fmpy's own buffer sizing instead (see below and docs/guide.md)."""
+    fv = vr(md, "disk.force_v_n")
+    a = slave(unzipped, md, "ramp")
+    initialise(a, md, {})
+    a.setRealInputDerivatives([fv], [1], [1e5])
+    a.doStep(0.0, 0.01)
+    assert abs(a.getReal([fv])[0] - 1e3) < 1e-9
+    b = slave(unzipped, md, "fine")
+    initialise(b, md, {})
+    t = 0.0
+    for k in range(100):
+        b.setReal([fv], [1e5 * t])
+        b.setRealInputDerivatives([fv], [1], [1e5])
+        b.doStep(t, 1e-4)
+        t += 1e-4
+    da, db = outputs(a, md), outputs(b, md)
+    # same internal steps (max_internal_step_s = 1e-4), same ramp: equal to rounding
+    for x, y in zip(da, db):
+        assert abs(x - y) <= 1e-9 * max(abs(x), abs(y), 1e-12), (x, y)
+    a.freeInstance()
+    b.freeInstance()
+    inputs = np.array(
+        [(0.0, 300.0, 0.0, 0.0), (0.1, 300.0, 500.0, 0.0), (0.2, 300.0, 0.0, 0.0)],
+        dtype=[("time", float), ("speed_rad_s", float), ("disk.force_v_n", float), ("disk.force_w_n", float)],
+    )
+    # fmpy 0.3.x sizes its derivative buffer for 9 inputs ((c_double * 9)() in
+    # fmpy/simulation.py), so with this FMU's 3 Real inputs it fails in Python before calling
+    # the FMU; a master that calls fmi2SetRealInputDerivatives itself (above) works. Should
+    # fmpy fix its buffer, the run must go through and be finite.
+    try:
+        r = simulate_fmu(FMU, stop_time=0.2, output_interval=1e-3, input=inputs,
+                         set_input_derivatives=True, output=OUTPUTS)
+    except ValueError as e:
+        assert "same size" in str(e)
+    else:
+        assert len(r) == 201 and np.all(np.isfinite(r["disk.v_m"]))
+
+
+def test_bearing_journal_outputs(unzipped, md):
+    """bearing1/2 journal displacement and velocity: the force a linear bearing transmits is
+    k·v + c·v' of them (the default bearings: k only), so force / displacement is the same
+    stiffness at every step."""
+    s = slave(unzipped, md)
+    initialise(s, md, CRACKED)
+    names = ["bearing1.v_m", "bearing1.w_m", "bearing1.vdot_m_s", "bearing1.wdot_m_s",
+             "bearing2.v_m", "bearing1.force_v_n", "bearing2.force_v_n"]
+    ratios = []
+    t = 0.0
+    for _ in range(20):
+        s.setReal([vr(md, "speed_rad_s")], [300.0])
+        s.doStep(t, 1e-3)
+        t += 1e-3
+        v1, w1, v1d, w1d, v2, f1, f2 = s.getReal([vr(md, n) for n in names])
+        assert all(math.isfinite(x) for x in (v1, w1, v1d, w1d, v2))
+        ratios.append(f1 / v1)
+    assert max(ratios) - min(ratios) <= 1e-9 * abs(ratios[0]), ratios
+    s.freeInstance()
+
+
+def test_magnetic_damper_example_is_stable_and_converged():
+    """examples/cosim_magnetic_damper.py: the PD damper loop closed by fmpy through the disk
+    force input reduces the spin-up's peak amplitude several times, with zero structural
+    damping, and the peak converges with the communication step (1e-3, 1e-4, 1e-5 s)."""
+    import importlib.util
+
+    path = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "cosim_magnetic_damper.py")
+    spec = importlib.util.spec_from_file_location("damper", path)
+    damper = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(damper)
+    _, free = damper.run(1e-4, damper=False)
+    peaks = [max(damper.run(h)[1]) for h in (1e-3, 1e-4, 1e-5)]
+    assert max(free) / peaks[1] > 4.0, (max(free), peaks)
+    assert abs(peaks[0] / peaks[2] - 1) < 0.15, peaks
+    assert abs(peaks[1] / peaks[2] - 1) < 0.01, peaks

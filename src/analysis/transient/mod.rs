@@ -108,6 +108,31 @@ pub struct State {
     pub velocity: Vec<f64>,
     /// Accelerations [m/s², rad/s²].
     pub acceleration: Vec<f64>,
+    /// The inputs `acceleration` satisfies the equation of motion with (None: a state saved
+    /// before this was recorded, taken as consistent with whatever comes next).
+    #[serde(default)]
+    pub inputs: Option<LoadInputs>,
+}
+
+impl LoadInputs {
+    /// The same inputs, up to the rounding of a speed ramp's end point (1e-12 relative).
+    pub fn agrees_with(&self, other: &LoadInputs) -> bool {
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0);
+        close(self.speed_rad_s, other.speed_rad_s)
+            && self.acceleration_rad_s2 == other.acceleration_rad_s2
+            && self.probe_force_n == other.probe_force_n
+    }
+}
+
+/// The inputs at one instant: what the equation of motion needs besides the state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LoadInputs {
+    /// Spin speed [rad/s].
+    pub speed_rad_s: f64,
+    /// Angular acceleration [rad/s²].
+    pub acceleration_rad_s2: f64,
+    /// External force at the probe node along Y and Z \[N\].
+    pub probe_force_n: [f64; 2],
 }
 
 /// Speed over one interval: $\Omega(t) = \Omega_0 + \dot\Omega (t - t_0)$.
@@ -145,6 +170,10 @@ pub struct Outputs {
     /// Force each bearing transmits to its support along Y and Z, $K_b q + C_b\dot q$ \[N\]
     /// (positive along +Y/+Z when the journal moves that way).
     pub bearing_force_n: Vec<[f64; 2]>,
+    /// Journal displacement at each bearing node along Y and Z \[m\].
+    pub bearing_displacement_m: Vec<[f64; 2]>,
+    /// Journal velocity at each bearing node along Y and Z [m/s].
+    pub bearing_velocity_m_s: Vec<[f64; 2]>,
     /// Opening of each crack in [0, 1] (rotor order).
     pub crack_opening: Vec<f64>,
 }
@@ -185,6 +214,8 @@ pub struct Simulator {
     static_part: Option<([f64; 2], Banded, Banded)>,
     /// some bearing's coefficients depend on the speed
     speed_dependent: bool,
+    /// factorised mass matrix, for accelerations consistent with new inputs
+    mass_lu: Option<BandedLu>,
     // work space
     rhs: Vec<f64>,
     tmp: Vec<f64>,
@@ -280,8 +311,10 @@ impl Simulator {
                 displacement: vec![0.0; n],
                 velocity: vec![0.0; n],
                 acceleration: vec![0.0; n],
+                inputs: None,
             },
             effective: None,
+            mass_lu: None,
             static_part: None,
             speed_dependent: rotor
                 .definition
@@ -307,6 +340,7 @@ impl Simulator {
             displacement: vec![0.0; n],
             velocity: vec![0.0; n],
             acceleration: vec![0.0; n],
+            inputs: None,
         };
         if self.options.initial == InitialState::Static && self.options.gravity {
             let (k, _) = self.rotor.stiffness_damping_band(speed)?;
@@ -321,14 +355,67 @@ impl Simulator {
             lu.solve_in_place(&mut u);
             self.state.displacement = u;
         }
-        // M a₀ = f(0) − D v₀ − K u₀
+        self.consistent_acceleration(LoadInputs {
+            speed_rad_s: speed,
+            acceleration_rad_s2: 0.0,
+            probe_force_n: [0.0, 0.0],
+        })
+    }
+
+    /// Set the acceleration from the equation of motion at the current displacement, velocity
+    /// and angle with the inputs `inputs`:
+    /// $M a = F(\varphi, \Omega, \dot\Omega) - (C + C_s + \Omega G)\dot q - (K(\varphi) + \dot\Omega K_{st}) q$.
+    /// A step whose inputs differ from those the acceleration was computed with starts from
+    /// this one (one band solve with M), so that an input acts from the instant it is set
+    /// rather than half a step later (the trapezoidal rule would average the old and new
+    /// forces over the first step).
+    fn consistent_acceleration(&mut self, inputs: LoadInputs) -> Result<()> {
+        let n = self.rotor.dof_count();
+        let (speed, accel) = (inputs.speed_rad_s, inputs.acceleration_rad_s2);
+        let angle = self.state.angle_rad;
         let mut f = vec![0.0; n];
-        self.load(0.0, speed, 0.0, [0.0, 0.0], &mut f);
-        let (k, _) = self.rotor.stiffness_damping_band(speed)?;
-        k.mul_add(-1.0, &self.state.displacement, &mut f);
-        let lu = BandedLu::factor(&self.mass)?;
-        lu.solve_in_place(&mut f);
+        self.load(angle, speed, accel, inputs.probe_force_n, &mut f);
+        let (k, c) = self.rotor.stiffness_damping_band(speed)?;
+        let (u, v) = (&self.state.displacement, &self.state.velocity);
+        k.mul_add(-1.0, u, &mut f);
+        if accel != 0.0 {
+            self.k_st.mul_add(-accel, u, &mut f);
+        }
+        c.mul_add(-1.0, v, &mut f);
+        if let Some(s) = &self.structural {
+            s.mul_add(-1.0, v, &mut f);
+        }
+        if speed != 0.0 {
+            self.gyroscopic.mul_add(-speed, v, &mut f);
+        }
+        if !self.breathing.is_empty() {
+            self.breathing.kernel_changes(angle, &mut self.kernels)?;
+            let m4 = 4 * self.kernels.len();
+            let mut p = vec![0.0; m4];
+            self.breathing.project(u, &mut p);
+            let mut dk = vec![0.0; m4];
+            for (e, k) in self.kernels.iter().enumerate() {
+                for i in 0..4 {
+                    dk[4 * e + i] = -(0..4).map(|j| k[(i, j)] * p[4 * e + j]).sum::<f64>();
+                }
+            }
+            self.breathing.lift_add(&dk, &mut f);
+        }
+        if self.mass_lu.is_none() {
+            self.mass_lu = Some(BandedLu::factor(&self.mass)?);
+        }
+        self.mass_lu
+            .as_ref()
+            .expect("factorised above")
+            .solve_in_place(&mut f);
+        if f.iter().any(|x| !x.is_finite()) {
+            return Err(Error::numerical(
+                "time step",
+                "the acceleration is no longer finite",
+            ));
+        }
         self.state.acceleration = f;
+        self.state.inputs = Some(inputs);
         Ok(())
     }
 
@@ -473,6 +560,21 @@ impl Simulator {
     /// One internal step of length `h_s` with the speed `segment` over it and an external force
     /// at the probe node held over the step.
     pub fn step(&mut self, h_s: f64, segment: SpeedSegment, probe_force_n: [f64; 2]) -> Result<()> {
+        self.step_ramp(h_s, segment, probe_force_n, probe_force_n)
+    }
+
+    /// One internal step of length `h_s` with the speed `segment` over it and an external force
+    /// at the probe node going linearly from `force_start_n` to `force_end_n`. Inputs that differ
+    /// from those of the state's acceleration (a value set at a communication point) act from
+    /// the start of the step: the acceleration is first made consistent with them.
+    pub fn step_ramp(
+        &mut self,
+        h_s: f64,
+        segment: SpeedSegment,
+        force_start_n: [f64; 2],
+        force_end_n: [f64; 2],
+    ) -> Result<()> {
+        let probe_force_n = force_end_n;
         if !(h_s.is_finite() && h_s > 0.0) {
             return Err(Error::invalid(
                 "time step",
@@ -482,10 +584,30 @@ impl Simulator {
         }
         finite("speed_rad_s", segment.start_rad_s)?;
         finite("acceleration_rad_s2", segment.acceleration_rad_s2)?;
-        finite("force_v_n", probe_force_n[0])?;
-        finite("force_w_n", probe_force_n[1])?;
+        for f in [force_start_n, force_end_n] {
+            finite("force_v_n", f[0])?;
+            finite("force_w_n", f[1])?;
+        }
         let h = h_s;
         let accel = segment.acceleration_rad_s2;
+        let now = LoadInputs {
+            speed_rad_s: segment.start_rad_s,
+            acceleration_rad_s2: accel,
+            probe_force_n: force_start_n,
+        };
+        if self.state.inputs.is_some_and(|i| !i.agrees_with(&now)) {
+            let kept = (self.state.acceleration.clone(), self.state.inputs);
+            if let Err(e) = self.consistent_acceleration(now) {
+                // a failed step changes nothing
+                (self.state.acceleration, self.state.inputs) = kept;
+                return Err(e);
+            }
+        }
+        let end = LoadInputs {
+            speed_rad_s: segment.start_rad_s + accel * h,
+            acceleration_rad_s2: accel,
+            probe_force_n,
+        };
         let speed1 = segment.start_rad_s + accel * h;
         let angle1 = self.state.angle_rad + segment.start_rad_s * h + 0.5 * accel * h * h;
         if h < SHORTEST_IMPLICIT_STEP_S {
@@ -504,6 +626,7 @@ impl Simulator {
             st.time_s += h;
             st.angle_rad = angle1;
             st.speed_rad_s = speed1;
+            st.inputs = Some(end);
             return Ok(());
         }
         self.effective(speed1, accel, h)?;
@@ -527,6 +650,7 @@ impl Simulator {
             st.time_s += h;
             st.angle_rad = angle1;
             st.speed_rad_s = speed1;
+            st.inputs = Some(end);
         }
         self.rhs = rhs;
         self.tmp = tmp;
@@ -593,6 +717,21 @@ impl Simulator {
         segment: SpeedSegment,
         probe_force_n: [f64; 2],
     ) -> Result<()> {
+        self.advance_ramp(duration_s, max_step_s, segment, probe_force_n, [0.0, 0.0])
+    }
+
+    /// [`Simulator::advance`] with the probe force starting at `probe_force_n` and changing at
+    /// `probe_force_rate_n_s` [N/s] over the interval (an input with its first derivative).
+    pub fn advance_ramp(
+        &mut self,
+        duration_s: f64,
+        max_step_s: f64,
+        segment: SpeedSegment,
+        probe_force_n: [f64; 2],
+        probe_force_rate_n_s: [f64; 2],
+    ) -> Result<()> {
+        finite("force_v_n derivative", probe_force_rate_n_s[0])?;
+        finite("force_w_n derivative", probe_force_rate_n_s[1])?;
         if !(duration_s.is_finite() && duration_s > 0.0) {
             return Err(Error::invalid(
                 "step size",
@@ -626,7 +765,13 @@ impl Simulator {
                 start_rad_s: segment.start_rad_s + segment.acceleration_rad_s2 * (k as f64 * h),
                 acceleration_rad_s2: segment.acceleration_rad_s2,
             };
-            self.step(h, seg, probe_force_n)?;
+            let force_at = |t: f64| {
+                [
+                    probe_force_n[0] + probe_force_rate_n_s[0] * t,
+                    probe_force_n[1] + probe_force_rate_n_s[1] * t,
+                ]
+            };
+            self.step_ramp(h, seg, force_at(k as f64 * h), force_at((k + 1) as f64 * h))?;
         }
         self.state.time_s = t_end;
         Ok(())
@@ -678,6 +823,16 @@ impl Simulator {
                 get(&st.velocity, self.probe_dofs[1]),
             ],
             bearing_force_n,
+            bearing_displacement_m: self
+                .bearing_dofs
+                .iter()
+                .map(|d| [get(&st.displacement, d[0]), get(&st.displacement, d[1])])
+                .collect(),
+            bearing_velocity_m_s: self
+                .bearing_dofs
+                .iter()
+                .map(|d| [get(&st.velocity, d[0]), get(&st.velocity, d[1])])
+                .collect(),
             crack_opening: self.breathing.openings(st.angle_rad),
         }
     }

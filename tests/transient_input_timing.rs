@@ -1,0 +1,125 @@
+//! Inputs act when they are set (issue 19): a step of the disk force at a communication point
+//! starts the next step from the acceleration consistent with the new force, so the response
+//! converges to second order in the communication step; a speed set right after the start
+//! equals the same speed given as the initial value; a force ramp (an input with its first
+//! derivative) is followed to second order as well.
+
+use rotorcrack::model::ModelFile;
+use rotorcrack::rotor::Rotor;
+use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+
+fn rotor() -> Rotor {
+    ModelFile::default_model().build().unwrap()
+}
+
+fn quiet(speed_rad_s: f64) -> SimulationOptions {
+    SimulationOptions {
+        gravity: false,
+        unbalance: vec![],
+        damping_ratio: 0.02,
+        initial: InitialState::Rest,
+        initial_speed_rad_s: speed_rad_s,
+    }
+}
+
+/// Disk displacement v at `t_end` after a force (or force ramp) switched on at t = 0, driven
+/// the way a co-simulation master drives it: communication steps of `h`, one internal step each.
+fn response(rotor: &Rotor, h: f64, t_end: f64, rate: f64) -> f64 {
+    let mut sim = Simulator::new(rotor, quiet(300.0)).unwrap();
+    let steps = (t_end / h).round() as usize;
+    let seg = SpeedSegment::constant(300.0);
+    for k in 0..steps {
+        let t = k as f64 * h;
+        // the master sets the input value at each communication point (and its derivative)
+        let f = 1000.0 + rate * t;
+        sim.advance_ramp(h, h, seg, [f, 0.0], [rate, 0.0]).unwrap();
+    }
+    sim.outputs().probe_displacement_m[0]
+}
+
+fn observed_orders(rotor: &Rotor, rate: f64) -> Vec<f64> {
+    let t_end = 0.02;
+    let reference = response(rotor, 2.5e-6, t_end, rate);
+    let hs = [4e-4, 2e-4, 1e-4, 5e-5];
+    let errors: Vec<f64> = hs
+        .iter()
+        .map(|&h| (response(rotor, h, t_end, rate) - reference).abs())
+        .collect();
+    eprintln!("rate {rate} N/s: errors {errors:?} (reference {reference:.6e} m)");
+    errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+}
+
+#[test]
+fn a_force_step_converges_to_second_order() {
+    let rotor = rotor();
+    let orders = observed_orders(&rotor, 0.0);
+    eprintln!("step input: observed orders {orders:.2?}");
+    assert!(orders.iter().all(|p| *p > 1.8), "{orders:?}");
+}
+
+#[test]
+fn a_force_ramp_converges_to_second_order() {
+    let rotor = rotor();
+    let orders = observed_orders(&rotor, 2e5);
+    eprintln!("ramp input: observed orders {orders:.2?}");
+    assert!(orders.iter().all(|p| *p > 1.8), "{orders:?}");
+}
+
+/// The force acts from the instant it is set: the impulse delivered over the step it is set in
+/// is F·h — the rotor's linear momentum along Y, 1ᵀM v over the v DOFs, equals F·h after that
+/// step (the bearings' reaction is second order in h there) and stays so when the force is
+/// removed at the next step; averaging the old and new forces would give F·h/2 and then F·h.
+#[test]
+fn a_force_acts_from_the_step_it_is_set_in() {
+    let rotor = rotor();
+    let ones: Vec<f64> = rotor
+        .free_dofs
+        .iter()
+        .map(|&g| if g % 4 == 0 { 1.0 } else { 0.0 })
+        .collect();
+    let momentum = |sim: &Simulator| {
+        let mut mv = vec![0.0; ones.len()];
+        rotor.mass_band().mul_into(&sim.state().velocity, &mut mv);
+        ones.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>()
+    };
+    let (h, force) = (1e-5, 1000.0);
+    let mut sim = Simulator::new(&rotor, quiet(0.0)).unwrap();
+    sim.advance(h, h, SpeedSegment::constant(0.0), [force, 0.0])
+        .unwrap();
+    let p1 = momentum(&sim);
+    sim.advance(h, h, SpeedSegment::constant(0.0), [0.0, 0.0])
+        .unwrap();
+    let p2 = momentum(&sim);
+    eprintln!(
+        "momentum after the step with F: {p1:.6e}, after the next without: {p2:.6e}, F·h = {:.6e}",
+        force * h
+    );
+    assert!((p1 / (force * h) - 1.0).abs() < 1e-2, "{p1}");
+    assert!((p2 / (force * h) - 1.0).abs() < 1e-2, "{p2}");
+}
+
+/// A speed given as the initial value and the same speed set at the first step (a master that
+/// sets it right after initialisation) give the same trajectory, bit for bit.
+#[test]
+fn a_speed_set_after_the_start_equals_the_initial_value() {
+    let rotor = rotor();
+    let run = |initial: f64| {
+        let mut options = quiet(initial);
+        options.gravity = true;
+        options.initial = InitialState::Static;
+        options.unbalance = vec![rotorcrack::transient::Unbalance {
+            node: 12,
+            amount_kg_m: 1e-4,
+            phase_rad: 0.0,
+        }];
+        let mut sim = Simulator::new(&rotor, options).unwrap();
+        for _ in 0..200 {
+            sim.advance(1e-4, 1e-4, SpeedSegment::constant(400.0), [0.0, 0.0])
+                .unwrap();
+        }
+        sim.state().clone()
+    };
+    let (a, b) = (run(400.0), run(0.0));
+    assert_eq!(a.displacement, b.displacement);
+    assert_eq!(a.velocity, b.velocity);
+}
