@@ -123,3 +123,89 @@ fn a_speed_set_after_the_start_equals_the_initial_value() {
     assert_eq!(a.displacement, b.displacement);
     assert_eq!(a.velocity, b.velocity);
 }
+
+/// A bearing carried by an external linear spring–damper (the test is the master): the model's
+/// own bearing 1 is removed, and each step the master applies F = −(K q + C q') at its node as
+/// the external force, ramped over the step from the start value to the value at the step's
+/// end, iterated with rollback until the end value no longer changes. That is the model's own
+/// bearing in Newmark's scheme (which sees forces only at step ends), so both runs agree to the
+/// iteration's tolerance: measured 1e-12 of the amplitude over 0.03 s of a falling, spinning,
+/// unbalanced shaft.
+#[test]
+fn an_external_bearing_reproduces_the_models_own() {
+    use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
+    let (k, c) = (1.7513e7, 800.0);
+    let mut own = ModelFile::default_model().definition().unwrap();
+    let mut coefficients = BearingCoefficients::default();
+    coefficients.stiffness_n_m[(0, 0)] = k;
+    coefficients.stiffness_n_m[(1, 1)] = k;
+    coefficients.damping_ns_m[(0, 0)] = c;
+    coefficients.damping_ns_m[(1, 1)] = c;
+    own.bearings[0].1 = Bearing::constant(coefficients);
+    let mut external = own.clone();
+    external.bearings[0].1 = Bearing::constant(BearingCoefficients::default());
+    let options = SimulationOptions {
+        gravity: true,
+        unbalance: vec![rotorcrack::transient::Unbalance {
+            node: 12,
+            amount_kg_m: 1e-4,
+            phase_rad: 0.0,
+        }],
+        damping_ratio: 0.0,
+        initial: InitialState::Rest,
+        initial_speed_rad_s: 300.0,
+    };
+    let own = Rotor::new(own).unwrap();
+    let external = Rotor::new(external).unwrap();
+    let mut a = Simulator::new(&own, options.clone()).unwrap();
+    let mut b = Simulator::new(&external, options).unwrap();
+    let seg = SpeedSegment::constant(300.0);
+    let h = 1e-4;
+    let reaction = |sim: &Simulator| {
+        let o = sim.outputs();
+        let (q, qd) = (o.bearing_displacement_m[0], o.bearing_velocity_m_s[0]);
+        [-(k * q[0] + c * qd[0]), -(k * q[1] + c * qd[1])]
+    };
+    let (mut worst, mut scale, mut iterations) = (0.0f64, 0.0f64, 0usize);
+    for _ in 0..300 {
+        a.advance(h, h, seg, [0.0, 0.0]).unwrap();
+        let start = b.state().clone();
+        let f0 = reaction(&b);
+        let mut f1 = f0;
+        for it in 0..60 {
+            b.set_state(start.clone()).unwrap();
+            let rate = [(f1[0] - f0[0]) / h, (f1[1] - f0[1]) / h];
+            b.set_bearing_forces(&[f0, [0.0, 0.0]], &[rate, [0.0, 0.0]])
+                .unwrap();
+            b.advance(h, h, seg, [0.0, 0.0]).unwrap();
+            let next = reaction(&b);
+            let change = (next[0] - f1[0]).abs().max((next[1] - f1[1]).abs());
+            f1 = next;
+            iterations += 1;
+            if change <= 1e-13 * f1[0].abs().max(f1[1].abs()).max(1e-9) {
+                break;
+            }
+            assert!(it < 59, "the coupling iteration did not converge");
+        }
+        let (pa, pb) = (a.outputs(), b.outputs());
+        for (x, y) in pa
+            .probe_displacement_m
+            .iter()
+            .chain(&pa.bearing_displacement_m[0])
+            .zip(
+                pb.probe_displacement_m
+                    .iter()
+                    .chain(&pb.bearing_displacement_m[0]),
+            )
+        {
+            worst = worst.max((x - y).abs());
+            scale = scale.max(x.abs());
+        }
+    }
+    eprintln!(
+        "external bearing vs own: worst difference {:.3e} of the amplitude {scale:.3e} m, {:.1} iterations per step",
+        worst / scale,
+        iterations as f64 / 300.0
+    );
+    assert!(worst <= 1e-9 * scale, "{worst} vs {scale}");
+}

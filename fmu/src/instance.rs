@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 use rotorcrack::analysis::stations;
+use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::model::ModelFile;
 use rotorcrack::rotor::{CrackDefinition, Rotor};
 use rotorcrack::transient::{
@@ -130,6 +131,9 @@ pub struct Parameters {
     pub max_internal_step_s: f64,
     /// Start from rest instead of the static equilibrium.
     pub start_at_rest: bool,
+    /// Bearings 1 and 2 carried by an external model (their own coefficients removed).
+    #[serde(default)]
+    pub external_bearings: [bool; 2],
 }
 
 fn start_real(v: u32) -> f64 {
@@ -175,6 +179,10 @@ impl Default for Parameters {
             damping_ratio: start_real(vr::DAMPING_RATIO),
             max_internal_step_s: start_real(vr::MAX_STEP),
             start_at_rest: start_bool(vr::START_AT_REST),
+            external_bearings: [
+                start_bool(vr::BEARING1_EXTERNAL),
+                start_bool(vr::BEARING2_EXTERNAL),
+            ],
         }
     }
 }
@@ -195,6 +203,12 @@ pub struct Snapshot {
     /// First derivatives of the force inputs [N/s].
     #[serde(default)]
     pub force_derivative: [f64; 2],
+    /// External bearing force inputs (bearing 1 v, w, bearing 2 v, w) \[N\].
+    #[serde(default)]
+    pub bearing_inputs: [f64; 4],
+    /// Their first derivatives [N/s].
+    #[serde(default)]
+    pub bearing_derivative: [f64; 4],
     /// Integrator state.
     pub state: State,
 }
@@ -225,6 +239,8 @@ pub struct Instance {
     inputs: [f64; 3],
     speed_derivative: f64,
     force_derivative: [f64; 2],
+    bearing_inputs: [f64; 4],
+    bearing_derivative: [f64; 4],
     model: Option<Model>,
     time_s: f64,
     stop_time_s: Option<f64>,
@@ -257,6 +273,8 @@ impl Instance {
             inputs: [0.0; 3],
             speed_derivative: 0.0,
             force_derivative: [0.0; 2],
+            bearing_inputs: [0.0; 4],
+            bearing_derivative: [0.0; 4],
             model: None,
             time_s: 0.0,
             stop_time_s: None,
@@ -419,6 +437,23 @@ impl Instance {
                 });
             }
         }
+        let bearings_in_model = def.bearings.len();
+        for (i, external) in p.external_bearings.iter().enumerate() {
+            if *external && i >= bearings_in_model {
+                return Err(format!(
+                    "bearing{}.external: the model has {bearings_in_model} bearing(s)",
+                    i + 1
+                ));
+            }
+        }
+        let any_external = p.external_bearings.iter().any(|e| *e);
+        // the static start is the equilibrium on the model's own bearings
+        let supported = any_external.then(|| def.clone());
+        for (i, external) in p.external_bearings.iter().enumerate() {
+            if *external {
+                def.bearings[i].1 = Bearing::constant(BearingCoefficients::default());
+            }
+        }
         let rotor = Rotor::new(def).map_err(|e| e.to_string())?;
         let node = stations::reference_node(&rotor);
         let options = SimulationOptions {
@@ -436,7 +471,27 @@ impl Instance {
             },
             initial_speed_rad_s: self.inputs[0],
         };
-        let sim = Simulator::new(&rotor, options).map_err(|e| e.to_string())?;
+        let sim = match supported {
+            None => Simulator::new(&rotor, options).map_err(|e| e.to_string())?,
+            Some(own) => {
+                let own = Rotor::new(own).map_err(|e| e.to_string())?;
+                let start = Simulator::new(&own, options.clone())
+                    .map_err(|e| e.to_string())?
+                    .state()
+                    .clone();
+                let mut sim = Simulator::new(
+                    &rotor,
+                    SimulationOptions {
+                        initial: InitialState::Rest,
+                        ..options
+                    },
+                )
+                .map_err(|e| e.to_string())?;
+                sim.set_state(start).map_err(|e| e.to_string())?;
+                sim.recompute_acceleration().map_err(|e| e.to_string())?;
+                sim
+            }
+        };
         for w in &rotor.warnings {
             self.log
                 .push((Status::Warning, "logStatusWarning", w.clone()));
@@ -526,6 +581,10 @@ impl Instance {
             vr::SPEED => self.inputs[0] = value,
             vr::FORCE_V => self.inputs[1] = value,
             vr::FORCE_W => self.inputs[2] = value,
+            vr::BEARING1_EXT_FV => self.bearing_inputs[0] = value,
+            vr::BEARING1_EXT_FW => self.bearing_inputs[1] = value,
+            vr::BEARING2_EXT_FV => self.bearing_inputs[2] = value,
+            vr::BEARING2_EXT_FW => self.bearing_inputs[3] = value,
             _ => return Err(self.fail(format!("{} cannot be set", var.name))),
         }
         Ok(())
@@ -538,6 +597,8 @@ impl Instance {
         match v {
             vr::GRAVITY => self.params.gravity = value,
             vr::START_AT_REST => self.params.start_at_rest = value,
+            vr::BEARING1_EXTERNAL => self.params.external_bearings[0] = value,
+            vr::BEARING2_EXTERNAL => self.params.external_bearings[1] = value,
             _ => return Err(self.fail(format!("{} cannot be set", var.name))),
         }
         Ok(())
@@ -559,13 +620,19 @@ impl Instance {
             vr::SPEED => 0,
             vr::FORCE_V => 1,
             vr::FORCE_W => 2,
+            vr::BEARING1_EXT_FV => 3,
+            vr::BEARING1_EXT_FW => 4,
+            vr::BEARING2_EXT_FV => 5,
+            vr::BEARING2_EXT_FW => 6,
             _ => {
                 return Err(self.fail(format!(
-                    "input derivatives are defined for the Real inputs only (vr {}, {}, {}), \
-                     not vr {v}",
+                    "input derivatives are defined for the Real inputs only (vr {}, {}, {} and \
+                     {}–{}), not vr {v}",
                     vr::SPEED,
                     vr::FORCE_V,
-                    vr::FORCE_W
+                    vr::FORCE_W,
+                    vr::BEARING1_EXT_FV,
+                    vr::BEARING2_EXT_FW
                 )));
             }
         };
@@ -583,7 +650,8 @@ impl Instance {
         }
         match slot {
             0 => self.speed_derivative = value,
-            k => self.force_derivative[k - 1] = value,
+            1 | 2 => self.force_derivative[slot - 1] = value,
+            k => self.bearing_derivative[k - 3] = value,
         }
         Ok(())
     }
@@ -624,6 +692,10 @@ impl Instance {
             vr::SPEED => Some(self.inputs[0]),
             vr::FORCE_V => Some(self.inputs[1]),
             vr::FORCE_W => Some(self.inputs[2]),
+            vr::BEARING1_EXT_FV => Some(self.bearing_inputs[0]),
+            vr::BEARING1_EXT_FW => Some(self.bearing_inputs[1]),
+            vr::BEARING2_EXT_FV => Some(self.bearing_inputs[2]),
+            vr::BEARING2_EXT_FW => Some(self.bearing_inputs[3]),
             _ => None,
         };
         if let Some(x) = param {
@@ -675,10 +747,11 @@ impl Instance {
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, v: u32) -> CallResult<bool> {
         self.variable(v, Kind::Boolean)?;
-        Ok(if v == vr::GRAVITY {
-            self.params.gravity
-        } else {
-            self.params.start_at_rest
+        Ok(match v {
+            vr::GRAVITY => self.params.gravity,
+            vr::BEARING1_EXTERNAL => self.params.external_bearings[0],
+            vr::BEARING2_EXTERNAL => self.params.external_bearings[1],
+            _ => self.params.start_at_rest,
         })
     }
 
@@ -718,6 +791,17 @@ impl Instance {
         let force = [self.inputs[1], self.inputs[2]];
         let max_step = self.params.max_internal_step_s;
         let m = self.model.as_mut().expect("built at initialisation");
+        let count = m.sim.rotor().bearing_nodes.len().min(2);
+        let pair = |v: &[f64; 4], i: usize| [v[2 * i], v[2 * i + 1]];
+        let mut forces: Vec<[f64; 2]> = (0..count).map(|i| pair(&self.bearing_inputs, i)).collect();
+        let mut rates: Vec<[f64; 2]> = (0..count)
+            .map(|i| pair(&self.bearing_derivative, i))
+            .collect();
+        forces.resize(m.sim.rotor().bearing_nodes.len(), [0.0; 2]);
+        rates.resize(forces.len(), [0.0; 2]);
+        if let Err(e) = m.sim.set_bearing_forces(&forces, &rates) {
+            return Err(self.fail(format!("external bearing forces: {e}")));
+        }
         let before = m.sim.state().clone();
         if let Err(e) = m
             .sim
@@ -747,6 +831,11 @@ impl Instance {
                 self.inputs[1 + k] += self.force_derivative[k] * h_s;
             }
         }
+        for k in 0..4 {
+            if self.bearing_derivative[k] != 0.0 {
+                self.bearing_inputs[k] += self.bearing_derivative[k] * h_s;
+            }
+        }
         self.time_s = t_s + h_s;
         Ok(())
     }
@@ -768,6 +857,8 @@ impl Instance {
             inputs: self.inputs,
             speed_derivative: self.speed_derivative,
             force_derivative: self.force_derivative,
+            bearing_inputs: self.bearing_inputs,
+            bearing_derivative: self.bearing_derivative,
             state: m.sim.state().clone(),
         })
     }
@@ -787,6 +878,8 @@ impl Instance {
         self.inputs = s.inputs;
         self.speed_derivative = s.speed_derivative;
         self.force_derivative = s.force_derivative;
+        self.bearing_inputs = s.bearing_inputs;
+        self.bearing_derivative = s.bearing_derivative;
         Ok(())
     }
 }

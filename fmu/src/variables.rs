@@ -81,9 +81,15 @@ pub mod vr {
     pub const DAMPING_RATIO: u32 = 11;
     pub const MAX_STEP: u32 = 12;
     pub const START_AT_REST: u32 = 13;
+    pub const BEARING1_EXTERNAL: u32 = 14;
+    pub const BEARING2_EXTERNAL: u32 = 15;
     pub const SPEED: u32 = 20;
     pub const FORCE_V: u32 = 21;
     pub const FORCE_W: u32 = 22;
+    pub const BEARING1_EXT_FV: u32 = 23;
+    pub const BEARING1_EXT_FW: u32 = 24;
+    pub const BEARING2_EXT_FV: u32 = 25;
+    pub const BEARING2_EXT_FW: u32 = 26;
     pub const DISK_V: u32 = 30;
     pub const DISK_W: u32 = 31;
     pub const DISK_VDOT: u32 = 32;
@@ -276,6 +282,30 @@ pub const VARIABLES: &[Variable] = &[
         relative: false,
         description: "Start from zero displacement (true) or from the static equilibrium under gravity (false)",
     },
+    Variable {
+        name: "bearing1.external",
+        vr: vr::BEARING1_EXTERNAL,
+        kind: Kind::Boolean,
+        causality: P,
+        unit: None,
+        start: Some(Start::Boolean(false)),
+        min: None,
+        max: None,
+        relative: false,
+        description: "Remove the model's own bearing 1 (its node stays): an external bearing model carries the shaft there through bearing1.external_force_v_n/w_n (the static start is still the equilibrium on the model's own bearings)",
+    },
+    Variable {
+        name: "bearing2.external",
+        vr: vr::BEARING2_EXTERNAL,
+        kind: Kind::Boolean,
+        causality: P,
+        unit: None,
+        start: Some(Start::Boolean(false)),
+        min: None,
+        max: None,
+        relative: false,
+        description: "Remove the model's own bearing 2 (see bearing1.external)",
+    },
     real(
         "speed_rad_s",
         vr::SPEED,
@@ -302,6 +332,42 @@ pub const VARIABLES: &[Variable] = &[
         Some(0.0),
         NONE,
         "External force on the disk along +Z, held over a communication step",
+    ),
+    real(
+        "bearing1.external_force_v_n",
+        vr::BEARING1_EXT_FV,
+        I,
+        Some("N"),
+        Some(0.0),
+        NONE,
+        "External force on the shaft at bearing 1's node along +Y (an external bearing's reaction), held over a communication step",
+    ),
+    real(
+        "bearing1.external_force_w_n",
+        vr::BEARING1_EXT_FW,
+        I,
+        Some("N"),
+        Some(0.0),
+        NONE,
+        "External force on the shaft at bearing 1's node along +Z",
+    ),
+    real(
+        "bearing2.external_force_v_n",
+        vr::BEARING2_EXT_FV,
+        I,
+        Some("N"),
+        Some(0.0),
+        NONE,
+        "External force on the shaft at bearing 2's node along +Y",
+    ),
+    real(
+        "bearing2.external_force_w_n",
+        vr::BEARING2_EXT_FW,
+        I,
+        Some("N"),
+        Some(0.0),
+        NONE,
+        "External force on the shaft at bearing 2's node along +Z",
     ),
     real(
         "disk.v_m",

@@ -545,3 +545,59 @@ def test_magnetic_damper_example_is_stable_and_converged():
     assert max(free) / peaks[1] > 4.0, (max(free), peaks)
     assert abs(peaks[0] / peaks[2] - 1) < 0.15, peaks
     assert abs(peaks[1] / peaks[2] - 1) < 0.01, peaks
+
+
+def test_an_external_bearing_fmu_side_reproduces_the_models_own(unzipped, md):
+    """bearing1.external = true removes the model's bearing 1; the test master plays a linear
+    bearing (the model's own stiffness k along Y and Z) and feeds its reaction back through
+    bearing1.external_force_v_n/w_n, ramped over each step (input derivatives) and iterated with
+    rollback (fmi2Get/SetFMUstate) until the end value settles. The disk and journal motion equal
+    those of the model with its own bearing to 1e-9 of the amplitude."""
+    k = 1.7513e7  # the default model's bearing stiffness
+    h = 1e-4
+    own = slave(unzipped, md, "own")
+    initialise(own, md, dict(CRACKED, damping_ratio=0.0, max_internal_step_s=h))
+    ext = slave(unzipped, md, "external")
+    initialise(ext, md, dict(CRACKED, damping_ratio=0.0, max_internal_step_s=h))
+    ext.reset()
+    ext.setupExperiment(startTime=0.0)
+    for n, v in dict(CRACKED, damping_ratio=0.0, max_internal_step_s=h).items():
+        ext.setReal([vr(md, n)], [v])
+    ext.setBoolean([vr(md, "bearing1.external")], [True])
+    ext.enterInitializationMode()
+    ext.exitInitializationMode()
+    journal = [vr(md, "bearing1.v_m"), vr(md, "bearing1.w_m")]
+    fext = [vr(md, "bearing1.external_force_v_n"), vr(md, "bearing1.external_force_w_n")]
+    watch = [vr(md, n) for n in ("disk.v_m", "disk.w_m", "bearing1.v_m", "bearing1.w_m")]
+    speed = vr(md, "speed_rad_s")
+    t, worst, scale = 0.0, 0.0, 0.0
+    for _ in range(200):
+        own.setReal([speed], [300.0])
+        own.doStep(t, h)
+        ext.setReal([speed], [300.0])
+        q0 = ext.getReal(journal)
+        f0 = [-k * q0[0], -k * q0[1]]
+        f1 = list(f0)
+        start = ext.getFMUstate()
+        for _ in range(60):
+            ext.setFMUstate(start)
+            ext.setReal(fext, f0)
+            ext.setRealInputDerivatives(fext, [1, 1], [(f1[0] - f0[0]) / h, (f1[1] - f0[1]) / h])
+            ext.doStep(t, h)
+            q1 = ext.getReal(journal)
+            nxt = [-k * q1[0], -k * q1[1]]
+            change = max(abs(nxt[0] - f1[0]), abs(nxt[1] - f1[1]))
+            f1 = nxt
+            if change <= 1e-13 * max(abs(f1[0]), abs(f1[1]), 1e-9):
+                break
+        else:
+            raise AssertionError("the coupling iteration did not converge")
+        ext.freeFMUstate(start)
+        t += h
+        a, b = own.getReal(watch), ext.getReal(watch)
+        worst = max(worst, max(abs(x - y) for x, y in zip(a, b)))
+        scale = max(scale, max(abs(x) for x in a))
+    print(f"external bearing through the FMU: worst {worst / scale:.2e} of {scale:.3e} m")
+    assert worst <= 1e-9 * scale, (worst, scale)
+    own.freeInstance()
+    ext.freeInstance()

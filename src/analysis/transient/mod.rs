@@ -121,11 +121,12 @@ impl LoadInputs {
         close(self.speed_rad_s, other.speed_rad_s)
             && self.acceleration_rad_s2 == other.acceleration_rad_s2
             && self.probe_force_n == other.probe_force_n
+            && self.bearing_force_n == other.bearing_force_n
     }
 }
 
 /// The inputs at one instant: what the equation of motion needs besides the state.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LoadInputs {
     /// Spin speed [rad/s].
     pub speed_rad_s: f64,
@@ -133,6 +134,9 @@ pub struct LoadInputs {
     pub acceleration_rad_s2: f64,
     /// External force at the probe node along Y and Z \[N\].
     pub probe_force_n: [f64; 2],
+    /// External force at each bearing node along Y and Z \[N\] (empty: none).
+    #[serde(default)]
+    pub bearing_force_n: Vec<[f64; 2]>,
 }
 
 /// Speed over one interval: $\Omega(t) = \Omega_0 + \dot\Omega (t - t_0)$.
@@ -216,6 +220,10 @@ pub struct Simulator {
     speed_dependent: bool,
     /// factorised mass matrix, for accelerations consistent with new inputs
     mass_lu: Option<BandedLu>,
+    /// external forces at the bearing nodes: values at `bearing_forcing_origin_s` and rates
+    bearing_forcing: Vec<[f64; 2]>,
+    bearing_forcing_rate: Vec<[f64; 2]>,
+    bearing_forcing_origin_s: f64,
     // work space
     rhs: Vec<f64>,
     tmp: Vec<f64>,
@@ -315,6 +323,9 @@ impl Simulator {
             },
             effective: None,
             mass_lu: None,
+            bearing_forcing: vec![[0.0; 2]; rotor.bearing_nodes.len()],
+            bearing_forcing_rate: vec![[0.0; 2]; rotor.bearing_nodes.len()],
+            bearing_forcing_origin_s: 0.0,
             static_part: None,
             speed_dependent: rotor
                 .definition
@@ -355,11 +366,64 @@ impl Simulator {
             lu.solve_in_place(&mut u);
             self.state.displacement = u;
         }
+        self.bearing_forcing = vec![[0.0; 2]; self.rotor.bearing_nodes.len()];
+        self.bearing_forcing_rate = self.bearing_forcing.clone();
+        self.bearing_forcing_origin_s = 0.0;
         self.consistent_acceleration(LoadInputs {
             speed_rad_s: speed,
             acceleration_rad_s2: 0.0,
             probe_force_n: [0.0, 0.0],
+            bearing_force_n: self.bearing_forcing.clone(),
         })
+    }
+
+    /// External forces at the bearing nodes along Y and Z \[N\], one pair per bearing (an
+    /// external bearing model's reaction on the journal), from now on changing at `rates_n_s`
+    /// [N/s]; they act from the current instant (see [`Simulator::step_ramp`]).
+    pub fn set_bearing_forces(
+        &mut self,
+        forces_n: &[[f64; 2]],
+        rates_n_s: &[[f64; 2]],
+    ) -> Result<()> {
+        let count = self.rotor.bearing_nodes.len();
+        if forces_n.len() != count || rates_n_s.len() != count {
+            return Err(Error::invalid(
+                "bearing forces",
+                forces_n.len(),
+                format!("the model has {count} bearing(s): one force pair (and rate) each"),
+            ));
+        }
+        for f in forces_n.iter().chain(rates_n_s) {
+            finite("bearing force", f[0])?;
+            finite("bearing force", f[1])?;
+        }
+        self.bearing_forcing = forces_n.to_vec();
+        self.bearing_forcing_rate = rates_n_s.to_vec();
+        self.bearing_forcing_origin_s = self.state.time_s;
+        Ok(())
+    }
+
+    /// The external bearing forces at time `t_s`.
+    fn bearing_forces_at(&self, t_s: f64) -> Vec<[f64; 2]> {
+        let dt = t_s - self.bearing_forcing_origin_s;
+        self.bearing_forcing
+            .iter()
+            .zip(&self.bearing_forcing_rate)
+            .map(|(f, r)| [f[0] + r[0] * dt, f[1] + r[1] * dt])
+            .collect()
+    }
+
+    /// Make the acceleration consistent with the current displacement, velocity and the inputs
+    /// it was last computed with (after a state from another model was set, e.g. a static
+    /// equilibrium found with other bearings).
+    pub fn recompute_acceleration(&mut self) -> Result<()> {
+        let inputs = self.state.inputs.clone().unwrap_or(LoadInputs {
+            speed_rad_s: self.state.speed_rad_s,
+            acceleration_rad_s2: 0.0,
+            probe_force_n: [0.0, 0.0],
+            bearing_force_n: self.bearing_forces_at(self.state.time_s),
+        });
+        self.consistent_acceleration(inputs)
     }
 
     /// Set the acceleration from the equation of motion at the current displacement, velocity
@@ -375,6 +439,7 @@ impl Simulator {
         let angle = self.state.angle_rad;
         let mut f = vec![0.0; n];
         self.load(angle, speed, accel, inputs.probe_force_n, &mut f);
+        self.add_bearing_forces(&inputs.bearing_force_n, &mut f);
         let (k, c) = self.rotor.stiffness_damping_band(speed)?;
         let (u, v) = (&self.state.displacement, &self.state.velocity);
         k.mul_add(-1.0, u, &mut f);
@@ -493,6 +558,17 @@ impl Simulator {
         }
     }
 
+    /// Add external bearing forces to `f`.
+    fn add_bearing_forces(&self, forces: &[[f64; 2]], f: &mut [f64]) {
+        for (dofs, force) in self.bearing_dofs.iter().zip(forces) {
+            for (d, v) in dofs.iter().zip(force) {
+                if let Some(r) = d {
+                    f[*r] += v;
+                }
+            }
+        }
+    }
+
     fn effective(&mut self, speed: f64, accel: f64, h: f64) -> Result<()> {
         let key = [speed, accel, h];
         if self.effective.as_ref().is_some_and(|e| e.key == key) {
@@ -594,9 +670,15 @@ impl Simulator {
             speed_rad_s: segment.start_rad_s,
             acceleration_rad_s2: accel,
             probe_force_n: force_start_n,
+            bearing_force_n: self.bearing_forces_at(self.state.time_s),
         };
-        if self.state.inputs.is_some_and(|i| !i.agrees_with(&now)) {
-            let kept = (self.state.acceleration.clone(), self.state.inputs);
+        if self
+            .state
+            .inputs
+            .as_ref()
+            .is_some_and(|i| !i.agrees_with(&now))
+        {
+            let kept = (self.state.acceleration.clone(), self.state.inputs.clone());
             if let Err(e) = self.consistent_acceleration(now) {
                 // a failed step changes nothing
                 (self.state.acceleration, self.state.inputs) = kept;
@@ -607,6 +689,7 @@ impl Simulator {
             speed_rad_s: segment.start_rad_s + accel * h,
             acceleration_rad_s2: accel,
             probe_force_n,
+            bearing_force_n: self.bearing_forces_at(self.state.time_s + h),
         };
         let speed1 = segment.start_rad_s + accel * h;
         let angle1 = self.state.angle_rad + segment.start_rad_s * h + 0.5 * accel * h * h;
@@ -632,7 +715,16 @@ impl Simulator {
         self.effective(speed1, accel, h)?;
         let mut rhs = std::mem::take(&mut self.rhs);
         let mut tmp = std::mem::take(&mut self.tmp);
-        let solved = self.solve_step(h, angle1, speed1, accel, probe_force_n, &mut rhs, &mut tmp);
+        let solved = self.solve_step(
+            h,
+            angle1,
+            speed1,
+            accel,
+            probe_force_n,
+            &end.bearing_force_n,
+            &mut rhs,
+            &mut tmp,
+        );
         if solved.is_ok() {
             let (a0, a1) = (4.0 / (h * h), 2.0 / h);
             let st = &mut self.state;
@@ -667,11 +759,13 @@ impl Simulator {
         speed1: f64,
         accel: f64,
         probe_force_n: [f64; 2],
+        bearing_force_n: &[[f64; 2]],
         rhs: &mut [f64],
         tmp: &mut [f64],
     ) -> Result<()> {
         let (a0, a1) = (4.0 / (h * h), 2.0 / h);
         self.load(angle1, speed1, accel, probe_force_n, rhs);
+        self.add_bearing_forces(bearing_force_n, rhs);
         let st = &self.state;
         // M (a0 u + (4/h) v + a) + D (a1 u + v)
         let current = st
