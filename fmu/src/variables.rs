@@ -109,6 +109,10 @@ pub mod vr {
     pub const BEARING2_W: u32 = 46;
     pub const BEARING2_VDOT: u32 = 47;
     pub const BEARING2_WDOT: u32 = 48;
+    pub const DISK_VDDOT: u32 = 49;
+    pub const DISK_WDDOT: u32 = 50;
+    pub const DISK_BETA: u32 = 51;
+    pub const DISK_GAMMA: u32 = 52;
 }
 
 const fn real(
@@ -514,6 +518,42 @@ pub const VARIABLES: &[Variable] = &[
         "Journal velocity at bearing 2 along Z (to couple an external bearing model)",
     ),
     real(
+        "disk.vddot_m_s2",
+        vr::DISK_VDDOT,
+        O,
+        Some("m/s2"),
+        None,
+        NONE,
+        "Disk acceleration along Y (as an accelerometer on the disk reads it)",
+    ),
+    real(
+        "disk.wddot_m_s2",
+        vr::DISK_WDDOT,
+        O,
+        Some("m/s2"),
+        None,
+        NONE,
+        "Disk acceleration along Z",
+    ),
+    real(
+        "disk.beta_rad",
+        vr::DISK_BETA,
+        O,
+        Some("rad"),
+        None,
+        NONE,
+        "Disk tilt β: rotation about Y (β = −dw/dx)",
+    ),
+    real(
+        "disk.gamma_rad",
+        vr::DISK_GAMMA,
+        O,
+        Some("rad"),
+        None,
+        NONE,
+        "Disk tilt Γ: rotation about Z (Γ = dv/dx)",
+    ),
+    real(
         "angle_rad",
         vr::ANGLE,
         O,
@@ -547,6 +587,7 @@ pub const UNITS: &[(&str, [i32; 5], f64)] = &[
     ("1", [0, 0, 0, 0, 0], 1.0),
     ("m", [0, 1, 0, 0, 0], 1.0),
     ("m/s", [0, 1, -1, 0, 0], 1.0),
+    ("m/s2", [0, 1, -2, 0, 0], 1.0),
     ("N", [1, 1, -2, 0, 0], 1.0),
     ("rad", [0, 0, 0, 0, 1], 1.0),
     ("rad/s", [0, 0, -1, 0, 1], 1.0),

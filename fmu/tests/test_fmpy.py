@@ -601,3 +601,32 @@ def test_an_external_bearing_fmu_side_reproduces_the_models_own(unzipped, md):
     assert worst <= 1e-9 * scale, (worst, scale)
     own.freeInstance()
     ext.freeInstance()
+
+
+def test_disk_acceleration_and_tilt_outputs(unzipped, md):
+    """disk.vddot_m_s2 / wddot_m_s2 are the integrator's accelerations: with one internal step
+    per communication step, Newmark's v' update q'_{n+1} = q'_n + h/2 (q''_n + q''_{n+1}) holds
+    between consecutive outputs; the tilts respond to a spinning unbalance on a cracked shaft."""
+    h = 1e-4
+    s = slave(unzipped, md)
+    initialise(s, md, dict(CRACKED, max_internal_step_s=h))
+    names = ["disk.vdot_m_s", "disk.wdot_m_s", "disk.vddot_m_s2", "disk.wddot_m_s2",
+             "disk.beta_rad", "disk.gamma_rad"]
+    refs = [vr(md, n) for n in names]
+    s.setReal([vr(md, "speed_rad_s")], [300.0])
+    t = 0.0
+    s.doStep(t, h)
+    t += h
+    prev = s.getReal(refs)
+    tilt = 0.0
+    for _ in range(100):
+        s.doStep(t, h)
+        t += h
+        cur = s.getReal(refs)
+        for k in (0, 1):
+            predicted = prev[k] + 0.5 * h * (prev[2 + k] + cur[2 + k])
+            assert abs(cur[k] - predicted) <= 1e-9 * max(abs(cur[k]), 1e-12), (k, cur, prev)
+        tilt = max(tilt, abs(cur[4]), abs(cur[5]))
+        prev = cur
+    assert tilt > 0.0 and math.isfinite(tilt)
+    s.freeInstance()

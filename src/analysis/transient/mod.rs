@@ -171,6 +171,10 @@ pub struct Outputs {
     pub probe_displacement_m: [f64; 2],
     /// Probe node: $\dot v, \dot w$ [m/s].
     pub probe_velocity_m_s: [f64; 2],
+    /// Probe node: $\ddot v, \ddot w$ [m/s²] (the integrator's acceleration).
+    pub probe_acceleration_m_s2: [f64; 2],
+    /// Probe node: tilts $\beta, \Gamma$ \[rad\] (rotations about Y and Z; docs/physics.md §3).
+    pub probe_tilt_rad: [f64; 2],
     /// Force each bearing transmits to its support along Y and Z, $K_b q + C_b\dot q$ \[N\]
     /// (positive along +Y/+Z when the journal moves that way).
     pub bearing_force_n: Vec<[f64; 2]>,
@@ -915,6 +919,14 @@ impl Simulator {
             probe_velocity_m_s: [
                 get(&st.velocity, self.probe_dofs[0]),
                 get(&st.velocity, self.probe_dofs[1]),
+            ],
+            probe_acceleration_m_s2: [
+                get(&st.acceleration, self.probe_dofs[0]),
+                get(&st.acceleration, self.probe_dofs[1]),
+            ],
+            probe_tilt_rad: [
+                get(&st.displacement, self.rotor.reduced(self.probe_node, 2)),
+                get(&st.displacement, self.rotor.reduced(self.probe_node, 3)),
             ],
             bearing_force_n,
             bearing_displacement_m: self
