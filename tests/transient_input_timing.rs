@@ -209,3 +209,43 @@ fn an_external_bearing_reproduces_the_models_own() {
     );
     assert!(worst <= 1e-9 * scale, "{worst} vs {scale}");
 }
+
+/// A moment on the disk (about Z, so it bends the V plane through Γ), held, with heavy damping:
+/// the disk settles at the static solution K q = f of that moment (one band solve), in tilt Γ
+/// and deflection v; the tilt output reads it (measured: Γ = 1.768382e-5 rad both ways).
+#[test]
+fn a_disk_moment_settles_at_the_static_solution() {
+    use rotorcrack::linalg::banded::BandedLu;
+    let rotor = rotor();
+    let mut options = quiet(0.0);
+    options.damping_ratio = 0.3;
+    let mut sim = Simulator::new(&rotor, options).unwrap();
+    let moment = 100.0;
+    sim.set_probe_moment([0.0, moment], [0.0, 0.0]).unwrap();
+    sim.advance(0.3, 1e-4, SpeedSegment::constant(0.0), [0.0, 0.0])
+        .unwrap();
+    let node = sim.probe_node();
+    let (k, _) = rotor.stiffness_damping_band(0.0).unwrap();
+    let mut q = vec![0.0; rotor.dof_count()];
+    q[rotor.reduced(node, 3).unwrap()] = moment;
+    BandedLu::factor(&k).unwrap().solve_in_place(&mut q);
+    let (gamma, v) = (
+        q[rotor.reduced(node, 3).unwrap()],
+        q[rotor.reduced(node, 0).unwrap()],
+    );
+    let o = sim.outputs();
+    eprintln!(
+        "tilt Γ {:.6e} (static {gamma:.6e}), v {:.6e} (static {v:.6e}), β {:.1e}",
+        o.probe_tilt_rad[1], o.probe_displacement_m[0], o.probe_tilt_rad[0]
+    );
+    assert!((o.probe_tilt_rad[1] - gamma).abs() <= 1e-6 * gamma.abs());
+    // the deflection against the largest static translation (at a midspan disk v itself is ~0)
+    let largest = (0..rotor.node_count())
+        .filter_map(|i| rotor.reduced(i, 0))
+        .map(|r| q[r].abs())
+        .fold(0.0, f64::max);
+    assert!((o.probe_displacement_m[0] - v).abs() <= 1e-6 * largest);
+    assert_eq!(o.probe_tilt_rad[0], 0.0);
+    // a moment that is not finite is refused, the simulator unchanged
+    assert!(sim.set_probe_moment([f64::NAN, 0.0], [0.0, 0.0]).is_err());
+}

@@ -209,6 +209,12 @@ pub struct Snapshot {
     /// Their first derivatives [N/s].
     #[serde(default)]
     pub bearing_derivative: [f64; 4],
+    /// Disk moment inputs about Y and Z \[N m\].
+    #[serde(default)]
+    pub disk_moment: [f64; 2],
+    /// Their first derivatives [N m/s].
+    #[serde(default)]
+    pub disk_moment_derivative: [f64; 2],
     /// Integrator state.
     pub state: State,
 }
@@ -241,6 +247,8 @@ pub struct Instance {
     force_derivative: [f64; 2],
     bearing_inputs: [f64; 4],
     bearing_derivative: [f64; 4],
+    disk_moment: [f64; 2],
+    disk_moment_derivative: [f64; 2],
     model: Option<Model>,
     time_s: f64,
     stop_time_s: Option<f64>,
@@ -275,6 +283,8 @@ impl Instance {
             force_derivative: [0.0; 2],
             bearing_inputs: [0.0; 4],
             bearing_derivative: [0.0; 4],
+            disk_moment: [0.0; 2],
+            disk_moment_derivative: [0.0; 2],
             model: None,
             time_s: 0.0,
             stop_time_s: None,
@@ -585,6 +595,8 @@ impl Instance {
             vr::BEARING1_EXT_FW => self.bearing_inputs[1] = value,
             vr::BEARING2_EXT_FV => self.bearing_inputs[2] = value,
             vr::BEARING2_EXT_FW => self.bearing_inputs[3] = value,
+            vr::DISK_MOMENT_Y => self.disk_moment[0] = value,
+            vr::DISK_MOMENT_Z => self.disk_moment[1] = value,
             _ => return Err(self.fail(format!("{} cannot be set", var.name))),
         }
         Ok(())
@@ -624,15 +636,13 @@ impl Instance {
             vr::BEARING1_EXT_FW => 4,
             vr::BEARING2_EXT_FV => 5,
             vr::BEARING2_EXT_FW => 6,
+            vr::DISK_MOMENT_Y => 7,
+            vr::DISK_MOMENT_Z => 8,
             _ => {
                 return Err(self.fail(format!(
-                    "input derivatives are defined for the Real inputs only (vr {}, {}, {} and \
-                     {}–{}), not vr {v}",
+                    "input derivatives are defined for the Real inputs only (vr {}–{}), not vr {v}",
                     vr::SPEED,
-                    vr::FORCE_V,
-                    vr::FORCE_W,
-                    vr::BEARING1_EXT_FV,
-                    vr::BEARING2_EXT_FW
+                    vr::DISK_MOMENT_Z
                 )));
             }
         };
@@ -651,7 +661,8 @@ impl Instance {
         match slot {
             0 => self.speed_derivative = value,
             1 | 2 => self.force_derivative[slot - 1] = value,
-            k => self.bearing_derivative[k - 3] = value,
+            3..=6 => self.bearing_derivative[slot - 3] = value,
+            k => self.disk_moment_derivative[k - 7] = value,
         }
         Ok(())
     }
@@ -696,6 +707,8 @@ impl Instance {
             vr::BEARING1_EXT_FW => Some(self.bearing_inputs[1]),
             vr::BEARING2_EXT_FV => Some(self.bearing_inputs[2]),
             vr::BEARING2_EXT_FW => Some(self.bearing_inputs[3]),
+            vr::DISK_MOMENT_Y => Some(self.disk_moment[0]),
+            vr::DISK_MOMENT_Z => Some(self.disk_moment[1]),
             _ => None,
         };
         if let Some(x) = param {
@@ -806,6 +819,12 @@ impl Instance {
         if let Err(e) = m.sim.set_bearing_forces(&forces, &rates) {
             return Err(self.fail(format!("external bearing forces: {e}")));
         }
+        if let Err(e) = m
+            .sim
+            .set_probe_moment(self.disk_moment, self.disk_moment_derivative)
+        {
+            return Err(self.fail(format!("disk moment: {e}")));
+        }
         let before = m.sim.state().clone();
         if let Err(e) = m
             .sim
@@ -840,6 +859,11 @@ impl Instance {
                 self.bearing_inputs[k] += self.bearing_derivative[k] * h_s;
             }
         }
+        for k in 0..2 {
+            if self.disk_moment_derivative[k] != 0.0 {
+                self.disk_moment[k] += self.disk_moment_derivative[k] * h_s;
+            }
+        }
         self.time_s = t_s + h_s;
         Ok(())
     }
@@ -863,6 +887,8 @@ impl Instance {
             force_derivative: self.force_derivative,
             bearing_inputs: self.bearing_inputs,
             bearing_derivative: self.bearing_derivative,
+            disk_moment: self.disk_moment,
+            disk_moment_derivative: self.disk_moment_derivative,
             state: m.sim.state().clone(),
         })
     }
@@ -884,6 +910,8 @@ impl Instance {
         self.force_derivative = s.force_derivative;
         self.bearing_inputs = s.bearing_inputs;
         self.bearing_derivative = s.bearing_derivative;
+        self.disk_moment = s.disk_moment;
+        self.disk_moment_derivative = s.disk_moment_derivative;
         Ok(())
     }
 }

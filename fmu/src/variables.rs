@@ -90,6 +90,8 @@ pub mod vr {
     pub const BEARING1_EXT_FW: u32 = 24;
     pub const BEARING2_EXT_FV: u32 = 25;
     pub const BEARING2_EXT_FW: u32 = 26;
+    pub const DISK_MOMENT_Y: u32 = 27;
+    pub const DISK_MOMENT_Z: u32 = 28;
     pub const DISK_V: u32 = 30;
     pub const DISK_W: u32 = 31;
     pub const DISK_VDOT: u32 = 32;
@@ -336,6 +338,24 @@ pub const VARIABLES: &[Variable] = &[
         Some(0.0),
         NONE,
         "External force on the disk along +Z, held over a communication step",
+    ),
+    real(
+        "disk.moment_y_n_m",
+        vr::DISK_MOMENT_Y,
+        I,
+        Some("N.m"),
+        Some(0.0),
+        NONE,
+        "External moment on the disk about +Y (turns it through β), held over a communication step",
+    ),
+    real(
+        "disk.moment_z_n_m",
+        vr::DISK_MOMENT_Z,
+        I,
+        Some("N.m"),
+        Some(0.0),
+        NONE,
+        "External moment on the disk about +Z (turns it through Γ), held over a communication step",
     ),
     real(
         "bearing1.external_force_v_n",
@@ -588,6 +608,7 @@ pub const UNITS: &[(&str, [i32; 5], f64)] = &[
     ("m", [0, 1, 0, 0, 0], 1.0),
     ("m/s", [0, 1, -1, 0, 0], 1.0),
     ("m/s2", [0, 1, -2, 0, 0], 1.0),
+    ("N.m", [1, 2, -2, 0, 0], 1.0),
     ("N", [1, 1, -2, 0, 0], 1.0),
     ("rad", [0, 0, 0, 0, 1], 1.0),
     ("rad/s", [0, 0, -1, 0, 1], 1.0),

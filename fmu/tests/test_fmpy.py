@@ -630,3 +630,25 @@ def test_disk_acceleration_and_tilt_outputs(unzipped, md):
         prev = cur
     assert tilt > 0.0 and math.isfinite(tilt)
     s.freeInstance()
+
+
+def test_disk_moment_input_tilts_the_disk(unzipped, md):
+    """disk.moment_z_n_m bends the V plane: held with heavy damping, the disk's tilt Γ settles
+    at a steady value proportional to the moment (twice the moment, twice the tilt), and the
+    W-plane tilt β stays zero; the input reads back."""
+    tilts = []
+    for moment in (50.0, 100.0):
+        s = slave(unzipped, md, f"moment{moment}")
+        initialise(s, md, {"damping_ratio": 0.3})
+        mz = vr(md, "disk.moment_z_n_m")
+        s.setReal([mz], [moment])
+        t = 0.0
+        for _ in range(300):
+            s.doStep(t, 1e-3)
+            t += 1e-3
+        assert s.getReal([mz])[0] == moment
+        beta, gamma = s.getReal([vr(md, "disk.beta_rad"), vr(md, "disk.gamma_rad")])
+        assert beta == 0.0
+        tilts.append(gamma)
+        s.freeInstance()
+    assert tilts[0] != 0.0 and abs(tilts[1] / tilts[0] - 2.0) < 1e-6, tilts

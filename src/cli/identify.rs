@@ -50,6 +50,14 @@ pub struct IdentifyArgs {
     map: bool,
 }
 
+/// One JSON document of `result` with the model's name and the wall time \[s\] added.
+fn print_with_model(result: &impl serde::Serialize, label: &str, wall_s: f64) {
+    let mut doc = serde_json::to_value(result).expect("plain data");
+    doc["model"] = label.into();
+    doc["wall_s"] = wall_s.into();
+    print_json(&doc);
+}
+
 /// `identify --map`.
 fn run_map(
     a: &IdentifyArgs,
@@ -94,10 +102,7 @@ fn run_map(
         )?;
     }
     if a.json {
-        let mut doc = serde_json::to_value(&map).expect("plain data");
-        doc["model"] = label.into();
-        doc["wall_s"] = wall.into();
-        print_json(&doc);
+        print_with_model(&map, label, wall);
         return Ok(());
     }
     let mut out = std::io::stdout().lock();
@@ -224,10 +229,7 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
         )?;
     }
     if a.json {
-        let mut doc = serde_json::to_value(&id).expect("plain data");
-        doc["model"] = label.into();
-        doc["wall_s"] = wall.into();
-        print_json(&doc);
+        print_with_model(&id, &label, wall);
         return Ok(());
     }
     let mut out = std::io::stdout().lock();

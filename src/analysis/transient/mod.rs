@@ -121,7 +121,7 @@ impl LoadInputs {
         close(self.speed_rad_s, other.speed_rad_s)
             && self.acceleration_rad_s2 == other.acceleration_rad_s2
             && self.probe_force_n == other.probe_force_n
-            && self.bearing_force_n == other.bearing_force_n
+            && self.external == other.external
     }
 }
 
@@ -134,9 +134,36 @@ pub struct LoadInputs {
     pub acceleration_rad_s2: f64,
     /// External force at the probe node along Y and Z \[N\].
     pub probe_force_n: [f64; 2],
-    /// External force at each bearing node along Y and Z \[N\] (empty: none).
+    /// External loads: the force at each bearing node along Y and Z \[N\], then the moment
+    /// at the probe node about Y and Z \[N m\] (empty: none).
     #[serde(default)]
-    pub bearing_force_n: Vec<[f64; 2]>,
+    pub external: Vec<[f64; 2]>,
+}
+
+/// One external load pair: its value at `origin_s` and its rate.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Forcing {
+    value: [f64; 2],
+    rate: [f64; 2],
+    origin_s: f64,
+}
+
+impl Forcing {
+    fn new(value: [f64; 2], rate: [f64; 2], origin_s: f64) -> Self {
+        Self {
+            value,
+            rate,
+            origin_s,
+        }
+    }
+
+    fn at(&self, t_s: f64) -> [f64; 2] {
+        let dt = t_s - self.origin_s;
+        [
+            self.value[0] + self.rate[0] * dt,
+            self.value[1] + self.rate[1] * dt,
+        ]
+    }
 }
 
 /// Speed over one interval: $\Omega(t) = \Omega_0 + \dot\Omega (t - t_0)$.
@@ -224,10 +251,11 @@ pub struct Simulator {
     speed_dependent: bool,
     /// factorised mass matrix, for accelerations consistent with new inputs
     mass_lu: Option<BandedLu>,
-    /// external forces at the bearing nodes: values at `bearing_forcing_origin_s` and rates
-    bearing_forcing: Vec<[f64; 2]>,
-    bearing_forcing_rate: Vec<[f64; 2]>,
-    bearing_forcing_origin_s: f64,
+    /// external loads (each bearing node's force, then the probe node's moment), each a value
+    /// at its time of setting and a rate
+    external: Vec<Forcing>,
+    /// the two DOFs each external load acts on
+    external_dofs: Vec<[Option<usize>; 2]>,
     // work space
     rhs: Vec<f64>,
     tmp: Vec<f64>,
@@ -327,9 +355,13 @@ impl Simulator {
             },
             effective: None,
             mass_lu: None,
-            bearing_forcing: vec![[0.0; 2]; rotor.bearing_nodes.len()],
-            bearing_forcing_rate: vec![[0.0; 2]; rotor.bearing_nodes.len()],
-            bearing_forcing_origin_s: 0.0,
+            external: vec![Forcing::default(); rotor.bearing_nodes.len() + 1],
+            external_dofs: rotor
+                .bearing_nodes
+                .iter()
+                .map(|&b| [rotor.reduced(b, 0), rotor.reduced(b, 1)])
+                .chain([[rotor.reduced(probe_node, 2), rotor.reduced(probe_node, 3)]])
+                .collect(),
             static_part: None,
             speed_dependent: rotor
                 .definition
@@ -370,14 +402,12 @@ impl Simulator {
             lu.solve_in_place(&mut u);
             self.state.displacement = u;
         }
-        self.bearing_forcing = vec![[0.0; 2]; self.rotor.bearing_nodes.len()];
-        self.bearing_forcing_rate = self.bearing_forcing.clone();
-        self.bearing_forcing_origin_s = 0.0;
+        self.external = vec![Forcing::default(); self.external_dofs.len()];
         self.consistent_acceleration(LoadInputs {
             speed_rad_s: speed,
             acceleration_rad_s2: 0.0,
             probe_force_n: [0.0, 0.0],
-            bearing_force_n: self.bearing_forcing.clone(),
+            external: self.external_at(0.0),
         })
     }
 
@@ -401,20 +431,29 @@ impl Simulator {
             finite("bearing force", f[0])?;
             finite("bearing force", f[1])?;
         }
-        self.bearing_forcing = forces_n.to_vec();
-        self.bearing_forcing_rate = rates_n_s.to_vec();
-        self.bearing_forcing_origin_s = self.state.time_s;
+        let t = self.state.time_s;
+        for ((e, f), r) in self.external.iter_mut().zip(forces_n).zip(rates_n_s) {
+            *e = Forcing::new(*f, *r, t);
+        }
         Ok(())
     }
 
-    /// The external bearing forces at time `t_s`.
-    fn bearing_forces_at(&self, t_s: f64) -> Vec<[f64; 2]> {
-        let dt = t_s - self.bearing_forcing_origin_s;
-        self.bearing_forcing
-            .iter()
-            .zip(&self.bearing_forcing_rate)
-            .map(|(f, r)| [f[0] + r[0] * dt, f[1] + r[1] * dt])
-            .collect()
+    /// An external moment at the probe node about Y and Z \[N m\] (it bends the V plane through
+    /// Γ and the W plane through β), from now on changing at `rates_n_m_s` [N m/s].
+    pub fn set_probe_moment(&mut self, moment_n_m: [f64; 2], rates_n_m_s: [f64; 2]) -> Result<()> {
+        for v in moment_n_m.iter().chain(&rates_n_m_s) {
+            finite("probe moment", *v)?;
+        }
+        let t = self.state.time_s;
+        if let Some(e) = self.external.last_mut() {
+            *e = Forcing::new(moment_n_m, rates_n_m_s, t);
+        }
+        Ok(())
+    }
+
+    /// The external loads at time `t_s`.
+    fn external_at(&self, t_s: f64) -> Vec<[f64; 2]> {
+        self.external.iter().map(|e| e.at(t_s)).collect()
     }
 
     /// Make the acceleration consistent with the current displacement, velocity and the inputs
@@ -425,7 +464,7 @@ impl Simulator {
             speed_rad_s: self.state.speed_rad_s,
             acceleration_rad_s2: 0.0,
             probe_force_n: [0.0, 0.0],
-            bearing_force_n: self.bearing_forces_at(self.state.time_s),
+            external: self.external_at(self.state.time_s),
         });
         self.consistent_acceleration(inputs)
     }
@@ -443,7 +482,7 @@ impl Simulator {
         let angle = self.state.angle_rad;
         let mut f = vec![0.0; n];
         self.load(angle, speed, accel, inputs.probe_force_n, &mut f);
-        self.add_bearing_forces(&inputs.bearing_force_n, &mut f);
+        self.add_external(&inputs.external, &mut f);
         let (k, c) = self.rotor.stiffness_damping_band(speed)?;
         let (u, v) = (&self.state.displacement, &self.state.velocity);
         k.mul_add(-1.0, u, &mut f);
@@ -562,9 +601,9 @@ impl Simulator {
         }
     }
 
-    /// Add external bearing forces to `f`.
-    fn add_bearing_forces(&self, forces: &[[f64; 2]], f: &mut [f64]) {
-        for (dofs, force) in self.bearing_dofs.iter().zip(forces) {
+    /// Add the external loads `loads` (see [`LoadInputs::external`]) to `f`.
+    fn add_external(&self, loads: &[[f64; 2]], f: &mut [f64]) {
+        for (dofs, force) in self.external_dofs.iter().zip(loads) {
             for (d, v) in dofs.iter().zip(force) {
                 if let Some(r) = d {
                     f[*r] += v;
@@ -674,7 +713,7 @@ impl Simulator {
             speed_rad_s: segment.start_rad_s,
             acceleration_rad_s2: accel,
             probe_force_n: force_start_n,
-            bearing_force_n: self.bearing_forces_at(self.state.time_s),
+            external: self.external_at(self.state.time_s),
         };
         if self
             .state
@@ -693,7 +732,7 @@ impl Simulator {
             speed_rad_s: segment.start_rad_s + accel * h,
             acceleration_rad_s2: accel,
             probe_force_n,
-            bearing_force_n: self.bearing_forces_at(self.state.time_s + h),
+            external: self.external_at(self.state.time_s + h),
         };
         let speed1 = segment.start_rad_s + accel * h;
         let angle1 = self.state.angle_rad + segment.start_rad_s * h + 0.5 * accel * h * h;
@@ -725,7 +764,7 @@ impl Simulator {
             speed1,
             accel,
             probe_force_n,
-            &end.bearing_force_n,
+            &end.external,
             &mut rhs,
             &mut tmp,
         );
@@ -763,13 +802,13 @@ impl Simulator {
         speed1: f64,
         accel: f64,
         probe_force_n: [f64; 2],
-        bearing_force_n: &[[f64; 2]],
+        external: &[[f64; 2]],
         rhs: &mut [f64],
         tmp: &mut [f64],
     ) -> Result<()> {
         let (a0, a1) = (4.0 / (h * h), 2.0 / h);
         self.load(angle1, speed1, accel, probe_force_n, rhs);
-        self.add_bearing_forces(bearing_force_n, rhs);
+        self.add_external(external, rhs);
         let st = &self.state;
         // M (a0 u + (4/h) v + a) + D (a1 u + v)
         let current = st
