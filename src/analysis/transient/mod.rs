@@ -115,13 +115,18 @@ pub struct State {
 }
 
 impl LoadInputs {
-    /// The same inputs, up to the rounding of a speed ramp's end point (1e-12 relative).
-    pub fn agrees_with(&self, other: &LoadInputs) -> bool {
+    /// The same speed, rate and probe force (the speed up to the rounding of a speed ramp's end
+    /// point, 1e-12 relative); the external loads are compared by the simulator.
+    pub fn agrees_with(
+        &self,
+        speed_rad_s: f64,
+        acceleration_rad_s2: f64,
+        probe_force_n: [f64; 2],
+    ) -> bool {
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0);
-        close(self.speed_rad_s, other.speed_rad_s)
-            && self.acceleration_rad_s2 == other.acceleration_rad_s2
-            && self.probe_force_n == other.probe_force_n
-            && self.external == other.external
+        close(self.speed_rad_s, speed_rad_s)
+            && self.acceleration_rad_s2 == acceleration_rad_s2
+            && self.probe_force_n == probe_force_n
     }
 }
 
@@ -709,18 +714,22 @@ impl Simulator {
         }
         let h = h_s;
         let accel = segment.acceleration_rad_s2;
-        let now = LoadInputs {
-            speed_rad_s: segment.start_rad_s,
-            acceleration_rad_s2: accel,
-            probe_force_n: force_start_n,
-            external: self.external_at(self.state.time_s),
-        };
-        if self
-            .state
-            .inputs
-            .as_ref()
-            .is_some_and(|i| !i.agrees_with(&now))
-        {
+        let t0 = self.state.time_s;
+        let changed = self.state.inputs.as_ref().is_some_and(|i| {
+            !i.agrees_with(segment.start_rad_s, accel, force_start_n)
+                || i.external.len() != self.external.len()
+                || i.external
+                    .iter()
+                    .zip(&self.external)
+                    .any(|(a, e)| *a != e.at(t0))
+        });
+        if changed {
+            let now = LoadInputs {
+                speed_rad_s: segment.start_rad_s,
+                acceleration_rad_s2: accel,
+                probe_force_n: force_start_n,
+                external: self.external_at(t0),
+            };
             let kept = (self.state.acceleration.clone(), self.state.inputs.clone());
             if let Err(e) = self.consistent_acceleration(now) {
                 // a failed step changes nothing
