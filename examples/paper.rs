@@ -50,6 +50,7 @@ fn main() -> Res<()> {
             }
             let label = format!("k = {k}, ΔT = {dt} K");
             e_curves.push(Profile {
+                markers: false,
                 label: label.clone(),
                 points: pts
                     .iter()
@@ -57,6 +58,7 @@ fn main() -> Res<()> {
                     .collect(),
             });
             nu_curves.push(Profile {
+                markers: false,
                 label,
                 points: pts.iter().map(|(s, p)| (*s, p.poisson_ratio)).collect(),
             });
@@ -83,10 +85,12 @@ fn main() -> Res<()> {
             pts.push((a, c));
         }
         p11.push(Profile {
+            markers: false,
             label: format!("k = {k}"),
             points: pts.iter().map(|(a, c)| (*a, c.c11)).collect(),
         });
         p44.push(Profile {
+            markers: false,
             label: format!("k = {k}"),
             points: pts.iter().map(|(a, c)| (*a, c.c44)).collect(),
         });
@@ -124,10 +128,12 @@ fn main() -> Res<()> {
             pts.push((t, c));
         }
         p11.push(Profile {
+            markers: false,
             label: format!("ΔT = {dt} K"),
             points: pts.iter().map(|(t, c)| (*t, c.c11)).collect(),
         });
         p44.push(Profile {
+            markers: false,
             label: format!("ΔT = {dt} K"),
             points: pts.iter().map(|(t, c)| (*t, c.c44)).collect(),
         });
@@ -255,6 +261,7 @@ fn main() -> Res<()> {
                 })
                 .collect();
             let p = Profile {
+                markers: false,
                 label: format!(
                     "k = {k} {}",
                     if whirl == Whirl::Forward { "FW" } else { "BW" }
@@ -316,6 +323,7 @@ fn main() -> Res<()> {
             )?;
         }
         pv.push(Profile {
+            markers: false,
             label: format!("ΔT = {dt} K"),
             points: pts
                 .iter()
@@ -323,6 +331,7 @@ fn main() -> Res<()> {
                 .collect(),
         });
         ph.push(Profile {
+            markers: false,
             label: format!("ΔT = {dt} K"),
             points: pts
                 .iter()

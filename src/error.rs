@@ -22,6 +22,10 @@ pub enum Error {
     /// The model file could not be parsed (syntax error, unknown key, wrong type).
     #[error("cannot read model file: {0}")]
     ModelFile(String),
+    /// A measurement file (or a spectrum's JSON read as one) could not be parsed or holds
+    /// nothing identification can use.
+    #[error("cannot read measurement file: {0}")]
+    MeasurementFile(String),
     /// An input/output failure, with the path involved.
     #[error("{path}: {message}")]
     Io {

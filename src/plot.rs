@@ -204,6 +204,8 @@ pub struct Profile {
     pub label: String,
     /// Points (x, y).
     pub points: Vec<(f64, f64)>,
+    /// Draw the points as markers instead of joining them by a line.
+    pub markers: bool,
 }
 
 /// One panel of a multi-panel line plot.
@@ -290,24 +292,102 @@ where
             .map_err(plot_err)?;
         for (i, c) in panel.curves.iter().enumerate() {
             let color = Palette99::pick(i).to_rgba();
-            chart
-                .draw_series(LineSeries::new(c.points.clone(), color.stroke_width(2)))
-                .map_err(plot_err)?
-                .label(c.label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+            if c.markers {
+                chart
+                    .draw_series(
+                        c.points
+                            .iter()
+                            .map(|p| Circle::new(*p, 4, color.stroke_width(2))),
+                    )
+                    .map_err(plot_err)?
+                    .label(c.label.clone())
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.stroke_width(2)));
+            } else {
+                chart
+                    .draw_series(LineSeries::new(c.points.clone(), color.stroke_width(2)))
+                    .map_err(plot_err)?
+                    .label(c.label.clone())
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
+            }
         }
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)
+            .position(emptiest_corner(panel, (xlo, xhi), (lo, hi)))
             .label_font(("sans-serif", 13))
             .draw()
             .map_err(plot_err)?;
     }
     root.present().map_err(plot_err)?;
     Ok(())
+}
+
+/// The corner of a panel where the legend hides the least data: of the four boxes a third
+/// wide and (for n entries) about n/20 of the height, the one crossed by the curves in the
+/// fewest of 40 columns (a column is crossed when a curve's segment or marker in it reaches into
+/// the box's height, so a thin resonance spike counts as much as a plateau).
+fn emptiest_corner(panel: &Panel, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+    const COLUMNS: usize = 40;
+    let (w, h) = (x.1 - x.0, y.1 - y.0);
+    if !(w > 0.0 && h > 0.0) {
+        return SeriesLabelPosition::UpperRight;
+    }
+    let height = ((panel.curves.len() as f64 + 1.0) / 20.0).clamp(0.15, 0.8);
+    // per column of the whole panel: the lowest and highest fraction of the height reached
+    let mut reach = vec![(f64::INFINITY, f64::NEG_INFINITY); COLUMNS];
+    let mut mark = |fx: f64, fy0: f64, fy1: f64| {
+        let c = ((fx * COLUMNS as f64) as usize).min(COLUMNS - 1);
+        reach[c].0 = reach[c].0.min(fy0.min(fy1));
+        reach[c].1 = reach[c].1.max(fy0.max(fy1));
+    };
+    for c in &panel.curves {
+        let f = |p: &(f64, f64)| ((p.0 - x.0) / w, (p.1 - y.0) / h);
+        for p in &c.points {
+            let (fx, fy) = f(p);
+            if fx.is_finite() && fy.is_finite() && (0.0..=1.0).contains(&fx) {
+                mark(fx, fy, fy);
+            }
+        }
+        if !c.markers {
+            for pair in c.points.windows(2) {
+                let ((x0, y0), (x1, y1)) = (f(&pair[0]), f(&pair[1]));
+                if [x0, y0, x1, y1].iter().all(|v| v.is_finite()) {
+                    let mid = (0.5 * (x0 + x1)).clamp(0.0, 1.0);
+                    mark(mid, y0, y1);
+                }
+            }
+        }
+    }
+    let crossed = |right: bool, upper: bool| {
+        let cols = (COLUMNS as f64 * 0.38) as usize;
+        let range = if right {
+            COLUMNS - cols..COLUMNS
+        } else {
+            0..cols
+        };
+        reach[range]
+            .iter()
+            .filter(|(lo, hi)| {
+                if upper {
+                    *hi >= 1.0 - height
+                } else {
+                    *lo <= height
+                }
+            })
+            .count()
+    };
+    [
+        (SeriesLabelPosition::UpperRight, crossed(true, true)),
+        (SeriesLabelPosition::UpperLeft, crossed(false, true)),
+        (SeriesLabelPosition::LowerRight, crossed(true, false)),
+        (SeriesLabelPosition::LowerLeft, crossed(false, false)),
+    ]
+    .into_iter()
+    .min_by_key(|(_, n)| *n)
+    .map_or(SeriesLabelPosition::UpperRight, |(p, _)| p)
 }
 
 /// One panel of a colour map: `values[j][i]` at (`xs[i]`, `ys[j]`).

@@ -400,6 +400,14 @@ impl Rotor {
             }
         }
         let free_dofs: Vec<usize> = (0..n_all).filter(|&i| !fixed[i]).collect();
+        if free_dofs.is_empty() {
+            return Err(Error::invalid(
+                "shaft.elements",
+                d.elements,
+                "the end conditions fix every DOF of this mesh (one element clamped at both \
+                 ends): nothing can move; use more elements",
+            ));
+        }
         let mut reduced_index = vec![None; n_all];
         for (r, &g) in free_dofs.iter().enumerate() {
             reduced_index[g] = Some(r);
@@ -879,11 +887,18 @@ fn validate_cracks(d: &RotorDefinition, shaft: &[Segment], starts: &[f64]) -> Re
                 "must lie strictly inside the shaft, in (0, 1)",
             ));
         }
-        if !(c.depth_ratio.is_finite() && (0.0..1.0).contains(&c.depth_ratio)) {
+        if !(c.depth_ratio.is_finite()
+            && (0.0..=crate::crack::MAX_DEPTH_RATIO).contains(&c.depth_ratio))
+        {
             return Err(Error::invalid(
                 format!("crack[{i}].depth_ratio"),
                 c.depth_ratio,
-                "α/R must lie in [0, 1)",
+                format!(
+                    "α/R must lie in [0, {}]: a deeper crack leaves a ligament under 5 % of the \
+                     radius, where the crack's compliance model has no support (the same limit \
+                     as identify and the FMU)",
+                    crate::crack::MAX_DEPTH_RATIO
+                ),
             ));
         }
         if !c.orientation_rad.is_finite() {

@@ -167,7 +167,7 @@ fn simulate_json_csv_and_plot() {
     assert!(h["1x"].as_f64().unwrap() > 0.0 && h["2x"].as_f64().unwrap() > 0.0);
     let text = std::fs::read_to_string(&csv).unwrap();
     let header = text.lines().next().unwrap();
-    assert!(header.starts_with("time_s,speed_rad_s,angle_rad,probe_v_m"));
+    assert!(header.starts_with("time_s,speed_rad_s,angle_rad,disk1_v_m"));
     assert!(header.ends_with("crack1_opening"));
     assert_eq!(text.lines().count(), 2002);
     assert!(std::fs::metadata(&png).unwrap().len() > 1000);

@@ -424,6 +424,7 @@ fn spinning_peaks_with_whirl_labels_are_fitted() {
             plane: None,
             whirl: None,
             speed_rpm: 0.0,
+            mode: None,
         })
         .collect();
     let spinning = analyse(
@@ -446,6 +447,7 @@ fn spinning_peaks_with_whirl_labels_are_fitted() {
             plane: None,
             whirl: Some(whirl),
             speed_rpm: 3000.0,
+            mode: None,
         });
     }
     let m = Measurements {

@@ -28,6 +28,7 @@ mod ross_import;
 mod shaft_segments;
 mod spectrum_free_decay;
 mod sweep_crack_map;
+mod tap_test_identify;
 mod transient_input_timing;
 mod transient_newmark;
 mod transient_spinup_conservation;

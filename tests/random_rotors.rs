@@ -117,3 +117,15 @@ proptest! {
         }
     }
 }
+
+/// Found by the property above: one element clamped at both ends leaves no free DOF, which
+/// the band product met as a zero-length chunk (a panic); the rotor is now refused by name.
+#[test]
+fn a_mesh_with_nothing_free_is_refused() {
+    let d = beam(0.2, 0.04, 1, [EndCondition::Clamped; 2]);
+    let e = Rotor::new(d).unwrap_err().to_string();
+    assert!(
+        e.contains("shaft.elements") && e.contains("nothing can move"),
+        "{e}"
+    );
+}

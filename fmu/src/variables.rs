@@ -168,7 +168,7 @@ pub const VARIABLES: &[Variable] = &[
         P,
         Some("1"),
         Some(0.0),
-        (Some(0.0), Some(0.95)),
+        (Some(0.0), Some(rotorcrack::crack::MAX_DEPTH_RATIO)),
         "Depth α/R of crack 1 (0: no crack); added to the model file's cracks",
     ),
     real(
@@ -195,7 +195,7 @@ pub const VARIABLES: &[Variable] = &[
         P,
         Some("1"),
         Some(0.0),
-        (Some(0.0), Some(0.95)),
+        (Some(0.0), Some(rotorcrack::crack::MAX_DEPTH_RATIO)),
         "Depth α/R of crack 2 (0: no crack)",
     ),
     real(

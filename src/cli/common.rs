@@ -51,8 +51,23 @@ pub fn load(arg: &ModelArg) -> Result<(ModelFile, String)> {
     }
 }
 
-/// Write `text` to `path`; the error names the file.
+/// Whether `path` is `-`, the conventional name of standard output.
+pub fn is_stdout(path: &std::path::Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Write `text` to `path` (`-`: standard output); the error names the file.
 pub fn write_text(path: &std::path::Path, text: &str) -> Result<()> {
+    if is_stdout(path) {
+        use std::io::Write;
+        return std::io::stdout()
+            .lock()
+            .write_all(text.as_bytes())
+            .map_err(|e| Error::Io {
+                path: "standard output".into(),
+                message: e.to_string(),
+            });
+    }
     std::fs::write(path, text).map_err(|e| Error::Io {
         path: path.display().to_string(),
         message: e.to_string(),

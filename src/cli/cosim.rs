@@ -25,7 +25,8 @@ pub struct CosimArgs {
     /// Set a parameter or input before initialisation, NAME=VALUE (repeat for several).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
-    /// Write time and every output as CSV.
+    /// Write time and every output as CSV (`-`: to standard output). Without it, a summary of
+    /// each output (final value, least, largest) is printed.
     #[arg(long)]
     csv: Option<PathBuf>,
 }
@@ -74,20 +75,40 @@ pub fn run(a: CosimArgs) -> Result<()> {
     for line in &run.log {
         eprintln!("{line}");
     }
-    let mut text = String::from("time");
-    for n in &run.names {
-        text.push(',');
-        text.push_str(n);
-    }
-    text.push('\n');
-    for row in &run.rows {
-        let cells: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
-        text.push_str(&cells.join(","));
-        text.push('\n');
-    }
     match &a.csv {
-        Some(path) => write_text(path, &text)?,
-        None => print!("{text}"),
+        Some(path) => {
+            let mut text = String::from("time");
+            for n in &run.names {
+                text.push(',');
+                text.push_str(n);
+            }
+            text.push('\n');
+            for row in &run.rows {
+                let cells: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
+                text.push_str(&cells.join(","));
+                text.push('\n');
+            }
+            write_text(path, &text)?;
+        }
+        None => {
+            let width = run.names.iter().map(|n| n.len()).max().unwrap_or(6).max(6);
+            println!(
+                "{:<width$} {:>14} {:>14} {:>14}",
+                "output", "final", "least", "largest"
+            );
+            for (k, name) in run.names.iter().enumerate() {
+                // column 0 of a row is the time
+                let column = run.rows.iter().map(|r| r[k + 1]);
+                let (lo, hi) = column
+                    .clone()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                        (l.min(v), h.max(v))
+                    });
+                let last = run.rows.last().map_or(f64::NAN, |r| r[k + 1]);
+                println!("{name:<width$} {last:>14.6e} {lo:>14.6e} {hi:>14.6e}");
+            }
+            println!("(--csv FILE writes every communication point)");
+        }
     }
     eprintln!(
         "{}: {} steps of {step} s to {stop} s, {} outputs",

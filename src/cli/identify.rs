@@ -89,10 +89,12 @@ fn run_map(
                 y_label: "stiffness loss [-]".into(),
                 curves: vec![
                     rotorcrack::plot::Profile {
+                        markers: false,
                         label: "V plane (along Y)".into(),
                         points: stairs(&|e| e.loss_v),
                     },
                     rotorcrack::plot::Profile {
+                        markers: false,
                         label: "H plane (along Z)".into(),
                         points: stairs(&|e| e.loss_h),
                     },
@@ -241,25 +243,29 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
         id.forward_solves,
         id.residual_rms
     );
-    let show = |out: &mut std::io::StdoutLock,
-                what: &str,
-                c: &rotorcrack::identify::CrackEstimate| {
-        let flag = |ok: bool| if ok { "" } else { " (not identifiable)" };
-        let orientation = match (c.orientation_deg, c.orientation_deg_std) {
-            (Some(t), Some(s)) => format!("{t:.1} ± {s:.1}°"),
-            _ => "not identifiable".to_string(),
+    let fit_orientation = a.fit_orientation;
+    let show =
+        |out: &mut std::io::StdoutLock, what: &str, c: &rotorcrack::identify::CrackEstimate| {
+            // a parameter the data do not determine gets no number (the JSON keeps the fit's value)
+            let value = |ok: bool, v: f64, s: f64| {
+                if ok {
+                    format!("{v:.4} ± {s:.4}")
+                } else {
+                    "not identifiable".to_string()
+                }
+            };
+            let orientation = match (c.orientation_deg, c.orientation_deg_std) {
+                (Some(t), Some(s)) => format!("{t:.1} ± {s:.1}°"),
+                _ if !fit_orientation => "180° (fully open; not fitted)".to_string(),
+                _ => "not identifiable".to_string(),
+            };
+            let _ = writeln!(
+                out,
+                "{what}: position {} of L, depth α/R {}, orientation {orientation}",
+                value(c.identifiable.position, c.position, c.position_std),
+                value(c.identifiable.depth_ratio, c.depth_ratio, c.depth_ratio_std),
+            );
         };
-        let _ = writeln!(
-            out,
-            "{what}: position {:.4} ± {:.4} of L{}, depth α/R {:.4} ± {:.4}{}, orientation {orientation}",
-            c.position,
-            c.position_std,
-            flag(c.identifiable.position),
-            c.depth_ratio,
-            c.depth_ratio_std,
-            flag(c.identifiable.depth_ratio)
-        );
-    };
     if !id.map_starts.is_empty() {
         let at: Vec<String> = id
             .map_starts

@@ -166,6 +166,7 @@ pub fn run(a: LfcArgs) -> Result<()> {
             labels
                 .into_iter()
                 .map(|l| plot::Profile {
+                    markers: false,
                     points: sweep
                         .iter()
                         .filter(|s| s.0 == l)

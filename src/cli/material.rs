@@ -65,6 +65,7 @@ pub fn run(a: MaterialArgs) -> Result<()> {
         let e: Vec<plot::Profile> = profiles
             .iter()
             .map(|(k, dt, p)| plot::Profile {
+                markers: false,
                 label: label_of(*k, *dt),
                 points: radii
                     .iter()
@@ -76,6 +77,7 @@ pub fn run(a: MaterialArgs) -> Result<()> {
         let nu: Vec<plot::Profile> = profiles
             .iter()
             .map(|(k, dt, p)| plot::Profile {
+                markers: false,
                 label: label_of(*k, *dt),
                 points: radii
                     .iter()

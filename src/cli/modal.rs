@@ -98,8 +98,8 @@ pub fn run(a: ModalArgs) -> Result<()> {
         rotor.dof_count()
     );
     println!(
-        "{:>4} {:>12} {:>13} {:>12} {:>10} {:>9} {:>10}",
-        "mode", "freq [Hz]", "freq [rad/s]", "log dec", "whirl", "index", "ϖ [-]"
+        "{:>4} {:>12} {:>13} {:>12} {:>10} {:>9} {:>9} {:>10}",
+        "mode", "freq [Hz]", "freq [rad/s]", "log dec", "whirl", "index", "plane", "ϖ [-]"
     );
     for (i, (m, p)) in res.modes.iter().zip(&params).enumerate() {
         let plane = match (m.plane, m.polarisation_deg) {

@@ -24,21 +24,23 @@ use super::common::*;
 pub struct SimulateArgs {
     #[command(flatten)]
     model: ModelArg,
-    /// Simulated time [s].
-    #[arg(long, default_value_t = 1.0)]
-    duration: f64,
-    /// Constant spin speed [rpm].
-    #[arg(long, default_value_t = 3000.0, conflicts_with = "ramp_rpm")]
-    speed_rpm: f64,
+    /// Simulated time [s] [default: 1, with --tap 4].
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Constant spin speed [rpm] [default: 3000, with --tap 0].
+    #[arg(long, conflicts_with = "ramp_rpm")]
+    speed_rpm: Option<f64>,
     /// Linear speed ramp START:STOP over the duration [rpm] (spin-up or run-down).
     #[arg(long)]
     ramp_rpm: Option<String>,
-    /// Internal time step [s] (fixed; Newmark average acceleration).
-    #[arg(long, default_value_t = 1e-4)]
-    step: f64,
-    /// Unbalance m·e at the first disk (midspan without disks) [kg m].
-    #[arg(long, default_value_t = 1e-4)]
-    unbalance_kg_m: f64,
+    /// Internal time step [s] (fixed; Newmark average acceleration) [default: 1e-4, with --tap
+    /// 2e-5, which keeps the integrator's period error below 1e-4 up to 300 Hz].
+    #[arg(long)]
+    step: Option<f64>,
+    /// Unbalance m·e at the first disk (midspan without disks) [kg m] [default: 1e-4, with
+    /// --tap 0].
+    #[arg(long)]
+    unbalance_kg_m: Option<f64>,
     /// Rayleigh damping ratio fitted at the first two bending frequencies (0: bearings only).
     #[arg(long, default_value_t = 0.0)]
     damping_ratio: f64,
@@ -49,10 +51,30 @@ pub struct SimulateArgs {
     /// repeat for several), on top of the model file's cracks.
     #[arg(long)]
     crack: Vec<String>,
-    /// Keep every N-th internal step in the output.
-    #[arg(long, default_value_t = 1)]
-    sample_every: usize,
-    /// Write the samples as CSV.
+    /// Tap (impact) test: an ideal impulse at t = 0, then free decay, recorded at the disks'
+    /// first station and the bearings; at rest unless --speed-rpm is given. Its CSV is what
+    /// `spectrum` turns into the resonances `identify` fits.
+    #[arg(long)]
+    tap: bool,
+    /// Where the tap hits, as a fraction of the length [default: the first disk, else midspan].
+    #[arg(long, requires = "tap")]
+    tap_position: Option<f64>,
+    /// Impulse of the tap [N s].
+    #[arg(long, requires = "tap", default_value_t = 0.1)]
+    tap_impulse_n_s: f64,
+    /// Duration of the tap's half-sine force pulse [s] (a hammer tip: content up to about
+    /// 1.5 / duration; 0: one ideal impulse, which also rings the mesh's highest modes).
+    #[arg(long, requires = "tap", default_value_t = 1e-3)]
+    tap_duration_s: f64,
+    /// Direction of the tap, from +Y towards +Z [deg] (45: both bending planes rung alike).
+    #[arg(long, requires = "tap", default_value_t = 45.0)]
+    tap_direction_deg: f64,
+    /// Keep every N-th internal step in the output [default: 1, with --tap 10].
+    #[arg(long)]
+    sample_every: Option<usize>,
+    /// Write the samples as CSV (`-`: to standard output): time, speed and angle, then the
+    /// sensors: displacement and velocity of the first station (disk1 or midspan), displacement
+    /// and force of each bearing, then each crack's opening.
     #[arg(long)]
     csv: Option<PathBuf>,
     /// Draw orbit, time signal and spectrum of the first station to this .png or .svg file.
@@ -100,24 +122,37 @@ pub fn parse_ramp(text: &str) -> Result<(f64, f64)> {
 }
 
 pub fn run(a: SimulateArgs) -> Result<()> {
-    if !(a.duration.is_finite() && a.duration > 0.0) {
-        return Err(Error::invalid("--duration", a.duration, "must be positive"));
+    // a tap test rings at rest by default, longer and with a finer step (see the flags' help)
+    let duration = a.duration.unwrap_or(if a.tap { 4.0 } else { 1.0 });
+    let step = a.step.unwrap_or(if a.tap { 2e-5 } else { 1e-4 });
+    let sample_every = a.sample_every.unwrap_or(if a.tap { 10 } else { 1 });
+    let unbalance_kg_m = a.unbalance_kg_m.unwrap_or(if a.tap { 0.0 } else { 1e-4 });
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(Error::invalid("--duration", duration, "must be positive"));
     }
-    if !(a.step.is_finite() && a.step > 0.0 && a.step <= a.duration) {
+    if !(step.is_finite() && step > 0.0 && step <= duration) {
         return Err(Error::invalid(
             "--step",
-            a.step,
+            step,
             "must be positive and no longer than the duration",
         ));
     }
-    if a.sample_every == 0 {
+    if sample_every == 0 {
         return Err(Error::invalid("--sample-every", 0, "must be at least 1"));
+    }
+    if !unbalance_kg_m.is_finite() {
+        return Err(Error::invalid(
+            "--unbalance-kg-m",
+            unbalance_kg_m,
+            "must be finite",
+        ));
     }
     let (start_rpm, stop_rpm) = match &a.ramp_rpm {
         Some(r) => parse_ramp(r)?,
         None => {
-            check_speed_rpm("--speed-rpm", a.speed_rpm)?;
-            (a.speed_rpm, a.speed_rpm)
+            let rpm = a.speed_rpm.unwrap_or(if a.tap { 0.0 } else { 3000.0 });
+            check_speed_rpm("--speed-rpm", rpm)?;
+            (rpm, rpm)
         }
     };
     let (file, label) = load(&a.model)?;
@@ -128,12 +163,51 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let rotor = rotorcrack::rotor::Rotor::new(def)?;
     let (w0, w1) = (start_rpm * RAD_S_PER_RPM, stop_rpm * RAD_S_PER_RPM);
     let node = stations::reference_node(&rotor);
+    let first = &stations::named(&rotor)[0];
+    let impulse = if a.tap {
+        let node = match a.tap_position {
+            None => node,
+            Some(p) if p.is_finite() && (0.0..=1.0).contains(&p) => {
+                rotorcrack::mesh::nearest_node(&rotor.nodes_m, p * rotor.definition.length_m)
+            }
+            Some(p) => {
+                return Err(Error::invalid(
+                    "--tap-position",
+                    p,
+                    "a fraction of the length in [0, 1]",
+                ));
+            }
+        };
+        for (flag, v) in [
+            ("--tap-impulse-n-s", a.tap_impulse_n_s),
+            ("--tap-direction-deg", a.tap_direction_deg),
+        ] {
+            if !v.is_finite() {
+                return Err(Error::invalid(flag, v, "must be finite"));
+            }
+        }
+        if !(a.tap_duration_s.is_finite() && (0.0..=duration).contains(&a.tap_duration_s)) {
+            return Err(Error::invalid(
+                "--tap-duration-s",
+                a.tap_duration_s,
+                "must lie in [0, --duration]",
+            ));
+        }
+        let (s, c) = a.tap_direction_deg.to_radians().sin_cos();
+        Some(transient::Impulse {
+            node,
+            impulse_n_s: [a.tap_impulse_n_s * c, a.tap_impulse_n_s * s],
+            duration_s: a.tap_duration_s,
+        })
+    } else {
+        None
+    };
     let options = TransientOptions {
         simulation: SimulationOptions {
             gravity: !a.no_gravity,
             unbalance: vec![Unbalance {
                 node,
-                amount_kg_m: a.unbalance_kg_m,
+                amount_kg_m: unbalance_kg_m,
                 phase_rad: 0.0,
             }],
             damping_ratio: a.damping_ratio,
@@ -141,9 +215,10 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             initial_speed_rad_s: w0,
         },
         final_speed_rad_s: w1,
-        duration_s: a.duration,
-        step_s: a.step,
-        sample_every: a.sample_every,
+        duration_s: duration,
+        step_s: step,
+        sample_every,
+        impulse,
     };
     let bar = if a.quiet || a.json {
         ProgressBar::hidden()
@@ -175,18 +250,20 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     })?;
     let wall = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    let (steps, h, accel) = (
+    let (steps, h, accel, method) = (
         recorded.steps,
         recorded.step_s,
         recorded.acceleration_rad_s2,
+        recorded.method,
     );
+    let exact = method == transient::Propagation::MatrixExponential;
     let samples = recorded.samples;
-    let dt = h * a.sample_every as f64;
+    let dt = if exact { h } else { h * sample_every as f64 };
     let v: Vec<f64> = samples.iter().map(|o| o.probe_displacement_m[0]).collect();
     let w: Vec<f64> = samples.iter().map(|o| o.probe_displacement_m[1]).collect();
     // orders of the rotation in the last half, over whole revolutions (constant speed only)
     let harmonics = if accel == 0.0 && w0 > 0.0 {
-        let revs = (0.5 * a.duration * w0 / std::f64::consts::TAU).floor();
+        let revs = (0.5 * duration * w0 / std::f64::consts::TAU).floor();
         let count = (revs * std::f64::consts::TAU / w0 / dt).round() as usize;
         (revs >= 1.0 && count >= 8 && count < samples.len()).then(|| {
             let tail = &samples[samples.len() - count..];
@@ -198,13 +275,12 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         None
     };
     if let Some(path) = &a.csv {
-        let mut text = String::from(
-            "time_s,speed_rad_s,angle_rad,probe_v_m,probe_w_m,probe_vdot_m_s,probe_wdot_m_s",
-        );
-        for i in 0..rotor.bearing_nodes.len() {
+        let p = &first.name;
+        let mut text =
+            format!("time_s,speed_rad_s,angle_rad,{p}_v_m,{p}_w_m,{p}_vdot_m_s,{p}_wdot_m_s");
+        for i in 1..=rotor.bearing_nodes.len() {
             text.push_str(&format!(
-                ",bearing{0}_force_v_n,bearing{0}_force_w_n",
-                i + 1
+                ",bearing{i}_v_m,bearing{i}_w_m,bearing{i}_force_v_n,bearing{i}_force_w_n"
             ));
         }
         for i in 0..rotor.cracks.len() {
@@ -222,8 +298,8 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                 o.probe_velocity_m_s[0],
                 o.probe_velocity_m_s[1]
             ));
-            for f in &o.bearing_force_n {
-                text.push_str(&format!(",{:e},{:e}", f[0], f[1]));
+            for (d, f) in o.bearing_displacement_m.iter().zip(&o.bearing_force_n) {
+                text.push_str(&format!(",{:e},{:e},{:e},{:e}", d[0], d[1], f[0], f[1]));
             }
             for c in &o.crack_opening {
                 text.push_str(&format!(",{c}"));
@@ -233,10 +309,32 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         write_text(path, &text)?;
     }
     if let Some(path) = &a.plot {
-        // spectrum of the second half (after the start transient)
-        let half = samples.len() / 2;
+        // a run: the spectrum of the second half (after the start transient), up to 4X; a tap:
+        // of the whole decay, up to a little above its highest resonance
+        let half = if a.tap { 0 } else { samples.len() / 2 };
         let spectrum = amplitude_spectrum(&v[half..], dt)?;
-        let top_hz = (4.0 * w0.max(w1) / std::f64::consts::TAU).max(50.0);
+        let top_hz = if a.tap {
+            let (_, peaks) = rotorcrack::signal::find_peaks(
+                &v,
+                dt,
+                &rotorcrack::signal::PeakOptions::default(),
+            )?;
+            let highest = peaks.iter().map(|p| p.frequency_hz).fold(0.0, f64::max);
+            if highest > 0.0 {
+                (1.25 * highest).min(0.5 / dt)
+            } else {
+                0.5 / dt
+            }
+        } else {
+            (4.0 * w0.max(w1) / std::f64::consts::TAU).max(50.0)
+        };
+        // a tap's orbit and signal: the first 0.2 s, where the decay can be seen
+        let shown = if a.tap {
+            samples.len().min((0.2 / dt).ceil() as usize + 1)
+        } else {
+            samples.len()
+        };
+        let (v_shown, w_shown) = (&v[..shown], &w[..shown]);
         let points: Vec<(f64, f64)> = spectrum
             .frequencies_hz
             .iter()
@@ -248,6 +346,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             .iter()
             .fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p.1), h.max(p.1)));
         let mut spectrum_curves = vec![Profile {
+            markers: false,
             label: "v".into(),
             points,
         }];
@@ -255,6 +354,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             for k in 1..=3 {
                 let f = k as f64 * w0 / std::f64::consts::TAU;
                 spectrum_curves.push(Profile {
+                    markers: false,
                     label: format!("{k}X"),
                     points: vec![(f, lo), (f, hi)],
                 });
@@ -264,39 +364,54 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         plot::panels(
             vec![
                 Panel {
-                    title: "Orbit (probe node)".into(),
+                    title: format!("Orbit at {}", first.name),
                     x_label: "w (Z) [µm]".into(),
                     y_label: "v (Y) [µm]".into(),
                     curves: vec![Profile {
+                        markers: false,
                         label: "orbit".into(),
-                        points: w.iter().map(micro).zip(v.iter().map(micro)).collect(),
+                        points: w_shown
+                            .iter()
+                            .map(micro)
+                            .zip(v_shown.iter().map(micro))
+                            .collect(),
                     }],
                 },
                 Panel {
-                    title: "Time signal".into(),
+                    title: if a.tap {
+                        format!("Time signal at {} (first 0.2 s)", first.name)
+                    } else {
+                        format!("Time signal at {}", first.name)
+                    },
                     x_label: "time [s]".into(),
                     y_label: "displacement [µm]".into(),
                     curves: vec![
                         Profile {
+                            markers: false,
                             label: "v".into(),
                             points: samples
                                 .iter()
                                 .map(|o| o.time_s)
-                                .zip(v.iter().map(micro))
+                                .zip(v_shown.iter().map(micro))
                                 .collect(),
                         },
                         Profile {
+                            markers: false,
                             label: "w".into(),
                             points: samples
                                 .iter()
                                 .map(|o| o.time_s)
-                                .zip(w.iter().map(micro))
+                                .zip(w_shown.iter().map(micro))
                                 .collect(),
                         },
                     ],
                 },
                 Panel {
-                    title: "Spectrum of v (second half)".into(),
+                    title: if a.tap {
+                        format!("Spectrum of {} v", first.name)
+                    } else {
+                        format!("Spectrum of {} v (second half)", first.name)
+                    },
                     x_label: "frequency [Hz]".into(),
                     y_label: "log10 amplitude [m]".into(),
                     curves: spectrum_curves,
@@ -311,18 +426,44 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         .map(|(a, b)| a.hypot(*b))
         .fold(0.0, f64::max);
     let last = samples.last().expect("at least the initial sample");
+    // Newmark's average acceleration rings at (2/h)·atan(ωh/2): frequencies read from the
+    // record are low by about (ωh)²/12
+    let period_error = |f_hz: f64| {
+        if exact {
+            0.0
+        } else {
+            (std::f64::consts::TAU * f_hz * h).powi(2) / 12.0
+        }
+    };
+    let at_node = format!(
+        "{} (node {node}, x = {:.4} m)",
+        first.name, rotor.nodes_m[node]
+    );
+    let tap = impulse.map(|i| {
+        json!({
+            "node": i.node,
+            "position_m": rotor.nodes_m[i.node],
+            "impulse_n_s": i.impulse_n_s,
+            "pulse_duration_s": i.duration_s,
+            "period_error_at_100_hz": period_error(100.0),
+            "period_error_at_1000_hz": period_error(1000.0),
+        })
+    });
     if a.json {
         print_json(&json!({
             "model": label,
-            "duration_s": a.duration,
+            "method": method,
+            "duration_s": duration,
             "time_step_s": h,
             "steps": steps,
             "speed_rpm": [start_rpm, stop_rpm],
+            "probe": first.name,
             "probe_node": node,
             "gravity": !a.no_gravity,
-            "unbalance_kg_m": a.unbalance_kg_m,
+            "unbalance_kg_m": unbalance_kg_m,
             "damping_ratio": a.damping_ratio,
             "cracks": rotor.cracks.len(),
+            "tap": tap,
             "wall_s": wall,
             "max_amplitude_m": max_amp,
             "harmonics_v_m": harmonics.map(|h| json!({"1x": h[0], "2x": h[1], "3x": h[2]})),
@@ -331,28 +472,57 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         }));
         return Ok(());
     }
-    let mut out = std::io::stdout().lock();
+    // the CSV on standard output keeps it clean: the summary goes to standard error then
+    let mut out: Box<dyn Write> = if a.csv.as_deref().is_some_and(is_stdout) {
+        Box::new(std::io::stderr().lock())
+    } else {
+        Box::new(std::io::stdout().lock())
+    };
     let _ = writeln!(
         out,
         "model: {label}\n{steps} steps of {h:e} s ({:.3} s wall with the set-up, {:.2} µs per step); speed {start_rpm}→{stop_rpm} rpm; \
-         {} crack(s); gravity {}; unbalance {} kg·m at node {node}; damping ratio {}",
+         {} crack(s); gravity {}; unbalance {unbalance_kg_m} kg·m at {at_node}; damping ratio {}",
         wall,
         wall / steps as f64 * 1e6,
         rotor.cracks.len(),
         if a.no_gravity { "off" } else { "on" },
-        a.unbalance_kg_m,
         a.damping_ratio
     );
+    if let Some(i) = impulse {
+        let integration = if exact {
+            "propagated exactly (matrix exponential of the time-invariant equations: no integrator \
+             error in the frequencies)"
+                .to_string()
+        } else {
+            format!(
+                "integrated by Newmark, whose period error makes frequencies read from this record \
+                 low by {:.1e} at 100 Hz, {:.1e} at 1 kHz (relative; --step sets it)",
+                period_error(100.0),
+                period_error(1000.0)
+            )
+        };
+        let _ = writeln!(
+            out,
+            "tap: impulse ({:.4e}, {:.4e}) N·s along (Y, Z), a half-sine pulse of {} s from t = 0 at node {} \
+             (x = {:.4} m); sensors {} and the bearings; {integration}",
+            i.impulse_n_s[0],
+            i.impulse_n_s[1],
+            i.duration_s,
+            i.node,
+            rotor.nodes_m[i.node],
+            first.name,
+        );
+    }
     let _ = writeln!(
         out,
-        "largest probe displacement |(v, w)|: {max_amp:.4e} m; final v = {:.4e} m, w = {:.4e} m",
-        last.probe_displacement_m[0], last.probe_displacement_m[1]
+        "largest displacement |(v, w)| at {}: {max_amp:.4e} m; final v = {:.4e} m, w = {:.4e} m",
+        first.name, last.probe_displacement_m[0], last.probe_displacement_m[1]
     );
     if let Some(h) = harmonics {
         let _ = writeln!(
             out,
-            "probe v, last half: 1X {:.4e} m, 2X {:.4e} m, 3X {:.4e} m",
-            h[0], h[1], h[2]
+            "{} v, last half: 1X {:.4e} m, 2X {:.4e} m, 3X {:.4e} m",
+            first.name, h[0], h[1], h[2]
         );
     }
     for w in &rotor.warnings {

@@ -1,6 +1,11 @@
 //! Transverse cracks: local flexibility from fracture mechanics ([`flexibility`]), the stiffness
 //! of a cracked shaft element ([`element`]) and breathing laws ([`breathing`]).
 
+/// Deepest crack a rotor takes, as α/R (model files, `--crack`, the FMU, `identify`'s search):
+/// beyond it the ligament left is thinner than 5 % of the radius, where the compliance of the
+/// paper's fracture-mechanics integral grows without bound and no test data back it.
+pub const MAX_DEPTH_RATIO: f64 = 0.95;
+
 pub mod breathing;
 pub mod depth_orientation;
 pub mod element;

@@ -267,7 +267,7 @@ impl Banded {
 
     /// `y += alpha A x`.
     pub fn mul_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
-        if alpha == 0.0 {
+        if alpha == 0.0 || self.n == 0 {
             return;
         }
         let n = self.n;

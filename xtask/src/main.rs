@@ -5,7 +5,8 @@
 //!   `resources/paper_rotor.toml`, `documentation/index.html`).
 //! * `cargo xtask test`: every test: `cargo test --release --workspace`, then the FMU is
 //!   packaged and checked with fmpy (pinned, installed into `target/fmu-venv`) by
-//!   `fmu/tests/test_fmpy.py`.
+//!   `fmu/tests/test_fmpy.py`, then every command of the README's `sh` blocks is run as written
+//!   (in `target/readme-run/`, see [`readme_commands`]).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -188,7 +189,107 @@ fn test() -> Result<()> {
     run(Command::new(&py)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "fmu/tests"])
         .env("ROTORCRACK_FMU", &fmu)
-        .env("ROTORCRACK_BIN", &bin))
+        .env("ROTORCRACK_BIN", &bin))?;
+    readme_commands(&bin)
+}
+
+/// The commands of the README's `sh` blocks, one per line (a trailing `\` continues it; a `#`
+/// after a blank starts a comment).
+fn readme_command_lines(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut inside = false;
+    let mut pending = String::new();
+    for line in text.lines() {
+        let t = line.trim();
+        if t.starts_with("```") {
+            inside = t == "```sh";
+            continue;
+        }
+        if !inside {
+            continue;
+        }
+        let code = match t.find(" #") {
+            Some(i) => &t[..i],
+            None if t.starts_with('#') => "",
+            None => t,
+        };
+        let code = code.trim();
+        if let Some(head) = code.strip_suffix('\\') {
+            pending.push_str(head.trim());
+            pending.push(' ');
+            continue;
+        }
+        pending.push_str(code);
+        if !pending.trim().is_empty() {
+            out.push(pending.trim().to_string());
+        }
+        pending.clear();
+    }
+    out
+}
+
+/// Run the README's commands as a newcomer would, from a scratch folder `target/readme-run/`
+/// that links the repository's `examples`, `tests`, `docs` and `target` (so that the files they
+/// name are found and the files they write land there). `cargo run --release -- …` runs the
+/// binary the tests built and `cargo run --release --example X …` the built example (cargo
+/// would rebuild with other features); `cargo xtask …` lines are this command and the FMU it
+/// has just packaged, so they are not run again. Any failing command fails the test.
+fn readme_commands(bin: &Path) -> Result<()> {
+    let readme = root().join("README.md");
+    let text = std::fs::read_to_string(&readme).map_err(|e| format!("README.md: {e}"))?;
+    let commands = readme_command_lines(&text);
+    if commands.is_empty() {
+        return Err("README.md has no sh commands".into());
+    }
+    let dir = target_dir().join("readme-run");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for name in ["examples", "tests", "docs"] {
+        std::os::unix::fs::symlink(root().join(name), dir.join(name))
+            .map_err(|e| format!("link {name}: {e}"))?;
+    }
+    std::os::unix::fs::symlink(target_dir(), dir.join("target"))
+        .map_err(|e| format!("link target: {e}"))?;
+    let examples = target_dir().join("release/examples");
+    let mut ran = 0;
+    for command in &commands {
+        if command.starts_with("cargo xtask") {
+            println!("README: skipped `{command}` (this test command, or the FMU it packaged)");
+            continue;
+        }
+        let shell = if let Some(rest) = command.strip_prefix("cargo run --release -- ") {
+            format!("{} {rest}", bin.display())
+        } else if let Some(rest) = command.strip_prefix("cargo run --release --example ") {
+            format!("{}/{rest}", examples.display())
+        } else if command.starts_with("cargo ") {
+            return Err(format!(
+                "README command `{command}`: a cargo command this test does not know how to run"
+            ));
+        } else {
+            command.clone()
+        };
+        let start = std::time::Instant::now();
+        let out = Command::new("sh")
+            .arg("-c")
+            .arg(&shell)
+            .current_dir(&dir)
+            .output()
+            .map_err(|e| format!("cannot run `{command}`: {e}"))?;
+        if !out.status.success() {
+            return Err(format!(
+                "README command `{command}` failed ({}):\n{}",
+                out.status,
+                String::from_utf8_lossy(&out.stderr)
+            ));
+        }
+        println!(
+            "README: ok in {:.2} s: `{command}`",
+            start.elapsed().as_secs_f64()
+        );
+        ran += 1;
+    }
+    println!("README: {ran} commands ran as written in {}", dir.display());
+    Ok(())
 }
 
 fn main() -> ExitCode {
@@ -204,5 +305,24 @@ fn main() -> ExitCode {
             eprintln!("xtask: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::readme_command_lines;
+
+    #[test]
+    fn commands_are_read_from_sh_blocks_with_continuations_and_comments() {
+        let text = "intro\n```sh\ncargo run --release -- modal   # table\n# a comment\n\
+                    cargo run --release -- identify a.toml \\\n    --measured b.json  # note\n```\n\
+                    ```toml\nnot = \"a command\"\n```\n";
+        assert_eq!(
+            readme_command_lines(text),
+            vec![
+                "cargo run --release -- modal".to_string(),
+                "cargo run --release -- identify a.toml --measured b.json".to_string(),
+            ]
+        );
     }
 }

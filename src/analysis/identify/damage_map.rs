@@ -59,7 +59,7 @@ use crate::linalg::banded::Banded;
 use crate::rotor::{Rotor, SystemMatrices};
 use nalgebra::SVector;
 
-use super::forward::{Forward, Parameterisation, match_peaks, modes_needed};
+use super::forward::{Forward, Parameterisation, match_peaks, modes_for};
 use super::measurement::{MeasuredPeak, Measurements, plane_of};
 
 /// Element DOFs of the V plane $[v_1, \Gamma_1, v_2, \Gamma_2]$ and the H plane
@@ -378,8 +378,8 @@ impl<'a> Setup<'a> {
     /// Eigen-solve at the state `x` and the sensitivities there.
     fn linearise(&self, x: &[f64]) -> Result<Linear> {
         let sys = self.damaged(x)?;
-        let labelled = self.peaks.iter().any(|p| p.plane.is_some());
-        let count = modes_needed(self.peaks.len(), labelled);
+        let here: Vec<&MeasuredPeak> = self.peaks.iter().collect();
+        let count = modes_for(&here);
         let res: ModalResult = analyse_system(self.rotor, &sys, count, Solver::Krylov)?;
         let results = vec![(0.0, res)];
         let matched = match_peaks(&self.peaks, &results)?;

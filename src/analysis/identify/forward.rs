@@ -170,36 +170,28 @@ pub(super) fn match_peaks(
             .filter(|&i| peaks[i].speed_rpm == *speed_rpm)
             .collect();
         idx.sort_by(|&a, &b| peaks[a].cracked_hz.total_cmp(&peaks[b].cracked_hz));
-        // labels of the model modes; the members of a repeated pair count as one V and one H
-        let mut toggle = false;
-        let labels: Vec<(Option<PlaneLabel>, Option<WhirlLabel>)> = res
-            .modes
-            .iter()
-            .map(|m| {
-                let plane = plane_of(m.plane, m.polarisation_deg).or_else(|| {
-                    toggle = !toggle;
-                    Some(if toggle { PlaneLabel::V } else { PlaneLabel::H })
-                });
-                (plane, whirl_of(m.whirl))
-            })
-            .collect();
-        let mut used = [0usize; 5];
+        let labels = mode_labels(res);
+        // peaks without a mode number take the next mode of their kind
+        let mut used: Vec<(Kind, usize)> = Vec::new();
         for &i in &idx {
             let p = &peaks[i];
-            let (group, wanted): (usize, Box<dyn Fn(usize) -> bool>) = match (p.plane, p.whirl) {
-                (Some(PlaneLabel::V), _) => (1, Box::new(|j| labels[j].0 == Some(PlaneLabel::V))),
-                (Some(PlaneLabel::H), _) => (2, Box::new(|j| labels[j].0 == Some(PlaneLabel::H))),
-                (_, Some(WhirlLabel::Forward)) => {
-                    (3, Box::new(|j| labels[j].1 == Some(WhirlLabel::Forward)))
+            let rank = match p.mode {
+                Some(m) => m.saturating_sub(1),
+                None => {
+                    let kind = (p.plane, p.whirl);
+                    match used.iter_mut().find(|(k, _)| *k == kind) {
+                        Some((_, n)) => {
+                            *n += 1;
+                            *n - 1
+                        }
+                        None => {
+                            used.push((kind, 1));
+                            0
+                        }
+                    }
                 }
-                (_, Some(WhirlLabel::Backward)) => {
-                    (4, Box::new(|j| labels[j].1 == Some(WhirlLabel::Backward)))
-                }
-                _ => (0, Box::new(|_| true)),
             };
-            let rank = used[group];
-            used[group] += 1;
-            let Some(j) = (0..res.modes.len()).filter(|&j| wanted(j)).nth(rank) else {
+            let Some(&j) = of_kind(p, &labels).get(rank) else {
                 return Err(Error::Unsolvable(format!(
                     "the model has fewer matching modes than the measured peaks at {speed_rpm} rpm \
                      (peak at {} Hz is number {} of its kind)",
@@ -229,6 +221,115 @@ pub(super) fn modes_needed(k: usize, labelled: bool) -> usize {
     if labelled { 2 * k + 2 } else { k }
 }
 
+/// [`modes_needed`] for the peaks `here` (one speed): as many as the peaks or the highest mode
+/// number a peak is pinned to.
+pub(super) fn modes_for(here: &[&MeasuredPeak]) -> usize {
+    let labelled = here.iter().any(|p| p.plane.is_some() || p.whirl.is_some());
+    let k = here
+        .iter()
+        .filter_map(|p| p.mode)
+        .fold(here.len(), usize::max);
+    modes_needed(k, labelled)
+}
+
+/// The kind of a peak or a mode: its plane and whirl labels.
+type Kind = (Option<PlaneLabel>, Option<WhirlLabel>);
+
+/// Modes of the kind of `peak` (its plane or whirl label, or any) among `labels`.
+fn of_kind(peak: &MeasuredPeak, labels: &[Kind]) -> Vec<usize> {
+    (0..labels.len())
+        .filter(|&j| match (peak.plane, peak.whirl) {
+            (Some(plane), _) => labels[j].0 == Some(plane),
+            (None, Some(whirl)) => labels[j].1 == Some(whirl),
+            (None, None) => true,
+        })
+        .collect()
+}
+
+/// The labels of a result's modes as [`match_peaks`] sees them (the members of a repeated pair
+/// count as one V and one H).
+fn mode_labels(res: &ModalResult) -> Vec<Kind> {
+    let mut toggle = false;
+    res.modes
+        .iter()
+        .map(|m| {
+            let plane = plane_of(m.plane, m.polarisation_deg).or_else(|| {
+                toggle = !toggle;
+                Some(if toggle { PlaneLabel::V } else { PlaneLabel::H })
+            });
+            (plane, whirl_of(m.whirl))
+        })
+        .collect()
+}
+
+/// Pin every peak without a mode number to a mode of the healthy `rotor`: per speed and label,
+/// the order-keeping pairing of the peaks (ascending) with the model's modes of that label that
+/// minimises Σ (ln f_peak − ln f_mode)² (dynamic programming over skip-or-pair). With as many
+/// modes as peaks and small shifts this is the pairing in order; a mode the test did not see
+/// (struck at its node, say) is skipped instead of shifting every higher pairing onto the wrong
+/// mode. A speed or label whose peaks already carry mode numbers is left as given.
+pub(super) fn assign_mode_numbers(rotor: &Rotor, peaks: &mut [MeasuredPeak]) -> Result<()> {
+    /// Modes beyond the peaks' count the pairing may reach.
+    const SPARE_MODES: usize = 3;
+    for s in speeds_rpm(peaks) {
+        let here: Vec<usize> = (0..peaks.len())
+            .filter(|&i| peaks[i].speed_rpm == s && peaks[i].mode.is_none())
+            .collect();
+        if here.is_empty() {
+            continue;
+        }
+        let refs: Vec<&MeasuredPeak> = here.iter().map(|&i| &peaks[i]).collect();
+        let labelled = refs.iter().any(|p| p.plane.is_some() || p.whirl.is_some());
+        let count = modes_needed(refs.len() + SPARE_MODES, labelled);
+        let res = analyse(rotor, s * RAD_S_PER_RPM, count, Solver::Krylov)?;
+        let labels = mode_labels(&res);
+        // groups of peaks of one kind
+        let key = |p: &MeasuredPeak| (p.plane, p.whirl);
+        let mut kinds: Vec<Kind> = Vec::new();
+        for &i in &here {
+            if !kinds.contains(&key(&peaks[i])) {
+                kinds.push(key(&peaks[i]));
+            }
+        }
+        for kind in kinds {
+            let mut group: Vec<usize> = here
+                .iter()
+                .copied()
+                .filter(|&i| key(&peaks[i]) == kind)
+                .collect();
+            group.sort_by(|&a, &b| peaks[a].cracked_hz.total_cmp(&peaks[b].cracked_hz));
+            let modes = of_kind(&peaks[group[0]], &labels);
+            let (n, m) = (group.len(), modes.len());
+            if m < n {
+                continue; // match_peaks reports the shortage
+            }
+            // cost[i][j]: best pairing of the first i peaks within the first j modes
+            let c = |i: usize, j: usize| {
+                let f = res.modes[modes[j]].frequency_hz.max(1e-300);
+                (peaks[group[i]].cracked_hz.max(1e-300) / f).ln().powi(2)
+            };
+            let mut cost = vec![vec![f64::INFINITY; m + 1]; n + 1];
+            cost[0].iter_mut().for_each(|x| *x = 0.0);
+            for i in 1..=n {
+                for j in i..=m {
+                    cost[i][j] = cost[i][j - 1].min(cost[i - 1][j - 1] + c(i - 1, j - 1));
+                }
+            }
+            let (mut i, mut j) = (n, m);
+            while i > 0 {
+                if j > i && cost[i][j] == cost[i][j - 1] {
+                    j -= 1;
+                } else {
+                    peaks[group[i - 1]].mode = Some(j);
+                    i -= 1;
+                    j -= 1;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Modal results by speed [rpm].
 type BySpeed = Vec<(f64, ModalResult)>;
 
@@ -237,8 +338,7 @@ fn solve(rotor: &Rotor, peaks: &[MeasuredPeak]) -> Result<(BySpeed, Vec<f64>)> {
     let mut results = Vec::new();
     for s in speeds_rpm(peaks) {
         let here: Vec<&MeasuredPeak> = peaks.iter().filter(|p| p.speed_rpm == s).collect();
-        let labelled = here.iter().any(|p| p.plane.is_some() || p.whirl.is_some());
-        let count = modes_needed(here.len(), labelled);
+        let count = modes_for(&here);
         results.push((s, analyse(rotor, s * RAD_S_PER_RPM, count, Solver::Krylov)?));
     }
     let matched = match_peaks(peaks, &results)?;
@@ -272,7 +372,8 @@ impl<'a> Forward<'a> {
                  graded shaft",
             ));
         }
-        let peaks = measured.all_peaks();
+        let mut peaks = measured.all_peaks();
+        assign_mode_numbers(rotor, &mut peaks)?;
         let (_, baseline_hz) = solve(rotor, &peaks)?;
         let (mut target, mut sigma) = (Vec::new(), Vec::new());
         for (p, f0) in peaks.iter().zip(&baseline_hz) {

@@ -21,7 +21,11 @@
 //! `healthy_hz`. At each speed the peaks carrying a `plane` (`"V"`: motion along Y, `"H"`: along
 //! Z) or a `whirl` (`"forward"`/`"backward"`, spinning only) are matched in ascending order to the
 //! model's modes with that label; the peaks without a label to the lowest modes in order. A
-//! speed's peaks must be all labelled or all unlabelled.
+//! speed's peaks must be all labelled or all unlabelled. A peak's `mode` (1-based, among the
+//! modes of its label) pins it to that mode; without it, the peaks are paired with the healthy
+//! model's modes of their label nearest in frequency, in order (so a mode the test missed, e.g.
+//! one with a node where the rotor was struck, is skipped rather than shifting every later
+//! pairing).
 //!
 //! **Spectrum**: the JSON that `rotorcrack spectrum --json` prints (`sensors[].peaks[]` with
 //! `frequency_hz` and `std_hz`). Sensors named `v`/`y` (or ending in `.v…`, `_v`, `_y`) give
@@ -57,6 +61,12 @@ pub struct MeasuredPeak {
     /// Spin speed of the measurement \[rpm\].
     #[serde(default)]
     pub speed_rpm: f64,
+    /// Which mode of its kind the peak is (1-based: the n-th V-plane mode for a `"V"` peak, the
+    /// n-th mode overall for an unlabelled one). Absent: each peak is paired with the healthy
+    /// model's mode of its kind nearest in frequency, keeping the peaks' order (a mode the test
+    /// did not excite is skipped).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mode: Option<usize>,
 }
 
 /// Bending plane of a measured peak.
@@ -97,12 +107,19 @@ pub struct Measurements {
     /// The peaks one by one (full form).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub peaks: Vec<MeasuredPeak>,
+    /// What reading the file left out and why (not part of the file).
+    #[serde(skip)]
+    pub notes: Vec<String>,
 }
 
 /// What the `spectrum --json` output holds that identification reads.
 #[derive(Debug, Deserialize)]
 struct SpectrumFile {
     sensors: Vec<SpectrumSensor>,
+    #[serde(default)]
+    speed_rpm: Option<f64>,
+    #[serde(default)]
+    speed_rpm_range: Option<[f64; 2]>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -115,43 +132,112 @@ struct SpectrumSensor {
 struct SpectrumPeak {
     frequency_hz: f64,
     std_hz: f64,
+    #[serde(default)]
+    order: Option<u32>,
 }
 
-/// Plane of a sensor from its name, if the name says: the last `.`-separated part up to its
-/// first `_` (the unit) is `v`/`y` (V) or `w`/`z` (H).
+/// Plane of a sensor from its name, if the name says: one of its `.`/`_`-separated words is
+/// `v`/`y` or their derivatives `vdot`/`vddot` (V), or `w`/`z`/`wdot`/`wddot` (H), and not
+/// both: `disk.v_m`, `disk1_vdot_m_s`, `bearing2_force_w_n`.
 fn sensor_plane(name: &str) -> Option<PlaneLabel> {
     let n = name.trim().to_ascii_lowercase();
-    let last = n.rsplit('.').next().unwrap_or("");
-    match last.split('_').next().unwrap_or("") {
-        "v" | "y" => Some(PlaneLabel::V),
-        "w" | "z" => Some(PlaneLabel::H),
-        _ => None,
+    let mut plane = None;
+    for word in n.split(['.', '_']) {
+        let this = match word {
+            "v" | "y" | "vdot" | "vddot" => PlaneLabel::V,
+            "w" | "z" | "wdot" | "wddot" => PlaneLabel::H,
+            _ => continue,
+        };
+        if plane.is_some_and(|p| p != this) {
+            return None;
+        }
+        plane = Some(this);
     }
+    plane
 }
 
 impl Measurements {
     /// Parse JSON text: a measurement file (minimal or full form) or `spectrum --json` output.
     pub fn from_json(text: &str) -> Result<Self> {
-        let value: serde_json::Value = serde_json::from_str(text)
-            .map_err(|e| Error::ModelFile(format!("measurements: {e}")))?;
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| Error::MeasurementFile(e.to_string()))?;
         if value.get("sensors").is_some() {
             let spectrum: SpectrumFile = serde_json::from_value(value)
-                .map_err(|e| Error::ModelFile(format!("measurements (spectrum output): {e}")))?;
+                .map_err(|e| Error::MeasurementFile(format!("(spectrum output) {e}")))?;
             return Self::from_spectrum(spectrum);
         }
-        serde_json::from_value(value).map_err(|e| Error::ModelFile(format!("measurements: {e}")))
+        serde_json::from_value(value).map_err(|e| Error::MeasurementFile(e.to_string()))
     }
 
     fn from_spectrum(s: SpectrumFile) -> Result<Self> {
+        if let Some([lo, hi]) = s.speed_rpm_range {
+            return Err(Error::MeasurementFile(format!(
+                "the spectrum was taken while the speed changed ({lo:.1}…{hi:.1} rpm): its peaks \
+                 belong to no one speed; use a record at constant speed or at rest (a tap test: \
+                 `rotorcrack simulate --tap`)"
+            )));
+        }
+        let speed_rpm = s.speed_rpm.unwrap_or(0.0);
+        if !(speed_rpm.is_finite() && speed_rpm >= 0.0) {
+            return Err(Error::MeasurementFile(format!(
+                "speed_rpm {speed_rpm} must be finite and >= 0"
+            )));
+        }
+        let mut orders: Vec<u32> = Vec::new();
+        let mut total = 0;
         let sensors: Vec<(String, Vec<(f64, f64)>)> = s
             .sensors
             .into_iter()
             .map(|x| {
-                let peaks = x.peaks.iter().map(|p| (p.frequency_hz, p.std_hz)).collect();
-                (x.name, peaks)
+                total += x.peaks.len();
+                let mut kept = Vec::new();
+                for p in &x.peaks {
+                    match p.order {
+                        Some(n) => orders.push(n),
+                        None => kept.push((p.frequency_hz, p.std_hz)),
+                    }
+                }
+                (x.name, kept)
             })
             .collect();
-        Ok(Self::from_sensor_peaks(&sensors))
+        orders.sort_unstable();
+        orders.dedup();
+        let listed = || {
+            orders
+                .iter()
+                .map(|n| format!("{n}X"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let mut out = Self::from_sensor_peaks(&sensors);
+        if out.peaks.is_empty() {
+            return Err(Error::MeasurementFile(if orders.is_empty() {
+                "the spectrum has no peaks".to_string()
+            } else {
+                format!(
+                    "all {total} peaks of the spectrum sit on orders of the running speed \
+                     ({}): they are the forced response to unbalance and breathing, not \
+                     resonances, and say nothing identification can fit; record a tap test \
+                     (`rotorcrack simulate --tap`, or an impact test on the machine) or a \
+                     coast-down's resonances",
+                    listed()
+                )
+            }));
+        }
+        if speed_rpm > 0.0 {
+            for p in &mut out.peaks {
+                p.plane = None;
+                p.speed_rpm = speed_rpm;
+            }
+        }
+        if !orders.is_empty() {
+            out.notes.push(format!(
+                "left out the spectrum's peaks on orders of the running speed ({}): forced \
+                 response, not resonances",
+                listed()
+            ));
+        }
+        Ok(out)
     }
 
     /// Standstill measurements from the resonance peaks of several sensors: (sensor name,
@@ -177,6 +263,7 @@ impl Measurements {
                         plane,
                         whirl: None,
                         speed_rpm: 0.0,
+                        mode: None,
                     });
                 }
             }
@@ -196,7 +283,7 @@ impl Measurements {
             message: e.to_string(),
         })?;
         Self::from_json(&text).map_err(|e| match e {
-            Error::ModelFile(m) => Error::ModelFile(format!("{}: {m}", path.display())),
+            Error::MeasurementFile(m) => Error::MeasurementFile(format!("{}: {m}", path.display())),
             other => other,
         })
     }
@@ -214,6 +301,7 @@ impl Measurements {
                 plane: None,
                 whirl: None,
                 speed_rpm: self.speed_rpm,
+                mode: None,
             })
             .collect();
         out.extend(self.peaks.iter().cloned());
@@ -322,7 +410,30 @@ impl Measurements {
                 ));
             }
         }
-        let mut warnings = Vec::new();
+        // mode numbers: from 1, one peak per mode of a kind at a speed
+        for (i, p) in peaks.iter().enumerate() {
+            let Some(m) = p.mode else { continue };
+            if m == 0 {
+                return Err(Error::invalid(
+                    format!("peaks[{i}].mode"),
+                    0,
+                    "mode numbers count from 1 (the lowest mode of the peak's kind)",
+                ));
+            }
+            if peaks[..i].iter().any(|q| {
+                q.mode == Some(m)
+                    && q.speed_rpm == p.speed_rpm
+                    && q.plane == p.plane
+                    && q.whirl == p.whirl
+            }) {
+                return Err(Error::invalid(
+                    format!("peaks[{i}].mode"),
+                    m,
+                    "another peak of the same kind and speed is already that mode",
+                ));
+            }
+        }
+        let mut warnings = self.notes.clone();
         let minimal = self.cracked_hz.len();
         for (i, p) in peaks.iter().enumerate() {
             if let Some(h) = p.healthy_hz {

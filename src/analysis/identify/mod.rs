@@ -172,7 +172,7 @@ impl Default for IdentifyOptions {
         Self {
             grid_positions: 49,
             grid_depths: 12,
-            max_depth_ratio: 0.95,
+            max_depth_ratio: crate::crack::MAX_DEPTH_RATIO,
             cracks: CrackCount::One,
             fit_orientation: false,
             fit_temperature: false,
@@ -551,11 +551,14 @@ pub fn run_with_progress(
     progress: Progress,
 ) -> Result<Identification> {
     let max_depth = options.max_depth_ratio;
-    if !(max_depth.is_finite() && (0.05..=0.95).contains(&max_depth)) {
+    if !(max_depth.is_finite() && (0.05..=crate::crack::MAX_DEPTH_RATIO).contains(&max_depth)) {
         return Err(Error::invalid(
             "max_depth_ratio",
             max_depth,
-            "must lie in [0.05, 0.95]",
+            format!(
+                "must lie in [0.05, {}] (the deepest crack a rotor takes)",
+                crate::crack::MAX_DEPTH_RATIO
+            ),
         ));
     }
     let counts: Vec<usize> = match options.cracks {

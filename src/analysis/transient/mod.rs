@@ -28,10 +28,11 @@
 //! $Z = U^TW$: $(I + \Delta X Z)c = \Delta X U^Ty$, $x = y - Wc$.
 
 pub mod breathing;
+pub mod exact;
 pub mod record;
 pub mod ring_down;
 
-pub use record::{TransientOptions, TransientRun, run, run_with_progress};
+pub use record::{Impulse, Propagation, TransientOptions, TransientRun, run, run_with_progress};
 
 use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
@@ -530,6 +531,45 @@ impl Simulator {
         self.state.acceleration = f;
         self.state.inputs = Some(inputs);
         Ok(())
+    }
+
+    /// An ideal impulse (a hammer blow shorter than any step) of `impulse_n_s` along Y and Z
+    /// \[N s\] at mesh node `node`, now: the velocity jumps by $M^{-1} J$ (momentum balance over
+    /// a vanishing duration, displacements unchanged) and the acceleration is made consistent
+    /// with the new velocity. An impulse on a constrained DOF (a rigid support) does nothing
+    /// there.
+    pub fn apply_impulse(&mut self, node: usize, impulse_n_s: [f64; 2]) -> Result<()> {
+        if node >= self.rotor.node_count() {
+            return Err(Error::invalid(
+                "impulse node",
+                node,
+                format!("the mesh has nodes 0..{}", self.rotor.node_count() - 1),
+            ));
+        }
+        if impulse_n_s.iter().any(|j| !j.is_finite()) {
+            return Err(Error::invalid(
+                "impulse_n_s",
+                format!("{impulse_n_s:?}"),
+                "must be finite",
+            ));
+        }
+        let mut jump = vec![0.0; self.rotor.dof_count()];
+        for (axis, j) in impulse_n_s.iter().enumerate() {
+            if let Some(r) = self.rotor.reduced(node, axis) {
+                jump[r] += j;
+            }
+        }
+        if self.mass_lu.is_none() {
+            self.mass_lu = Some(BandedLu::factor(&self.mass)?);
+        }
+        self.mass_lu
+            .as_ref()
+            .expect("factorised above")
+            .solve_in_place(&mut jump);
+        for (v, dv) in self.state.velocity.iter_mut().zip(&jump) {
+            *v += dv;
+        }
+        self.recompute_acceleration()
     }
 
     /// The rotor being simulated.

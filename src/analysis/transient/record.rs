@@ -27,12 +27,57 @@ pub struct TransientOptions {
     pub step_s: f64,
     /// Keep every this many steps (≥ 1).
     pub sample_every: usize,
+    /// A hammer blow from t = 0 (a tap test), if any. A tap on a time-invariant run (at rest,
+    /// or at a constant speed without cracks; no unbalance) is propagated exactly
+    /// ([`super::exact`]), with samples every `step_s × sample_every`.
+    pub impulse: Option<Impulse>,
+}
+
+/// A hammer blow at a mesh node: a half-sine force pulse $F(t) = \frac{\pi J}{2\tau}\sin(\pi t/\tau)$
+/// of total impulse J over τ, as a real hammer tip gives (its spectrum falls off above about
+/// 1.5/τ, so the mesh's highest modes, which an ideal blow would ring as hard as the lowest and
+/// a sampled record would alias, stay quiet). Newmark runs apply it as ideal impulses
+/// ([`Simulator::apply_impulse`]) at the steps' ends, each step's momentum split half and half
+/// between its two ends, so the total is exactly J and the timing second-order; the exact
+/// propagation plays it as a forcing. τ = 0 is one ideal impulse at t = 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Impulse {
+    /// Mesh node (0-based).
+    pub node: usize,
+    /// Impulse along Y and Z \[N s\].
+    pub impulse_n_s: [f64; 2],
+    /// Duration τ of the pulse \[s\] (≥ 0).
+    pub duration_s: f64,
+}
+
+impl Impulse {
+    /// Fraction of the impulse delivered between `t0_s` and `t1_s`.
+    fn share(&self, t0_s: f64, t1_s: f64) -> f64 {
+        let tau = self.duration_s;
+        if tau <= 0.0 {
+            return if t0_s <= 0.0 && t1_s > 0.0 { 1.0 } else { 0.0 };
+        }
+        let c = |t: f64| (std::f64::consts::PI * t.clamp(0.0, tau) / tau).cos();
+        0.5 * (c(t0_s) - c(t1_s))
+    }
+}
+
+/// How a run was integrated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Propagation {
+    /// Newmark's average acceleration with the fixed step `step_s` (period error ≈ (ωh)²/12).
+    Newmark,
+    /// The exact propagator of a time-invariant run ([`super::exact`]), one step per sample.
+    MatrixExponential,
 }
 
 /// A recorded simulation.
 #[derive(Debug, Clone, Serialize)]
 pub struct TransientRun {
-    /// The integration step used \[s\].
+    /// How the run was integrated.
+    pub method: Propagation,
+    /// The integration step used \[s\] (the sample interval for the exact propagation).
     pub step_s: f64,
     /// Steps taken.
     pub steps: usize,
@@ -96,10 +141,46 @@ pub fn run_with_progress(
         per_sample * kept as f64,
     )?;
     let accel = (w1 - w0) / o.duration_s;
+    if let Some(i) = o.impulse
+        && !(i.duration_s.is_finite() && i.duration_s >= 0.0 && i.duration_s <= o.duration_s)
+    {
+        return Err(Error::invalid(
+            "impulse duration_s",
+            i.duration_s,
+            "must lie in [0, the simulated time]",
+        ));
+    }
     let mut sim = Simulator::new(rotor, o.simulation.clone())?;
+    if o.impulse.is_some() && super::exact::is_time_invariant(rotor, o) {
+        // a tap on a time-invariant rotor: exact samples, no integrator error
+        let interval = h * o.sample_every as f64;
+        let count = steps / o.sample_every + 1;
+        let samples = super::exact::run(&mut sim, o, interval, count, progress)?;
+        progress(count, count);
+        return Ok(TransientRun {
+            method: Propagation::MatrixExponential,
+            step_s: interval,
+            steps: count - 1,
+            acceleration_rad_s2: 0.0,
+            samples,
+        });
+    }
     let mut samples = Vec::with_capacity(kept);
     samples.push(sim.outputs());
     for k in 0..steps {
+        if let Some(i) = o.impulse {
+            // each step's momentum half at its start, half at its end (second order in h;
+            // all at the start would shift the pulse by h/2)
+            let share = if i.duration_s == 0.0 {
+                i.share(k as f64 * h, (k + 1) as f64 * h)
+            } else {
+                let half = |k: f64| 0.5 * i.share(k * h, (k + 1.0) * h);
+                half(k as f64) + if k > 0 { half(k as f64 - 1.0) } else { 0.0 }
+            };
+            if share != 0.0 {
+                sim.apply_impulse(i.node, i.impulse_n_s.map(|j| j * share))?;
+            }
+        }
         let seg = SpeedSegment {
             start_rad_s: w0 + accel * (k as f64 * h),
             acceleration_rad_s2: accel,
@@ -114,6 +195,7 @@ pub fn run_with_progress(
     }
     progress(steps, steps);
     Ok(TransientRun {
+        method: Propagation::Newmark,
         step_s: h,
         steps,
         acceleration_rad_s2: accel,
