@@ -31,8 +31,11 @@ K_P, K_D = 0.0, 10000.0
 ACCEL_RAD_S2, TOP_RAD_S = 2000.0, 800.0
 
 
-def run(h, damper=True, unzipped=None, md=None):
-    """Spin-up with a communication step of `h` s; returns (speeds [rad/s], amplitudes [m])."""
+def run(h, damper=True, unzipped=None, md=None, ramp=True, trace=None):
+    """Spin-up with a communication step of `h` s; returns (speeds [rad/s], amplitudes [m]).
+    `ramp`: the speed as a ramp over each step (its derivative set), else held at the step's
+    start value (what a master without input derivatives, e.g. libcosim, does). `trace`: a list
+    that receives (v, w) of the disk at every communication point."""
     md = md or read_model_description(FMU)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     unzipped = unzipped or extract(FMU)
@@ -58,8 +61,11 @@ def run(h, damper=True, unzipped=None, md=None):
         v, w, vd, wd = fmu.getReal(out)
         if damper:
             fmu.setReal(force, [-K_P * (v - v0) - K_D * vd, -K_P * w - K_D * wd])
+        if trace is not None:
+            trace.append((v, w))
         fmu.setReal([speed_vr], [speed])
-        fmu.setRealInputDerivatives([speed_vr], [1], [ACCEL_RAD_S2])
+        if ramp:
+            fmu.setRealInputDerivatives([speed_vr], [1], [ACCEL_RAD_S2])
         fmu.doStep(t, h)
         t += h
         speed += ACCEL_RAD_S2 * h

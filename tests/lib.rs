@@ -32,4 +32,5 @@ mod tap_test_identify;
 mod transient_input_timing;
 mod transient_newmark;
 mod transient_spinup_conservation;
+mod transient_torque_drive;
 mod unbalance_rigid_rotor;

@@ -134,6 +134,12 @@ pub struct Parameters {
     /// Bearings 1 and 2 carried by an external model (their own coefficients removed).
     #[serde(default)]
     pub external_bearings: [bool; 2],
+    /// Spin driven by the drive torque input (speed a state) instead of prescribed.
+    #[serde(default)]
+    pub torque_driven: bool,
+    /// Polar inertia the drive adds [kg m²].
+    #[serde(default)]
+    pub added_inertia_kg_m2: f64,
 }
 
 fn start_real(v: u32) -> f64 {
@@ -183,6 +189,8 @@ impl Default for Parameters {
                 start_bool(vr::BEARING1_EXTERNAL),
                 start_bool(vr::BEARING2_EXTERNAL),
             ],
+            torque_driven: start_bool(vr::TORQUE_DRIVEN),
+            added_inertia_kg_m2: start_real(vr::ADDED_INERTIA),
         }
     }
 }
@@ -215,6 +223,9 @@ pub struct Snapshot {
     /// Their first derivatives [N m/s].
     #[serde(default)]
     pub disk_moment_derivative: [f64; 2],
+    /// Drive torque input \[N m\] and its first derivative [N m/s].
+    #[serde(default)]
+    pub drive_torque: [f64; 2],
     /// Integrator state.
     pub state: State,
 }
@@ -249,6 +260,8 @@ pub struct Instance {
     bearing_derivative: [f64; 4],
     disk_moment: [f64; 2],
     disk_moment_derivative: [f64; 2],
+    /// drive torque [N m] and its derivative [N m/s]
+    drive_torque: [f64; 2],
     model: Option<Model>,
     time_s: f64,
     stop_time_s: Option<f64>,
@@ -285,6 +298,7 @@ impl Instance {
             bearing_derivative: [0.0; 4],
             disk_moment: [0.0; 2],
             disk_moment_derivative: [0.0; 2],
+            drive_torque: [0.0; 2],
             model: None,
             time_s: 0.0,
             stop_time_s: None,
@@ -588,7 +602,20 @@ impl Instance {
             vr::UNBALANCE => p.unbalance_kg_m = value,
             vr::DAMPING_RATIO => p.damping_ratio = value,
             vr::MAX_STEP => p.max_internal_step_s = value,
+            vr::ADDED_INERTIA => p.added_inertia_kg_m2 = value,
+            vr::SPEED
+                if p.torque_driven
+                    && !matches!(self.mode, Mode::Instantiated | Mode::Initialization) =>
+            {
+                return Err(self.fail(format!(
+                    "speed_rad_s = {}: with drive.torque_driven the speed is a state (set by \
+                     drive_torque_n_m); speed_rad_s gives its start value only, before the end \
+                     of initialisation",
+                    shown(value)
+                )));
+            }
             vr::SPEED => self.inputs[0] = value,
+            vr::DRIVE_TORQUE => self.drive_torque[0] = value,
             vr::FORCE_V => self.inputs[1] = value,
             vr::FORCE_W => self.inputs[2] = value,
             vr::BEARING1_EXT_FV => self.bearing_inputs[0] = value,
@@ -611,6 +638,7 @@ impl Instance {
             vr::START_AT_REST => self.params.start_at_rest = value,
             vr::BEARING1_EXTERNAL => self.params.external_bearings[0] = value,
             vr::BEARING2_EXTERNAL => self.params.external_bearings[1] = value,
+            vr::TORQUE_DRIVEN => self.params.torque_driven = value,
             _ => return Err(self.fail(format!("{} cannot be set", var.name))),
         }
         Ok(())
@@ -638,11 +666,12 @@ impl Instance {
             vr::BEARING2_EXT_FW => 6,
             vr::DISK_MOMENT_Y => 7,
             vr::DISK_MOMENT_Z => 8,
+            vr::DRIVE_TORQUE => 9,
             _ => {
                 return Err(self.fail(format!(
                     "input derivatives are defined for the Real inputs only (vr {}–{}), not vr {v}",
                     vr::SPEED,
-                    vr::DISK_MOMENT_Z
+                    vr::DRIVE_TORQUE
                 )));
             }
         };
@@ -662,7 +691,8 @@ impl Instance {
             0 => self.speed_derivative = value,
             1 | 2 => self.force_derivative[slot - 1] = value,
             3..=6 => self.bearing_derivative[slot - 3] = value,
-            k => self.disk_moment_derivative[k - 7] = value,
+            7 | 8 => self.disk_moment_derivative[slot - 7] = value,
+            _ => self.drive_torque[1] = value,
         }
         Ok(())
     }
@@ -700,6 +730,8 @@ impl Instance {
             vr::UNBALANCE => Some(p.unbalance_kg_m),
             vr::DAMPING_RATIO => Some(p.damping_ratio),
             vr::MAX_STEP => Some(p.max_internal_step_s),
+            vr::ADDED_INERTIA => Some(p.added_inertia_kg_m2),
+            vr::DRIVE_TORQUE => Some(self.drive_torque[0]),
             vr::SPEED => Some(self.inputs[0]),
             vr::FORCE_V => Some(self.inputs[1]),
             vr::FORCE_W => Some(self.inputs[2]),
@@ -742,6 +774,11 @@ impl Instance {
             vr::DISK_WDDOT => o.probe_acceleration_m_s2[1],
             vr::DISK_BETA => o.probe_tilt_rad[0],
             vr::DISK_GAMMA => o.probe_tilt_rad[1],
+            vr::SPIN_SPEED => o.speed_rad_s,
+            vr::SPIN_INERTIA => {
+                let m = self.model.as_ref().expect("outputs need the model");
+                m.sim.polar_inertia_kg_m2() + self.params.added_inertia_kg_m2
+            }
             vr::BEARING1_FV => bearing(0, 0),
             vr::BEARING1_FW => bearing(0, 1),
             vr::BEARING2_FV => bearing(1, 0),
@@ -768,6 +805,7 @@ impl Instance {
             vr::GRAVITY => self.params.gravity,
             vr::BEARING1_EXTERNAL => self.params.external_bearings[0],
             vr::BEARING2_EXTERNAL => self.params.external_bearings[1],
+            vr::TORQUE_DRIVEN => self.params.torque_driven,
             _ => self.params.start_at_rest,
         })
     }
@@ -826,10 +864,21 @@ impl Instance {
             return Err(self.fail(format!("disk moment: {e}")));
         }
         let before = m.sim.state().clone();
-        if let Err(e) = m
-            .sim
-            .advance_ramp(h_s, max_step, segment, force, self.force_derivative)
-        {
+        let advanced = if self.params.torque_driven {
+            let inertia = m.sim.polar_inertia_kg_m2() + self.params.added_inertia_kg_m2;
+            advance_torque(
+                &mut m.sim,
+                h_s,
+                max_step,
+                inertia,
+                self.drive_torque,
+                (force, self.force_derivative),
+            )
+        } else {
+            m.sim
+                .advance_ramp(h_s, max_step, segment, force, self.force_derivative)
+        };
+        if let Err(e) = advanced {
             // the step could not be completed: back to its start, so that the master can
             // retry with a shorter step or restore a saved state (fmi2Discard, stepFailed)
             return match m.sim.set_state(before) {
@@ -846,8 +895,11 @@ impl Instance {
             };
         }
         // the inputs are continuous: after a ramp each holds the value reached
-        if self.speed_derivative != 0.0 {
+        if self.speed_derivative != 0.0 && !self.params.torque_driven {
             self.inputs[0] = m.sim.state().speed_rad_s;
+        }
+        if self.drive_torque[1] != 0.0 {
+            self.drive_torque[0] += self.drive_torque[1] * h_s;
         }
         for k in 0..2 {
             if self.force_derivative[k] != 0.0 {
@@ -889,6 +941,7 @@ impl Instance {
             bearing_derivative: self.bearing_derivative,
             disk_moment: self.disk_moment,
             disk_moment_derivative: self.disk_moment_derivative,
+            drive_torque: self.drive_torque,
             state: m.sim.state().clone(),
         })
     }
@@ -912,6 +965,7 @@ impl Instance {
         self.bearing_derivative = s.bearing_derivative;
         self.disk_moment = s.disk_moment;
         self.disk_moment_derivative = s.disk_moment_derivative;
+        self.drive_torque = s.drive_torque;
         Ok(())
     }
 }
@@ -926,4 +980,39 @@ impl Snapshot {
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
         serde_json::from_slice(bytes).map_err(|e| format!("not a serialised RotorCrack state: {e}"))
     }
+}
+
+/// One communication step of a torque-driven spin: internal steps of at most `max_step_s`, the
+/// torque (value, rate) and the disk force (value, rate) ramped over the step.
+fn advance_torque(
+    sim: &mut Simulator,
+    h_s: f64,
+    max_step_s: f64,
+    inertia_kg_m2: f64,
+    torque: [f64; 2],
+    force: ([f64; 2], [f64; 2]),
+) -> rotorcrack::Result<()> {
+    let steps = (h_s / max_step_s * (1.0 - 1e-9)).ceil().max(1.0);
+    if steps > 1e9 {
+        return Err(rotorcrack::Error::invalid(
+            "step size",
+            h_s,
+            format!("needs {steps:e} internal steps of {max_step_s} s"),
+        ));
+    }
+    let steps = steps as usize;
+    let h = h_s / steps as f64;
+    let at = |k: usize| k as f64 * h;
+    let force_at = |t: f64| [force.0[0] + force.1[0] * t, force.0[1] + force.1[1] * t];
+    for k in 0..steps {
+        let (t0, t1) = (at(k), at(k + 1));
+        sim.step_torque(
+            h,
+            inertia_kg_m2,
+            [torque[0] + torque[1] * t0, torque[0] + torque[1] * t1],
+            force_at(t0),
+            force_at(t1),
+        )?;
+    }
+    Ok(())
 }

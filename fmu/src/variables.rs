@@ -83,6 +83,8 @@ pub mod vr {
     pub const START_AT_REST: u32 = 13;
     pub const BEARING1_EXTERNAL: u32 = 14;
     pub const BEARING2_EXTERNAL: u32 = 15;
+    pub const TORQUE_DRIVEN: u32 = 16;
+    pub const ADDED_INERTIA: u32 = 17;
     pub const SPEED: u32 = 20;
     pub const FORCE_V: u32 = 21;
     pub const FORCE_W: u32 = 22;
@@ -92,6 +94,7 @@ pub mod vr {
     pub const BEARING2_EXT_FW: u32 = 26;
     pub const DISK_MOMENT_Y: u32 = 27;
     pub const DISK_MOMENT_Z: u32 = 28;
+    pub const DRIVE_TORQUE: u32 = 29;
     pub const DISK_V: u32 = 30;
     pub const DISK_W: u32 = 31;
     pub const DISK_VDOT: u32 = 32;
@@ -115,6 +118,8 @@ pub mod vr {
     pub const DISK_WDDOT: u32 = 50;
     pub const DISK_BETA: u32 = 51;
     pub const DISK_GAMMA: u32 = 52;
+    pub const SPIN_SPEED: u32 = 53;
+    pub const SPIN_INERTIA: u32 = 54;
 }
 
 const fn real(
@@ -312,6 +317,27 @@ pub const VARIABLES: &[Variable] = &[
         relative: false,
         description: "Remove the model's own bearing 2 (see bearing1.external)",
     },
+    Variable {
+        name: "drive.torque_driven",
+        vr: vr::TORQUE_DRIVEN,
+        kind: Kind::Boolean,
+        causality: P,
+        unit: None,
+        start: Some(Start::Boolean(false)),
+        min: None,
+        max: None,
+        relative: false,
+        description: "Spin driven by the input drive_torque_n_m, with the spin speed a state (J dΩ/dt = torque plus the lateral motion's reaction; docs/physics.md §8): speed_rad_s is then the speed at the start only. False: the speed is prescribed by speed_rad_s",
+    },
+    real(
+        "drive.added_inertia_kg_m2",
+        vr::ADDED_INERTIA,
+        P,
+        Some("kg.m2"),
+        Some(0.0),
+        (Some(0.0), None),
+        "Polar inertia the drive adds to the rotor's own (motor rotor, coupling), torque-driven spin",
+    ),
     real(
         "speed_rad_s",
         vr::SPEED,
@@ -356,6 +382,15 @@ pub const VARIABLES: &[Variable] = &[
         Some(0.0),
         NONE,
         "External moment on the disk about +Z (turns it through Γ), held over a communication step",
+    ),
+    real(
+        "drive_torque_n_m",
+        vr::DRIVE_TORQUE,
+        I,
+        Some("N.m"),
+        Some(0.0),
+        NONE,
+        "Drive torque about +X on the shaft (drive.torque_driven), held over a communication step unless its first derivative is set",
     ),
     real(
         "bearing1.external_force_v_n",
@@ -574,6 +609,24 @@ pub const VARIABLES: &[Variable] = &[
         "Disk tilt Γ: rotation about Z (Γ = dv/dx)",
     ),
     real(
+        "spin_speed_rad_s",
+        vr::SPIN_SPEED,
+        O,
+        Some("rad/s"),
+        None,
+        NONE,
+        "Spin speed Ω at the communication point: the state of a torque-driven spin, else the prescribed speed",
+    ),
+    real(
+        "drive.inertia_kg_m2",
+        vr::SPIN_INERTIA,
+        O,
+        Some("kg.m2"),
+        None,
+        NONE,
+        "Polar inertia J the drive torque accelerates: the rotor's shaft and disks plus drive.added_inertia_kg_m2",
+    ),
+    real(
         "angle_rad",
         vr::ANGLE,
         O,
@@ -615,6 +668,7 @@ pub const UNITS: &[(&str, [i32; 5], f64)] = &[
     ("deg", [0, 0, 0, 0, 1], std::f64::consts::PI / 180.0),
     ("K", [0, 0, 0, 1, 0], 1.0),
     ("kg.m", [1, 1, 0, 0, 0], 1.0),
+    ("kg.m2", [1, 2, 0, 0, 0], 1.0),
     ("s", [0, 0, 1, 0, 0], 1.0),
 ];
 

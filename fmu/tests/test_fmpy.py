@@ -63,10 +63,19 @@ OUTPUTS = [
 ]
 
 
+# fmpy's native logger proxy (fmpy/logging) keeps ONE global target: the Python logger of the
+# callbacks registered last, to which it forwards the messages of every instance, those with
+# fmpy's default callbacks included. A recorder that is garbage-collected leaves that target
+# dangling, and the next message an FMU logs through the default callbacks crashes the process
+# (SIGSEGV in fmpy's proxy, not in the FMU). Recorders therefore live as long as the process.
+_RECORDERS = []
+
+
 class Recorder:
     """Callbacks whose logger keeps the (fmpy-formatted) messages."""
 
     def __init__(self):
+        _RECORDERS.append(self)
         from fmpy import calloc, free
         from fmpy.logging import addLoggerProxy
 
@@ -652,3 +661,48 @@ def test_disk_moment_input_tilts_the_disk(unzipped, md):
         tilts.append(gamma)
         s.freeInstance()
     assert tilts[0] != 0.0 and abs(tilts[1] / tilts[0] - 2.0) < 1e-6, tilts
+
+
+def test_a_drive_torque_spins_the_rotor_up_and_its_work_is_the_spin_energy(unzipped, md):
+    """drive.torque_driven: the spin speed is a state driven by drive_torque_n_m. A balanced,
+    gravity-free rotor at rest laterally takes a torque ramp 2 → 6 N m over 0.5 s from
+    100 rad/s: the speed is Ω0 + (2t + 4t²)/J exactly, with J = drive.inertia_kg_m2 (the
+    rotor's own polar inertia plus drive.added_inertia_kg_m2), and the drive's work ∫TΩ dt
+    (trapezoidal over 0.5 ms steps) equals ½J(Ω² − Ω0²) to the rule's error. The prescribed
+    speed input cannot be set once the spin is a state."""
+    rec = Recorder()
+    s = slave(unzipped, md, "drive", recorder=rec)
+    s.setupExperiment(startTime=0.0)
+    s.setBoolean([vr(md, "drive.torque_driven")], [True])
+    for name, value in {
+        "drive.added_inertia_kg_m2": 0.01,
+        "unbalance_kg_m": 0.0,
+        "speed_rad_s": 100.0,
+    }.items():
+        s.setReal([vr(md, name)], [value])
+    s.setBoolean([vr(md, "gravity")], [False])
+    s.setBoolean([vr(md, "start_at_rest")], [True])
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    inertia = s.getReal([vr(md, "drive.inertia_kg_m2")])[0]
+    assert inertia > 0.01
+    torque, speed = vr(md, "drive_torque_n_m"), vr(md, "spin_speed_rad_s")
+    s.setReal([torque], [2.0])
+    s.setRealInputDerivatives([torque], [1], [8.0])
+    h, t, work = 5e-4, 0.0, 0.0
+    omega = s.getReal([speed])[0]
+    assert omega == 100.0
+    for _ in range(1000):
+        t0, w0 = t, omega
+        s.doStep(t, h)
+        t += h
+        omega = s.getReal([speed])[0]
+        work += 0.5 * h * ((2.0 + 8.0 * t0) * w0 + (2.0 + 8.0 * t) * omega)
+    expected = 100.0 + (2.0 * t + 4.0 * t * t) / inertia
+    assert abs(omega - expected) < 1e-9 * expected, (omega, expected)
+    assert abs(s.getReal([torque])[0] - 6.0) < 1e-12
+    energy = 0.5 * inertia * (omega**2 - 100.0**2)
+    assert abs(work - energy) < 1e-6 * energy, (work, energy)
+    expect_error(s.setReal, [vr(md, "speed_rad_s")], [50.0])
+    assert "the speed is a state" in rec.text(), rec.text()
+    s.freeInstance()

@@ -1,0 +1,28 @@
+"""The FMU in libcosim (through libcosimpy), a master nobody here wrote: the magnetic-damper
+system of examples/cosim_magnetic_damper_libcosim.py gives the same trajectory as fmpy."""
+
+import importlib.util
+import os
+import sys
+
+import pytest
+
+pytest.importorskip(
+    "libcosimpy",
+    reason="libcosimpy 0.0.6 (fmu/tests/requirements.txt) ships wheels for CPython 3.11 only",
+)
+
+
+def test_libcosim_and_fmpy_give_the_same_damped_spin_up():
+    """libcosim steps the FMU with an override manipulator setting the damper's force and the
+    speed profile, fmpy with the same values: the disk's v and w agree at every one of the
+    3999 communication points to round-off (measured 2.7e-17 m of a 10.9 µm peak)."""
+    examples = os.path.join(os.path.dirname(__file__), "..", "..", "examples")
+    sys.path.insert(0, os.path.abspath(examples))
+    path = os.path.join(examples, "cosim_magnetic_damper_libcosim.py")
+    spec = importlib.util.spec_from_file_location("damper_libcosim", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    diff, peak = module.main()
+    assert peak > 5e-6, peak
+    assert diff <= 1e-12 * peak, (diff, peak)
