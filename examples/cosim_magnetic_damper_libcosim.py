@@ -80,9 +80,10 @@ def main():
     diff = max(max(abs(a[0] - b[0]), abs(a[1] - b[1])) for a, b in pairs)
     v0 = fmpy_trace[0][0]
     peak = max(math.hypot(v - v0, w) for v, w in fmpy_trace)
+    largest = max(max(abs(v), abs(w)) for v, w in fmpy_trace)
     print(f"libcosim vs fmpy, {len(pairs)} communication points of {h:g} s: largest difference "
           f"of the disk's v, w {diff:.3e} m; peak amplitude {peak * 1e6:.2f} µm")
-    return diff, peak
+    return diff, peak, largest
 
 
 if __name__ == "__main__":

@@ -99,15 +99,15 @@ fn main() -> Res<()> {
     plot::panels(
         vec![
             Panel {
-                title: "Fig. 3a: C11 (shear F_η)".into(),
+                title: "Fig. 3a: C̄₁₁ (shear force along η)".into(),
                 x_label: "crack depth α/R [-]".into(),
-                y_label: "πE_SS R · C11 [-]".into(),
+                y_label: "π E(SS) R · C₁₁ [-]".into(),
                 curves: p11,
             },
             Panel {
-                title: "Fig. 3a: C44 (opening moment)".into(),
+                title: "Fig. 3a: C̄₄₄ (opening moment)".into(),
                 x_label: "crack depth α/R [-]".into(),
-                y_label: "πE_SS R³ · C44 [-]".into(),
+                y_label: "π E(SS) R³ · C₄₄ [-]".into(),
                 curves: p44,
             },
         ],
@@ -142,15 +142,15 @@ fn main() -> Res<()> {
     plot::panels(
         vec![
             Panel {
-                title: "Fig. 3b: C11 (k = 5, α/R = 0.8)".into(),
+                title: "Fig. 3b: C̄₁₁ (k = 5, α/R = 0.8)".into(),
                 x_label: "crack orientation θ [deg]".into(),
-                y_label: "πE_SS R · C11 [-]".into(),
+                y_label: "π E(SS) R · C₁₁ [-]".into(),
                 curves: p11,
             },
             Panel {
-                title: "Fig. 3b: C44 (k = 5, α/R = 0.8)".into(),
+                title: "Fig. 3b: C̄₄₄ (k = 5, α/R = 0.8)".into(),
                 x_label: "crack orientation θ [deg]".into(),
-                y_label: "πE_SS R³ · C44 [-]".into(),
+                y_label: "π E(SS) R³ · C₄₄ [-]".into(),
                 curves: p44,
             },
         ],
@@ -343,15 +343,15 @@ fn main() -> Res<()> {
     plot::panels(
         vec![
             Panel {
-                title: "Fig. 5a: ω_1V".into(),
+                title: "Fig. 5a: ω₁ (V plane)".into(),
                 x_label: "crack 2 orientation θ₂ [deg]".into(),
-                y_label: "reduction of ω_1V [%]".into(),
+                y_label: "reduction of ω₁ (V plane) [%]".into(),
                 curves: pv,
             },
             Panel {
-                title: "Fig. 5b: ω_1H".into(),
+                title: "Fig. 5b: ω₁ (H plane)".into(),
                 x_label: "crack 2 orientation θ₂ [deg]".into(),
-                y_label: "reduction of ω_1H [%]".into(),
+                y_label: "reduction of ω₁ (H plane) [%]".into(),
                 curves: ph,
             },
         ],

@@ -215,7 +215,8 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
             .collect();
         rotorcrack::plot::heatmaps(
             vec![rotorcrack::plot::HeatPanel {
-                title: "log10 χ²".into(),
+                title: "misfit of one crack at each grid point".into(),
+                value_label: "log10 χ² [-]".into(),
                 x_label: "crack position x/L [-]".into(),
                 y_label: "depth ratio α/R [-]".into(),
                 xs: c.positions.clone(),

@@ -179,15 +179,15 @@ pub fn run(a: LfcArgs) -> Result<()> {
         plot::panels(
             vec![
                 plot::Panel {
-                    title: "C11 (shear F_η), nondimensional".into(),
+                    title: "C̄₁₁ (shear force along η), nondimensional".into(),
                     x_label: x_label.into(),
-                    y_label: "πE_SS R · C11 [-]".into(),
+                    y_label: "π E(SS) R · C₁₁ [-]".into(),
                     curves: curves(|c| c.c11),
                 },
                 plot::Panel {
-                    title: "C44 (opening moment M_ξ), nondimensional".into(),
+                    title: "C̄₄₄ (opening moment about ξ), nondimensional".into(),
                     x_label: x_label.into(),
-                    y_label: "πE_SS R³ · C44 [-]".into(),
+                    y_label: "π E(SS) R³ · C₄₄ [-]".into(),
                     curves: curves(|c| c.c44),
                 },
             ],

@@ -328,13 +328,16 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         } else {
             (4.0 * w0.max(w1) / std::f64::consts::TAU).max(50.0)
         };
-        // a tap's orbit and signal: the first 0.2 s, where the decay can be seen
+        // a tap's orbit and signal: the first 0.2 s, where the decay can be seen; a run's
+        // orbit: the last half, without the start-up spiral
         let shown = if a.tap {
             samples.len().min((0.2 / dt).ceil() as usize + 1)
         } else {
             samples.len()
         };
         let (v_shown, w_shown) = (&v[..shown], &w[..shown]);
+        let orbit_from = if a.tap { 0 } else { samples.len() / 2 };
+        let (v_orbit, w_orbit) = (&v_shown[orbit_from..], &w_shown[orbit_from..]);
         let points: Vec<(f64, f64)> = spectrum
             .frequencies_hz
             .iter()
@@ -364,16 +367,20 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         plot::panels(
             vec![
                 Panel {
-                    title: format!("Orbit at {}", first.name),
+                    title: if a.tap {
+                        format!("Orbit at {} (first 0.2 s)", first.name)
+                    } else {
+                        format!("Orbit at {} (last half)", first.name)
+                    },
                     x_label: "w (Z) [µm]".into(),
                     y_label: "v (Y) [µm]".into(),
                     curves: vec![Profile {
                         markers: false,
                         label: "orbit".into(),
-                        points: w_shown
+                        points: w_orbit
                             .iter()
                             .map(micro)
-                            .zip(v_shown.iter().map(micro))
+                            .zip(v_orbit.iter().map(micro))
                             .collect(),
                     }],
                 },

@@ -9,7 +9,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use rotorcrack::plot::{self, HeatPanel};
+use rotorcrack::plot::{self, HeatPanel, subscript};
 use rotorcrack::sweep::{self, SweepGrid};
 use rotorcrack::{Error, Result};
 
@@ -130,7 +130,8 @@ pub fn run(a: SweepArgs) -> Result<()> {
         let (nx, ny) = (grid.positions.len(), grid.depth_ratios.len());
         let panels = (0..a.modes.min(4))
             .map(|m| HeatPanel {
-                title: format!("ω{}/ω{},0", m + 1, m + 1),
+                title: format!("mode {}: frequency ratio", m + 1),
+                value_label: format!("ω{0} / ω{0} healthy [-]", subscript(m + 1)),
                 x_label: "crack position x/L [-]".into(),
                 y_label: "depth ratio α/R [-]".into(),
                 xs: grid.positions.clone(),

@@ -93,6 +93,11 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
         .into_iter()
         .map(|s| (s.name, s.node, s.bearing))
         .collect();
+    // stations are named: node numbers move when a crack adds a node
+    let at = match stations.iter().find(|(_, n, _)| *n == node) {
+        Some((name, n, _)) => format!("{name} (node {n})"),
+        None => format!("node {node}"),
+    };
     // rows[speed][station] = (v, w, force v, force w)
     let rows: Vec<Vec<[Phasor; 4]>> = result
         .response
@@ -169,10 +174,7 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
         plot::panels(
             vec![
                 Panel {
-                    title: format!(
-                        "Unbalance response, {} kg·m at node {node}",
-                        a.unbalance_kg_m
-                    ),
+                    title: format!("Unbalance response, {} kg·m at {at}", a.unbalance_kg_m),
                     x_label: "speed [rpm]".into(),
                     y_label: "log10 amplitude [m]".into(),
                     curves: amplitude_curves,
@@ -220,7 +222,7 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
     let mut out = std::io::stdout().lock();
     let _ = writeln!(
         out,
-        "model: {label}\nunbalance {} kg·m at node {node}; damping ratio {}; amplitude [m] and phase [deg]; \
+        "model: {label}\nunbalance {} kg·m at {at}; damping ratio {}; amplitude [m] and phase [deg]; \
          v(t) = A cos(Ωt + φ)",
         a.unbalance_kg_m, a.damping_ratio
     );

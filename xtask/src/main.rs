@@ -297,7 +297,8 @@ fn main() -> ExitCode {
     let result = match task.as_str() {
         "fmu" => package_fmu().map(|_| ()),
         "test" => test(),
-        _ => Err("usage: cargo xtask fmu | test\n  fmu   package target/fmu/RotorCrack.fmu\n  test  run every test (Rust and the FMU through fmpy)".into()),
+        "readme" => readme_commands(&target_dir().join("release/rotorcrack")),
+        _ => Err("usage: cargo xtask fmu | test | readme\n  fmu     package target/fmu/RotorCrack.fmu\n  test    run every test (Rust, the FMU through fmpy and libcosim, the README's commands)\n  readme  run the README's commands (after `test` has built the binaries)".into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
