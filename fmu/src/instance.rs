@@ -866,8 +866,7 @@ impl Instance {
         let before = m.sim.state().clone();
         let advanced = if self.params.torque_driven {
             let inertia = m.sim.polar_inertia_kg_m2() + self.params.added_inertia_kg_m2;
-            advance_torque(
-                &mut m.sim,
+            m.sim.advance_torque(
                 h_s,
                 max_step,
                 inertia,
@@ -980,39 +979,4 @@ impl Snapshot {
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
         serde_json::from_slice(bytes).map_err(|e| format!("not a serialised RotorCrack state: {e}"))
     }
-}
-
-/// One communication step of a torque-driven spin: internal steps of at most `max_step_s`, the
-/// torque (value, rate) and the disk force (value, rate) ramped over the step.
-fn advance_torque(
-    sim: &mut Simulator,
-    h_s: f64,
-    max_step_s: f64,
-    inertia_kg_m2: f64,
-    torque: [f64; 2],
-    force: ([f64; 2], [f64; 2]),
-) -> rotorcrack::Result<()> {
-    let steps = (h_s / max_step_s * (1.0 - 1e-9)).ceil().max(1.0);
-    if steps > 1e9 {
-        return Err(rotorcrack::Error::invalid(
-            "step size",
-            h_s,
-            format!("needs {steps:e} internal steps of {max_step_s} s"),
-        ));
-    }
-    let steps = steps as usize;
-    let h = h_s / steps as f64;
-    let at = |k: usize| k as f64 * h;
-    let force_at = |t: f64| [force.0[0] + force.1[0] * t, force.0[1] + force.1[1] * t];
-    for k in 0..steps {
-        let (t0, t1) = (at(k), at(k + 1));
-        sim.step_torque(
-            h,
-            inertia_kg_m2,
-            [torque[0] + torque[1] * t0, torque[0] + torque[1] * t1],
-            force_at(t0),
-            force_at(t1),
-        )?;
-    }
-    Ok(())
 }

@@ -270,6 +270,41 @@ pub struct Simulator {
     small: Vec<f64>,
 }
 
+/// The equal internal steps that fill a communication step of `duration_s`: as few as keep
+/// each no longer than `max_step_s`, and exactly `max_step_s` long when that divides the
+/// duration (to 1e-9), so that results do not depend on the communication step. Returns
+/// (count, length).
+fn internal_steps(duration_s: f64, max_step_s: f64) -> Result<(usize, f64)> {
+    if !(duration_s.is_finite() && duration_s > 0.0) {
+        return Err(Error::invalid(
+            "step size",
+            duration_s,
+            "must be positive and finite",
+        ));
+    }
+    if !(max_step_s.is_finite() && max_step_s > 0.0) {
+        return Err(Error::invalid(
+            "max_internal_step_s",
+            max_step_s,
+            "must be positive and finite",
+        ));
+    }
+    let steps = (duration_s / max_step_s * (1.0 - 1e-9)).ceil().max(1.0);
+    if steps > 1e9 {
+        return Err(Error::invalid(
+            "step size",
+            duration_s,
+            format!("needs {steps:e} internal steps of {max_step_s} s"),
+        ));
+    }
+    let steps = steps as usize;
+    let mut h = duration_s / steps as f64;
+    if (h - max_step_s).abs() <= 1e-9 * max_step_s {
+        h = max_step_s;
+    }
+    Ok((steps, h))
+}
+
 fn finite(name: &str, v: f64) -> Result<()> {
     if v.is_finite() {
         Ok(())
@@ -919,33 +954,7 @@ impl Simulator {
     ) -> Result<()> {
         finite("force_v_n derivative", probe_force_rate_n_s[0])?;
         finite("force_w_n derivative", probe_force_rate_n_s[1])?;
-        if !(duration_s.is_finite() && duration_s > 0.0) {
-            return Err(Error::invalid(
-                "step size",
-                duration_s,
-                "must be positive and finite",
-            ));
-        }
-        if !(max_step_s.is_finite() && max_step_s > 0.0) {
-            return Err(Error::invalid(
-                "max_internal_step_s",
-                max_step_s,
-                "must be positive and finite",
-            ));
-        }
-        let steps = (duration_s / max_step_s * (1.0 - 1e-9)).ceil().max(1.0);
-        if steps > 1e9 {
-            return Err(Error::invalid(
-                "step size",
-                duration_s,
-                format!("needs {steps:e} internal steps of {max_step_s} s"),
-            ));
-        }
-        let steps = steps as usize;
-        let mut h = duration_s / steps as f64;
-        if (h - max_step_s).abs() <= 1e-9 * max_step_s {
-            h = max_step_s;
-        }
+        let (steps, h) = internal_steps(duration_s, max_step_s)?;
         let t_end = self.state.time_s + duration_s;
         for k in 0..steps {
             let seg = SpeedSegment {

@@ -27,7 +27,7 @@
 //! over the linear speed ramp Ω₀ → Ω₁ it implies: a fixed-point iteration on Ω₁ (the coupling
 //! is weak: two or three passes).
 
-use super::{Simulator, SpeedSegment, finite};
+use super::{Simulator, SpeedSegment, finite, internal_steps};
 use crate::error::{Error, Result};
 
 /// Most fixed-point passes per step.
@@ -236,5 +236,38 @@ impl Simulator {
                  drives the spin too hard for a {h_s} s step: take a shorter one)"
             ),
         ))
+    }
+
+    /// Advance by `duration_s` (a communication step) in internal steps of at most
+    /// `max_step_s` ([`Simulator::advance_ramp`]'s division), the spin driven by a torque
+    /// (value \[N m\], rate [N m/s]) and the probe force (value \[N\], rate [N/s]) ramped over
+    /// it, on a rotor of total polar inertia `inertia_kg_m2`.
+    pub fn advance_torque(
+        &mut self,
+        duration_s: f64,
+        max_step_s: f64,
+        inertia_kg_m2: f64,
+        torque: [f64; 2],
+        force: ([f64; 2], [f64; 2]),
+    ) -> Result<()> {
+        finite("drive torque derivative", torque[1])?;
+        finite("force_v_n derivative", force.1[0])?;
+        finite("force_w_n derivative", force.1[1])?;
+        let (steps, h) = internal_steps(duration_s, max_step_s)?;
+        let t_end = self.state.time_s + duration_s;
+        let torque_at = |t: f64| torque[0] + torque[1] * t;
+        let force_at = |t: f64| [force.0[0] + force.1[0] * t, force.0[1] + force.1[1] * t];
+        for k in 0..steps {
+            let (t0, t1) = (k as f64 * h, (k + 1) as f64 * h);
+            self.step_torque(
+                h,
+                inertia_kg_m2,
+                [torque_at(t0), torque_at(t1)],
+                force_at(t0),
+                force_at(t1),
+            )?;
+        }
+        self.state.time_s = t_end;
+        Ok(())
     }
 }
