@@ -22,9 +22,11 @@ use crate::error::{Error, Result};
 use crate::linalg::banded::BandedLu;
 use crate::rotor::Rotor;
 
-/// Largest free-DOF count the dense propagation takes (its matrices grow as n²: 2000 DOFs is
-/// 130 MB per matrix, and its exponential some seconds).
-pub const MAX_DOFS: usize = 2000;
+/// Largest free-DOF count the dense propagation takes; larger rotors are integrated by Newmark
+/// (with its period error stated). At 600 DOFs the 1203-state matrices are 12 MB each, the
+/// exponential takes about a second and a 20 000-sample record some 15 s; the cost grows as n²
+/// per sample and n³ once.
+pub const MAX_DOFS: usize = 600;
 
 /// Whether a run with `options` on `rotor` is time-invariant: constant speed, no unbalance, and
 /// either at rest or without cracks (a crack breathes as the shaft turns).
