@@ -53,6 +53,17 @@ fn tap_to_crack(dir: &Path, crack: &str, tap: &[&str]) -> (serde_json::Value, se
     )
 }
 
+/// Frequencies [Hz] of every peak of every sensor of a `spectrum --json` document.
+fn peak_frequencies(spectrum: &serde_json::Value) -> Vec<f64> {
+    spectrum["sensors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|sensor| sensor["peaks"].as_array().unwrap().iter())
+        .map(|p| p["frequency_hz"].as_f64().unwrap())
+        .collect()
+}
+
 /// Position [fraction of L] and depth of the best fit's first crack.
 fn crack_of(id: &serde_json::Value) -> (f64, f64) {
     let c = &id["cracks"][0];
@@ -73,13 +84,21 @@ fn a_tap_at_the_disk_finds_the_crack() {
     let dir = scratch("tap-disk");
     let (id, spectrum) = tap_to_crack(&dir, "0.35:0.5:180", &[]);
     // the second bending mode (175.6 Hz healthy) is missing from every sensor
-    for sensor in spectrum["sensors"].as_array().unwrap() {
-        for p in sensor["peaks"].as_array().unwrap() {
-            let f = p["frequency_hz"].as_f64().unwrap();
-            assert!(!(160.0..190.0).contains(&f), "{f}");
-            assert!(p.get("order").is_none(), "a tap at rest has no orders");
-        }
+    for f in peak_frequencies(&spectrum) {
+        assert!(!(160.0..190.0).contains(&f), "{f}");
     }
+    let orders = spectrum["sensors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|x| {
+            x["peaks"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|p| p.get("order").is_some())
+        });
+    assert_eq!(orders.count(), 0, "a tap at rest has no orders");
     let (x, depth) = crack_of(&id);
     let x = x.min(1.0 - x);
     assert!((x - 0.35).abs() < 2e-3, "position {x}");
@@ -97,17 +116,9 @@ fn a_tap_off_the_disk_rings_more_modes_and_finds_another_crack() {
         "0.22:0.35:180",
         &["--tap-position", "0.2", "--tap-impulse-n-s", "0.2"],
     );
-    let seen_second = spectrum["sensors"]
-        .as_array()
-        .unwrap()
+    let seen_second = peak_frequencies(&spectrum)
         .iter()
-        .any(|sensor| {
-            sensor["peaks"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .any(|p| (160.0..190.0).contains(&p["frequency_hz"].as_f64().unwrap()))
-        });
+        .any(|f| (160.0..190.0).contains(f));
     assert!(seen_second, "{spectrum}");
     let (x, depth) = crack_of(&id);
     let x = x.min(1.0 - x);

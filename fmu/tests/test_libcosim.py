@@ -27,4 +27,5 @@ def test_libcosim_and_fmpy_give_the_same_damped_spin_up():
     spec.loader.exec_module(module)
     diff, peak, largest = module.main()
     assert peak > 5e-6, peak
-    assert diff <= 1e-11 * largest, (diff, largest)
+    # measured 5.6e-13 of the largest displacement: round-off, with a few times that as margin
+    assert diff <= 4e-12 * largest, (diff, largest)

@@ -68,6 +68,25 @@ impl Simulator {
         shaft + disks
     }
 
+    /// Velocity (v', w') of the unbalance's node [m/s].
+    fn unbalance_velocity(&self, u: &super::Unbalance) -> (f64, f64) {
+        let at = |axis| {
+            self.rotor
+                .reduced(u.node, axis)
+                .map_or(0.0, |r| self.state.velocity[r])
+        };
+        (at(0), at(1))
+    }
+
+    /// Gravity's acceleration in the model [m/s²] (0 with gravity off).
+    fn gravity_m_s2(&self) -> f64 {
+        if self.options.gravity {
+            super::GRAVITY_M_S2
+        } else {
+            0.0
+        }
+    }
+
     /// The lateral part c of the spin momentum at the current state (see the module notes).
     fn spin_coupling(&self) -> f64 {
         let st = &self.state;
@@ -76,14 +95,7 @@ impl Simulator {
         let mut c = dot(&st.velocity, &kq);
         for u in &self.options.unbalance {
             let (s, co) = (st.angle_rad + u.phase_rad).sin_cos();
-            let vd = self
-                .rotor
-                .reduced(u.node, 0)
-                .map_or(0.0, |r| st.velocity[r]);
-            let wd = self
-                .rotor
-                .reduced(u.node, 1)
-                .map_or(0.0, |r| st.velocity[r]);
+            let (vd, wd) = self.unbalance_velocity(u);
             c += u.amount_kg_m * (-vd * s + wd * co);
         }
         c
@@ -116,21 +128,10 @@ impl Simulator {
     fn spin_torque(&mut self, torque_n_m: f64) -> Result<f64> {
         let (angle, speed) = (self.state.angle_rad, self.state.speed_rad_s);
         let mut r = torque_n_m;
-        let g = if self.options.gravity {
-            super::GRAVITY_M_S2
-        } else {
-            0.0
-        };
+        let g = self.gravity_m_s2();
         for u in &self.options.unbalance {
             let (s, c) = (angle + u.phase_rad).sin_cos();
-            let vd = self
-                .rotor
-                .reduced(u.node, 0)
-                .map_or(0.0, |k| self.state.velocity[k]);
-            let wd = self
-                .rotor
-                .reduced(u.node, 1)
-                .map_or(0.0, |k| self.state.velocity[k]);
+            let (vd, wd) = self.unbalance_velocity(u);
             r += u.amount_kg_m * (speed * (-vd * c - wd * s) + g * s);
         }
         if !self.breathing.is_empty() {
@@ -150,11 +151,7 @@ impl Simulator {
         self.mass.mul_add(1.0, &st.velocity, &mut mv);
         let ku = self.stiffness_product(&st.displacement)?;
         let gravity = dot(&self.gravity_force, &st.displacement);
-        let g = if self.options.gravity {
-            super::GRAVITY_M_S2
-        } else {
-            0.0
-        };
+        let g = self.gravity_m_s2();
         let unbalance_height: f64 = self
             .options
             .unbalance
@@ -191,19 +188,13 @@ impl Simulator {
         }
         finite("drive torque [N m]", torque_n_m[0])?;
         finite("drive torque [N m]", torque_n_m[1])?;
-        if !(h_s.is_finite() && h_s > 0.0) {
-            return Err(Error::invalid(
-                "time step",
-                h_s,
-                "must be positive and finite",
-            ));
-        }
+        // (step_ramp checks h_s before it changes anything)
         let start = self.state.clone();
         let speed0 = start.speed_rad_s;
         let r0 = self.spin_torque(torque_n_m[0])?;
         let momentum0 = inertia_kg_m2 * speed0 + self.spin_coupling();
         let mut speed1 = speed0 + h_s * r0 / inertia_kg_m2;
-        for pass in 0..MAX_PASSES {
+        for _ in 0..MAX_PASSES {
             self.state = start.clone();
             let segment = SpeedSegment {
                 start_rad_s: speed0,
@@ -223,9 +214,6 @@ impl Simulator {
             speed1 = next;
             if converged {
                 return Ok(());
-            }
-            if pass + 1 == MAX_PASSES {
-                break;
             }
         }
         self.state = start;
