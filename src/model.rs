@@ -21,6 +21,9 @@ use crate::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial, She
 /// The embedded default model: the paper's §4.4 rotor with k = 5 (§4.5) and ΔT = 0.
 pub const DEFAULT_MODEL_TOML: &str = include_str!("../examples/models/paper_rotor.toml");
 
+/// How outputs name the embedded default model.
+pub const DEFAULT_MODEL_LABEL: &str = "embedded default (paper §4.4 rotor, k = 5, ΔT = 0 K)";
+
 /// Top level of a model file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -467,3 +467,73 @@ fn identify_map_on_the_shipped_files() {
     assert!(text.contains("crack 2: position 0.7000"), "{text}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn identify_batch_reports_every_file_and_a_failing_one() {
+    use rotorcrack::model::{CrackSpec, ModelFile};
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("identify-batch");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let seeded = [(0.3, 0.45), (0.4, 0.3)];
+    for (i, (x, d)) in seeded.iter().enumerate() {
+        let mut model = ModelFile::default_model();
+        model.cracks.push(CrackSpec {
+            position: Some(*x),
+            position_m: None,
+            depth_ratio: *d,
+            orientation_deg: 180.0,
+        });
+        let modes = rotorcrack::modal::run(
+            &model.build().unwrap(),
+            &rotorcrack::modal::ModalOptions {
+                speed_rad_s: 0.0,
+                modes: 6,
+                solver: rotorcrack::modal::Solver::Krylov,
+            },
+        )
+        .unwrap();
+        let hz: Vec<f64> = modes.modes.iter().map(|m| m.frequency_hz).collect();
+        let doc = serde_json::json!({"relative_std": 1e-3, "cracked_hz": hz});
+        std::fs::write(dir.join(format!("{i}_seeded.json")), doc.to_string()).unwrap();
+    }
+    std::fs::write(dir.join("1a_broken.json"), "{\"relative_std\": ").unwrap();
+    std::fs::write(dir.join("readme.txt"), "not a measurement").unwrap();
+    let out = rotorcrack(&[
+        "identify",
+        "--batch",
+        dir.to_str().unwrap(),
+        "--json",
+        "--quiet",
+    ]);
+    assert_eq!(out.status.code(), Some(1), "one file fails");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("1 of 3 measurement files failed"));
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("one JSON document per line"))
+        .collect();
+    assert_eq!(lines.len(), 3, "the .txt file is not a measurement");
+    let names: Vec<&str> = lines.iter().map(|l| l["file"].as_str().unwrap()).collect();
+    assert!(names[0].ends_with("0_seeded.json") && names[1].ends_with("1_seeded.json"));
+    assert!(names[2].ends_with("1a_broken.json") || names[1].ends_with("1a_broken.json"));
+    let broken = lines
+        .iter()
+        .find(|l| l["file"].as_str().unwrap().ends_with("1a_broken.json"))
+        .unwrap();
+    assert!(
+        broken["error"]
+            .as_str()
+            .unwrap()
+            .contains("measurement file")
+    );
+    for (x, d) in seeded {
+        let hit = lines.iter().any(|l| {
+            l["cracks"].as_array().is_some_and(|c| {
+                let p = c[0]["position"].as_f64().unwrap();
+                let depth = c[0]["depth_ratio"].as_f64().unwrap();
+                // the mirror image x ↔ 1 − x fits as well on this symmetric rotor
+                (p - x).abs().min((p - (1.0 - x)).abs()) < 1e-4 && (depth - d).abs() < 1e-4
+            })
+        });
+        assert!(hit, "crack at {x}, depth {d} recovered");
+    }
+}

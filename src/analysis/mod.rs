@@ -12,7 +12,8 @@
 //! | [`identify`] | cracks (and a temperature rise) fitted to measured frequencies | [`identify::run`] |
 //!
 //! Shared here: [`Progress`] (the one progress callback of the long analyses), [`stations`]
-//! (which node stands for "the disk" when an analysis needs a default), and [`damping`]
+//! (which node stands for "the disk" when an analysis needs a default), [`table`] (results as
+//! named columns: the CSV files and the Python package's arrays), and [`damping`]
 //! (structural Rayleigh damping fitted with [`modal`], used by the forced analyses).
 //!
 //! Layering: `modal` and `damping` use only the model below them; `campbell`, `unbalance`,
@@ -25,6 +26,7 @@ pub mod identify;
 pub mod modal;
 pub mod stations;
 pub mod sweep;
+pub mod table;
 pub mod transient;
 pub mod unbalance;
 

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::damping::RayleighDamping;
 use crate::analysis::stations::{self, Station};
+use crate::analysis::table::Column;
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
 use crate::linalg::complex_band::QuadraticBand;
@@ -177,6 +178,33 @@ pub struct UnbalanceResponse {
     pub response: Vec<Vec<StationResponse>>,
     /// Remarks: the rotor's, frozen cracks, no damping at all.
     pub warnings: Vec<String>,
+}
+
+impl UnbalanceResponse {
+    /// The response as columns (the CSV of `rotorcrack unbalance`, the Python package's
+    /// arrays): `speed_rpm` (`speeds_rpm`, the sweep's speeds as the caller wrote them), then per
+    /// station `<s>_v_amplitude_m`, `<s>_v_phase_deg`, `<s>_w_amplitude_m`, `<s>_w_phase_deg`
+    /// and, at a bearing, `<s>_force_v_amplitude_n`, `<s>_force_w_amplitude_n`.
+    pub fn columns(&self, speeds_rpm: &[f64]) -> Vec<Column> {
+        let mut out = vec![Column::new("speed_rpm", speeds_rpm.to_vec())];
+        for (k, st) in self.stations.iter().enumerate() {
+            let column = |what: &str, f: &dyn Fn(&StationResponse) -> f64| {
+                Column::new(
+                    format!("{}_{what}", st.name),
+                    self.response.iter().map(|row| f(&row[k])).collect(),
+                )
+            };
+            out.push(column("v_amplitude_m", &|r| r.v.amplitude));
+            out.push(column("v_phase_deg", &|r| r.v.phase_deg));
+            out.push(column("w_amplitude_m", &|r| r.w.amplitude));
+            out.push(column("w_phase_deg", &|r| r.w.phase_deg));
+            if st.bearing.is_some() {
+                out.push(column("force_v_amplitude_n", &|r| r.force_v.amplitude));
+                out.push(column("force_w_amplitude_n", &|r| r.force_w.amplitude));
+            }
+        }
+        out
+    }
 }
 
 /// Steady unbalance response of `rotor` over `options.speeds_rad_s` at the named stations, with

@@ -46,7 +46,7 @@ pub fn load(arg: &ModelArg) -> Result<(ModelFile, String)> {
         Some(p) => Ok((ModelFile::from_path(p)?, p.display().to_string())),
         None => Ok((
             ModelFile::default_model(),
-            "embedded default (paper §4.4 rotor, k = 5, ΔT = 0 K)".into(),
+            rotorcrack::model::DEFAULT_MODEL_LABEL.into(),
         )),
     }
 }

@@ -21,8 +21,13 @@ pub struct IdentifyArgs {
     /// Measurement file (JSON): the minimal form (relative_std, cracked_hz, optional healthy_hz
     /// and speed_rpm), the full form (peaks[] with std_hz, plane or whirl, speed_rpm) or the
     /// output of `rotorcrack spectrum --json`.
-    #[arg(long)]
-    measured: PathBuf,
+    #[arg(long, required_unless_present = "batch", conflicts_with = "batch")]
+    measured: Option<PathBuf>,
+    /// Identify every measurement file (*.json) in this folder, one result line each (with
+    /// --json: one JSON document per line, JSON Lines); a file that fails is reported and the
+    /// others are still done (the exit status is then 1).
+    #[arg(long, conflicts_with_all = ["plot", "map"])]
+    batch: Option<PathBuf>,
     /// Number of cracks: 1, 2 or auto (0, 1 or 2 by the Bayesian information criterion).
     #[arg(long, default_value = "1")]
     cracks: String,
@@ -167,23 +172,157 @@ fn run_map(
     Ok(())
 }
 
+fn crack_count(text: &str) -> RcResult<CrackCount> {
+    match text.trim() {
+        "1" => Ok(CrackCount::One),
+        "2" => Ok(CrackCount::Two),
+        "auto" => Ok(CrackCount::Auto),
+        other => Err(Error::invalid("--cracks", other, "expected 1, 2 or auto")),
+    }
+}
+
+/// The measurement files of `folder`: its `*.json` files, sorted by name.
+fn batch_files(folder: &std::path::Path) -> RcResult<Vec<PathBuf>> {
+    let io = |e: std::io::Error| Error::Io {
+        path: folder.display().to_string(),
+        message: e.to_string(),
+    };
+    let mut files: Vec<PathBuf> = std::fs::read_dir(folder)
+        .map_err(io)?
+        .map(|entry| entry.map(|e| e.path()))
+        .collect::<std::io::Result<_>>()
+        .map_err(io)?;
+    files.retain(|p| {
+        p.is_file()
+            && p.extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+    });
+    files.sort();
+    if files.is_empty() {
+        return Err(Error::invalid(
+            "--batch",
+            folder.display(),
+            "the folder holds no measurement file (*.json)",
+        ));
+    }
+    Ok(files)
+}
+
+/// An estimate with its standard deviation; a parameter the data do not determine gets no
+/// number (the JSON keeps the fit's value).
+fn value(identifiable: bool, v: f64, std: f64) -> String {
+    if identifiable {
+        format!("{v:.4} ± {std:.4}")
+    } else {
+        "not identifiable".to_string()
+    }
+}
+
+/// One line of a batch's text output: the cracks found in `id`.
+fn batch_line(id: &identify::Identification) -> String {
+    if id.cracks.is_empty() {
+        return format!("no crack (residual RMS {:.3})", id.residual_rms);
+    }
+    let cracks: Vec<String> = id
+        .cracks
+        .iter()
+        .map(|c| {
+            format!(
+                "x/L {}, α/R {}",
+                value(c.identifiable.position, c.position, c.position_std),
+                value(c.identifiable.depth_ratio, c.depth_ratio, c.depth_ratio_std)
+            )
+        })
+        .collect();
+    format!(
+        "{} (residual RMS {:.3})",
+        cracks.join("; "),
+        id.residual_rms
+    )
+}
+
+/// `identify --batch DIR`.
+fn run_batch(
+    a: &IdentifyArgs,
+    folder: &std::path::Path,
+    label: &str,
+    rotor: &rotorcrack::rotor::Rotor,
+    options: &IdentifyOptions,
+) -> RcResult<()> {
+    let files = batch_files(folder)?;
+    let bar = if a.quiet {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new(files.len() as u64);
+        b.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} files, {eta} left")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    };
+    if !a.json {
+        println!("model: {label}");
+    }
+    let mut failed = 0;
+    for path in &files {
+        let name = path.display().to_string();
+        let start = Instant::now();
+        let result = Measurements::from_path(path).and_then(|m| identify::run(rotor, &m, options));
+        let wall = start.elapsed().as_secs_f64();
+        let line = match (&result, a.json) {
+            (Ok(id), true) => {
+                let mut doc = serde_json::to_value(id).expect("plain data");
+                doc["file"] = name.clone().into();
+                doc["model"] = label.into();
+                doc["wall_s"] = wall.into();
+                serde_json::to_string(&doc).expect("plain data")
+            }
+            (Ok(id), false) => format!("{name}: {}", batch_line(id)),
+            (Err(e), true) => {
+                serde_json::json!({"file": name, "model": label, "error": e.to_string()})
+                    .to_string()
+            }
+            (Err(e), false) => format!("{name}: error: {e}"),
+        };
+        failed += usize::from(result.is_err());
+        bar.suspend(|| println!("{line}"));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    if failed > 0 {
+        return Err(Error::invalid(
+            "--batch",
+            folder.display(),
+            format!(
+                "{failed} of {} measurement files failed (each is reported above)",
+                files.len()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 pub fn run(a: IdentifyArgs) -> RcResult<()> {
     let (file, label) = load(&a.model)?;
-    let measured = Measurements::from_path(&a.measured)?;
-    let cracks = match a.cracks.trim() {
-        "1" => CrackCount::One,
-        "2" => CrackCount::Two,
-        "auto" => CrackCount::Auto,
-        other => {
-            return Err(Error::invalid("--cracks", other, "expected 1, 2 or auto"));
-        }
-    };
+    let cracks = crack_count(&a.cracks)?;
     let options = IdentifyOptions {
         cracks,
         fit_temperature: a.fit_temperature,
         fit_orientation: a.fit_orientation,
         ..IdentifyOptions::default()
     };
+    if let Some(folder) = &a.batch {
+        let rotor = file.build()?;
+        return run_batch(&a, folder, &label, &rotor, &options);
+    }
+    let measured_path = a.measured.as_ref().ok_or_else(|| {
+        Error::invalid(
+            "--measured",
+            "missing",
+            "give --measured FILE or --batch DIR",
+        )
+    })?;
+    let measured = Measurements::from_path(measured_path)?;
     let bar = if a.quiet || a.json || a.map {
         ProgressBar::hidden()
     } else {
@@ -247,14 +386,6 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
     let fit_orientation = a.fit_orientation;
     let show =
         |out: &mut std::io::StdoutLock, what: &str, c: &rotorcrack::identify::CrackEstimate| {
-            // a parameter the data do not determine gets no number (the JSON keeps the fit's value)
-            let value = |ok: bool, v: f64, s: f64| {
-                if ok {
-                    format!("{v:.4} ± {s:.4}")
-                } else {
-                    "not identifiable".to_string()
-                }
-            };
             let orientation = match (c.orientation_deg, c.orientation_deg_std) {
                 (Some(t), Some(s)) => format!("{t:.1} ± {s:.1}°"),
                 _ if !fit_orientation => "180° (fully open; not fitted)".to_string(),

@@ -14,7 +14,7 @@ use rotorcrack::analysis::stations;
 use rotorcrack::plot::{self, Panel, Profile};
 use rotorcrack::rotor::CrackDefinition;
 use rotorcrack::signal::{amplitude_spectrum, order_amplitude};
-use rotorcrack::transient::{self, InitialState, SimulationOptions, TransientOptions};
+use rotorcrack::transient::{self, InitialState, SimulationOptions, TransientOptions, sensors};
 use rotorcrack::unbalance::Unbalance;
 use rotorcrack::{Error, Result};
 
@@ -123,10 +123,15 @@ pub fn parse_ramp(text: &str) -> Result<(f64, f64)> {
 
 pub fn run(a: SimulateArgs) -> Result<()> {
     // a tap test rings at rest by default, longer and with a finer step (see the flags' help)
-    let duration = a.duration.unwrap_or(if a.tap { 4.0 } else { 1.0 });
-    let step = a.step.unwrap_or(if a.tap { 2e-5 } else { 1e-4 });
-    let sample_every = a.sample_every.unwrap_or(if a.tap { 10 } else { 1 });
-    let unbalance_kg_m = a.unbalance_kg_m.unwrap_or(if a.tap { 0.0 } else { 1e-4 });
+    let defaults = if a.tap {
+        transient::record::TAP_DEFAULTS
+    } else {
+        transient::record::RUN_DEFAULTS
+    };
+    let duration = a.duration.unwrap_or(defaults.0);
+    let step = a.step.unwrap_or(defaults.1);
+    let sample_every = a.sample_every.unwrap_or(defaults.2);
+    let unbalance_kg_m = a.unbalance_kg_m.unwrap_or(defaults.3);
     if !(duration.is_finite() && duration > 0.0) {
         return Err(Error::invalid("--duration", duration, "must be positive"));
     }
@@ -165,40 +170,28 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let node = stations::reference_node(&rotor);
     let first = &stations::named(&rotor)[0];
     let impulse = if a.tap {
-        let node = match a.tap_position {
-            None => node,
-            Some(p) if p.is_finite() && (0.0..=1.0).contains(&p) => {
-                rotorcrack::mesh::nearest_node(&rotor.nodes_m, p * rotor.definition.length_m)
-            }
-            Some(p) => {
-                return Err(Error::invalid(
-                    "--tap-position",
-                    p,
-                    "a fraction of the length in [0, 1]",
-                ));
-            }
-        };
-        for (flag, v) in [
-            ("--tap-impulse-n-s", a.tap_impulse_n_s),
-            ("--tap-direction-deg", a.tap_direction_deg),
-        ] {
-            if !v.is_finite() {
-                return Err(Error::invalid(flag, v, "must be finite"));
-            }
-        }
-        if !(a.tap_duration_s.is_finite() && (0.0..=duration).contains(&a.tap_duration_s)) {
-            return Err(Error::invalid(
-                "--tap-duration-s",
-                a.tap_duration_s,
-                "must lie in [0, --duration]",
-            ));
-        }
-        let (s, c) = a.tap_direction_deg.to_radians().sin_cos();
-        Some(transient::Impulse {
-            node,
-            impulse_n_s: [a.tap_impulse_n_s * c, a.tap_impulse_n_s * s],
-            duration_s: a.tap_duration_s,
-        })
+        let blow = transient::Impulse::tap(
+            &rotor,
+            a.tap_position,
+            a.tap_impulse_n_s,
+            a.tap_duration_s,
+            a.tap_direction_deg,
+            duration,
+        )
+        .map_err(|e| match e {
+            // name the command's flags (`--tap-position`) rather than the library's arguments
+            Error::InvalidParameter {
+                field,
+                value,
+                reason,
+            } => Error::InvalidParameter {
+                field: format!("--{}", field.replace('_', "-")),
+                value,
+                reason: reason.replace("the run's duration", "--duration"),
+            },
+            other => other,
+        })?;
+        Some(blow)
     } else {
         None
     };
@@ -275,37 +268,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         None
     };
     if let Some(path) = &a.csv {
-        let p = &first.name;
-        let mut text =
-            format!("time_s,speed_rad_s,angle_rad,{p}_v_m,{p}_w_m,{p}_vdot_m_s,{p}_wdot_m_s");
-        for i in 1..=rotor.bearing_nodes.len() {
-            text.push_str(&format!(
-                ",bearing{i}_v_m,bearing{i}_w_m,bearing{i}_force_v_n,bearing{i}_force_w_n"
-            ));
-        }
-        for i in 0..rotor.cracks.len() {
-            text.push_str(&format!(",crack{}_opening", i + 1));
-        }
-        text.push('\n');
-        for o in &samples {
-            text.push_str(&format!(
-                "{},{},{},{:e},{:e},{:e},{:e}",
-                o.time_s,
-                o.speed_rad_s,
-                o.angle_rad,
-                o.probe_displacement_m[0],
-                o.probe_displacement_m[1],
-                o.probe_velocity_m_s[0],
-                o.probe_velocity_m_s[1]
-            ));
-            for (d, f) in o.bearing_displacement_m.iter().zip(&o.bearing_force_n) {
-                text.push_str(&format!(",{:e},{:e},{:e},{:e}", d[0], d[1], f[0], f[1]));
-            }
-            for c in &o.crack_opening {
-                text.push_str(&format!(",{c}"));
-            }
-            text.push('\n');
-        }
+        let text = rotorcrack::analysis::table::to_csv(&sensors::columns(&rotor, &samples));
         write_text(path, &text)?;
     }
     if let Some(path) = &a.plot {

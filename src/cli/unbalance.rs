@@ -87,11 +87,10 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
     options.extra_nodes = a.at_node.clone();
     let node = options.unbalance[0].node;
     let result = unbalance::run(&rotor, &options)?;
-    let warnings = result.warnings;
     let stations: Vec<(String, usize, Option<usize>)> = result
         .stations
-        .into_iter()
-        .map(|s| (s.name, s.node, s.bearing))
+        .iter()
+        .map(|s| (s.name.clone(), s.node, s.bearing))
         .collect();
     // stations are named: node numbers move when a crack adds a node
     let at = match stations.iter().find(|(_, n, _)| *n == node) {
@@ -109,31 +108,7 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
         })
         .collect();
     if let Some(path) = &a.csv {
-        let mut text = String::from("speed_rpm");
-        for (name, _, b) in &stations {
-            text.push_str(&format!(
-                ",{name}_v_amplitude_m,{name}_v_phase_deg,{name}_w_amplitude_m,{name}_w_phase_deg"
-            ));
-            if b.is_some() {
-                text.push_str(&format!(
-                    ",{name}_force_v_amplitude_n,{name}_force_w_amplitude_n"
-                ));
-            }
-        }
-        text.push('\n');
-        for (rpm, row) in speeds_rpm.iter().zip(&rows) {
-            text.push_str(&format!("{rpm}"));
-            for ((_, _, b), p) in stations.iter().zip(row) {
-                text.push_str(&format!(
-                    ",{:e},{},{:e},{}",
-                    p[0].amplitude, p[0].phase_deg, p[1].amplitude, p[1].phase_deg
-                ));
-                if b.is_some() {
-                    text.push_str(&format!(",{:e},{:e}", p[2].amplitude, p[3].amplitude));
-                }
-            }
-            text.push('\n');
-        }
+        let text = rotorcrack::analysis::table::to_csv(&result.columns(&speeds_rpm));
         write_text(path, &text)?;
     }
     if let Some(path) = &a.plot {
@@ -215,7 +190,7 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
             .collect();
         print_json(&json!({
             "model": label, "unbalance_kg_m": a.unbalance_kg_m, "unbalance_node": node,
-            "damping_ratio": a.damping_ratio, "points": points, "warnings": warnings,
+            "damping_ratio": a.damping_ratio, "points": points, "warnings": result.warnings,
         }));
         return Ok(());
     }
@@ -254,7 +229,7 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
             fmax
         );
     }
-    for w in &warnings {
+    for w in &result.warnings {
         let _ = writeln!(out, "warning: {w}");
     }
     Ok(())

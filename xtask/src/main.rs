@@ -5,7 +5,8 @@
 //!   `resources/paper_rotor.toml`, `documentation/index.html`).
 //! * `cargo xtask test`: every test: `cargo test --release --workspace`, then the FMU is
 //!   packaged and checked with fmpy (pinned, installed into `target/fmu-venv`) by
-//!   `fmu/tests/test_fmpy.py`, then every command of the README's `sh` blocks is run as written
+//!   `fmu/tests/test_fmpy.py`, the Python package (python/) is built by maturin into the same
+//!   venv and checked by `python/tests`, then every command of the README's `sh` blocks is run as written
 //!   (in `target/readme-run/`, see [`readme_commands`]).
 
 use std::io::Write;
@@ -186,11 +187,44 @@ fn test() -> Result<()> {
     if !bin.exists() {
         run(cargo().args(["build", "--release", "--bin", "rotorcrack"]))?;
     }
+    install_python_package(&py)?;
     run(Command::new(&py)
-        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "fmu/tests"])
+        .args([
+            "-m",
+            "pytest",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            "fmu/tests",
+            "python/tests",
+        ])
         .env("ROTORCRACK_FMU", &fmu)
         .env("ROTORCRACK_BIN", &bin))?;
     readme_commands(&bin)
+}
+
+/// Build the Python package (python/, maturin from the venv) and install it into the venv, as
+/// `pip install ./python` does on a user's machine; cargo's cache under target/ makes a rebuild
+/// of unchanged sources a matter of seconds.
+fn install_python_package(py: &Path) -> Result<()> {
+    let bin = py.parent().expect("the venv's bin folder");
+    let path = std::env::join_paths(std::iter::once(bin.to_path_buf()).chain(
+        std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default()),
+    ))
+    .map_err(|e| format!("PATH: {e}"))?;
+    run(Command::new(py)
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+            "--no-build-isolation",
+            "--force-reinstall",
+            "--no-deps",
+            "./python",
+        ])
+        .env("PATH", path))
 }
 
 /// The commands of the README's `sh` blocks, one per line (a trailing `\` continues it; a `#`

@@ -31,6 +31,7 @@ pub mod breathing;
 pub mod exact;
 pub mod record;
 pub mod ring_down;
+pub mod sensors;
 pub mod spin_drive;
 
 pub use record::{Impulse, Propagation, TransientOptions, TransientRun, run, run_with_progress};

@@ -9,6 +9,14 @@ use crate::analysis::{Progress, no_progress};
 use crate::error::{Error, Result};
 use crate::rotor::Rotor;
 
+/// Defaults of a run (`rotorcrack simulate`, the Python package's `Rotor.simulate`): simulated
+/// time \[s\], integration step \[s\], steps per kept sample, unbalance at "the disk" \[kg m\].
+pub const RUN_DEFAULTS: (f64, f64, usize, f64) = (1.0, 1e-4, 1, 1e-4);
+
+/// Defaults of a tap test, in the order of [`RUN_DEFAULTS`]: a longer decay, a step of 2e-5 s
+/// (Newmark's period error below 1e-4 up to 300 Hz), every tenth step kept, no unbalance.
+pub const TAP_DEFAULTS: (f64, f64, usize, f64) = (4.0, 2e-5, 10, 0.0);
+
 /// Most integration steps one call takes (a run of 10⁹ steps is a mistake in the step size).
 pub const MAX_STEPS: f64 = 1e9;
 
@@ -51,6 +59,54 @@ pub struct Impulse {
 }
 
 impl Impulse {
+    /// A tap test's blow on `rotor`: at `position` (a fraction of the length; `None`: "the
+    /// disk", [`crate::analysis::stations::reference_node`]), of `impulse_n_s` in the direction
+    /// `direction_deg` from +Y towards +Z, as a half-sine pulse of `duration_s` within a run of
+    /// `run_duration_s`. Errors name the arguments (`tap_position`, …).
+    pub fn tap(
+        rotor: &Rotor,
+        position: Option<f64>,
+        impulse_n_s: f64,
+        duration_s: f64,
+        direction_deg: f64,
+        run_duration_s: f64,
+    ) -> Result<Self> {
+        let node = match position {
+            None => crate::analysis::stations::reference_node(rotor),
+            Some(p) if p.is_finite() && (0.0..=1.0).contains(&p) => {
+                crate::mesh::nearest_node(&rotor.nodes_m, p * rotor.definition.length_m)
+            }
+            Some(p) => {
+                return Err(Error::invalid(
+                    "tap_position",
+                    p,
+                    "a fraction of the length in [0, 1]",
+                ));
+            }
+        };
+        for (name, v) in [
+            ("tap_impulse_n_s", impulse_n_s),
+            ("tap_direction_deg", direction_deg),
+        ] {
+            if !v.is_finite() {
+                return Err(Error::invalid(name, v, "must be finite"));
+            }
+        }
+        if !(duration_s.is_finite() && (0.0..=run_duration_s).contains(&duration_s)) {
+            return Err(Error::invalid(
+                "tap_duration_s",
+                duration_s,
+                "must lie in [0, the run's duration]",
+            ));
+        }
+        let (s, c) = direction_deg.to_radians().sin_cos();
+        Ok(Self {
+            node,
+            impulse_n_s: [impulse_n_s * c, impulse_n_s * s],
+            duration_s,
+        })
+    }
+
     /// Fraction of the impulse delivered between `t0_s` and `t1_s`.
     fn share(&self, t0_s: f64, t1_s: f64) -> f64 {
         let tau = self.duration_s;

@@ -1,0 +1,22 @@
+"""rotorcrack: cracked functionally graded rotor-bearing systems, in-process from Python.
+
+The numbers come from the same Rust library as the ``rotorcrack`` command line, with the
+interpreter released during every analysis::
+
+    import numpy as np, rotorcrack as rc
+    rotor = rc.Rotor.default()                       # or Rotor.from_file("model.toml")
+    cracked = rotor.with_crack(position=0.3, depth_ratio=0.5)
+    m = cracked.modal(speed_rpm=0.0, modes=8)        # dict of arrays over the modes
+    c = rotor.campbell(speeds_rpm=np.linspace(0, 10000, 50))
+    ratios = rc.sweep(rotor, positions=np.linspace(0.05, 0.95, 19),
+                      depth_ratios=np.linspace(0.1, 0.8, 8), modes=4)
+
+SI units, except speeds in rpm where an argument says ``_rpm``; positions are fractions of the
+shaft length unless they say ``_m``. Bad input raises ``ValueError`` (or ``TypeError`` for a
+wrong type) naming the argument; a file that cannot be read raises ``OSError``; a numerical
+failure ``RuntimeError``. ``rotorcrack.distributed`` runs studies on a Dask cluster.
+"""
+
+from ._native import MAX_DEPTH_RATIO, Rotor, __version__, identify, sweep
+
+__all__ = ["MAX_DEPTH_RATIO", "Rotor", "identify", "sweep", "__version__"]
