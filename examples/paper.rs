@@ -51,6 +51,7 @@ fn main() -> Res<()> {
             let label = format!("k = {k}, ΔT = {dt} K");
             e_curves.push(Profile {
                 markers: false,
+                look: None,
                 label: label.clone(),
                 points: pts
                     .iter()
@@ -59,6 +60,7 @@ fn main() -> Res<()> {
             });
             nu_curves.push(Profile {
                 markers: false,
+                look: None,
                 label,
                 points: pts.iter().map(|(s, p)| (*s, p.poisson_ratio)).collect(),
             });
@@ -86,11 +88,13 @@ fn main() -> Res<()> {
         }
         p11.push(Profile {
             markers: false,
+            look: None,
             label: format!("k = {k}"),
             points: pts.iter().map(|(a, c)| (*a, c.c11)).collect(),
         });
         p44.push(Profile {
             markers: false,
+            look: None,
             label: format!("k = {k}"),
             points: pts.iter().map(|(a, c)| (*a, c.c44)).collect(),
         });
@@ -129,11 +133,13 @@ fn main() -> Res<()> {
         }
         p11.push(Profile {
             markers: false,
+            look: None,
             label: format!("ΔT = {dt} K"),
             points: pts.iter().map(|(t, c)| (*t, c.c11)).collect(),
         });
         p44.push(Profile {
             markers: false,
+            look: None,
             label: format!("ΔT = {dt} K"),
             points: pts.iter().map(|(t, c)| (*t, c.c44)).collect(),
         });
@@ -262,6 +268,7 @@ fn main() -> Res<()> {
                 .collect();
             let p = Profile {
                 markers: false,
+                look: None,
                 label: format!(
                     "k = {k} {}",
                     if whirl == Whirl::Forward { "FW" } else { "BW" }
@@ -324,6 +331,7 @@ fn main() -> Res<()> {
         }
         pv.push(Profile {
             markers: false,
+            look: None,
             label: format!("ΔT = {dt} K"),
             points: pts
                 .iter()
@@ -332,6 +340,7 @@ fn main() -> Res<()> {
         });
         ph.push(Profile {
             markers: false,
+            look: None,
             label: format!("ΔT = {dt} K"),
             points: pts
                 .iter()

@@ -537,3 +537,83 @@ fn identify_batch_reports_every_file_and_a_failing_one() {
         assert!(hit, "crack at {x}, depth {d} recovered");
     }
 }
+
+#[test]
+fn modal_plot_shapes_draws_every_mode_with_the_rotor() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let svg = dir.join("shapes.svg");
+    let out = rotorcrack(&[
+        "modal",
+        "examples/models/stepped_compressor.toml",
+        "--speed-rpm",
+        "6000",
+        "--modes",
+        "3",
+        "--plot-shapes",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for title in [
+        "mode 1:",
+        "mode 2:",
+        "mode 3:",
+        "forward whirl",
+        "backward whirl",
+    ] {
+        assert!(text.contains(title), "{title}");
+    }
+    // whirling modes show both instants; the rotor's disks and bearings are in the legend
+    assert!(text.contains("t = T/4"));
+    for label in ["disk", "bearing"] {
+        assert!(text.lines().any(|l| l.trim() == label), "{label}");
+    }
+    let png = dir.join("shapes.png");
+    let out = rotorcrack(&[
+        "modal",
+        "--modes",
+        "2",
+        "--plot-shapes",
+        png.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+}
+
+#[test]
+fn crack_maps_draw_contour_lines_on_request() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let lines = |contours: &str| {
+        let svg = dir.join(format!("map-contours-{contours}.svg"));
+        let out = rotorcrack(&[
+            "sweep",
+            "--crack-position",
+            "0.05:0.95:7",
+            "--depth-ratio",
+            "0.1:0.8:5",
+            "--modes",
+            "1",
+            "--quiet",
+            "--contours",
+            contours,
+            "--plot",
+            svg.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::read_to_string(&svg)
+            .unwrap()
+            .matches("<polyline")
+            .count()
+    };
+    let (none, some) = (lines("0"), lines("5"));
+    // segments on the map and the levels' ticks on the colour bar
+    assert!(some >= none + 10, "{none} → {some}");
+}

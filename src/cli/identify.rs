@@ -48,6 +48,9 @@ pub struct IdentifyArgs {
     /// alternatives (white) marked (with --map: the loss per element), to this .png or .svg file.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// With --plot: draw about this many contour lines of log10 χ² on the cost map.
+    #[arg(long, default_value_t = 0)]
+    contours: usize,
     /// Instead of fitting cracks, map the stiffness loss of every element in each plane (an
     /// L1-sparse fit by clarabel, λ by the discrepancy principle) and list the damaged places
     /// with the equivalent open-crack depth (standstill peaks).
@@ -95,11 +98,13 @@ fn run_map(
                 curves: vec![
                     rotorcrack::plot::Profile {
                         markers: false,
+                        look: None,
                         label: "V plane (along Y)".into(),
                         points: stairs(&|e| e.loss_v),
                     },
                     rotorcrack::plot::Profile {
                         markers: false,
+                        look: None,
                         label: "H plane (along Z)".into(),
                         points: stairs(&|e| e.loss_h),
                     },
@@ -366,6 +371,7 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
                     .map(|row| row.iter().map(|v| v.max(1e-300).log10()).collect())
                     .collect(),
                 marks,
+                contours: a.contours,
             }],
             path,
         )?;

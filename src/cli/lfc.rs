@@ -167,6 +167,7 @@ pub fn run(a: LfcArgs) -> Result<()> {
                 .into_iter()
                 .map(|l| plot::Profile {
                     markers: false,
+                    look: None,
                     points: sweep
                         .iter()
                         .filter(|s| s.0 == l)

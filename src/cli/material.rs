@@ -62,10 +62,38 @@ pub fn run(a: MaterialArgs) -> Result<()> {
                 format!("k = {k}, ΔT = {dt} K")
             }
         };
+        // colour by gradient index, line pattern by temperature rise
+        let ks: Vec<f64> = profiles.iter().fold(Vec::new(), |mut v, p| {
+            if !v.iter().any(|k: &f64| k.to_bits() == p.0.to_bits()) {
+                v.push(p.0);
+            }
+            v
+        });
+        let rises: Vec<f64> = profiles.iter().fold(Vec::new(), |mut v, p| {
+            if !v.iter().any(|t: &f64| t.to_bits() == p.1.to_bits()) {
+                v.push(p.1);
+            }
+            v
+        });
+        let look = |k: f64, dt: f64| {
+            let colour = ks
+                .iter()
+                .position(|x| x.to_bits() == k.to_bits())
+                .unwrap_or(0);
+            let round = rises
+                .iter()
+                .position(|x| x.to_bits() == dt.to_bits())
+                .unwrap_or(0);
+            (ks.len() <= plot::PALETTE.len() && rises.len() <= 3).then_some(plot::Look {
+                colour,
+                dash: [plot::Dash::Solid, plot::Dash::Dashed, plot::Dash::Dotted][round],
+            })
+        };
         let e: Vec<plot::Profile> = profiles
             .iter()
             .map(|(k, dt, p)| plot::Profile {
                 markers: false,
+                look: look(*k, *dt),
                 label: label_of(*k, *dt),
                 points: radii
                     .iter()
@@ -78,6 +106,7 @@ pub fn run(a: MaterialArgs) -> Result<()> {
             .iter()
             .map(|(k, dt, p)| plot::Profile {
                 markers: false,
+                look: look(*k, *dt),
                 label: label_of(*k, *dt),
                 points: radii
                     .iter()

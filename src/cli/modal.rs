@@ -28,6 +28,93 @@ pub struct ModalArgs {
     /// normalised so that the largest translation is 1).
     #[arg(long)]
     shapes: bool,
+    /// Draw each mode's deflected shaft, both planes, with the disks, bearings and cracks, to
+    /// this .png or .svg file.
+    #[arg(long)]
+    plot_shapes: Option<std::path::PathBuf>,
+}
+
+/// `--plot-shapes`: per mode, the shape's real part (the deflection when the largest
+/// translation peaks) and its negated imaginary part (a quarter period later) in both planes.
+fn plot_shapes(
+    rotor: &rotorcrack::rotor::Rotor,
+    res: &modal::ModalResult,
+    speed_rpm: f64,
+    path: &std::path::Path,
+) -> Result<()> {
+    use rotorcrack::plot::{Panel, Profile, RotorSketch};
+    let x = &rotor.nodes_m;
+    let panels = res
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let along = |dof: usize, part: &dyn Fn(faer::c64) -> f64| Profile {
+                markers: false,
+                look: None,
+                label: String::new(),
+                points: x
+                    .iter()
+                    .zip(m.shape.chunks_exact(4))
+                    .map(|(x, d)| (*x, part(d[dof])))
+                    .collect(),
+            };
+            let named = |mut p: Profile, label: &str| {
+                p.label = label.into();
+                p
+            };
+            // a whirling mode's shape is complex: show it at t = 0 and a quarter period later
+            let whirls = m
+                .shape
+                .chunks_exact(4)
+                .any(|d| d[0].im.abs().max(d[1].im.abs()) > 1e-6);
+            let kind = match (m.whirl, m.plane) {
+                (modal::Whirl::Forward, _) => "forward whirl".to_string(),
+                (modal::Whirl::Backward, _) => "backward whirl".to_string(),
+                (_, Some(modal::Plane::V)) => "V plane".to_string(),
+                (_, Some(modal::Plane::H)) => "H plane".to_string(),
+                (_, Some(modal::Plane::Inclined)) => {
+                    format!("planar at {:.0}°", m.polarisation_deg.unwrap_or(f64::NAN))
+                }
+                _ => "planar (one of a repeated pair)".to_string(),
+            };
+            Panel {
+                title: if speed_rpm > 0.0 {
+                    format!(
+                        "mode {}: {:.2} Hz, {kind} ({speed_rpm} rpm)",
+                        i + 1,
+                        m.frequency_hz
+                    )
+                } else {
+                    format!("mode {}: {:.2} Hz, {kind}", i + 1, m.frequency_hz)
+                },
+                x_label: "position x [m]".into(),
+                y_label: "deflection [-] (largest 1)".into(),
+                curves: if whirls {
+                    vec![
+                        named(along(0, &|z| z.re), "v (Y), t = 0"),
+                        named(along(1, &|z| z.re), "w (Z), t = 0"),
+                        named(along(0, &|z| -z.im), "v (Y), t = T/4"),
+                        named(along(1, &|z| -z.im), "w (Z), t = T/4"),
+                    ]
+                } else {
+                    // a planar mode: the shape is real, one instant says all
+                    vec![
+                        named(along(0, &|z| z.re), "v (Y)"),
+                        named(along(1, &|z| z.re), "w (Z)"),
+                    ]
+                },
+            }
+        })
+        .collect();
+    let def = &rotor.definition;
+    let sketch = RotorSketch {
+        length_m: def.length_m,
+        disks_m: rotor.disk_nodes.iter().map(|&n| x[n]).collect(),
+        bearings_m: rotor.bearing_nodes.iter().map(|&n| x[n]).collect(),
+        cracks_m: def.cracks.iter().map(|c| c.position_m).collect(),
+    };
+    rotorcrack::plot::mode_shapes(panels, &sketch, path)
 }
 
 pub fn run(a: ModalArgs) -> Result<()> {
@@ -42,6 +129,9 @@ pub fn run(a: ModalArgs) -> Result<()> {
             solver: a.solver.into(),
         },
     )?;
+    if let Some(path) = &a.plot_shapes {
+        plot_shapes(&rotor, &res, a.speed_rpm, path)?;
+    }
     let params: Vec<f64> = res
         .modes
         .iter()

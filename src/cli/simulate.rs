@@ -313,6 +313,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             .fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p.1), h.max(p.1)));
         let mut spectrum_curves = vec![Profile {
             markers: false,
+            look: None,
             label: "v".into(),
             points,
         }];
@@ -321,6 +322,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                 let f = k as f64 * w0 / std::f64::consts::TAU;
                 spectrum_curves.push(Profile {
                     markers: false,
+                    look: None,
                     label: format!("{k}X"),
                     points: vec![(f, lo), (f, hi)],
                 });
@@ -339,6 +341,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                     y_label: "v (Y) [µm]".into(),
                     curves: vec![Profile {
                         markers: false,
+                        look: None,
                         label: "orbit".into(),
                         points: w_orbit
                             .iter()
@@ -358,6 +361,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                     curves: vec![
                         Profile {
                             markers: false,
+                            look: None,
                             label: "v".into(),
                             points: samples
                                 .iter()
@@ -367,6 +371,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                         },
                         Profile {
                             markers: false,
+                            look: None,
                             label: "w".into(),
                             points: samples
                                 .iter()

@@ -303,6 +303,7 @@ pub fn run(a: SpectrumArgs) -> Result<()> {
             let log = |v: f64| v.max(1e-300).log10();
             panels[k].curves.push(Profile {
                 markers: false,
+                look: None,
                 label: s.name.clone(),
                 points: s
                     .spectrum
@@ -322,6 +323,7 @@ pub fn run(a: SpectrumArgs) -> Result<()> {
             if !marks.is_empty() {
                 panel.curves.push(Profile {
                     markers: true,
+                    look: None,
                     label: "peaks found".into(),
                     points: marks,
                 });

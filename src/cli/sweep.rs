@@ -41,6 +41,9 @@ pub struct SweepArgs {
     /// temperature) to this .png or .svg file.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// With --plot: draw about this many contour lines at round ratios on each map.
+    #[arg(long, default_value_t = 0)]
+    contours: usize,
     /// Print one JSON document instead of a table.
     #[arg(long)]
     json: bool,
@@ -140,6 +143,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
                     .map(|j| (0..nx).map(|i| map.points[j * nx + i].ratios[m]).collect())
                     .collect(),
                 marks: Vec::new(),
+                contours: a.contours,
             })
             .collect();
         plot::heatmaps(panels, path)?;

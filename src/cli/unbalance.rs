@@ -114,6 +114,7 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
     if let Some(path) = &a.plot {
         let curve = |k: usize, which: usize, f: &dyn Fn(&Phasor) -> f64| Profile {
             markers: false,
+            look: None,
             label: format!("{} {}", stations[k].0, ["v", "w"][which]),
             points: speeds_rpm
                 .iter()

@@ -291,10 +291,20 @@ fn readme_commands(bin: &Path) -> Result<()> {
             println!("README: skipped `{command}` (this test command, or the FMU it packaged)");
             continue;
         }
+        if command.starts_with("pip install ./python") {
+            println!("README: skipped `{command}` (done into target/fmu-venv by this test)");
+            continue;
+        }
         let shell = if let Some(rest) = command.strip_prefix("cargo run --release -- ") {
             format!("{} {rest}", bin.display())
         } else if let Some(rest) = command.strip_prefix("cargo run --release --example ") {
             format!("{}/{rest}", examples.display())
+        } else if let Some(rest) = command.strip_prefix("python ") {
+            // the Python where `pip install ./python` put the package: the test venv
+            format!(
+                "{} {rest}",
+                target_dir().join("fmu-venv/bin/python").display()
+            )
         } else if command.starts_with("cargo ") {
             return Err(format!(
                 "README command `{command}`: a cargo command this test does not know how to run"

@@ -10,6 +10,10 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+mod contour;
+mod shapes;
+pub use shapes::{RotorSketch, mode_shapes};
+
 use crate::analysis::campbell::Campbell;
 use crate::analysis::modal::Whirl;
 use crate::error::{Error, Result};
@@ -391,6 +395,41 @@ pub struct Profile {
     pub points: Vec<(f64, f64)>,
     /// Draw the points as markers instead of joining them by a line.
     pub markers: bool,
+    /// Colour and line pattern (`None`: by the curve's place in the panel, the palette's
+    /// colours in turn, then again dashed, then dotted).
+    pub look: Option<Look>,
+}
+
+/// A curve's colour (an index into [`PALETTE`], cycling) and line pattern, for families of
+/// curves: colour by one parameter, pattern by another.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Look {
+    /// Index into [`PALETTE`].
+    pub colour: usize,
+    /// Line pattern.
+    pub dash: Dash,
+}
+
+/// A line pattern.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dash {
+    /// Unbroken.
+    Solid,
+    /// Long dashes.
+    Dashed,
+    /// Short dots.
+    Dotted,
+}
+
+impl Look {
+    /// The look of the `slot`-th curve of a panel when none is given.
+    fn of_slot(slot: usize) -> Self {
+        let round = slot / PALETTE.len();
+        Self {
+            colour: slot,
+            dash: [Dash::Solid, Dash::Dashed, Dash::Dotted][round.min(2)],
+        }
+    }
 }
 
 /// One panel of a multi-panel line plot.
@@ -429,19 +468,39 @@ pub fn profiles(youngs_gpa: Vec<Profile>, poisson: Vec<Profile>, path: &Path) ->
 /// Panels side by side, as PNG or SVG by the extension of `path`.
 pub fn panels(panels: Vec<Panel>, path: &Path) -> Result<()> {
     let width = 650 * panels.len().max(1) as u32;
-    render(path, (width, 560), |root| draw_panels(root, &panels))
+    render(path, (width, 560), |root| {
+        draw_panels(root, &panels, (1, panels.len().max(1)), None)
+    })
 }
 
-fn draw_panels<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel]) -> Result<()>
+/// `panels` in a grid of `layout` (rows, columns), each with the rotor `sketch` drawn along its
+/// x axis when given.
+fn draw_panels<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    panels: &[Panel],
+    layout: (usize, usize),
+    sketch: Option<&RotorSketch>,
+) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(plot_err)?;
-    let areas = root.split_evenly((1, panels.len().max(1)));
+    let areas = root.split_evenly(layout);
     for (area, panel) in areas.iter().zip(panels) {
         let pts = || panel.curves.iter().flat_map(|c| c.points.iter());
-        let (xlo, xhi) = pts().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
-        let (lo, hi) = pts().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        let (mut xlo, mut xhi) =
+            pts().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
+        let (mut lo, mut hi) =
+            pts().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        if let Some(s) = sketch {
+            // room for the rotor drawn along y = 0: the shaft's ends, disks and bearings
+            let reach = 0.2 * (hi - lo).max(hi.abs()).max(lo.abs());
+            (lo, hi) = (lo.min(-reach), hi.max(reach));
+            (xlo, xhi) = (
+                xlo.min(0.0) - 0.03 * s.length_m,
+                xhi.max(s.length_m) + 0.03 * s.length_m,
+            );
+        }
         if !(xlo.is_finite() && xhi.is_finite() && lo.is_finite() && hi.is_finite()) {
             return Err(Error::Plot(format!(
                 "panel '{}' has no finite data",
@@ -481,7 +540,12 @@ where
         let pad = 0.05 * (hi - lo).max(1e-12 * hi.abs().max(1.0));
         // room above the data for the legend (about 0.045 of the height per entry), so that it
         // never covers a curve
-        let entries = if shown.len() < 2 { 0 } else { shown.len() };
+        let sketched = sketch.map_or(0, RotorSketch::legend_entries);
+        let entries = if shown.len() < 2 && sketched == 0 {
+            0
+        } else {
+            shown.len() + sketched
+        };
         let room = if entries == 0 {
             0.0
         } else {
@@ -509,7 +573,8 @@ where
             .map_err(plot_err)?;
         for (slot, (i, label)) in shown.iter().enumerate() {
             let c = &panel.curves[*i];
-            let color = pick(slot).to_rgba();
+            let look = c.look.unwrap_or(Look::of_slot(slot));
+            let color = pick(look.colour).to_rgba();
             if c.markers {
                 chart
                     .draw_series(
@@ -520,7 +585,7 @@ where
                     .map_err(plot_err)?
                     .label(label.clone())
                     .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.stroke_width(2)));
-            } else {
+            } else if look.dash == Dash::Solid {
                 chart
                     .draw_series(LineSeries::new(c.points.clone(), color.stroke_width(2)))
                     .map_err(plot_err)?
@@ -528,9 +593,37 @@ where
                     .legend(move |(x, y)| {
                         PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
                     });
+            } else {
+                let (dash, gap) = if look.dash == Dash::Dashed {
+                    (8, 5)
+                } else {
+                    (2, 4)
+                };
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        c.points.clone(),
+                        dash,
+                        gap,
+                        color.stroke_width(2),
+                    ))
+                    .map_err(plot_err)?
+                    .label(label.clone())
+                    .legend(move |(x, y)| {
+                        let d = dash;
+                        let g = gap;
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (d, 0)], color.stroke_width(2))
+                            + PathElement::new(
+                                vec![(d + g, 0), (2 * d + g, 0)],
+                                color.stroke_width(2),
+                            )
+                    });
             }
         }
-        if shown.len() < 2 {
+        if let Some(sketch) = sketch {
+            shapes::draw_sketch(&mut chart, sketch, hi - lo + 2.0 * pad)?;
+        }
+        if shown.len() < 2 && sketch.is_none() {
             // one curve: the title and axes say what it is
             continue;
         }
@@ -630,6 +723,8 @@ pub struct HeatPanel {
     pub value_label: String,
     /// Points to mark (x, y): the first as a filled black circle, the others as open ones.
     pub marks: Vec<(f64, f64)>,
+    /// About this many contour lines at round values (0: none), also marked on the colour bar.
+    pub contours: usize,
 }
 
 /// A vertical colour bar for values `lo` … `hi`, labelled `label`, in `area`.
@@ -638,6 +733,7 @@ fn colour_bar<DB: DrawingBackend>(
     lo: f64,
     hi: f64,
     label: &str,
+    contours: &[f64],
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -670,6 +766,12 @@ where
         let (y0, y1) = (lo + a * (hi - lo), lo + b * (hi - lo));
         Rectangle::new([(0.0, y0), (1.0, y1)], ramp(0.5 * (a + b)).filled())
     }))
+    .map_err(plot_err)?;
+    bar.draw_series(
+        contours
+            .iter()
+            .map(|&v| PathElement::new(vec![(0.0, v), (1.0, v)], BLACK.stroke_width(1))),
+    )
     .map_err(plot_err)?;
     Ok(())
 }
@@ -779,6 +881,16 @@ where
                 })
             }))
             .map_err(plot_err)?;
+        let levels = contour::levels(lo, hi, p.contours);
+        for &level in &levels {
+            chart
+                .draw_series(
+                    contour::segments(&p.xs, &p.ys, &p.values, level)
+                        .into_iter()
+                        .map(|s| PathElement::new(s.to_vec(), BLACK.mix(0.7).stroke_width(1))),
+                )
+                .map_err(plot_err)?;
+        }
         for (k, &(x, y)) in p.marks.iter().enumerate() {
             let style = if k == 0 {
                 BLACK.filled()
@@ -789,7 +901,7 @@ where
                 .draw_series(std::iter::once(Circle::new((x, y), 7, style)))
                 .map_err(plot_err)?;
         }
-        colour_bar(&bar_area, lo, hi, &p.value_label)?;
+        colour_bar(&bar_area, lo, hi, &p.value_label, &levels)?;
     }
     root.present().map_err(plot_err)?;
     Ok(())
