@@ -22,6 +22,7 @@ matplotlib for ``--plot``.
 import argparse
 import json
 import math
+import sys
 import time
 
 import numpy as np
@@ -107,8 +108,13 @@ def main():
     rotor = rc.Rotor.default()
     seeded = measurements(rotor, depths, positions, a.trials, a.noise, a.seed)
     start = time.perf_counter()
+    def progress(done, total):
+        if done % 100 == 0 or done == total:
+            elapsed = time.perf_counter() - start
+            print(f"{done}/{total} identified, {elapsed:.0f} s", file=sys.stderr, flush=True)
+
     results = rcd.identify_batch(client, rotor, [m for _, m in seeded], cracks="auto",
-                                 errors="return")
+                                 errors="return", progress=progress)
     wall = time.perf_counter() - start
     client.close()
 

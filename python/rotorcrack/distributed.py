@@ -81,12 +81,14 @@ def _identify_task(rotor, index, measured, options, errors):
         raise _failure(error, f"measurement {index}") from error
 
 
-def identify_batch(client, rotor, measurements, cracks=1, errors="raise", **options):
+def identify_batch(client, rotor, measurements, cracks=1, errors="raise", progress=None,
+                   **options):
     """:func:`rotorcrack.identify` for each of `measurements` (dicts of measurement files, or
     paths the workers can read), one task each: a list of results in the input's order.
     `errors="return"` puts ``{"error": message, "measurement": index}`` in the place of a
-    failed one instead of raising; the other options (`fit_temperature`, `fit_orientation`,
-    `map`) are those of :func:`rotorcrack.identify`."""
+    failed one instead of raising; `progress(done, total)` is called as tasks finish; the other
+    options (`fit_temperature`, `fit_orientation`, `map`) are those of
+    :func:`rotorcrack.identify`."""
     if errors not in ("raise", "return"):
         raise ValueError(f"invalid value for `errors`: {errors!r} (\"raise\" or \"return\")")
     options = dict(options, cracks=cracks)
@@ -95,6 +97,11 @@ def identify_batch(client, rotor, measurements, cracks=1, errors="raise", **opti
         client.submit(_identify_task, shared, i, m, options, errors, pure=False)
         for i, m in enumerate(measurements)
     ]
+    if progress is not None:
+        from distributed import as_completed
+
+        for done, _ in enumerate(as_completed(futures), start=1):
+            progress(done, len(futures))
     return client.gather(futures)
 
 

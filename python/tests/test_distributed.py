@@ -50,8 +50,11 @@ def test_identify_batch_returns_one_result_per_measurement_in_order(client):
                             .modal(modes=6)["frequency_hz"])}
         for x, d in seeded
     ]
-    results = rcd.identify_batch(client, healthy, measurements, cracks=1)
+    calls = []
+    results = rcd.identify_batch(client, healthy, measurements, cracks=1,
+                                 progress=lambda done, total: calls.append((done, total)))
     assert len(results) == 3
+    assert calls == [(1, 3), (2, 3), (3, 3)]
     for (x, d), result, measured in zip(seeded, results, measurements):
         local = rc.identify(healthy, measured, cracks=1)
         assert result["cracks"] == local["cracks"]

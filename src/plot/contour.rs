@@ -47,6 +47,8 @@ pub fn segments(xs: &[f64], ys: &[f64], values: &[Vec<f64>], level: f64) -> Vec<
             let hits: Vec<(usize, (f64, f64))> =
                 (0..4).filter_map(|k| cross(k).map(|p| (k, p))).collect();
             match hits.len() {
+                // a level through a corner crosses both its edges there: no segment
+                2 if hits[0].1 == hits[1].1 => {}
                 2 => out.push([hits[0].1, hits[1].1]),
                 4 => {
                     // a saddle: pair the crossings around the corners on the centre's side
@@ -90,14 +92,24 @@ mod tests {
             .iter()
             .map(|y| xs.iter().map(|x| x + 2.0 * y).collect())
             .collect();
-        let segs = segments(&xs, &ys, &values, 1.5);
-        assert!(!segs.is_empty());
-        for s in &segs {
-            for (x, y) in s {
-                assert!((x + 2.0 * y - 1.5).abs() < 1e-12, "({x}, {y}) off the line");
+        // 1.5 passes through grid nodes, 1.3 between them: x = level − 2y from y = 0 to level/2
+        for level in [1.5, 1.3] {
+            let segs = segments(&xs, &ys, &values, level);
+            let mut length = 0.0;
+            for s in &segs {
+                for (x, y) in s {
+                    assert!(
+                        (x + 2.0 * y - level).abs() < 1e-12,
+                        "({x}, {y}) off the line"
+                    );
+                }
+                length += (s[1].0 - s[0].0).hypot(s[1].1 - s[0].1);
             }
+            let whole = level.hypot(level / 2.0);
+            assert!(
+                (length - whole).abs() < 1e-12,
+                "{level}: {length} vs {whole}: {segs:?}"
+            );
         }
-        // one segment per row of cells the line passes through: y from 0 to 0.75
-        assert_eq!(segs.len(), 3 + 1, "{segs:?}");
     }
 }
