@@ -3,10 +3,10 @@
 //! released, and hands the result back as numpy arrays, lists and dicts. The package
 //! `rotorcrack` (python/rotorcrack/) re-exports it and adds the Dask helpers.
 //!
-//! * [`rotor`]: the `Rotor` class (model file in, cracks added, pickled through its model text)
+//! * `rotor`: the `Rotor` class (model file in, cracks added, pickled through its model text)
 //!   and its analyses: `modal`, `campbell`, `unbalance`, `simulate`.
-//! * [`studies`]: the module-level functions over many models: `sweep` and `identify`.
-//! * [`convert`]: errors to Python exceptions, argument checks, arrays and JSON out.
+//! * `studies`: the module-level functions over many models: `sweep` and `identify`.
+//! * `convert`: errors to Python exceptions, argument checks, arrays and JSON out.
 
 mod convert;
 mod rotor;

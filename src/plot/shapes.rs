@@ -9,16 +9,16 @@ use plotters::prelude::*;
 use super::{PALETTE, Panel, draw_panels, plot_err, render};
 use crate::error::Result;
 
-/// Where the rotor's parts sit along the shaft [m], for drawing.
+/// Where the rotor's parts sit along the shaft \[m\], for drawing.
 #[derive(Debug, Clone, Default)]
 pub struct RotorSketch {
-    /// Shaft length [m].
+    /// Shaft length \[m\].
     pub length_m: f64,
-    /// Disk positions [m].
+    /// Disk positions \[m\].
     pub disks_m: Vec<f64>,
-    /// Bearing positions [m].
+    /// Bearing positions \[m\].
     pub bearings_m: Vec<f64>,
-    /// Crack positions [m].
+    /// Crack positions \[m\].
     pub cracks_m: Vec<f64>,
 }
 
