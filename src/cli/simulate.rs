@@ -108,6 +108,23 @@ pub fn parse_crack(text: &str, length_m: f64) -> Result<CrackDefinition> {
     })
 }
 
+/// `e` with the library's argument name renamed by `name` and its reason rewritten by
+/// `reason` (other errors unchanged).
+fn flag_names(e: Error, name: impl Fn(&str) -> String, reason: impl Fn(String) -> String) -> Error {
+    match e {
+        Error::InvalidParameter {
+            field,
+            value,
+            reason: why,
+        } => Error::InvalidParameter {
+            field: name(&field),
+            value,
+            reason: reason(why),
+        },
+        other => other,
+    }
+}
+
 pub fn parse_ramp(text: &str) -> Result<(f64, f64)> {
     let bad = || Error::invalid("--ramp-rpm", text, "expected START:STOP [rpm], both >= 0");
     let parts: Vec<f64> = text
@@ -178,18 +195,13 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             a.tap_direction_deg,
             duration,
         )
-        .map_err(|e| match e {
+        .map_err(|e| {
             // name the command's flags (`--tap-position`) rather than the library's arguments
-            Error::InvalidParameter {
-                field,
-                value,
-                reason,
-            } => Error::InvalidParameter {
-                field: format!("--{}", field.replace('_', "-")),
-                value,
-                reason: reason.replace("the run's duration", "--duration"),
-            },
-            other => other,
+            flag_names(
+                e,
+                |f| format!("--{}", f.replace('_', "-")),
+                |r| r.replace("the run's duration", "--duration"),
+            )
         })?;
         Some(blow)
     } else {
@@ -228,18 +240,13 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         bar.set_length(planned as u64);
         bar.set_position(done as u64);
     })
-    .map_err(|e| match e {
-        // name the command's flags rather than the library's fields
-        Error::InvalidParameter {
-            field,
-            value,
-            reason,
-        } => Error::InvalidParameter {
-            field: format!("--{}", field.trim_end_matches("_s").replace('_', "-")),
-            value,
-            reason,
-        },
-        other => other,
+    .map_err(|e| {
+        // name the command's flags (`--duration`) rather than the library's fields
+        flag_names(
+            e,
+            |f| format!("--{}", f.trim_end_matches("_s").replace('_', "-")),
+            |r| r,
+        )
     })?;
     let wall = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
