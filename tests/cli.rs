@@ -512,13 +512,15 @@ fn identify_batch_reports_every_file_and_a_failing_one() {
         .map(|l| serde_json::from_str(l).expect("one JSON document per line"))
         .collect();
     assert_eq!(lines.len(), 3, "the .txt file is not a measurement");
+    // sorted by name ('_' sorts before 'a')
     let names: Vec<&str> = lines.iter().map(|l| l["file"].as_str().unwrap()).collect();
-    assert!(names[0].ends_with("0_seeded.json") && names[1].ends_with("1_seeded.json"));
-    assert!(names[2].ends_with("1a_broken.json") || names[1].ends_with("1a_broken.json"));
-    let broken = lines
+    for (name, want) in names
         .iter()
-        .find(|l| l["file"].as_str().unwrap().ends_with("1a_broken.json"))
-        .unwrap();
+        .zip(["0_seeded.json", "1_seeded.json", "1a_broken.json"])
+    {
+        assert!(name.ends_with(want), "{names:?}");
+    }
+    let broken = &lines[2];
     assert!(
         broken["error"]
             .as_str()

@@ -165,16 +165,7 @@ fn venv() -> Result<PathBuf> {
             dir.display()
         )
     })?;
-    run(Command::new(&py)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-            "-r",
-        ])
-        .arg(&requirements))?;
+    run(pip_install(&py).arg("-r").arg(&requirements))?;
     std::fs::write(&marker, wanted).map_err(|e| format!("{}: {e}", marker.display()))?;
     Ok(py)
 }
@@ -212,19 +203,27 @@ fn install_python_package(py: &Path) -> Result<()> {
         std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default()),
     ))
     .map_err(|e| format!("PATH: {e}"))?;
-    run(Command::new(py)
+    run(pip_install(py)
         .args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
             "--no-build-isolation",
             "--force-reinstall",
             "--no-deps",
             "./python",
         ])
         .env("PATH", path))
+}
+
+/// `python -m pip install` of the venv at `py`, quiet; the caller adds what to install.
+fn pip_install(py: &Path) -> Command {
+    let mut cmd = Command::new(py);
+    cmd.args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+    ]);
+    cmd
 }
 
 /// The commands of the README's `sh` blocks, one per line (a trailing `\` continues it; a `#`
