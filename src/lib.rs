@@ -36,7 +36,8 @@
 //! **Around the analyses**
 //! * [`signal`]: spectra and resonance peaks of sampled signals.
 //! * [`paper`]: the data behind the seed paper's figures and tables.
-//! * `plot` (feature `plot`): static PNG/SVG pictures.
+//! * `plot` (feature `plot`): static PNG/SVG pictures; `report` (feature `report`): interactive
+//!   HTML pages with plotly.js embedded.
 //!
 //! Features: `plot` (plotters, an embedded font) and `cli` (the `rotorcrack` binary: clap,
 //! indicatif, the FMI master; implies `plot`) are on by default; the FMU builds the library with
@@ -79,6 +80,8 @@ pub use analysis::{campbell, damping, identify, modal, sweep, transient, unbalan
 pub mod paper;
 #[cfg(feature = "plot")]
 pub mod plot;
+#[cfg(feature = "report")]
+pub mod report;
 pub mod signal;
 
 pub use error::{Error, Result};

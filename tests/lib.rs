@@ -24,6 +24,7 @@ mod model_file;
 mod paper_gayen_cracks;
 mod paper_gayen_tables;
 mod random_rotors;
+mod report_in_browser;
 mod ross_import;
 mod shaft_segments;
 mod spectrum_free_decay;

@@ -148,7 +148,7 @@ def test_long_calls_release_the_interpreter():
     done = threading.Event()
 
     def work():
-        rotor.simulate(duration_s=1.0, speed_rpm=3000.0)
+        rotor.simulate(duration_s=3.0, speed_rpm=3000.0)
         done.set()
 
     thread = threading.Thread(target=work)
@@ -159,5 +159,6 @@ def test_long_calls_release_the_interpreter():
         time.sleep(0.005)
     thread.join()
     elapsed = time.perf_counter() - start
-    # holding the interpreter would leave the loop at most a tick or two
-    assert elapsed > 0.05 and len(ticks) >= 5, (elapsed, len(ticks))
+    # Holding the interpreter would leave this loop one or two ticks, however long the call
+    # takes; the call's own length depends on the machine, so only the ticks are asserted.
+    assert len(ticks) >= 5, (elapsed, len(ticks))

@@ -30,6 +30,10 @@ pub struct CampbellArgs {
     /// Draw the diagram to this .png or .svg file.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Write an interactive page (rotor drawing, Campbell diagram with values on hover,
+    /// stability) to this .html file; it opens offline in any browser.
+    #[arg(long)]
+    html: Option<PathBuf>,
     /// Print one JSON document instead of a table.
     #[arg(long)]
     json: bool,
@@ -65,6 +69,10 @@ pub fn run(a: CampbellArgs) -> Result<()> {
             &format!("Campbell diagram: {}", short_label(&label)),
             path,
         )?;
+    }
+    if let Some(path) = &a.html {
+        let section = rotorcrack::report::campbell::section(&res, &a.orders)?;
+        write_html(path, "campbell", &label, &rotor, vec![section])?;
     }
     if a.json {
         let modes: Vec<_> = res
@@ -155,14 +163,6 @@ pub fn run(a: CampbellArgs) -> Result<()> {
         println!("warning: {w}");
     }
     Ok(())
-}
-
-fn short_label(label: &str) -> String {
-    Path::new(label)
-        .file_name()
-        .map(|f| f.to_string_lossy().into_owned())
-        .filter(|_| !label.starts_with("embedded"))
-        .unwrap_or_else(|| "paper rotor (k = 5, ΔT = 0 K)".into())
 }
 
 fn write_campbell_csv(

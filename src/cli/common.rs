@@ -74,6 +74,38 @@ pub fn write_text(path: &std::path::Path, text: &str) -> Result<()> {
     })
 }
 
+/// A model's label for titles: its file name, or the paper rotor's description.
+pub fn short_label(label: &str) -> String {
+    std::path::Path::new(label)
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .filter(|_| !label.starts_with("embedded"))
+        .unwrap_or_else(|| "paper rotor (k = 5, ΔT = 0 K)".into())
+}
+
+/// `--html`: one command's interactive page, the rotor drawn first, then the command's own
+/// sections.
+pub fn write_html(
+    path: &std::path::Path,
+    command: &str,
+    label: &str,
+    rotor: &rotorcrack::rotor::Rotor,
+    sections: Vec<rotorcrack::report::Section>,
+) -> Result<()> {
+    let mut page = rotorcrack::report::Report::new(
+        &format!("rotorcrack {command}: {}", short_label(label)),
+        &format!("model: {label}"),
+    );
+    page.push(rotorcrack::report::rotor_drawing::section(
+        rotor,
+        &short_label(label),
+    )?);
+    for s in sections {
+        page.push(s);
+    }
+    page.write(path)
+}
+
 pub fn check_speed_rpm(field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v >= 0.0 {
         Ok(())

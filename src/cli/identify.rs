@@ -26,7 +26,7 @@ pub struct IdentifyArgs {
     /// Identify every measurement file (*.json) in this folder, one result line each (with
     /// --json: one JSON document per line, JSON Lines); a file that fails is reported and the
     /// others are still done (the exit status is then 1).
-    #[arg(long, conflicts_with_all = ["plot", "map"])]
+    #[arg(long, conflicts_with_all = ["plot", "map", "html"])]
     batch: Option<PathBuf>,
     /// Number of cracks: 1, 2 or auto (0, 1 or 2 by the Bayesian information criterion).
     #[arg(long, default_value = "1")]
@@ -51,6 +51,10 @@ pub struct IdentifyArgs {
     /// With --plot: draw about this many contour lines of log10 χ² on the cost map.
     #[arg(long, default_value_t = 0)]
     contours: usize,
+    /// Write an interactive page (rotor drawing, misfit map with the estimate and its standard
+    /// deviations, measured against fitted frequencies) to this .html file.
+    #[arg(long, conflicts_with = "map")]
+    html: Option<PathBuf>,
     /// Instead of fitting cracks, map the stiffness loss of every element in each plane (an
     /// L1-sparse fit by clarabel, λ by the discrepancy principle) and list the damaged places
     /// with the equivalent open-crack depth (standstill peaks).
@@ -64,6 +68,19 @@ fn print_with_model(result: &impl serde::Serialize, label: &str, wall_s: f64) {
     doc["model"] = label.into();
     doc["wall_s"] = wall_s.into();
     print_json(&doc);
+}
+
+/// The report's identification section, with each measured frequency's standard deviation.
+pub fn identification_section(
+    id: &identify::Identification,
+    measured: &Measurements,
+) -> RcResult<rotorcrack::report::Section> {
+    let std_hz: Vec<f64> = measured
+        .all_peaks()
+        .iter()
+        .map(|p| measured.std_of(p))
+        .collect();
+    rotorcrack::report::cracks::identification_section(id, &std_hz)
 }
 
 /// `identify --map`.
@@ -375,6 +392,10 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
             }],
             path,
         )?;
+    }
+    if let Some(path) = &a.html {
+        let section = identification_section(&id, &measured)?;
+        write_html(path, "identify", &label, &rotor, vec![section])?;
     }
     if a.json {
         print_with_model(&id, &label, wall);

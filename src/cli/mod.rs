@@ -11,6 +11,7 @@ pub mod identify;
 pub mod lfc;
 pub mod material;
 pub mod modal;
+pub mod report;
 pub mod ross;
 pub mod simulate;
 pub mod spectrum;
@@ -65,6 +66,10 @@ pub enum Command {
     ExportRoss(ross::ExportArgs),
     /// Time the solvers on the model and print the figures.
     Bench(bench::BenchArgs),
+    /// The whole study on one interactive HTML page (offline): the rotor drawn, modes and
+    /// animated mode shapes, Campbell diagram and stability, unbalance Bode plot, a crack map
+    /// and, with --measured, the identification.
+    Report(report::ReportArgs),
 }
 
 /// Run the parsed command.
@@ -83,5 +88,6 @@ pub fn run(cli: Cli) -> rotorcrack::Result<()> {
         Command::ImportRoss(a) => ross::import(a),
         Command::ExportRoss(a) => ross::export(a),
         Command::Bench(a) => bench::run(a),
+        Command::Report(a) => report::run(a),
     }
 }

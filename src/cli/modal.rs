@@ -32,6 +32,10 @@ pub struct ModalArgs {
     /// this .png or .svg file.
     #[arg(long)]
     plot_shapes: Option<std::path::PathBuf>,
+    /// Write an interactive page (rotor drawing, modal table, animated mode shapes) to this
+    /// .html file; it opens offline in any browser.
+    #[arg(long)]
+    html: Option<std::path::PathBuf>,
 }
 
 /// `--plot-shapes`: per mode, the shape's real part (the deflection when the largest
@@ -131,6 +135,10 @@ pub fn run(a: ModalArgs) -> Result<()> {
     )?;
     if let Some(path) = &a.plot_shapes {
         plot_shapes(&rotor, &res, a.speed_rpm, path)?;
+    }
+    if let Some(path) = &a.html {
+        let section = rotorcrack::report::modes::section(&rotor, &res, res.modes.len())?;
+        write_html(path, "modal", &label, &rotor, vec![section])?;
     }
     let params: Vec<f64> = res
         .modes

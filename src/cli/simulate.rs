@@ -80,6 +80,10 @@ pub struct SimulateArgs {
     /// Draw orbit, time signal and spectrum of the first station to this .png or .svg file.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Write an interactive page (rotor drawing, signals, orbit, spectrum of the first station)
+    /// to this .html file; it opens offline in any browser.
+    #[arg(long)]
+    html: Option<PathBuf>,
     /// Print a JSON summary instead of text.
     #[arg(long)]
     json: bool,
@@ -277,6 +281,19 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     if let Some(path) = &a.csv {
         let text = rotorcrack::analysis::table::to_csv(&sensors::columns(&rotor, &samples));
         write_text(path, &text)?;
+    }
+    if let Some(path) = &a.html {
+        let section = rotorcrack::report::response::time_section(
+            &rotorcrack::report::response::TimeSignals {
+                station: &first.name,
+                sample_interval_s: dt,
+                v_m: &v,
+                w_m: &w,
+                speed_rpm: (accel == 0.0).then_some(start_rpm),
+                tap: a.tap,
+            },
+        )?;
+        write_html(path, "simulate", &label, &rotor, vec![section])?;
     }
     if let Some(path) = &a.plot {
         // a run: the spectrum of the second half (after the start transient), up to 4X; a tap:

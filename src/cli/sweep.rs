@@ -44,6 +44,10 @@ pub struct SweepArgs {
     /// With --plot: draw about this many contour lines at round ratios on each map.
     #[arg(long, default_value_t = 0)]
     contours: usize,
+    /// Write an interactive page (rotor drawing, one map per mode with values on hover, first
+    /// orientation and temperature) to this .html file; it opens offline in any browser.
+    #[arg(long)]
+    html: Option<PathBuf>,
     /// Print one JSON document instead of a table.
     #[arg(long)]
     json: bool,
@@ -147,6 +151,10 @@ pub fn run(a: SweepArgs) -> Result<()> {
             })
             .collect();
         plot::heatmaps(panels, path)?;
+    }
+    if let Some(path) = &a.html {
+        let section = rotorcrack::report::cracks::map_section(&map, &grid, a.modes.min(4))?;
+        write_html(path, "sweep", &label, &rotor, vec![section])?;
     }
     if a.json {
         print_json(&json!({

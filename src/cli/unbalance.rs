@@ -38,6 +38,10 @@ pub struct UnbalanceArgs {
     /// Draw a Bode plot (amplitude and phase against speed) to this .png or .svg file.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Write an interactive page (rotor drawing, Bode plot with values on hover) to this .html
+    /// file; it opens offline in any browser.
+    #[arg(long)]
+    html: Option<PathBuf>,
     /// Print one JSON document instead of a table.
     #[arg(long)]
     json: bool,
@@ -164,6 +168,11 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
             ],
             path,
         )?;
+    }
+    if let Some(path) = &a.html {
+        let section =
+            rotorcrack::report::response::unbalance_section(&result, a.unbalance_kg_m, &at)?;
+        write_html(path, "unbalance", &label, &rotor, vec![section])?;
     }
     if a.json {
         let points: Vec<_> = speeds_rpm

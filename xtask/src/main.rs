@@ -3,7 +3,8 @@
 //! * `cargo xtask fmu`: build the FMU's shared library and package `target/fmu/RotorCrack.fmu`
 //!   (modelDescription.xml from the variable table, `binaries/linux64/RotorCrack.so`,
 //!   `resources/paper_rotor.toml`, `documentation/index.html`).
-//! * `cargo xtask test`: every test: `cargo test --release --workspace`, then the FMU is
+//! * `cargo xtask test`: every test: headless Chromium is installed when missing (Debian's
+//!   package, for the browser test of the HTML pages), `cargo test --release --workspace`, then the FMU is
 //!   packaged and checked with fmpy (pinned, installed into `target/fmu-venv`) by
 //!   `fmu/tests/test_fmpy.py`, the Python package (python/) is built by maturin into the same
 //!   venv and checked by `python/tests`, then every command of the README's `sh` blocks is run as written
@@ -170,8 +171,37 @@ fn venv() -> Result<PathBuf> {
     Ok(py)
 }
 
+/// Headless Chromium for the browser test of the HTML pages: the one on the PATH, or Debian's
+/// `chromium` package installed now (the CI machine runs as root; elsewhere, install it once).
+fn chromium() -> Result<PathBuf> {
+    let found = || {
+        std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())
+            .flat_map(|d| ["chromium", "chromium-browser"].map(|n| d.join(n)))
+            .find(|p| p.is_file())
+    };
+    if let Some(p) = found() {
+        return Ok(p);
+    }
+    let install = || {
+        run(Command::new("apt-get")
+            .args(["install", "-y", "-q", "chromium"])
+            .env("DEBIAN_FRONTEND", "noninteractive"))
+    };
+    // the package lists of a fresh machine may be missing or stale: refresh them once
+    if install().is_err() {
+        run(Command::new("apt-get").args(["update", "-q"]))?;
+        install()?;
+    }
+    found().ok_or_else(|| {
+        "the browser test needs headless Chromium (Debian: apt-get install chromium)".into()
+    })
+}
+
 fn test() -> Result<()> {
-    run(cargo().args(["test", "--release", "--workspace"]))?;
+    let browser = chromium()?;
+    run(cargo()
+        .args(["test", "--release", "--workspace"])
+        .env("ROTORCRACK_CHROMIUM", &browser))?;
     let fmu = package_fmu()?;
     let py = venv()?;
     let bin = target_dir().join("release/rotorcrack");
