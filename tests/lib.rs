@@ -23,6 +23,7 @@ mod modal_solvers_agree;
 mod model_file;
 mod paper_gayen_cracks;
 mod paper_gayen_tables;
+mod probes_anywhere;
 mod random_rotors;
 mod report_in_browser;
 mod ross_import;

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use rotorcrack::analysis::stations;
+use rotorcrack::analysis::stations::{self, Probe};
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::model::ModelFile;
 use rotorcrack::rotor::{CrackDefinition, Rotor};
@@ -140,6 +140,13 @@ pub struct Parameters {
     /// Polar inertia the drive adds [kg m²].
     #[serde(default)]
     pub added_inertia_kg_m2: f64,
+    /// Probes 1–4 as fractions of the length (−1: the default place).
+    #[serde(default = "default_probes")]
+    pub probe_positions: [f64; 4],
+}
+
+fn default_probes() -> [f64; 4] {
+    [variables::PROBE_DEFAULT; 4]
 }
 
 fn start_real(v: u32) -> f64 {
@@ -191,6 +198,7 @@ impl Default for Parameters {
             ],
             torque_driven: start_bool(vr::TORQUE_DRIVEN),
             added_inertia_kg_m2: start_real(vr::ADDED_INERTIA),
+            probe_positions: vr::PROBE_POSITION.map(start_real),
         }
     }
 }
@@ -240,6 +248,28 @@ struct Model {
     built_from: Parameters,
     /// the effective gradient index and temperature rise (model file or override)
     material: (Option<f64>, Option<f64>),
+    /// probes 1–4
+    probes: [Probe; 4],
+}
+
+/// The probes of `positions` (fractions of the length; −1: the default place).
+fn probes(rotor: &Rotor, positions: &[f64; 4]) -> Result<[Probe; 4], String> {
+    let x = |n: usize| rotor.nodes_m[n];
+    let midspan = 0.5 * rotor.definition.length_m;
+    let mut out = Vec::with_capacity(4);
+    for (k, &p) in positions.iter().enumerate() {
+        let at_m = if p == crate::variables::PROBE_DEFAULT {
+            if k == 0 {
+                x(stations::reference_node(rotor))
+            } else {
+                rotor.bearing_nodes.get(k - 1).map_or(midspan, |&n| x(n))
+            }
+        } else {
+            p * rotor.definition.length_m
+        };
+        out.push(Probe::at(rotor, at_m).map_err(|e| format!("probe{}.position: {e}", k + 1))?);
+    }
+    out.try_into().map_err(|_| "four probes".to_string())
 }
 
 /// A log line for the master: status, category, text.
@@ -530,11 +560,13 @@ impl Instance {
                 ),
             ));
         }
+        let probes = probes(&rotor, &p.probe_positions)?;
         Ok(Model {
             sim,
             crack_index,
             built_from: self.params.clone(),
             material,
+            probes,
         })
     }
 
@@ -603,6 +635,18 @@ impl Instance {
             vr::DAMPING_RATIO => p.damping_ratio = value,
             vr::MAX_STEP => p.max_internal_step_s = value,
             vr::ADDED_INERTIA => p.added_inertia_kg_m2 = value,
+            _ if vr::PROBE_POSITION.contains(&v) => {
+                // −1 is the default place; other negative values mean nothing
+                if value < 0.0 && value != variables::PROBE_DEFAULT {
+                    return Err(self.fail(format!(
+                        "{} = {}: give a fraction of the length in [0, 1], or -1 for the default place",
+                        var.name,
+                        shown(value)
+                    )));
+                }
+                let k = vr::PROBE_POSITION.iter().position(|&r| r == v).unwrap_or(0);
+                p.probe_positions[k] = value;
+            }
             vr::SPEED
                 if p.torque_driven
                     && !matches!(self.mode, Mode::Instantiated | Mode::Initialization) =>
@@ -731,6 +775,10 @@ impl Instance {
             vr::DAMPING_RATIO => Some(p.damping_ratio),
             vr::MAX_STEP => Some(p.max_internal_step_s),
             vr::ADDED_INERTIA => Some(p.added_inertia_kg_m2),
+            _ if vr::PROBE_POSITION.contains(&v) => vr::PROBE_POSITION
+                .iter()
+                .position(|&r| r == v)
+                .map(|k| p.probe_positions[k]),
             vr::DRIVE_TORQUE => Some(self.drive_torque[0]),
             vr::SPEED => Some(self.inputs[0]),
             vr::FORCE_V => Some(self.inputs[1]),
@@ -794,6 +842,13 @@ impl Instance {
             vr::BEARING2_W => journal(&o.bearing_displacement_m, 1, 1),
             vr::BEARING2_VDOT => journal(&o.bearing_velocity_m_s, 1, 0),
             vr::BEARING2_WDOT => journal(&o.bearing_velocity_m_s, 1, 1),
+            _ if vr::PROBE_V.contains(&v) || vr::PROBE_W.contains(&v) => {
+                let (k, plane) = match vr::PROBE_V.iter().position(|&r| r == v) {
+                    Some(k) => (k, 0),
+                    None => (vr::PROBE_W.iter().position(|&r| r == v).unwrap_or(0), 1),
+                };
+                m.probes[k].displacement_m(&m.sim.state().displacement)[plane]
+            }
             _ => return Err(self.fail(format!("{} cannot be read", var.name))),
         })
     }

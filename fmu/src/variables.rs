@@ -120,7 +120,16 @@ pub mod vr {
     pub const DISK_GAMMA: u32 = 52;
     pub const SPIN_SPEED: u32 = 53;
     pub const SPIN_INERTIA: u32 = 54;
+    /// `probeN.position` is `PROBE_POSITION[N - 1]`.
+    pub const PROBE_POSITION: [u32; 4] = [60, 61, 62, 63];
+    /// `probeN.v_m`, `probeN.w_m` are `PROBE_V[N - 1]`, `PROBE_W[N - 1]`.
+    pub const PROBE_V: [u32; 4] = [64, 66, 68, 70];
+    pub const PROBE_W: [u32; 4] = [65, 67, 69, 71];
 }
+
+/// Start value of `probeN.position`: the probe's default place, probe 1 at the first disk
+/// (midspan without disks), probes 2–4 at bearings 1–3 (midspan when the model has fewer).
+pub const PROBE_DEFAULT: f64 = -1.0;
 
 const fn real(
     name: &'static str,
@@ -652,6 +661,114 @@ pub const VARIABLES: &[Variable] = &[
         None,
         (Some(0.0), Some(1.0)),
         "Breathing state of crack 2 in [0, 1]",
+    ),
+    real(
+        "probe1.position",
+        vr::PROBE_POSITION[0],
+        P,
+        Some("1"),
+        Some(PROBE_DEFAULT),
+        (Some(-1.0), Some(1.0)),
+        "Axial place of probe 1 as a fraction of the shaft length in [0, 1]; -1 (the start value): the first disk (midspan without disks)",
+    ),
+    real(
+        "probe2.position",
+        vr::PROBE_POSITION[1],
+        P,
+        Some("1"),
+        Some(PROBE_DEFAULT),
+        (Some(-1.0), Some(1.0)),
+        "Axial place of probe 2 as a fraction of the shaft length in [0, 1]; -1 (the start value): bearing 1 (midspan when the model has fewer bearings)",
+    ),
+    real(
+        "probe3.position",
+        vr::PROBE_POSITION[2],
+        P,
+        Some("1"),
+        Some(PROBE_DEFAULT),
+        (Some(-1.0), Some(1.0)),
+        "Axial place of probe 3 as a fraction of the shaft length in [0, 1]; -1 (the start value): bearing 2 (midspan when the model has fewer bearings)",
+    ),
+    real(
+        "probe4.position",
+        vr::PROBE_POSITION[3],
+        P,
+        Some("1"),
+        Some(PROBE_DEFAULT),
+        (Some(-1.0), Some(1.0)),
+        "Axial place of probe 4 as a fraction of the shaft length in [0, 1]; -1 (the start value): bearing 3 (midspan when the model has fewer bearings)",
+    ),
+    real(
+        "probe1.v_m",
+        vr::PROBE_V[0],
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Shaft displacement along Y at probe 1 (between nodes: the Timoshenko element's shape functions)",
+    ),
+    real(
+        "probe1.w_m",
+        vr::PROBE_W[0],
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Shaft displacement along Z at probe 1 (between nodes: the Timoshenko element's shape functions)",
+    ),
+    real(
+        "probe2.v_m",
+        vr::PROBE_V[1],
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Shaft displacement along Y at probe 2 (between nodes: the Timoshenko element's shape functions)",
+    ),
+    real(
+        "probe2.w_m",
+        vr::PROBE_W[1],
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Shaft displacement along Z at probe 2 (between nodes: the Timoshenko element's shape functions)",
+    ),
+    real(
+        "probe3.v_m",
+        vr::PROBE_V[2],
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Shaft displacement along Y at probe 3 (between nodes: the Timoshenko element's shape functions)",
+    ),
+    real(
+        "probe3.w_m",
+        vr::PROBE_W[2],
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Shaft displacement along Z at probe 3 (between nodes: the Timoshenko element's shape functions)",
+    ),
+    real(
+        "probe4.v_m",
+        vr::PROBE_V[3],
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Shaft displacement along Y at probe 4 (between nodes: the Timoshenko element's shape functions)",
+    ),
+    real(
+        "probe4.w_m",
+        vr::PROBE_W[3],
+        O,
+        Some("m"),
+        None,
+        NONE,
+        "Shaft displacement along Z at probe 4 (between nodes: the Timoshenko element's shape functions)",
     ),
 ];
 

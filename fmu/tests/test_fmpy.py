@@ -311,6 +311,8 @@ def expect_error(call, *args):
         ("crack1.position", 1.5, "outside"),
         ("max_internal_step_s", -1e-4, "outside"),
         ("damping_ratio", 2.0, "outside"),
+        ("probe1.position", -0.5, "default place"),
+        ("probe2.position", 1.5, "outside"),
     ],
 )
 def test_bad_parameter_values_are_refused(unzipped, md, name, value, needle):
@@ -537,6 +539,35 @@ def test_bearing_journal_outputs(unzipped, md):
         ratios.append(f1 / v1)
     assert max(ratios) - min(ratios) <= 1e-9 * abs(ratios[0]), ratios
     s.freeInstance()
+
+
+def test_probes_default_to_the_disk_and_bearings_and_read_anywhere(unzipped, md):
+    """probe1..4 start at the first disk and the bearings (the embedded rotor has two: probe4
+    then sits at midspan, where its disk is) and read those outputs bit for bit; placed at the
+    disk's fraction of the length a probe reads the disk, between nodes it interpolates."""
+    pairs = [("probe1.v_m", "disk.v_m"), ("probe1.w_m", "disk.w_m"),
+             ("probe2.v_m", "bearing1.v_m"), ("probe2.w_m", "bearing1.w_m"),
+             ("probe3.v_m", "bearing2.v_m"), ("probe4.v_m", "disk.v_m")]
+    placed = slave(unzipped, md, name="placed")
+    initialise(placed, md, {**CRACKED, "probe3.position": 0.5, "probe4.position": 0.3})
+    s = slave(unzipped, md)
+    initialise(s, md, CRACKED)
+    t = 0.0
+    for _ in range(20):
+        for x in (s, placed):
+            x.setReal([vr(md, "speed_rad_s")], [300.0])
+            x.doStep(t, 1e-3)
+        t += 1e-3
+        for probe, place in pairs:
+            a, b = s.getReal([vr(md, probe), vr(md, place)])
+            assert a == b, (probe, place, a, b)
+        at_disk, between, disk = placed.getReal(
+            [vr(md, "probe3.v_m"), vr(md, "probe4.v_m"), vr(md, "disk.v_m")])
+        assert at_disk == disk
+        assert math.isfinite(between) and between != disk
+    assert placed.getReal([vr(md, "probe4.position")]) == [0.3]
+    s.freeInstance()
+    placed.freeInstance()
 
 
 def test_magnetic_damper_example_is_stable_and_converged():

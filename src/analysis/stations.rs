@@ -55,3 +55,72 @@ pub fn named(rotor: &Rotor) -> Vec<Station> {
     }
     out
 }
+
+/// A sensor anywhere along the shaft: the translation (v, w) at `position_m`, interpolated in
+/// its element with the Timoshenko element's translation shape functions
+/// ([`crate::element::shaft::translation_shape`]). Exact at the nodes, and between them for
+/// loads applied at the nodes; inside a cracked element the crack's local flexibility is not
+/// in the shape functions (its node values stay exact). A layered element uses the shear
+/// parameter of the sum of its sections, 12 ΣEI / (ΣκGA ℓ²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Probe {
+    /// Axial position \[m\].
+    pub position_m: f64,
+    /// Element that holds it.
+    pub element: usize,
+    /// Weights of the element's V-plane DOFs `[v₁, Γ₁, v₂, Γ₂]`.
+    shape: [f64; 4],
+    /// Reduced indices: V plane `[v₁, Γ₁, v₂, Γ₂]`, W plane `[w₁, β₁, w₂, β₂]`.
+    dofs: [[Option<usize>; 4]; 2],
+}
+
+impl Probe {
+    /// A probe at `position_m` on `rotor`'s shaft, in [0, L].
+    pub fn at(rotor: &Rotor, position_m: f64) -> crate::Result<Self> {
+        let length = rotor.definition.length_m;
+        if !(position_m.is_finite() && (0.0..=length).contains(&position_m)) {
+            return Err(crate::Error::invalid(
+                "probe position",
+                position_m,
+                format!("must be on the shaft, in [0, {length}] m"),
+            ));
+        }
+        let x = &rotor.nodes_m;
+        let e = x[1..x.len() - 1]
+            .partition_point(|&n| n <= position_m)
+            .min(rotor.element_count() - 1);
+        let l = x[e + 1] - x[e];
+        let sections = &rotor.element_sections[e];
+        let all = std::iter::once(&sections.body).chain(sections.layers.iter());
+        let (ei, kga) = all.fold((0.0, 0.0), |(ei, kga), s| {
+            (ei + s.ei_n_m2, kga + s.kappa_ga_n())
+        });
+        let phi = 12.0 * ei / (kga * l * l);
+        let xi = ((position_m - x[e]) / l).clamp(0.0, 1.0);
+        let r = |node: usize, local: usize| rotor.reduced(node, local);
+        Ok(Self {
+            position_m,
+            element: e,
+            shape: crate::element::shaft::translation_shape(l, phi, xi),
+            dofs: [
+                [r(e, 0), r(e, 3), r(e + 1, 0), r(e + 1, 3)],
+                [r(e, 1), r(e, 2), r(e + 1, 1), r(e + 1, 2)],
+            ],
+        })
+    }
+
+    /// The translation (v, w) \[m\] (or its rate, given velocities) from a vector on the free
+    /// DOFs.
+    pub fn displacement_m(&self, free: &[f64]) -> [f64; 2] {
+        // the W plane's slope is −β
+        let signs = [[1.0, 1.0, 1.0, 1.0], [1.0, -1.0, 1.0, -1.0]];
+        std::array::from_fn(|plane| {
+            self.dofs[plane]
+                .iter()
+                .zip(self.shape)
+                .zip(signs[plane])
+                .map(|((d, s), sign)| d.and_then(|i| free.get(i)).map_or(0.0, |q| sign * s * q))
+                .sum()
+        })
+    }
+}

@@ -56,6 +56,12 @@ impl ShaftElement {
         both_planes(&k)
     }
 
+    /// Translation shape functions at $\xi = x/\ell$ on the V plane's $[v_1, \Gamma_1, v_2, \Gamma_2]$
+    /// (the W plane: the same on $[w_1, -\beta_1, w_2, -\beta_2]$); see [`translation_shape`].
+    pub fn translation_shape(&self, xi: f64) -> [f64; 4] {
+        translation_shape(self.length_m, self.shear_parameter(), xi)
+    }
+
     /// Translational plus rotary mass matrix.
     pub fn mass(&self) -> ElementMatrix {
         let mt = self.translational_mass_plane();
@@ -112,6 +118,26 @@ impl ShaftElement {
         }
         g
     }
+}
+
+/// Translation shape functions of a Timoshenko element of length `length_m` and shear
+/// parameter `phi` at $\xi = x/\ell \in [0, 1]$, on $[v_1, \Gamma_1, v_2, \Gamma_2]$ (Nelson 1980,
+/// the translation functions behind $K_B$ and $M_T$):
+/// $$\psi_1 = \tfrac{1 - 3\xi^2 + 2\xi^3 + \Phi(1 - \xi)}{1 + \Phi},\quad
+/// \psi_2 = \ell\,\tfrac{\xi - 2\xi^2 + \xi^3 + \Phi(\xi - \xi^2)/2}{1 + \Phi},$$
+/// $$\psi_3 = \tfrac{3\xi^2 - 2\xi^3 + \Phi\xi}{1 + \Phi},\quad
+/// \psi_4 = \ell\,\tfrac{-\xi^2 + \xi^3 - \Phi(\xi - \xi^2)/2}{1 + \Phi}.$$
+/// They solve the homogeneous Timoshenko equations, so the translation they interpolate between
+/// two nodes is exact for loads applied at the nodes.
+pub fn translation_shape(length_m: f64, phi: f64, xi: f64) -> [f64; 4] {
+    let (x2, x3) = (xi * xi, xi * xi * xi);
+    let d = 1.0 + phi;
+    [
+        (1.0 - 3.0 * x2 + 2.0 * x3 + phi * (1.0 - xi)) / d,
+        length_m * (xi - 2.0 * x2 + x3 + 0.5 * phi * (xi - x2)) / d,
+        (3.0 * x2 - 2.0 * x3 + phi * xi) / d,
+        length_m * (-x2 + x3 - 0.5 * phi * (xi - x2)) / d,
+    ]
 }
 
 /// Place a V-plane matrix and its W-plane image $S P S$ into the 8×8 element matrix.
@@ -172,6 +198,43 @@ mod tests {
         assert!((g[(0, 1)] - 36.0 * cg).abs() < 1e-12 * cg * 36.0);
         let g2 = (3.0 - 15.0 * p) * e.length_m;
         assert!((g[(0, 2)] + g2 * cg).abs() < 1e-12 * (g2 * cg).abs());
+    }
+
+    #[test]
+    fn shape_functions_interpolate_nodes_rigid_motion_and_a_loaded_cantilever_exactly() {
+        let e = element(0.06);
+        let l = e.length_m;
+        let dot = |s: [f64; 4], u: [f64; 4]| s.iter().zip(u).map(|(a, b)| a * b).sum::<f64>();
+        assert_eq!(e.translation_shape(0.0), [1.0, 0.0, 0.0, 0.0]);
+        let end = e.translation_shape(1.0);
+        assert!((end[2] - 1.0).abs() < 1e-15 && end[0].abs() < 1e-15);
+        assert!(end[1].abs() < 1e-15 && end[3].abs() < 1e-15);
+        for xi in [0.1, 0.37, 0.8] {
+            let s = e.translation_shape(xi);
+            // rigid translation and rigid rotation v = θ·x (Γ = θ at both nodes)
+            assert!((dot(s, [1.0, 0.0, 1.0, 0.0]) - 1.0).abs() < 1e-14);
+            assert!((dot(s, [0.0, 1.0, l, 1.0]) - xi * l).abs() < 1e-14 * l);
+        }
+        // A cantilever clamped at node 1 with a tip load P: solve the element for (v₂, Γ₂) and
+        // compare the interpolated deflection with the Timoshenko closed form
+        // v(x) = P x² (3ℓ − x) / (6 EI) + P x / (κGA). A thick, short element (Φ > 1) so that
+        // the shear part matters.
+        let k = e.stiffness();
+        let p = 1e3;
+        let (a, b, c, d) = (k[(4, 4)], k[(4, 7)], k[(7, 4)], k[(7, 7)]);
+        let det = a * d - b * c;
+        let (v2, g2) = (d * p / det, -c * p / det);
+        assert!(e.shear_parameter() > 1.0, "{}", e.shear_parameter());
+        let (ei, kga) = (e.section.ei_n_m2, e.section.kappa_ga_n());
+        for xi in [0.25, 0.5, 0.9, 1.0] {
+            let x = xi * l;
+            let exact = p * x * x * (3.0 * l - x) / (6.0 * ei) + p * x / kga;
+            let fe = dot(e.translation_shape(xi), [0.0, 0.0, v2, g2]);
+            assert!(
+                (fe - exact).abs() < 1e-12 * exact.abs(),
+                "ξ = {xi}: {fe} vs {exact}"
+            );
+        }
     }
 
     #[test]
