@@ -11,6 +11,7 @@
 //! are frozen at their orientation, and [`steady_state`] says so in its warning.
 
 use faer::c64;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::damping::RayleighDamping;
@@ -247,50 +248,60 @@ pub fn run(rotor: &Rotor, options: &UnbalanceOptions) -> Result<UnbalanceRespons
     }
     let mut warnings = rotor.warnings.clone();
     warnings.extend(rotor.speed_warnings(&options.speeds_rad_s));
-    let mut response = Vec::with_capacity(options.speeds_rad_s.len());
-    for &speed in &options.speeds_rad_s {
-        let res = steady_state(rotor, &options.unbalance, structural.as_ref(), speed)?;
-        for w in res.warnings {
+    // every speed is its own problem: solved in parallel, collected in speed order
+    // (the first error in speed order is the one reported, whichever thread met it first)
+    let rows: Vec<Result<(Vec<StationResponse>, Vec<String>)>> = options
+        .speeds_rad_s
+        .par_iter()
+        .map(|&speed| {
+            let res = steady_state(rotor, &options.unbalance, structural.as_ref(), speed)?;
+            let bearings = rotor
+                .definition
+                .bearings
+                .iter()
+                .map(|(_, b)| b.at(speed))
+                .collect::<Result<Vec<_>>>()?;
+            let at = |n: usize, d: usize| {
+                rotor
+                    .reduced(n, d)
+                    .map_or(c64::new(0.0, 0.0), |r| res.displacement[r])
+            };
+            let row = stations
+                .iter()
+                .map(|st| {
+                    let q = [at(st.node, 0), at(st.node, 1)];
+                    let f = st.bearing.map_or([c64::new(0.0, 0.0); 2], |i| {
+                        let c = &bearings[i];
+                        [0, 1].map(|r| {
+                            (0..2)
+                                .map(|s| {
+                                    q[s] * c64::new(
+                                        c.stiffness_n_m[(r, s)],
+                                        speed * c.damping_ns_m[(r, s)],
+                                    )
+                                })
+                                .sum::<c64>()
+                        })
+                    });
+                    StationResponse {
+                        v: Phasor::of(q[0]),
+                        w: Phasor::of(q[1]),
+                        force_v: Phasor::of(f[0]),
+                        force_w: Phasor::of(f[1]),
+                    }
+                })
+                .collect();
+            Ok((row, res.warnings))
+        })
+        .collect();
+    let mut response = Vec::with_capacity(rows.len());
+    for r in rows {
+        let (row, notes) = r?;
+        for w in notes {
             if !warnings.contains(&w) {
                 warnings.push(w);
             }
         }
-        let bearings = rotor
-            .definition
-            .bearings
-            .iter()
-            .map(|(_, b)| b.at(speed))
-            .collect::<Result<Vec<_>>>()?;
-        let at = |n: usize, d: usize| {
-            rotor
-                .reduced(n, d)
-                .map_or(c64::new(0.0, 0.0), |r| res.displacement[r])
-        };
-        let row = stations
-            .iter()
-            .map(|st| {
-                let q = [at(st.node, 0), at(st.node, 1)];
-                let f = st.bearing.map_or([c64::new(0.0, 0.0); 2], |i| {
-                    let c = &bearings[i];
-                    [0, 1].map(|r| {
-                        (0..2)
-                            .map(|s| {
-                                q[s] * c64::new(
-                                    c.stiffness_n_m[(r, s)],
-                                    speed * c.damping_ns_m[(r, s)],
-                                )
-                            })
-                            .sum::<c64>()
-                    })
-                });
-                StationResponse {
-                    v: Phasor::of(q[0]),
-                    w: Phasor::of(q[1]),
-                    force_v: Phasor::of(f[0]),
-                    force_w: Phasor::of(f[1]),
-                }
-            })
-            .collect();
         response.push(row);
     }
     let undamped_bearings = rotor.definition.bearings.iter().all(|(_, b)| {
