@@ -300,7 +300,14 @@ pub(crate) fn cell(v: f64, digits: usize) -> String {
     }
     let magnitude = v.abs().log10().floor() as i32;
     if !(-3..6).contains(&magnitude) {
-        return format!("{:.*e}", digits.saturating_sub(1), v);
+        // 1.000e-4 -> 1e-4, 1.500e-7 -> 1.5e-7
+        let t = format!("{:.*e}", digits.saturating_sub(1), v);
+        return match t.split_once('e') {
+            Some((m, e)) if m.contains('.') => {
+                format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+            }
+            _ => t,
+        };
     }
     let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
     let t = format!("{v:.decimals$}");
@@ -345,6 +352,8 @@ mod tests {
         assert_eq!(cell(1234.5678, 4), "1235");
         assert_eq!(cell(0.012345, 3), "0.0123");
         assert_eq!(cell(1.5e-7, 2), "1.5e-7");
+        assert_eq!(cell(1e-4, 4), "1e-4");
+        assert_eq!(cell(-2.5e7, 3), "-2.5e7");
         assert_eq!(cell(-2.0, 3), "-2");
         assert_eq!(cell(1.25, 6), "1.25");
         assert_eq!(cell(0.0, 3), "0");
