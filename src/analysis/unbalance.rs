@@ -121,6 +121,22 @@ pub fn steady_state(
     })
 }
 
+/// Unwrap phases along a speed grid \[deg\] in place: a continuous lag instead of jumps at
+/// ±180° (each value moved by whole turns to within 180° of the one before).
+pub fn unwrap_phase_deg(phases: &mut [f64]) {
+    for i in 1..phases.len() {
+        let prev = phases[i - 1];
+        let mut p = phases[i];
+        while p - prev > 180.0 {
+            p -= 360.0;
+        }
+        while p - prev < -180.0 {
+            p += 360.0;
+        }
+        phases[i] = p;
+    }
+}
+
 /// Options of an unbalance-response sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UnbalanceOptions {

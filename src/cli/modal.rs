@@ -72,16 +72,7 @@ fn plot_shapes(
                 .shape
                 .chunks_exact(4)
                 .any(|d| d[0].im.abs().max(d[1].im.abs()) > 1e-6);
-            let kind = match (m.whirl, m.plane) {
-                (modal::Whirl::Forward, _) => "forward whirl".to_string(),
-                (modal::Whirl::Backward, _) => "backward whirl".to_string(),
-                (_, Some(modal::Plane::V)) => "V plane".to_string(),
-                (_, Some(modal::Plane::H)) => "H plane".to_string(),
-                (_, Some(modal::Plane::Inclined)) => {
-                    format!("planar at {:.0}°", m.polarisation_deg.unwrap_or(f64::NAN))
-                }
-                _ => "planar (one of a repeated pair)".to_string(),
-            };
+            let kind = rotorcrack::report::modes::describe(m);
             Panel {
                 title: if speed_rpm > 0.0 {
                     format!(

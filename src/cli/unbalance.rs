@@ -135,17 +135,11 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
                 amplitude_curves.push(curve(k, which, &amp));
                 if k == 0 {
                     let mut c = curve(k, which, &phase);
-                    // unwrap along the speed axis: a continuous phase lag, not jumps at ±180°
-                    for i in 1..c.points.len() {
-                        let prev = c.points[i - 1].1;
-                        let mut p = c.points[i].1;
-                        while p - prev > 180.0 {
-                            p -= 360.0;
-                        }
-                        while p - prev < -180.0 {
-                            p += 360.0;
-                        }
-                        c.points[i].1 = p;
+                    // a continuous phase lag, not jumps at ±180°
+                    let mut phases: Vec<f64> = c.points.iter().map(|p| p.1).collect();
+                    unbalance::unwrap_phase_deg(&mut phases);
+                    for (p, unwrapped) in c.points.iter_mut().zip(phases) {
+                        p.1 = unwrapped;
                     }
                     phase_curves.push(c);
                 }

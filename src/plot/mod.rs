@@ -199,7 +199,7 @@ pub fn subscript(n: usize) -> String {
 }
 
 /// "1X", "2X", "0.5X" for an excitation order.
-fn order_name(order: f64) -> String {
+pub fn order_name(order: f64) -> String {
     format!("{}X", tick(order))
 }
 

@@ -9,6 +9,7 @@ use super::{Figure, RPM_PER_RAD_S, Section, Table, cell, colour, grey};
 use crate::analysis::campbell::Campbell;
 use crate::analysis::modal::Whirl;
 use crate::error::Result;
+use crate::plot::order_name;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
@@ -18,11 +19,6 @@ fn whirl_word(w: Whirl) -> &'static str {
         Whirl::Backward => "backward",
         Whirl::None => "planar",
     }
-}
-
-/// "1X", "2X", "0.5X".
-fn order_name(order: f64) -> String {
-    format!("{}X", crate::plot::tick(order))
 }
 
 /// Dash of the excitation line of the `k`-th order, so that 1X, 2X, 3X are told apart in print.

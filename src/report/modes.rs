@@ -25,7 +25,9 @@ fn at_phase(shape: &[c64], dof: usize, phase: f64) -> Vec<f64> {
         .collect()
 }
 
-fn kind(m: &crate::analysis::modal::Mode) -> String {
+/// How a mode moves, in words: "forward whirl", "backward whirl", "planar, V plane",
+/// "planar at 30°", "planar (one of a repeated pair)".
+pub fn describe(m: &crate::analysis::modal::Mode) -> String {
     match (m.whirl, m.plane) {
         (Whirl::Forward, _) => "forward whirl".into(),
         (Whirl::Backward, _) => "backward whirl".into(),
@@ -143,7 +145,7 @@ pub fn section(rotor: &Rotor, result: &ModalResult, max_figures: usize) -> Resul
                     "Mode {}: {} Hz, {}, log dec {}{speed_note}",
                     i + 1,
                     cell(m.frequency_hz, 5),
-                    kind(m),
+                    describe(m),
                     cell(m.log_dec, 3)
                 ))
                 .x_axis(Axis::new().title("axial position x [m]"))
@@ -203,7 +205,7 @@ pub fn section(rotor: &Rotor, result: &ModalResult, max_figures: usize) -> Resul
                 cell(m.frequency_hz, 6),
                 cell(m.log_dec, 3),
                 cell(m.damping_ratio, 3),
-                kind(m),
+                describe(m),
                 // −1 backward … +1 forward; below 1e-6 it is round-off of a planar mode
                 if m.whirl_index.abs() < 1e-6 {
                     "0".into()

@@ -6,24 +6,9 @@ use plotly::layout::{Axis, AxisType, GridPattern, Layout, LayoutGrid, Legend};
 use plotly::{Plot, Scatter};
 
 use super::{Figure, RPM_PER_RAD_S, Section, cell, colour};
-use crate::analysis::unbalance::UnbalanceResponse;
+use crate::analysis::unbalance::{UnbalanceResponse, unwrap_phase_deg};
 use crate::error::Result;
 use crate::signal::amplitude_spectrum;
-
-/// Unwrap a phase along the speed axis \[deg\]: a continuous lag instead of jumps at ±180°.
-fn unwrap_deg(phases: &mut [f64]) {
-    for i in 1..phases.len() {
-        let prev = phases[i - 1];
-        let mut p = phases[i];
-        while p - prev > 180.0 {
-            p -= 360.0;
-        }
-        while p - prev < -180.0 {
-            p += 360.0;
-        }
-        phases[i] = p;
-    }
-}
 
 /// The section "Unbalance response": amplitude (log scale) of v and w at every station and the
 /// unwrapped phase of each, over the speed grid. `at` names where the unbalance sits.
@@ -53,7 +38,7 @@ pub fn unbalance_section(
                 .iter()
                 .map(|row| pick(&row[k]).phase_deg)
                 .collect();
-            unwrap_deg(&mut phase);
+            unwrap_phase_deg(&mut phase);
             let label = format!("{} {name}", station.name);
             let line = Line::new().color(colour(k)).width(1.8).dash(if which == 0 {
                 DashType::Solid

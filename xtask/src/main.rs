@@ -4,7 +4,8 @@
 //!   (modelDescription.xml from the variable table, `binaries/linux64/RotorCrack.so`,
 //!   `resources/paper_rotor.toml`, `documentation/index.html`).
 //! * `cargo xtask test`: every test: headless Chromium is installed when missing (Debian's
-//!   package, for the browser test of the HTML pages), `cargo test --release --workspace`, then the FMU is
+//!   package, for the browser test of the HTML pages), `cargo test --release --workspace` (all but
+//!   the Python crate, which has no Rust tests), then the FMU is
 //!   packaged and checked with fmpy (pinned, installed into `target/fmu-venv`) by
 //!   `fmu/tests/test_fmpy.py`, the Python package (python/) is built by maturin into the same
 //!   venv and checked by `python/tests`, then every command of the README's `sh` blocks is run as written
@@ -200,7 +201,15 @@ fn chromium() -> Result<PathBuf> {
 fn test() -> Result<()> {
     let browser = chromium()?;
     run(cargo()
-        .args(["test", "--release", "--workspace"])
+        // the Python binding crate has no Rust tests (pytest checks it below, built by maturin
+        // with its own features); leaving it out here saves compiling pyo3 and numpy twice
+        .args([
+            "test",
+            "--release",
+            "--workspace",
+            "--exclude",
+            "rotorcrack-python",
+        ])
         .env("ROTORCRACK_CHROMIUM", &browser))?;
     let fmu = package_fmu()?;
     let py = venv()?;
