@@ -635,7 +635,7 @@ impl Instance {
             vr::DAMPING_RATIO => p.damping_ratio = value,
             vr::MAX_STEP => p.max_internal_step_s = value,
             vr::ADDED_INERTIA => p.added_inertia_kg_m2 = value,
-            _ if vr::PROBE_POSITION.contains(&v) => {
+            _ if variables::probe_of_position(v).is_some() => {
                 // −1 is the default place; other negative values mean nothing
                 if value < 0.0 && value != variables::PROBE_DEFAULT {
                     return Err(self.fail(format!(
@@ -644,8 +644,9 @@ impl Instance {
                         shown(value)
                     )));
                 }
-                let k = vr::PROBE_POSITION.iter().position(|&r| r == v).unwrap_or(0);
-                p.probe_positions[k] = value;
+                if let Some(k) = variables::probe_of_position(v) {
+                    p.probe_positions[k] = value;
+                }
             }
             vr::SPEED
                 if p.torque_driven
@@ -775,10 +776,9 @@ impl Instance {
             vr::DAMPING_RATIO => Some(p.damping_ratio),
             vr::MAX_STEP => Some(p.max_internal_step_s),
             vr::ADDED_INERTIA => Some(p.added_inertia_kg_m2),
-            _ if vr::PROBE_POSITION.contains(&v) => vr::PROBE_POSITION
-                .iter()
-                .position(|&r| r == v)
-                .map(|k| p.probe_positions[k]),
+            _ if variables::probe_of_position(v).is_some() => {
+                variables::probe_of_position(v).map(|k| p.probe_positions[k])
+            }
             vr::DRIVE_TORQUE => Some(self.drive_torque[0]),
             vr::SPEED => Some(self.inputs[0]),
             vr::FORCE_V => Some(self.inputs[1]),
@@ -842,11 +842,8 @@ impl Instance {
             vr::BEARING2_W => journal(&o.bearing_displacement_m, 1, 1),
             vr::BEARING2_VDOT => journal(&o.bearing_velocity_m_s, 1, 0),
             vr::BEARING2_WDOT => journal(&o.bearing_velocity_m_s, 1, 1),
-            _ if vr::PROBE_V.contains(&v) || vr::PROBE_W.contains(&v) => {
-                let (k, plane) = match vr::PROBE_V.iter().position(|&r| r == v) {
-                    Some(k) => (k, 0),
-                    None => (vr::PROBE_W.iter().position(|&r| r == v).unwrap_or(0), 1),
-                };
+            _ if variables::probe_of_output(v).is_some() => {
+                let (k, plane) = variables::probe_of_output(v).unwrap_or((0, 0));
                 m.probes[k].displacement_m(&m.sim.state().displacement)[plane]
             }
             _ => return Err(self.fail(format!("{} cannot be read", var.name))),

@@ -808,6 +808,19 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 /// Default experiment: (start, stop, step) \[s\].
 pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 1.0, 1e-3);
 
+/// Which probe (0–3) the parameter `probeN.position` with value reference `v` sets.
+pub fn probe_of_position(v: u32) -> Option<usize> {
+    vr::PROBE_POSITION.iter().position(|&r| r == v)
+}
+
+/// Which probe (0–3) and plane (0 = v, 1 = w) the output with value reference `v` reads.
+pub fn probe_of_output(v: u32) -> Option<(usize, usize)> {
+    let at = |table: &[u32; 4]| table.iter().position(|&r| r == v);
+    at(&vr::PROBE_V)
+        .map(|k| (k, 0))
+        .or_else(|| at(&vr::PROBE_W).map(|k| (k, 1)))
+}
+
 /// The variable with value reference `vr`.
 pub fn by_vr(vr: u32) -> Option<&'static Variable> {
     VARIABLES.iter().find(|v| v.vr == vr)

@@ -91,9 +91,8 @@ pub fn run(a: ReportArgs) -> Result<()> {
                 })
                 .fold(1.0f64, f64::min);
             let stop = 0.8f64.min(0.9 * wall);
-            (0..8)
-                .map(|i| 0.1 * stop / 0.8 + (stop - 0.1 * stop / 0.8) * i as f64 / 7.0)
-                .collect()
+            // eight even steps up to `stop` (0.1, 0.2, … 0.8 on a solid shaft)
+            (1..=8).map(|i| stop * i as f64 / 8.0).collect()
         }
     };
     let campbell_rpm = match &a.speeds_rpm {
