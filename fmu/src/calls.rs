@@ -1,6 +1,12 @@
 //! Which FMI call is allowed in which state: the FMI 2.0 Co-Simulation calling-sequence table
 //! (FMI 2.0.x, section 4.2.4), written once, checked by the C shell before any entry point
-//! runs, and shared by every ABI layer of this FMU.
+//! runs, and shared by both ABI layers of this FMU. The FMI 3.0 Co-Simulation state machine
+//! (FMI 3.0, section 4.2, without Event Mode, which this FMU does not offer) has the same states
+//! under other names (Step Mode for stepComplete) and the same rows for the functions the two
+//! versions share: an FMI 3.0 entry point is checked as the FMI 2.0 call it corresponds to
+//! (`fmi3GetFloat64` as `fmi2GetReal`, `fmi3EnterInitializationMode` as
+//! `fmi2EnterInitializationMode`, whose FMI 2.0 predecessor `fmi2SetupExperiment` it absorbs),
+//! and the functions FMI 3.0 adds that this FMU does not provide as [`Call::NotProvided`].
 //!
 //! The states of the table that this FMU reaches: Instantiated, Initialization Mode,
 //! stepComplete, stepFailed (after a `fmi2Discard` from `fmi2DoStep`), Terminated, Error and
@@ -12,6 +18,50 @@
 
 use crate::instance::Mode;
 use Mode::*;
+
+/// The FMI version whose C entry points an instance was created through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Abi {
+    /// FMI 2.0 (`fmi2Instantiate`).
+    Fmi2,
+    /// FMI 3.0 (`fmi3InstantiateCoSimulation`).
+    Fmi3,
+}
+
+impl Abi {
+    /// "2.0" or "3.0".
+    pub fn version(self) -> &'static str {
+        match self {
+            Abi::Fmi2 => "2.0",
+            Abi::Fmi3 => "3.0",
+        }
+    }
+
+    /// The name of a state in this version's standard.
+    pub fn mode_name(self, mode: Mode) -> &'static str {
+        match (self, mode) {
+            (Abi::Fmi3, StepComplete) => "Step Mode",
+            (Abi::Fmi3, StepFailed) => "Step Mode after a discarded step",
+            _ => mode.name(),
+        }
+    }
+
+    /// This version's name of the FMU-state restore function.
+    fn restore_name(self) -> &'static str {
+        match self {
+            Abi::Fmi2 => "fmi2SetFMUstate",
+            Abi::Fmi3 => "fmi3SetFMUState",
+        }
+    }
+
+    /// This version's name of the reset function.
+    fn reset_name(self) -> &'static str {
+        match self {
+            Abi::Fmi2 => "fmi2Reset",
+            Abi::Fmi3 => "fmi3Reset",
+        }
+    }
+}
 
 /// An FMI entry point that acts on an instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -76,6 +126,10 @@ pub enum Call {
     GetBooleanStatus,
     /// `fmi2GetStringStatus`.
     GetStringStatus,
+    /// An FMI 3.0 function this FMU does not provide (Event Mode, clocks, Model Exchange,
+    /// Configuration Mode, adjoint derivatives, variable dependencies): accepted in every
+    /// state but Fatal, then answered with `fmi3Error` and the reason.
+    NotProvided,
 }
 
 /// Every call of the table, for tests that walk it.
@@ -171,13 +225,14 @@ impl Call {
             Call::GetIntegerStatus => "fmi2GetIntegerStatus",
             Call::GetBooleanStatus => "fmi2GetBooleanStatus",
             Call::GetStringStatus => "fmi2GetStringStatus",
+            Call::NotProvided => "a function RotorCrack does not provide",
         }
     }
 
     /// The states in which the standard allows this call.
     pub fn allowed(self) -> &'static [Mode] {
         match self {
-            Call::SetDebugLogging | Call::Reset => ANY_BUT_FATAL,
+            Call::SetDebugLogging | Call::Reset | Call::NotProvided => ANY_BUT_FATAL,
             Call::GetFmuState
             | Call::SetFmuState
             | Call::FreeFmuState
@@ -215,30 +270,34 @@ impl Call {
         self.allowed().contains(&mode)
     }
 
-    /// Why the call is refused in `mode` (for the master's log).
-    pub fn refusal(self, mode: Mode) -> String {
+    /// Why the call, made as the entry point `name` of FMI version `abi`, is refused in
+    /// `mode` (for the master's log).
+    pub fn refusal(self, mode: Mode, abi: Abi, name: &str) -> String {
         match mode {
             Error => format!(
-                "{} refused: the instance is in the error state after an earlier error; call \
-                 fmi2Reset or restore a saved FMU state (fmi2SetFMUstate)",
-                self.name()
+                "{name} refused: the instance is in the error state after an earlier error; call \
+                 {} or restore a saved FMU state ({})",
+                abi.reset_name(),
+                abi.restore_name()
             ),
-            Fatal => format!(
-                "{} refused: the instance stopped after an internal error; free it",
-                self.name()
-            ),
+            Fatal => {
+                format!("{name} refused: the instance stopped after an internal error; free it")
+            }
             _ => format!(
-                "{} is not allowed in the {} state (FMI 2.0 calling sequence: allowed in {})",
-                self.name(),
-                mode.name(),
+                "{name} is not allowed in the {} state (FMI {} calling sequence: allowed in {})",
+                abi.mode_name(mode),
+                abi.version(),
                 if self.allowed().is_empty() {
-                    "no state this FMU reaches: fmi2DoStep is synchronous and never returns \
-                     fmi2Pending"
-                        .to_string()
+                    match (self, abi) {
+                        (Call::CancelStep, _) => "no state this FMU reaches: fmi2DoStep is \
+                             synchronous and never returns fmi2Pending"
+                            .to_string(),
+                        _ => "no state this FMU reaches: it has no Event Mode".to_string(),
+                    }
                 } else {
                     self.allowed()
                         .iter()
-                        .map(|m| m.name())
+                        .map(|m| abi.mode_name(*m))
                         .collect::<Vec<_>>()
                         .join(", ")
                 }

@@ -15,7 +15,7 @@ use rotorcrack::transient::{
 };
 use rotorcrack::unbalance::Unbalance;
 
-use crate::calls::Call;
+use crate::calls::{Abi, Call};
 use crate::variables::{self, Causality, Kind, Start, vr};
 
 /// FMI 2.0 status codes.
@@ -297,6 +297,8 @@ pub struct Instance {
     stop_time_s: Option<f64>,
     /// Messages for the master's logger, collected during a call.
     pub log: Vec<LogLine>,
+    /// The FMI version the instance answers as (names in messages).
+    pub abi: Abi,
 }
 
 /// A number for a message: plain where that reads well, else in exponent form (1e300 is not
@@ -333,6 +335,7 @@ impl Instance {
             time_s: 0.0,
             stop_time_s: None,
             log: Vec::new(),
+            abi: Abi::Fmi2,
         }
     }
 
@@ -348,13 +351,14 @@ impl Instance {
         Failure::error(message)
     }
 
-    /// Check `call` against the calling-sequence table ([`crate::calls`]); a refused call
+    /// Check `call`, made as the entry point `name`, against the calling-sequence table
+    /// ([`crate::calls`]); a refused call
     /// puts the instance into the error state, as the standard's reference implementation does.
-    pub fn check(&mut self, call: Call) -> CallResult {
+    pub fn check(&mut self, call: Call, name: &str) -> CallResult {
         if call.allowed_in(self.mode) {
             return Ok(());
         }
-        let why = call.refusal(self.mode);
+        let why = call.refusal(self.mode, self.abi, name);
         if self.mode == Mode::Fatal {
             return Err(Failure {
                 status: Status::Fatal,
@@ -420,7 +424,9 @@ impl Instance {
     pub fn reset(&mut self) {
         let name = std::mem::take(&mut self.name);
         let resources = self.resources.take();
+        let abi = self.abi;
         *self = Self::new(&name, resources);
+        self.abi = abi;
     }
 
     /// Build (or rebuild after a parameter change) the model.
@@ -746,7 +752,11 @@ impl Instance {
     pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> CallResult {
         let mut outputs = None;
         for (v, x) in vrs.iter().zip(values.iter_mut()) {
-            *x = self.read_real(*v, &mut outputs)?;
+            *x = if *v == vr::TIME && self.abi == Abi::Fmi3 {
+                self.time_s
+            } else {
+                self.read_real(*v, &mut outputs)?
+            };
         }
         Ok(())
     }
@@ -1005,7 +1015,7 @@ impl Instance {
         self.ensure_model()?;
         let m = self.model.as_mut().expect("built above");
         if let Err(e) = m.sim.set_state(s.state.clone()) {
-            return Err(self.fail(format!("fmi2SetFMUstate: {e}")));
+            return Err(self.fail(format!("restoring the FMU state: {e}")));
         }
         self.mode = s.mode;
         self.time_s = s.time_s;

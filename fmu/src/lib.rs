@@ -1,13 +1,14 @@
 //! # rotorcrack-fmu
 //!
-//! The `rotorcrack` time-domain model ([`rotorcrack::transient`]) as an FMI 2.0 Co-Simulation
-//! FMU. Layers, from the master down:
+//! The `rotorcrack` time-domain model ([`rotorcrack::transient`]) as an FMI 2.0 and an FMI 3.0
+//! Co-Simulation FMU, from one library. Layers, from the master down:
 //!
-//! 1. [`ffi`]: the C entry points (`fmi2Instantiate`, `fmi2DoStep`, …). Pointer checks, the
-//!    registry of live handles, `catch_unwind`, status codes, the master's logger. The only
-//!    module of the project with `unsafe`.
+//! 1. [`ffi`]: the C entry points, two thin ABI layers ([`ffi::fmi2`]: `fmi2Instantiate`,
+//!    `fmi2DoStep`, …; [`ffi::fmi3`]: `fmi3InstantiateCoSimulation`, `fmi3DoStep`, …) over what
+//!    they share: pointer checks, the registry of live handles, `catch_unwind`, status codes,
+//!    the master's logger. The only module of the project with `unsafe`.
 //!    Every entry point passes through one wrapper that checks the call against [`calls`],
-//!    the FMI 2.0 calling-sequence table, before it runs, and maps outcomes to statuses.
+//!    the calling-sequence table, before it runs, and maps outcomes to statuses.
 //! 2. [`instance`]: one instance in safe Rust: the FMI state machine (Instantiated →
 //!    Initialization Mode → stepComplete ⇄ stepFailed → Terminated; Error, Fatal), parameters and inputs by value
 //!    reference, the model built at the end of initialisation, `doStep`, FMU states.

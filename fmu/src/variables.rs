@@ -3,7 +3,8 @@
 
 use std::fmt::Write;
 
-/// Model identifier: the binary is `binaries/linux64/RotorCrack.so`.
+/// Model identifier: the binary is `binaries/linux64/RotorCrack.so` (FMI 2.0) and
+/// `binaries/x86_64-linux/RotorCrack.so` (FMI 3.0), one library exporting both APIs.
 pub const MODEL_IDENTIFIER: &str = "RotorCrack";
 
 /// Value type of a variable.
@@ -125,6 +126,9 @@ pub mod vr {
     /// `probeN.v_m`, `probeN.w_m` are `PROBE_V[N - 1]`, `PROBE_W[N - 1]`.
     pub const PROBE_V: [u32; 4] = [64, 66, 68, 70];
     pub const PROBE_W: [u32; 4] = [65, 67, 69, 71];
+    /// The independent variable `time` \[s\] of the FMI 3.0 description (FMI 3.0 requires
+    /// one; `fmi3GetFloat64` reads the communication time from it).
+    pub const TIME: u32 = 1000;
 }
 
 /// Start value of `probeN.position`: the probe's default place, probe 1 at the first disk
@@ -837,19 +841,8 @@ fn num(v: f64) -> String {
     format!("{v:?}")
 }
 
-/// `modelDescription.xml` without the GUID (the GUID is a hash of this text).
-fn description_body(guid: &str) -> String {
-    let mut x = String::new();
-    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Cracked functionally graded rotor-bearing system (Timoshenko FE, breathing cracks, gravity, unbalance, speed ramps), Newmark average acceleration on band matrices" generationTool="rotorcrack-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
-        env!("CARGO_PKG_VERSION")
-    );
-    let _ = writeln!(
-        x,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
-    );
+/// The unit definitions, log categories and default experiment (the same in FMI 2.0 and 3.0).
+fn common_sections(x: &mut String) {
     let _ = writeln!(x, "  <UnitDefinitions>");
     let names = ["kg", "m", "s", "K", "rad"];
     for (name, exps, factor) in UNITS {
@@ -886,6 +879,22 @@ fn description_body(guid: &str) -> String {
         num(t1),
         num(h)
     );
+}
+
+/// `modelDescription.xml` without the GUID (the GUID is a hash of this text).
+fn description_body(guid: &str) -> String {
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Cracked functionally graded rotor-bearing system (Timoshenko FE, breathing cracks, gravity, unbalance, speed ramps), Newmark average acceleration on band matrices" generationTool="rotorcrack-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
+    );
+    common_sections(&mut x);
     let _ = writeln!(x, "  <ModelVariables>");
     for (i, v) in VARIABLES.iter().enumerate() {
         let (causality, variability, initial) = match v.causality {
@@ -937,12 +946,7 @@ fn description_body(guid: &str) -> String {
     }
     let _ = writeln!(x, "  </ModelVariables>");
     let _ = writeln!(x, "  <ModelStructure>");
-    let outputs: Vec<usize> = VARIABLES
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| i + 1)
-        .collect();
+    let outputs: Vec<usize> = outputs().map(|(i, _)| i + 1).collect();
     // no output has direct feedthrough: each is a function of the state, which the inputs
     // change only through a step (so `dependencies=""` and a master finds no algebraic loop);
     // at initialisation the outputs depend on the parameters and start values, so the
@@ -963,7 +967,11 @@ fn description_body(guid: &str) -> String {
 /// GUID of this build: FNV-1a hash of the description (without its GUID), so any change of the
 /// variable table changes it and an FMU never loads a binary built for other variables.
 pub fn guid() -> String {
-    let text = description_body("");
+    hash_id(&description_body(""))
+}
+
+/// A GUID-formatted FNV-1a hash of `text`.
+fn hash_id(text: &str) -> String {
     let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
     for b in text.bytes() {
         h ^= b as u128;
@@ -983,6 +991,129 @@ pub fn guid() -> String {
 /// The complete `modelDescription.xml`.
 pub fn model_description() -> String {
     description_body(&guid())
+}
+
+/// The outputs' indices and value references.
+fn outputs() -> impl Iterator<Item = (usize, &'static Variable)> {
+    VARIABLES
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+}
+
+/// The FMI 3.0 `modelDescription.xml` with instantiation token `token`: the same variables,
+/// value references, units, bounds and start values as the FMI 2.0 one, as typed variables
+/// (`Float64`, `Boolean`, `String`), plus the independent variable `time`.
+fn description3_body(token: &str) -> String {
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{MODEL_IDENTIFIER}" instantiationToken="{token}" description="Cracked functionally graded rotor-bearing system (Timoshenko FE, breathing cracks, gravity, unbalance, speed ramps), Newmark average acceleration on band matrices" generationTool="rotorcrack-fmu {}" variableNamingConvention="structured">"#,
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#
+    );
+    common_sections(&mut x);
+    let _ = writeln!(x, "  <ModelVariables>");
+    let _ = writeln!(
+        x,
+        r#"    <Float64 name="time" valueReference="{}" causality="independent" variability="continuous" unit="s" description="Simulation time"/>"#,
+        vr::TIME
+    );
+    for v in VARIABLES {
+        let (causality, variability, initial) = match v.causality {
+            Causality::Parameter => ("parameter", "fixed", Some("exact")),
+            Causality::Input => ("input", "continuous", None),
+            Causality::Output => ("output", "continuous", Some("calculated")),
+        };
+        let variability = if v.kind == Kind::Real {
+            variability
+        } else if variability == "continuous" {
+            "discrete"
+        } else {
+            variability
+        };
+        let mut attrs = format!(
+            r#" name="{}" valueReference="{}" causality="{causality}" variability="{variability}""#,
+            v.name, v.vr
+        );
+        if let Some(i) = initial {
+            let _ = write!(attrs, r#" initial="{i}""#);
+        }
+        if let Some(u) = v.unit {
+            let _ = write!(attrs, r#" unit="{}""#, xml_escape(u));
+        }
+        if v.relative {
+            attrs.push_str(r#" relativeQuantity="true""#);
+        }
+        if let Some(m) = v.min {
+            let _ = write!(attrs, r#" min="{}""#, num(m));
+        }
+        if let Some(m) = v.max {
+            let _ = write!(attrs, r#" max="{}""#, num(m));
+        }
+        let description = xml_escape(v.description);
+        match (v.kind, v.start) {
+            (Kind::String, start) => {
+                let start = match start {
+                    Some(Start::String(s)) => xml_escape(s),
+                    _ => String::new(),
+                };
+                let _ = writeln!(
+                    x,
+                    r#"    <String{attrs} description="{description}"><Start value="{start}"/></String>"#
+                );
+            }
+            (kind, start) => {
+                match start {
+                    Some(Start::Real(s)) => {
+                        let _ = write!(attrs, r#" start="{}""#, num(s));
+                    }
+                    Some(Start::Boolean(b)) => {
+                        let _ = write!(attrs, r#" start="{b}""#);
+                    }
+                    _ => {}
+                }
+                let tag = if kind == Kind::Real {
+                    "Float64"
+                } else {
+                    "Boolean"
+                };
+                let _ = writeln!(x, r#"    <{tag}{attrs} description="{description}"/>"#);
+            }
+        }
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "  <ModelStructure>");
+    // as in FMI 2.0: no output depends directly on an input (dependencies=""); at
+    // initialisation they depend on everything (no attribute)
+    for (_, v) in outputs() {
+        let _ = writeln!(
+            x,
+            r#"    <Output valueReference="{}" dependencies=""/>"#,
+            v.vr
+        );
+    }
+    for (_, v) in outputs() {
+        let _ = writeln!(x, r#"    <InitialUnknown valueReference="{}"/>"#, v.vr);
+    }
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}
+
+/// Instantiation token of this build's FMI 3.0 description: the FNV-1a hash of that
+/// description (without its token), as [`guid`] is for FMI 2.0.
+pub fn instantiation_token() -> String {
+    hash_id(&description3_body(""))
+}
+
+/// The complete FMI 3.0 `modelDescription.xml`.
+pub fn model_description3() -> String {
+    description3_body(&instantiation_token())
 }
 
 #[cfg(test)]

@@ -222,6 +222,7 @@ fn invoke(c: *mut c_void, call: Call) -> c_int {
             Call::GetIntegerStatus => fmi2GetIntegerStatus(c, 0, int.as_mut_ptr()),
             Call::GetBooleanStatus => fmi2GetBooleanStatus(c, 3, int.as_mut_ptr()),
             Call::GetStringStatus => fmi2GetStringStatus(c, 0, string.as_mut_ptr()),
+            Call::NotProvided => unreachable!("FMI 3.0 only, not in ALL_CALLS"),
         }
     }
 }

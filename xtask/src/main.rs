@@ -1,8 +1,10 @@
 //! Project tasks (the cargo-xtask convention; `cargo xtask` is an alias in `.cargo/config.toml`).
 //!
 //! * `cargo xtask fmu`: build the FMU's shared library and package `target/fmu/RotorCrack.fmu`
-//!   (modelDescription.xml from the variable table, `binaries/linux64/RotorCrack.so`,
-//!   `resources/paper_rotor.toml`, `documentation/index.html`).
+//!   (FMI 2.0: modelDescription.xml from the variable table, `binaries/linux64/RotorCrack.so`,
+//!   `resources/paper_rotor.toml`, `documentation/index.html`) and
+//!   `target/fmu/RotorCrack-fmi3.fmu` (FMI 3.0: its modelDescription.xml from the same table, the
+//!   same library under `binaries/x86_64-linux/`, which exports both APIs).
 //! * `cargo xtask test`: every test: headless Chromium is installed when missing (Debian's
 //!   package, for the browser test of the HTML pages), `cargo test --release --workspace` (all but
 //!   the Python crate, which has no Rust tests), then the FMU is
@@ -17,6 +19,7 @@ use std::process::{Command, ExitCode};
 
 use rotorcrack_fmu::variables::{
     self, Causality, DEFAULT_EXPERIMENT, MODEL_IDENTIFIER, VARIABLES, model_description,
+    model_description3,
 };
 
 type Result<T> = std::result::Result<T, String>;
@@ -51,7 +54,7 @@ fn cargo() -> Command {
     Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
 }
 
-fn documentation() -> String {
+fn documentation(fmi3: bool) -> String {
     let mut rows = String::new();
     for v in VARIABLES {
         let causality = match v.causality {
@@ -70,10 +73,27 @@ fn documentation() -> String {
         ));
     }
     let (t0, t1, h) = DEFAULT_EXPERIMENT;
+    let (version, id_name, ramps) = if fmi3 {
+        (
+            "3.0",
+            "Instantiation token",
+            "FMI 3.0 has no input derivatives: a speed ramp is a sequence of speed values (or \
+             use the FMI 2.0 FMU, whose fmi2SetRealInputDerivatives ramps the speed within a \
+             step). The independent variable <code>time</code> has value reference 1000.",
+        )
+    } else {
+        (
+            "2.0",
+            "GUID",
+            "A first derivative of <code>speed_rad_s</code> set with \
+             fmi2SetRealInputDerivatives turns the step into a speed ramp (with the Ω' terms of \
+             the gyroscopic and unbalance forces).",
+        )
+    };
     format!(
         r#"<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>{MODEL_IDENTIFIER}</title></head><body>
-<h1>{MODEL_IDENTIFIER}: cracked functionally graded rotor (FMI 2.0 co-simulation)</h1>
+<h1>{MODEL_IDENTIFIER}: cracked functionally graded rotor (FMI {version} co-simulation)</h1>
 <p>Equation of motion on the free DOFs of a Timoshenko finite-element rotor (4 DOFs per node,
 v, w along Y, Z; rotations β, Γ about Y, Z; spin Ω about +X):
 M q'' + (C + C<sub>s</sub> + Ω G) q' + (K(φ) + Ω' K<sub>st</sub>) q = F<sub>unbalance</sub> + F<sub>gravity</sub> + F<sub>ext</sub>,
@@ -81,40 +101,72 @@ M q'' + (C + C<sub>s</sub> + Ω G) q' + (K(φ) + Ω' K<sub>st</sub>) q = F<sub>u
 law (partial opening under gravity by default). Newmark average acceleration with a fixed
 internal step no longer than <code>max_internal_step_s</code>, dividing each communication step.
 SI units throughout.</p>
-<p>Inputs are held over a communication step; a first derivative of <code>speed_rad_s</code>
-set with fmi2SetRealInputDerivatives turns the step into a speed ramp (with the Ω' terms of the
-gyroscopic and unbalance forces). GUID {}; default experiment {t0}–{t1} s, step {h} s.</p>
+<p>Inputs are held over a communication step. {ramps} {id_name} {}; default experiment
+{t0}–{t1} s, step {h} s.</p>
 <table border="1" cellpadding="3"><tr><th>name</th><th>vr</th><th>causality</th><th>unit</th><th>description</th></tr>
 {rows}</table></body></html>
 "#,
-        variables::guid()
+        if fmi3 {
+            variables::instantiation_token()
+        } else {
+            variables::guid()
+        }
     )
 }
 
-/// Build the shared library and write target/fmu/RotorCrack.fmu; returns its path.
-fn package_fmu() -> Result<PathBuf> {
+/// Build the shared library and write target/fmu/RotorCrack.fmu (FMI 2.0) and
+/// target/fmu/RotorCrack-fmi3.fmu (FMI 3.0, the same library); returns their paths.
+fn package_fmu() -> Result<(PathBuf, PathBuf)> {
     run(cargo().args(["build", "--release", "--package", "rotorcrack-fmu"]))?;
     let target = target_dir();
     let so = target.join("release/librotorcrack_fmu.so");
     let binary = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
     let model_toml = root().join("examples/models/paper_rotor.toml");
     let model = std::fs::read(&model_toml).map_err(|e| format!("{}: {e}", model_toml.display()))?;
-    let files: Vec<(String, Vec<u8>)> = vec![
-        (
-            "modelDescription.xml".into(),
-            model_description().into_bytes(),
-        ),
-        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), binary),
-        ("resources/paper_rotor.toml".into(), model),
-        (
-            "documentation/index.html".into(),
-            documentation().into_bytes(),
-        ),
-    ];
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
-    let path = out_dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
-    let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let fmi2 = write_fmu(
+        &out_dir.join(format!("{MODEL_IDENTIFIER}.fmu")),
+        vec![
+            (
+                "modelDescription.xml".into(),
+                model_description().into_bytes(),
+            ),
+            (
+                format!("binaries/linux64/{MODEL_IDENTIFIER}.so"),
+                binary.clone(),
+            ),
+            ("resources/paper_rotor.toml".into(), model.clone()),
+            (
+                "documentation/index.html".into(),
+                documentation(false).into_bytes(),
+            ),
+        ],
+    )?;
+    let fmi3 = write_fmu(
+        &out_dir.join(format!("{MODEL_IDENTIFIER}-fmi3.fmu")),
+        vec![
+            (
+                "modelDescription.xml".into(),
+                model_description3().into_bytes(),
+            ),
+            (
+                format!("binaries/x86_64-linux/{MODEL_IDENTIFIER}.so"),
+                binary,
+            ),
+            ("resources/paper_rotor.toml".into(), model),
+            (
+                "documentation/index.html".into(),
+                documentation(true).into_bytes(),
+            ),
+        ],
+    )?;
+    Ok((fmi2, fmi3))
+}
+
+/// Zip `files` (name, bytes) into the FMU archive `path`.
+fn write_fmu(path: &Path, files: Vec<(String, Vec<u8>)>) -> Result<PathBuf> {
+    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
@@ -129,7 +181,7 @@ fn package_fmu() -> Result<PathBuf> {
     }
     zip.finish().map_err(|e| format!("zip: {e}"))?;
     println!("wrote {}", path.display());
-    Ok(path)
+    Ok(path.to_path_buf())
 }
 
 fn python() -> Result<PathBuf> {
@@ -211,7 +263,7 @@ fn test() -> Result<()> {
             "rotorcrack-python",
         ])
         .env("ROTORCRACK_CHROMIUM", &browser))?;
-    let fmu = package_fmu()?;
+    let (fmu, fmu3) = package_fmu()?;
     let py = venv()?;
     let bin = target_dir().join("release/rotorcrack");
     if !bin.exists() {
@@ -229,6 +281,7 @@ fn test() -> Result<()> {
             "python/tests",
         ])
         .env("ROTORCRACK_FMU", &fmu)
+        .env("ROTORCRACK_FMU3", &fmu3)
         .env("ROTORCRACK_BIN", &bin))?;
     readme_commands(&bin)
 }
