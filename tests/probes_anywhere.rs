@@ -19,6 +19,7 @@ fn sagged(elements: usize) -> (Rotor, Vec<f64>) {
             damping_ratio: 0.0,
             initial: InitialState::Static,
             initial_speed_rad_s: 0.0,
+            ..Default::default()
         },
     )
     .unwrap();

@@ -19,6 +19,7 @@ fn quiet(speed_rad_s: f64) -> SimulationOptions {
         damping_ratio: 0.02,
         initial: InitialState::Rest,
         initial_speed_rad_s: speed_rad_s,
+        ..Default::default()
     }
 }
 
@@ -154,6 +155,7 @@ fn an_external_bearing_reproduces_the_models_own() {
         damping_ratio: 0.0,
         initial: InitialState::Rest,
         initial_speed_rad_s: 300.0,
+        ..Default::default()
     };
     let own = Rotor::new(own).unwrap();
     let external = Rotor::new(external).unwrap();

@@ -84,6 +84,7 @@ fn steady_unbalance_response_matches_frequency_domain() {
             damping_ratio: zeta,
             initial: InitialState::Rest,
             initial_speed_rad_s: speed,
+            ..Default::default()
         };
         let mut sim = Simulator::new(&rotor, opts).unwrap();
         let settle = 12.0 / (zeta * damping.frequencies_rad_s[0]);
@@ -132,6 +133,7 @@ fn undamped_free_vibration_keeps_its_energy() {
         damping_ratio: 0.0,
         initial: InitialState::Rest,
         initial_speed_rad_s: 300.0,
+        ..Default::default()
     };
     let mut sim = Simulator::new(&rotor, opts).unwrap();
     let h = 1e-4;
@@ -247,6 +249,7 @@ fn breathing_update_equals_brute_force_reassembly() {
             damping_ratio: 0.0,
             initial: InitialState::Static,
             initial_speed_rad_s: speed,
+            ..Default::default()
         };
         let mut sim = Simulator::new(&rotor, opts).unwrap();
         let scale = reference
@@ -287,6 +290,7 @@ fn crack_harmonics(rotor: &Rotor, speed: f64) -> [f64; 3] {
         damping_ratio: 0.02,
         initial: InitialState::Static,
         initial_speed_rad_s: speed,
+        ..Default::default()
     };
     let mut sim = Simulator::new(rotor, opts).unwrap();
     let h = 1e-4;

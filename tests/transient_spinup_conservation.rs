@@ -54,6 +54,7 @@ fn drifts(h: f64) -> ([f64; 3], f64, f64) {
         damping_ratio: 0.0,
         initial: InitialState::Rest,
         initial_speed_rad_s: 0.0,
+        ..Default::default()
     };
     let mut sim = Simulator::new(&rotor, opts).unwrap();
     // a lateral kick at rest first (1 ms), so that the shaft whirls and tilts as it spins up

@@ -57,6 +57,7 @@ fn balance(h: f64) -> (f64, f64) {
         damping_ratio: 0.0,
         initial: InitialState::Static,
         initial_speed_rad_s: 100.0,
+        ..Default::default()
     };
     let mut sim = Simulator::new(&rotor, options).unwrap();
     let inertia = sim.polar_inertia_kg_m2() + 0.02;
@@ -105,6 +106,7 @@ fn a_constant_torque_spins_a_still_rotor_up_linearly() {
         damping_ratio: 0.0,
         initial: InitialState::Rest,
         initial_speed_rad_s: 50.0,
+        ..Default::default()
     };
     let mut sim = Simulator::new(&rotor, options).unwrap();
     // ρ I_p L of the shaft (steel 7800 kg/m³, d = 0.04 m, L = 0.8 m) plus the disk's 0.05

@@ -143,6 +143,9 @@ pub struct Parameters {
     /// Probes 1–4 as fractions of the length (−1: the default place).
     #[serde(default = "default_probes")]
     pub probe_positions: [f64; 4],
+    /// Fixed-interface modes of the Craig–Bampton model (0: the full model).
+    #[serde(default)]
+    pub reduced_modes: usize,
 }
 
 fn default_probes() -> [f64; 4] {
@@ -199,6 +202,7 @@ impl Default for Parameters {
             torque_driven: start_bool(vr::TORQUE_DRIVEN),
             added_inertia_kg_m2: start_real(vr::ADDED_INERTIA),
             probe_positions: vr::PROBE_POSITION.map(start_real),
+            reduced_modes: start_real(vr::REDUCED_MODES) as usize,
         }
     }
 }
@@ -516,6 +520,7 @@ impl Instance {
         }
         let rotor = Rotor::new(def).map_err(|e| e.to_string())?;
         let node = stations::reference_node(&rotor);
+        let probes = probes(&rotor, &p.probe_positions)?;
         let options = SimulationOptions {
             gravity: p.gravity,
             unbalance: vec![Unbalance {
@@ -530,6 +535,12 @@ impl Instance {
                 InitialState::Static
             },
             initial_speed_rad_s: self.inputs[0],
+            reduced_modes: p.reduced_modes,
+            // a reduced model keeps the probes' elements physical: their readings stay exact
+            kept_nodes: probes
+                .iter()
+                .flat_map(|probe| [probe.element, probe.element + 1])
+                .collect(),
         };
         let sim = match supported {
             None => Simulator::new(&rotor, options).map_err(|e| e.to_string())?,
@@ -566,7 +577,6 @@ impl Instance {
                 ),
             ));
         }
-        let probes = probes(&rotor, &p.probe_positions)?;
         Ok(Model {
             sim,
             crack_index,
@@ -641,6 +651,16 @@ impl Instance {
             vr::DAMPING_RATIO => p.damping_ratio = value,
             vr::MAX_STEP => p.max_internal_step_s = value,
             vr::ADDED_INERTIA => p.added_inertia_kg_m2 = value,
+            vr::REDUCED_MODES => {
+                // a count: a fraction is refused, not rounded
+                if value.fract() != 0.0 {
+                    return Err(self.fail(format!(
+                        "reduced_modes = {}: give a whole number of modes (0: the full model)",
+                        shown(value)
+                    )));
+                }
+                p.reduced_modes = value as usize;
+            }
             _ if variables::probe_of_position(v).is_some() => {
                 // −1 is the default place; other negative values mean nothing
                 if value < 0.0 && value != variables::PROBE_DEFAULT {
@@ -786,6 +806,7 @@ impl Instance {
             vr::DAMPING_RATIO => Some(p.damping_ratio),
             vr::MAX_STEP => Some(p.max_internal_step_s),
             vr::ADDED_INERTIA => Some(p.added_inertia_kg_m2),
+            vr::REDUCED_MODES => Some(p.reduced_modes as f64),
             _ if variables::probe_of_position(v).is_some() => {
                 variables::probe_of_position(v).map(|k| p.probe_positions[k])
             }
@@ -854,7 +875,7 @@ impl Instance {
             vr::BEARING2_WDOT => journal(&o.bearing_velocity_m_s, 1, 1),
             _ if variables::probe_of_output(v).is_some() => {
                 let (k, plane) = variables::probe_of_output(v).unwrap_or((0, 0));
-                m.probes[k].displacement_m(&m.sim.state().displacement)[plane]
+                m.probes[k].displacement_m(&m.sim.free_displacement())[plane]
             }
             _ => return Err(self.fail(format!("{} cannot be read", var.name))),
         })

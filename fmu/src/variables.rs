@@ -86,6 +86,7 @@ pub mod vr {
     pub const BEARING2_EXTERNAL: u32 = 15;
     pub const TORQUE_DRIVEN: u32 = 16;
     pub const ADDED_INERTIA: u32 = 17;
+    pub const REDUCED_MODES: u32 = 18;
     pub const SPEED: u32 = 20;
     pub const FORCE_V: u32 = 21;
     pub const FORCE_W: u32 = 22;
@@ -130,6 +131,9 @@ pub mod vr {
     /// one; `fmi3GetFloat64` reads the communication time from it).
     pub const TIME: u32 = 1000;
 }
+
+/// Largest `reduced_modes` accepted.
+pub const MAX_REDUCED_MODES: f64 = 400.0;
 
 /// Start value of `probeN.position`: the probe's default place, probe 1 at the first disk
 /// (midspan without disks), probes 2–4 at bearings 1–3 (midspan when the model has fewer).
@@ -350,6 +354,15 @@ pub const VARIABLES: &[Variable] = &[
         Some(0.0),
         (Some(0.0), None),
         "Polar inertia the drive adds to the rotor's own (motor rotor, coupling), torque-driven spin",
+    ),
+    real(
+        "reduced_modes",
+        vr::REDUCED_MODES,
+        P,
+        None,
+        Some(0.0),
+        (Some(0.0), Some(MAX_REDUCED_MODES)),
+        "0: the full finite-element model; N (a whole number): a Craig-Bampton reduced model with N fixed-interface modes, the cracked elements, bearings, unbalance, disk and probe elements kept as physical DOFs (breathing, bearing forces and probe outputs exact there); 1X/2X/3X amplitudes within 0.5 % of the full model up to half its N-th natural frequency",
     ),
     real(
         "speed_rad_s",

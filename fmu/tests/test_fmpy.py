@@ -737,3 +737,39 @@ def test_a_drive_torque_spins_the_rotor_up_and_its_work_is_the_spin_energy(unzip
     expect_error(s.setReal, [vr(md, "speed_rad_s")], [50.0])
     assert "the speed is a state" in rec.text(), rec.text()
     s.freeInstance()
+
+
+def test_a_reduced_model_follows_the_full_one(unzipped, md):
+    # the Craig-Bampton model (reduced_modes = 8) against the full one at 900 rad/s with a
+    # breathing crack: over the last half second every output within 0.5 % of its swing (the
+    # accuracy the reduction promises up to half the 8th natural frequency, 2479 rad/s);
+    # measured 8e-7 of the swing
+    names = ["disk.v_m", "disk.w_m", "probe2.v_m", "bearing1.force_v_n"]
+    start = {**CRACKED, "speed_rad_s": 900.0}
+    runs = [
+        simulate_fmu(
+            FMU,
+            stop_time=1.0,
+            output_interval=1e-3,
+            start_values={**start, "reduced_modes": n},
+            output=names,
+        )
+        for n in (0, 8)
+    ]
+    for name in names:
+        full, reduced = runs[0][name][500:], runs[1][name][500:]
+        swing = np.ptp(full)
+        assert swing > 0
+        assert np.max(np.abs(full - reduced)) < 5e-3 * swing, name
+    assert not np.array_equal(runs[0]["disk.v_m"], runs[1]["disk.v_m"])  # two models ran
+    rec = Recorder()
+    s = slave(unzipped, md, recorder=rec)
+    expect_error(s.setReal, [vr(md, "reduced_modes")], [2.5])
+    assert "whole number" in rec.text()
+    s.reset()
+    s.setReal([vr(md, "reduced_modes")], [400.0])
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    expect_error(s.exitInitializationMode)  # more modes than the interior has
+    assert "interior" in rec.text()
+    s.freeInstance()

@@ -546,6 +546,7 @@ impl Rotor {
                 damping_ratio: finite("damping_ratio", damping_ratio)?,
                 initial: InitialState::Static,
                 initial_speed_rad_s: start_rpm * RAD_S_PER_RPM,
+                ..Default::default()
             },
             final_speed_rad_s: stop_rpm * RAD_S_PER_RPM,
             duration_s,

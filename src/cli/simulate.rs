@@ -47,6 +47,13 @@ pub struct SimulateArgs {
     /// Switch gravity (along −Y) off; without it a breathing crack does not breathe.
     #[arg(long)]
     no_gravity: bool,
+    /// Integrate a Craig–Bampton reduced model with N fixed-interface modes (0: the full
+    /// finite-element model): the cracked elements, bearings, unbalance and the first station
+    /// stay physical DOFs, so breathing, bearing forces and the recorded signals stay exact
+    /// there; 1X/2X/3X amplitudes within 0.5 % of the full model up to half its N-th natural
+    /// frequency.
+    #[arg(long, default_value_t = 0)]
+    reduced_modes: usize,
     /// Add a crack POSITION:DEPTH_RATIO:ORIENTATION_DEG (position as a fraction of the length;
     /// repeat for several), on top of the model file's cracks.
     #[arg(long)]
@@ -222,6 +229,8 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             damping_ratio: a.damping_ratio,
             initial: InitialState::Static,
             initial_speed_rad_s: w0,
+            reduced_modes: a.reduced_modes,
+            ..Default::default()
         },
         final_speed_rad_s: w1,
         duration_s: duration,
@@ -461,6 +470,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             "gravity": !a.no_gravity,
             "unbalance_kg_m": unbalance_kg_m,
             "damping_ratio": a.damping_ratio,
+            "reduced_modes": a.reduced_modes,
             "cracks": rotor.cracks.len(),
             "tap": tap,
             "wall_s": wall,
@@ -480,12 +490,20 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let _ = writeln!(
         out,
         "model: {label}\n{steps} steps of {h:e} s ({:.3} s wall with the set-up, {:.2} µs per step); speed {start_rpm}→{stop_rpm} rpm; \
-         {} crack(s); gravity {}; unbalance {unbalance_kg_m} kg·m at {at_node}; damping ratio {}",
+         {} crack(s); gravity {}; unbalance {unbalance_kg_m} kg·m at {at_node}; damping ratio {}; {}",
         wall,
         wall / steps as f64 * 1e6,
         rotor.cracks.len(),
         if a.no_gravity { "off" } else { "on" },
-        a.damping_ratio
+        a.damping_ratio,
+        if a.reduced_modes > 0 {
+            format!(
+                "Craig–Bampton reduced model with {} fixed-interface modes",
+                a.reduced_modes
+            )
+        } else {
+            "full finite-element model".to_string()
+        }
     );
     if let Some(i) = impulse {
         let integration = if exact {

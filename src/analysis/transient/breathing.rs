@@ -16,7 +16,7 @@ use crate::crack::flexibility::{CrackCompliance, Opening, crack_compliance_tube_
 use crate::crack::orientation::{OrientationTable, default_resolution};
 use crate::element::DOF_PER_NODE;
 use crate::element::shaft::ShaftElement;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::rotor::Rotor;
 
 /// One crack inside a cracked element.
@@ -141,6 +141,26 @@ impl Breathing {
             elements,
             crack_count: rotor.cracks.len(),
         })
+    }
+
+    /// The same cracks with every element DOF's index mapped by `map` (a free-DOF index to the
+    /// index in another set of coordinates, e.g. a reduced model's, which must keep every DOF
+    /// of the cracked elements).
+    pub fn remapped(&self, map: impl Fn(usize) -> Option<usize>) -> Result<Self> {
+        let mut out = self.clone();
+        for el in &mut out.elements {
+            for d in el.dofs.iter_mut() {
+                if let Some(i) = *d {
+                    *d = Some(map(i).ok_or_else(|| {
+                        Error::numerical(
+                            "breathing cracks",
+                            format!("free DOF {i} of a cracked element has no coordinate"),
+                        )
+                    })?);
+                }
+            }
+        }
+        Ok(out)
     }
 
     /// Number of cracked elements (each adds rank 4 to the stiffness update).

@@ -46,7 +46,7 @@ pub(super) fn run(
     count: usize,
     progress: Progress,
 ) -> Result<Vec<super::Outputs>> {
-    let n = sim.rotor.dof_count();
+    let n = sim.dof_count();
     let size = 2 * n + 3;
     let (is, ic, one) = (2 * n, 2 * n + 1, 2 * n + 2);
     let speed = options.simulation.initial_speed_rad_s;
@@ -54,7 +54,7 @@ pub(super) fn run(
         sim.mass_lu = Some(BandedLu::factor(&sim.mass)?);
     }
     // columns of M⁻¹K (breathing at the start angle included) and M⁻¹D
-    let (_, c) = sim.rotor.stiffness_damping_band(speed)?;
+    let (_, c) = sim.stiffness_damping(speed)?;
     let mut a = DMatrix::<f64>::zeros(size, size);
     for j in 0..n {
         a[(j, n + j)] = 1.0;
@@ -97,7 +97,7 @@ pub(super) fn run(
         let w = std::f64::consts::PI / duration_s;
         let mut b = vec![0.0; n];
         for (axis, j) in impulse_n_s.iter().enumerate() {
-            if let Some(r) = sim.rotor.reduced(node, axis) {
+            if let Some(r) = sim.index(node, axis) {
                 b[r] += 0.5 * w * j;
             }
         }

@@ -30,6 +30,7 @@
 pub mod breathing;
 pub mod exact;
 pub mod record;
+pub mod reduction;
 pub mod ring_down;
 pub mod sensors;
 pub mod spin_drive;
@@ -47,6 +48,7 @@ use crate::error::{Error, Result};
 use crate::linalg::banded::{Banded, BandedLu, mul_add_pair};
 use crate::rotor::Rotor;
 use breathing::Breathing;
+use reduction::Reduction;
 
 /// Internal steps shorter than this \[s\] are taken as a Taylor step of the current motion
 /// instead of a Newmark step: below it the effective matrix's $(4/h^2)M$ exceeds the stiffness
@@ -82,6 +84,14 @@ pub struct SimulationOptions {
     pub initial: InitialState,
     /// Spin speed at t = 0 [rad/s].
     pub initial_speed_rad_s: f64,
+    /// 0: the full finite-element model; N > 0: a Craig–Bampton model with N fixed-interface
+    /// modes ([`reduction`]), every DOF of the cracked elements, bearings, disks, unbalances,
+    /// the probe node and `kept_nodes` kept physically.
+    #[serde(default)]
+    pub reduced_modes: usize,
+    /// Further mesh nodes kept physically by a reduced model (e.g. where probes read).
+    #[serde(default)]
+    pub kept_nodes: Vec<usize>,
 }
 
 impl Default for SimulationOptions {
@@ -92,6 +102,8 @@ impl Default for SimulationOptions {
             damping_ratio: 0.0,
             initial: InitialState::Static,
             initial_speed_rad_s: 0.0,
+            reduced_modes: 0,
+            kept_nodes: Vec::new(),
         }
     }
 }
@@ -233,6 +245,66 @@ struct Effective {
     /// $Z = U^TW$, row-major 4m × 4m
     z: Vec<f64>,
     bearings: Vec<BearingCoefficients>,
+    /// a reduced model's step in dense form (its matrices are full: dense row-major products
+    /// beat band sweeps and triangular solves there)
+    dense: Option<DenseStep>,
+}
+
+/// A reduced model's step as one dense product: the displacement at the end of the step is
+/// $S^{-1}(f + Mx_1 + Dx_2) = [S^{-1}\;\; S^{-1}M\;\; S^{-1}D]\,(f, x_1, x_2)$, one
+/// matrix–vector product (faer's, vectorised for the CPU it runs on) instead of two band
+/// products and a triangular solve whose every row waits for the previous one.
+#[derive(Debug, Clone)]
+struct DenseStep {
+    /// the transpose of the r × 3r operator (3r × r, column-major): the operator's rows are
+    /// contiguous, so the product is r dot products of length 3r (faster than 3r column
+    /// updates of length r, measured)
+    operator_t: faer::Mat<f64>,
+    /// (f, x₁, x₂)
+    input: Vec<f64>,
+}
+
+impl DenseStep {
+    fn new(effective: &Banded, mass: &Banded, damping: &Banded) -> Result<Self> {
+        use faer::linalg::solvers::DenseSolveCore;
+        let s = effective.to_dense()?;
+        let r = s.nrows();
+        let lu = s.partial_piv_lu();
+        let inverse = lu.inverse();
+        let sm = &inverse * mass.to_dense()?;
+        let sd = &inverse * damping.to_dense()?;
+        let operator_t = faer::Mat::<f64>::from_fn(3 * r, r, |j, i| match j / r {
+            0 => inverse[(i, j)],
+            1 => sm[(i, j - r)],
+            _ => sd[(i, j - 2 * r)],
+        });
+        if (0..r).any(|j| (0..3 * r).any(|i| !operator_t[(i, j)].is_finite())) {
+            return Err(Error::numerical(
+                "reduced time step",
+                "the effective matrix is singular",
+            ));
+        }
+        Ok(Self {
+            operator_t,
+            input: vec![0.0; 3 * r],
+        })
+    }
+
+    /// `rhs` ← $S^{-1}(\mathrm{rhs} + Mx_1 + Dx_2)$.
+    fn solve(&mut self, x1: &[f64], x2: &[f64], rhs: &mut [f64]) {
+        let r = rhs.len();
+        self.input[..r].copy_from_slice(rhs);
+        self.input[r..2 * r].copy_from_slice(x1);
+        self.input[2 * r..].copy_from_slice(x2);
+        faer::linalg::matmul::matmul(
+            faer::ColMut::from_slice_mut(rhs).as_mat_mut(),
+            faer::Accum::Replace,
+            self.operator_t.transpose(),
+            faer::ColRef::from_slice(&self.input).as_mat(),
+            1.0,
+            faer::Par::Seq,
+        );
+    }
 }
 
 /// Time integrator for one rotor.
@@ -240,6 +312,9 @@ struct Effective {
 pub struct Simulator {
     rotor: Rotor,
     options: SimulationOptions,
+    /// the Craig–Bampton basis when the model is reduced: then every matrix, vector and index
+    /// below is in reduced coordinates
+    reduction: Option<std::sync::Arc<Reduction>>,
     mass: Banded,
     gyroscopic: Banded,
     /// V-plane rows of G
@@ -367,7 +442,28 @@ impl Simulator {
             mass.mul_add(-GRAVITY_M_S2, &ones, &mut gravity_force);
         }
         let probe_node = crate::analysis::stations::reference_node(rotor);
-        let breathing = Breathing::new(rotor)?;
+        let mut breathing = Breathing::new(rotor)?;
+        let (mut mass, mut gyroscopic, mut k_st, mut structural, mut gravity_force) =
+            (mass, gyroscopic, k_st, structural, gravity_force);
+        let reduction = if options.reduced_modes > 0 {
+            let red = Self::basis_for(rotor, &options, probe_node, &gravity_force)?;
+            mass = red.project(&mass)?;
+            gyroscopic = red.project(&gyroscopic)?;
+            k_st = red.project(&k_st)?;
+            if let Some(s) = &structural {
+                structural = Some(red.project(s)?);
+            }
+            gravity_force = red.project_vector(&gravity_force);
+            breathing = breathing.remapped(|d| red.kept(d))?;
+            Some(std::sync::Arc::new(red))
+        } else {
+            None
+        };
+        let n = reduction.as_ref().map_or(n, |r| r.size());
+        let index = |node: usize, local: usize| match &reduction {
+            Some(r) => rotor.reduced(node, local).and_then(|d| r.kept(d)),
+            None => rotor.reduced(node, local),
+        };
         let basis = breathing.basis(n);
         let m4 = 4 * breathing.element_count();
         let mut sim = Self {
@@ -379,11 +475,11 @@ impl Simulator {
             basis,
             gravity_force,
             probe_node,
-            probe_dofs: [rotor.reduced(probe_node, 0), rotor.reduced(probe_node, 1)],
+            probe_dofs: [index(probe_node, 0), index(probe_node, 1)],
             bearing_dofs: rotor
                 .bearing_nodes
                 .iter()
-                .map(|&b| [rotor.reduced(b, 0), rotor.reduced(b, 1)])
+                .map(|&b| [index(b, 0), index(b, 1)])
                 .collect(),
             kernels: vec![Matrix4::zeros(); breathing.element_count()],
             breathing,
@@ -402,8 +498,8 @@ impl Simulator {
             external_dofs: rotor
                 .bearing_nodes
                 .iter()
-                .map(|&b| [rotor.reduced(b, 0), rotor.reduced(b, 1)])
-                .chain([[rotor.reduced(probe_node, 2), rotor.reduced(probe_node, 3)]])
+                .map(|&b| [index(b, 0), index(b, 1)])
+                .chain([[index(probe_node, 2), index(probe_node, 3)]])
                 .collect(),
             static_part: None,
             speed_dependent: rotor
@@ -415,13 +511,93 @@ impl Simulator {
             tmp: vec![0.0; 2 * n],
             small: vec![0.0; m4 * (m4 + 2)],
             rotor: rotor.clone(),
+            reduction,
         };
         sim.initialise()?;
         Ok(sim)
     }
 
+    /// The Craig–Bampton basis of a reduced simulation: every DOF of the cracked elements'
+    /// nodes, the probe node and the options' extra nodes kept, and v, w of the bearings and
+    /// seals (their forces act there) and of the unbalances; `options.reduced_modes`
+    /// fixed-interface modes; gravity's static vector and the residual-inertia vectors.
+    fn basis_for(
+        rotor: &Rotor,
+        options: &SimulationOptions,
+        probe_node: usize,
+        gravity_force: &[f64],
+    ) -> Result<Reduction> {
+        for (i, &node) in options.kept_nodes.iter().enumerate() {
+            if node >= rotor.node_count() {
+                return Err(Error::invalid(
+                    format!("kept_nodes[{i}]"),
+                    node,
+                    format!("the mesh has nodes 0..{}", rotor.node_count() - 1),
+                ));
+            }
+        }
+        let all = |node: usize| (0..DOF_PER_NODE).map(move |local| (node, local));
+        let translations = |node: usize| [(node, 0), (node, 1)];
+        let kept: Vec<(usize, usize)> = rotor
+            .cracks
+            .iter()
+            .flat_map(|c| all(c.element).chain(all(c.element + 1)))
+            .chain(all(probe_node))
+            .chain(options.kept_nodes.iter().flat_map(|&n| all(n)))
+            .chain(rotor.bearing_nodes.iter().flat_map(|&n| translations(n)))
+            .chain(options.unbalance.iter().flat_map(|u| translations(u.node)))
+            .collect();
+        let loads: Vec<&[f64]> = if options.gravity {
+            vec![gravity_force]
+        } else {
+            Vec::new()
+        };
+        Reduction::craig_bampton(rotor, &kept, options.reduced_modes, &loads)
+    }
+
+    /// The number of coordinates integrated: the free DOFs, or the reduced model's size.
+    pub fn dof_count(&self) -> usize {
+        self.reduction
+            .as_ref()
+            .map_or(self.rotor.dof_count(), |r| r.size())
+    }
+
+    /// The Craig–Bampton basis when the model is reduced.
+    pub fn reduction(&self) -> Option<&Reduction> {
+        self.reduction.as_deref()
+    }
+
+    /// The coordinate of DOF `local` (0–3: v, w, β, Γ) of mesh node `node`: its free-DOF index,
+    /// or in a reduced model its reduced index when the node is kept (None: constrained, or an
+    /// interior DOF of a reduced model).
+    pub fn index(&self, node: usize, local: usize) -> Option<usize> {
+        let d = self.rotor.reduced(node, local)?;
+        match &self.reduction {
+            Some(r) => r.kept(d),
+            None => Some(d),
+        }
+    }
+
+    /// K and C (bearings, seals) at `speed_rad_s` in the simulated coordinates.
+    pub(super) fn stiffness_damping(&self, speed_rad_s: f64) -> Result<(Banded, Banded)> {
+        let (k, c) = self.rotor.stiffness_damping_band(speed_rad_s)?;
+        match &self.reduction {
+            Some(r) => Ok((r.project(&k)?, r.project(&c)?)),
+            None => Ok((k, c)),
+        }
+    }
+
+    /// The displacement of every free DOF [m, rad] (the state itself for the full model, its
+    /// expansion $Tp$ for a reduced one).
+    pub fn free_displacement(&self) -> std::borrow::Cow<'_, [f64]> {
+        match &self.reduction {
+            Some(r) => std::borrow::Cow::Owned(r.expand(&self.state.displacement)),
+            None => std::borrow::Cow::Borrowed(&self.state.displacement),
+        }
+    }
+
     fn initialise(&mut self) -> Result<()> {
-        let n = self.rotor.dof_count();
+        let n = self.dof_count();
         let speed = self.options.initial_speed_rad_s;
         self.state = State {
             time_s: 0.0,
@@ -433,7 +609,7 @@ impl Simulator {
             inputs: None,
         };
         if self.options.initial == InitialState::Static && self.options.gravity {
-            let (k, _) = self.rotor.stiffness_damping_band(speed)?;
+            let (k, _) = self.stiffness_damping(speed)?;
             let lu = BandedLu::factor(&k).map_err(|_| {
                 Error::Unsolvable(
                     "no static equilibrium under gravity: nothing supports the shaft \
@@ -520,13 +696,13 @@ impl Simulator {
     /// rather than half a step later (the trapezoidal rule would average the old and new
     /// forces over the first step).
     fn consistent_acceleration(&mut self, inputs: LoadInputs) -> Result<()> {
-        let n = self.rotor.dof_count();
+        let n = self.dof_count();
         let (speed, accel) = (inputs.speed_rad_s, inputs.acceleration_rad_s2);
         let angle = self.state.angle_rad;
         let mut f = vec![0.0; n];
         self.load(angle, speed, accel, inputs.probe_force_n, &mut f);
         self.add_external(&inputs.external, &mut f);
-        let (k, c) = self.rotor.stiffness_damping_band(speed)?;
+        let (k, c) = self.stiffness_damping(speed)?;
         let (u, v) = (&self.state.displacement, &self.state.velocity);
         k.mul_add(-1.0, u, &mut f);
         if accel != 0.0 {
@@ -590,10 +766,21 @@ impl Simulator {
                 "must be finite",
             ));
         }
-        let mut jump = vec![0.0; self.rotor.dof_count()];
+        let mut jump = vec![0.0; self.dof_count()];
         for (axis, j) in impulse_n_s.iter().enumerate() {
-            if let Some(r) = self.rotor.reduced(node, axis) {
-                jump[r] += j;
+            if let Some(d) = self.rotor.reduced(node, axis) {
+                match &self.reduction {
+                    Some(red) => {
+                        // Tᵀ e_d J: a kept DOF is its own coordinate; an interior one loads the
+                        // modes through its row of T
+                        let mut e = vec![0.0; red.full_size()];
+                        e[d] = *j;
+                        for (x, y) in jump.iter_mut().zip(red.project_vector(&e)) {
+                            *x += y;
+                        }
+                    }
+                    None => jump[d] += j,
+                }
             }
         }
         if self.mass_lu.is_none() {
@@ -626,7 +813,7 @@ impl Simulator {
 
     /// Restore a state (from [`Simulator::state`] of this simulator or one built alike).
     pub fn set_state(&mut self, state: State) -> Result<()> {
-        let n = self.rotor.dof_count();
+        let n = self.dof_count();
         if [&state.displacement, &state.velocity, &state.acceleration]
             .iter()
             .any(|v| v.len() != n)
@@ -634,7 +821,14 @@ impl Simulator {
             return Err(Error::invalid(
                 "state",
                 "vectors of the wrong length",
-                format!("this rotor has {n} free DOFs"),
+                format!(
+                    "this simulation has {n} coordinates ({})",
+                    if self.reduction.is_some() {
+                        "a reduced model"
+                    } else {
+                        "the free DOFs"
+                    }
+                ),
             ));
         }
         let all = [state.time_s, state.angle_rad, state.speed_rad_s];
@@ -669,10 +863,10 @@ impl Simulator {
             let (s, c) = (angle + u.phase_rad).sin_cos();
             let fv = u.amount_kg_m * (speed * speed * c + accel * s);
             let fw = u.amount_kg_m * (speed * speed * s - accel * c);
-            if let Some(r) = self.rotor.reduced(u.node, 0) {
+            if let Some(r) = self.index(u.node, 0) {
                 f[r] += fv;
             }
-            if let Some(r) = self.rotor.reduced(u.node, 1) {
+            if let Some(r) = self.index(u.node, 1) {
                 f[r] += fw;
             }
         }
@@ -703,7 +897,7 @@ impl Simulator {
         // a bearing's coefficients are tabulated against it
         let static_key = [if self.speed_dependent { speed } else { 0.0 }, h];
         if self.static_part.as_ref().is_none_or(|s| s.0 != static_key) {
-            let (k, c) = self.rotor.stiffness_damping_band(speed)?;
+            let (k, c) = self.stiffness_damping(speed)?;
             let c_total = match &self.structural {
                 Some(s) => Banded::combination(&[(1.0, &c), (1.0, s)])?,
                 None => c,
@@ -717,11 +911,20 @@ impl Simulator {
         }
         let (_, base, c_total) = self.static_part.as_ref().expect("built above");
         let damping = Banded::combination(&[(1.0, c_total), (speed, &self.gyroscopic)])?;
-        let lu = BandedLu::factor_terms(&[
+        let terms = [
             (1.0, base),
             (2.0 * speed / h, &self.gyroscopic),
             (accel, &self.k_st),
-        ])?;
+        ];
+        let lu = BandedLu::factor_terms(&terms)?;
+        let dense = match self.reduction {
+            Some(_) => Some(DenseStep::new(
+                &Banded::combination(&terms)?,
+                &self.mass,
+                &damping,
+            )?),
+            None => None,
+        };
         let w: Vec<Vec<f64>> = self
             .basis
             .iter()
@@ -754,6 +957,7 @@ impl Simulator {
             w,
             z,
             bearings,
+            dense,
         });
         Ok(())
     }
@@ -907,9 +1111,15 @@ impl Simulator {
             *t1 = a0 * u + 2.0 * a1 * v + a;
             *t2 = a1 * u + v;
         }
+        let eff = self.effective.as_mut().expect("factorised above");
+        match &mut eff.dense {
+            Some(d) => d.solve(x1, x2, rhs),
+            None => {
+                mul_add_pair(&self.mass, x1, &eff.damping, x2, rhs);
+                eff.lu.solve_in_place(rhs);
+            }
+        }
         let eff = self.effective.as_ref().expect("factorised above");
-        mul_add_pair(&self.mass, x1, &eff.damping, x2, rhs);
-        eff.lu.solve_in_place(rhs);
         if !self.breathing.is_empty() {
             self.breathing.kernel_changes(angle1, &mut self.kernels)?;
             woodbury(
@@ -1024,8 +1234,8 @@ impl Simulator {
                 get(&st.acceleration, self.probe_dofs[1]),
             ],
             probe_tilt_rad: [
-                get(&st.displacement, self.rotor.reduced(self.probe_node, 2)),
-                get(&st.displacement, self.rotor.reduced(self.probe_node, 3)),
+                get(&st.displacement, self.index(self.probe_node, 2)),
+                get(&st.displacement, self.index(self.probe_node, 3)),
             ],
             bearing_force_n,
             bearing_displacement_m: self
@@ -1044,7 +1254,7 @@ impl Simulator {
 
     /// $K(\varphi)x$ at the current angle and speed (without $\dot\Omega K_{st}$).
     pub fn stiffness_product(&self, x: &[f64]) -> Result<Vec<f64>> {
-        let (k, _) = self.rotor.stiffness_damping_band(self.state.speed_rad_s)?;
+        let (k, _) = self.stiffness_damping(self.state.speed_rad_s)?;
         let mut y = vec![0.0; x.len()];
         k.mul_add(1.0, x, &mut y);
         if !self.breathing.is_empty() {

@@ -85,6 +85,7 @@ impl RingDown {
                 damping_ratio: self.damping_ratio,
                 initial: InitialState::Rest,
                 initial_speed_rad_s: 0.0,
+                ..Default::default()
             },
         )?;
         let still = SpeedSegment::constant(0.0);

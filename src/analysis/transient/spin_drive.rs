@@ -71,8 +71,7 @@ impl Simulator {
     /// Velocity (v', w') of the unbalance's node [m/s].
     fn unbalance_velocity(&self, u: &super::Unbalance) -> (f64, f64) {
         let at = |axis| {
-            self.rotor
-                .reduced(u.node, axis)
+            self.index(u.node, axis)
                 .map_or(0.0, |r| self.state.velocity[r])
         };
         (at(0), at(1))

@@ -197,22 +197,30 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
     let mut def = rotor.definition.clone();
     def.cracks.push(crack_at(rotor, 0.35, 0.5, 0.0));
     let cracked = Rotor::new(def)?;
+    // a 100-element plain shaft on two bearings with the same kind of crack
+    let mut long_def = super::scaling::plain_shaft(100, true);
+    long_def.cracks.push(CrackDefinition {
+        position_m: 0.35,
+        depth_ratio: 0.5,
+        orientation_rad: 0.0,
+    });
+    let long = Rotor::new(long_def)?;
     let speed = 2470.0 * RAD_S_PER_RPM;
-    let options = SimulationOptions {
+    let options = move |rotor: &Rotor, reduced_modes: usize| SimulationOptions {
         gravity: true,
         unbalance: vec![Unbalance {
-            node: stations::reference_node(&cracked),
+            node: stations::reference_node(rotor),
             amount_kg_m: 1e-4,
             phase_rad: 0.0,
         }],
         damping_ratio: 0.02,
         initial: InitialState::Static,
         initial_speed_rad_s: speed,
+        reduced_modes,
+        ..Default::default()
     };
-    let sim = Simulator::new(&cracked, options.clone())?;
     let (h, steps, accel) = (1e-4, 10_000, 500.0);
-    let second = move |ramp: bool| {
-        let sim = sim.clone();
+    let second = |sim: Simulator, ramp: bool| {
         move || {
             let mut s = sim.clone();
             for k in 0..steps {
@@ -229,23 +237,52 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
             Ok(())
         }
     };
+    let full = Simulator::new(&cracked, options(&cracked, 0))?;
+    let reduced = Simulator::new(&cracked, options(&cracked, 8))?;
+    let long_full = Simulator::new(&long, options(&long, 0))?;
+    let long_reduced = Simulator::new(&long, options(&long, 8))?;
+    let name = |sim: &Simulator, what: &str| {
+        format!(
+            "time response, 1 s at 10 kHz, {what} ({} coordinates)",
+            sim.dof_count()
+        )
+    };
     Ok(vec![
         Job::new(
             "time response, 1 s at 10 kHz, breathing crack+gravity+unbalance",
             Some(20.0 * MILLISECOND),
-            second(false),
+            second(full.clone(), false),
         )
         .repeat_at_most(10),
         Job::new(
             "time response, 1 s at 10 kHz, speed ramp (refactorised every step)",
             None,
-            second(true),
+            second(full, true),
+        )
+        .repeat_at_most(5),
+        // the target: 10 times below the full model
+        Job::new(
+            name(&reduced, "Craig-Bampton, 8 modes"),
+            Some(2.0 * MILLISECOND),
+            second(reduced, false),
+        )
+        .repeat_at_most(10),
+        Job::new(
+            name(&long_full, "100-element shaft, full"),
+            None,
+            second(long_full, false),
         )
         .repeat_at_most(5),
         Job::new(
+            name(&long_reduced, "100-element shaft, Craig-Bampton, 8 modes"),
+            None,
+            second(long_reduced, false),
+        )
+        .repeat_at_most(10),
+        Job::new(
             "simulator set-up (crack table, damping fit, static state)",
             None,
-            move || Simulator::new(&cracked, options.clone()).map(|_| ()),
+            move || Simulator::new(&cracked, options(&cracked, 0)).map(|_| ()),
         )
         .repeat_at_most(5),
     ])

@@ -1,0 +1,317 @@
+//! Craig–Bampton reduction of the time model: the free DOFs split into **kept** ones (the DOFs
+//! where something nonlinear, speed-dependent, applied or observed happens: every DOF of the
+//! cracked elements' nodes, of the probe node and of any further node asked for; v and w of the
+//! bearings and seals and of the unbalances) and **interior** ones, which are expressed by
+//!
+//! $$q = T p,\qquad T = \begin{bmatrix} \Psi & \Phi & \Phi_s \\ I & 0 & 0\end{bmatrix}
+//! \begin{matrix}\leftarrow \text{interior}\\ \leftarrow \text{kept}\end{matrix},\qquad
+//! p = (q_b, \eta, \eta_s),$$
+//!
+//! * $\Psi = -K_{ii}^{-1}K_{ib}$: the constraint modes (the interior's static response to a unit
+//!   motion of each kept DOF);
+//! * $\Phi$: the N lowest fixed-interface modes, $K_{ii}\phi = \omega^2M_{ii}\phi$, kept DOFs held;
+//! * $\Phi_s$: static vectors, made $M_{ii}$-orthogonal to Φ and to each other: the interior's
+//!   static response to gravity with the kept DOFs held, $K_{ii}^{-1}F_{g,i}$ (a load-dependent
+//!   Ritz vector: with it the reduced model's static sag, about which a crack breathes, is the
+//!   full model's exactly), and the dominant directions of the interior's static response to
+//!   the inertia of the kept DOFs' accelerations, $K_{ii}^{-1}(M_{ib} + M_{ii}\Psi)$ (what the
+//!   truncated modes carry to first order in $(\omega/\omega_{N+1})^2$; with them 8 modes hold the
+//!   1X/2X/3X response to 0.05 % where 8 modes alone are 4 % off, and 16 alone 0.3 %).
+//!
+//! (R. R. Craig and M. C. C. Bampton, *Coupling of substructures for dynamic analyses*, AIAA J.
+//! 6 (1968) 1313–1319; the static vector as in Dickens, Nakagawa and Wittbrodt, *A critique of
+//! mode acceleration and modal truncation augmentation methods*, Comput. Struct. 62 (1997).)
+//!
+//! Every matrix of the equation of motion is projected, $T^TAT$: M, the bearings' K and C at
+//! each speed, G, the Ω̇ stiffness and the structural damping. Because the kept DOFs stay
+//! physical ($q_b = p_b$), whatever acts on them alone is represented exactly: the cracked
+//! elements' breathing stiffness $U\Delta X(\varphi)U^T$ (U touches only the cracked elements'
+//! DOFs), bearing forces, unbalance and the external loads at kept nodes, and every output
+//! read there. The interior is only as good as the modes kept: N modes represent the motion well
+//! for excitation up to about half the N-th fixed-interface frequency (a test checks 1X/2X/3X
+//! amplitudes to 0.5 % there). $K_{ii}$ holds the shaft only (bearings sit on kept nodes), so
+//! T does not depend on the speed.
+
+use faer::linalg::solvers::Solve;
+use faer::{Mat, Side};
+
+use crate::analysis::modal::dense::symmetric_generalized;
+use crate::element::DOF_PER_NODE;
+use crate::error::{Error, Result};
+use crate::linalg::banded::{Band, Banded};
+use crate::rotor::Rotor;
+
+/// Largest free-DOF count reduced (the split and the fixed-interface modes are computed with
+/// dense matrices: 4 000 DOFs need 128 MB per matrix and a few seconds).
+pub const MAX_DOFS: usize = 4000;
+
+/// Residual-inertia directions whose weight (an eigenvalue of their Gram matrix) is at least
+/// this share of the largest join the basis. Measured on the paper rotor with a crack (8
+/// modes): with all 20 the largest 1X/2X/3X error up to half the 8th frequency is 3e-4, with
+/// the 10 above 1 % 8e-4, with 4 of them 1.7 %, with none 4 %.
+pub const RESIDUAL_SHARE: f64 = 1e-2;
+
+/// A Craig–Bampton basis $T$ of one rotor.
+#[derive(Debug, Clone)]
+pub struct Reduction {
+    /// full free-DOF count n
+    n: usize,
+    /// T, n × r
+    t: Mat<f64>,
+    /// reduced index of each free DOF kept physically (None: interior)
+    kept: Vec<Option<usize>>,
+    boundary: usize,
+    static_vectors: usize,
+    /// fixed-interface natural frequencies of the kept modes [Hz]
+    frequencies_hz: Vec<f64>,
+}
+
+impl Reduction {
+    /// The basis of `rotor` with the DOFs `kept` ((node, local DOF 0–3) pairs; constrained ones
+    /// are skipped) kept physically, the `modes` lowest fixed-interface modes, one static vector
+    /// per load in `loads` (free-DOF vectors, e.g. gravity; a load the modes already hold adds
+    /// nothing) and the dominant residual-inertia directions ([`RESIDUAL_SHARE`]).
+    pub fn craig_bampton(
+        rotor: &Rotor,
+        kept: &[(usize, usize)],
+        modes: usize,
+        loads: &[&[f64]],
+    ) -> Result<Self> {
+        let n = rotor.dof_count();
+        if n > MAX_DOFS {
+            return Err(Error::invalid(
+                "reduced_modes",
+                modes,
+                format!(
+                    "the reduction is computed densely, for at most {MAX_DOFS} free DOFs (this rotor has {n}); use the full model"
+                ),
+            ));
+        }
+        let mut dofs: Vec<usize> = kept
+            .iter()
+            .filter(|(_, local)| *local < DOF_PER_NODE)
+            .filter_map(|&(node, local)| rotor.reduced(node, local))
+            .collect();
+        dofs.sort_unstable();
+        dofs.dedup();
+        let mut kept = vec![None; n];
+        for (k, &d) in dofs.iter().enumerate() {
+            kept[d] = Some(k);
+        }
+        let boundary = dofs;
+        let interior: Vec<usize> = (0..n).filter(|d| kept[*d].is_none()).collect();
+        let (nb, ni) = (boundary.len(), interior.len());
+        if modes > ni {
+            return Err(Error::invalid(
+                "reduced_modes",
+                modes,
+                format!(
+                    "the interior (the DOFs not kept physically) has only {ni} DOFs, so at most \
+                     {ni} fixed-interface modes"
+                ),
+            ));
+        }
+        let (k, _) = rotor.stiffness_damping_band(0.0)?;
+        let k = k.to_dense()?;
+        let m = rotor.mass_band().to_dense()?;
+        let sym = |a: &Mat<f64>, i: usize, j: usize| 0.5 * (a[(i, j)] + a[(j, i)]);
+        let k_ii = Mat::<f64>::from_fn(ni, ni, |r, c| sym(&k, interior[r], interior[c]));
+        let m_ii = Mat::<f64>::from_fn(ni, ni, |r, c| sym(&m, interior[r], interior[c]));
+        let k_ib = Mat::<f64>::from_fn(ni, nb, |r, c| k[(interior[r], boundary[c])]);
+        let mut columns: Vec<Vec<f64>> = Vec::new(); // interior parts of Φ, Φ_s
+        let mut frequencies_hz = Vec::new();
+        let mut psi = Mat::<f64>::zeros(ni, nb);
+        if ni > 0 {
+            let llt = k_ii.llt(Side::Lower).map_err(|_| {
+                Error::Unsolvable(
+                    "the reduced model needs the kept nodes to hold the shaft in place (with \
+                     them fixed, the rest of the shaft is a mechanism): keep more nodes or use \
+                     the full model"
+                        .into(),
+                )
+            })?;
+            psi = -llt.solve(&k_ib);
+            if modes > 0 {
+                let pairs = symmetric_generalized(&k_ii, &m_ii)?;
+                for (value, vector) in pairs.values.iter().zip(pairs.vectors).take(modes) {
+                    frequencies_hz.push(value.max(0.0).sqrt() / (2.0 * std::f64::consts::PI));
+                    columns.push(vector);
+                }
+            }
+            let as_mat = |v: &[Vec<f64>]| Mat::<f64>::from_fn(ni, v.len(), |r, c| v[c][r]);
+            let m_times = |x: &[f64]| -> Vec<f64> {
+                let xm = Mat::<f64>::from_fn(ni, 1, |r, _| x[r]);
+                let y = &m_ii * &xm;
+                (0..ni).map(|r| y[(r, 0)]).collect()
+            };
+            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+            // candidates: gravity's static vector, then the residual-inertia directions
+            let mut candidates: Vec<Vec<f64>> = loads
+                .iter()
+                .map(|load| {
+                    let rhs = Mat::<f64>::from_fn(ni, 1, |r, _| load[interior[r]]);
+                    let x = llt.solve(&rhs);
+                    (0..ni).map(|r| x[(r, 0)]).collect()
+                })
+                .collect();
+            if nb > 0 {
+                // the interior's static response to the inertia of unit accelerations of the
+                // kept DOFs, K_ii⁻¹(M_ib + M_ii Ψ), out of the modes' span: what the truncated
+                // modes would have carried to first order in (ω/ω_truncated)²
+                let m_ib = Mat::<f64>::from_fn(ni, nb, |r, c| m[(interior[r], boundary[c])]);
+                let mut x = llt.solve(&(&m_ib + &m_ii * &psi));
+                if !columns.is_empty() {
+                    let phi = as_mat(&columns);
+                    for _ in 0..2 {
+                        let coef = phi.transpose() * (&m_ii * &x);
+                        x -= &phi * &coef;
+                    }
+                }
+                // equal weight for every kept DOF, then the dominant directions
+                for c in 0..nb {
+                    let col: Vec<f64> = (0..ni).map(|r| x[(r, c)]).collect();
+                    let norm = dot(&col, &m_times(&col)).sqrt();
+                    if norm > 0.0 {
+                        for r in 0..ni {
+                            x[(r, c)] /= norm;
+                        }
+                    }
+                }
+                let gram = x.transpose() * (&m_ii * &x);
+                let gram = Mat::<f64>::from_fn(nb, nb, |a, b| 0.5 * (gram[(a, b)] + gram[(b, a)]));
+                let eig = gram
+                    .self_adjoint_eigen(Side::Lower)
+                    .map_err(|e| Error::numerical("Craig–Bampton reduction", format!("{e:?}")))?;
+                let values = eig.S().column_vector();
+                let largest = (0..nb).map(|k| values[k]).fold(0.0, f64::max);
+                let directions = &x * eig.U();
+                for k in (0..nb).rev() {
+                    if largest > 0.0 && values[k] >= RESIDUAL_SHARE * largest {
+                        candidates.push((0..ni).map(|r| directions[(r, k)]).collect());
+                    }
+                }
+            }
+            for mut x in candidates {
+                let before = dot(&x, &m_times(&x)).sqrt();
+                if before == 0.0 || !before.is_finite() {
+                    continue;
+                }
+                // Gram–Schmidt in the M_ii inner product against every column so far (each
+                // column is M-normalised), twice for orthogonality to round-off
+                for _ in 0..2 {
+                    let mx = m_times(&x);
+                    for col in &columns {
+                        let c = dot(col, &mx);
+                        for (xi, ci) in x.iter_mut().zip(col) {
+                            *xi -= c * ci;
+                        }
+                    }
+                }
+                let after = dot(&x, &m_times(&x)).sqrt();
+                if after > 1e-8 * before {
+                    x.iter_mut().for_each(|v| *v /= after);
+                    columns.push(x);
+                }
+            }
+        }
+        let static_vectors = columns.len() - frequencies_hz.len();
+        let r = nb + columns.len();
+        let mut t = Mat::<f64>::zeros(n, r);
+        for (c, &d) in boundary.iter().enumerate() {
+            t[(d, c)] = 1.0;
+            for (row, &di) in interior.iter().enumerate() {
+                t[(di, c)] = psi[(row, c)];
+            }
+        }
+        for (j, col) in columns.iter().enumerate() {
+            for (row, &di) in interior.iter().enumerate() {
+                t[(di, nb + j)] = col[row];
+            }
+        }
+        Ok(Self {
+            n,
+            t,
+            kept,
+            boundary: nb,
+            static_vectors,
+            frequencies_hz,
+        })
+    }
+
+    /// Reduced size r (kept DOFs, modes and static vectors).
+    pub fn size(&self) -> usize {
+        self.t.ncols()
+    }
+
+    /// Full free-DOF count n.
+    pub fn full_size(&self) -> usize {
+        self.n
+    }
+
+    /// Number of DOFs kept physically.
+    pub fn kept_count(&self) -> usize {
+        self.boundary
+    }
+
+    /// Number of static (load-dependent) vectors in the basis.
+    pub fn static_vector_count(&self) -> usize {
+        self.static_vectors
+    }
+
+    /// Natural frequencies of the kept fixed-interface modes \[Hz\], ascending.
+    pub fn frequencies_hz(&self) -> &[f64] {
+        &self.frequencies_hz
+    }
+
+    /// Reduced index of the free DOF `dof` when it is kept physically.
+    pub fn kept(&self, dof: usize) -> Option<usize> {
+        self.kept.get(dof).copied().flatten()
+    }
+
+    /// $T^TAT$ (dense, stored as a full band).
+    pub fn project(&self, a: &Banded) -> Result<Banded> {
+        let (n, r) = (self.n, self.size());
+        let mut at = Mat::<f64>::zeros(n, r);
+        let mut y = vec![0.0; n];
+        let mut x = vec![0.0; n];
+        for j in 0..r {
+            for (i, xi) in x.iter_mut().enumerate() {
+                *xi = self.t[(i, j)];
+            }
+            y.iter_mut().for_each(|v| *v = 0.0);
+            a.mul_add(1.0, &x, &mut y);
+            for (i, yi) in y.iter().enumerate() {
+                at[(i, j)] = *yi;
+            }
+        }
+        let reduced = self.t.transpose() * &at;
+        let band = r.saturating_sub(1);
+        Ok(Banded::from_dense(
+            &reduced,
+            Band {
+                lower: band,
+                upper: band,
+            },
+        ))
+    }
+
+    /// $T^Tf$ of a free-DOF vector.
+    pub fn project_vector(&self, f: &[f64]) -> Vec<f64> {
+        (0..self.size())
+            .map(|j| (0..self.n).map(|i| self.t[(i, j)] * f[i]).sum())
+            .collect()
+    }
+
+    /// $Tp$: the free-DOF vector of reduced coordinates `p`.
+    pub fn expand(&self, p: &[f64]) -> Vec<f64> {
+        let mut q = vec![0.0; self.n];
+        for (j, pj) in p.iter().enumerate() {
+            if *pj != 0.0 {
+                for (i, qi) in q.iter_mut().enumerate() {
+                    *qi += self.t[(i, j)] * pj;
+                }
+            }
+        }
+        q
+    }
+}

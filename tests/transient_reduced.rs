@@ -1,0 +1,191 @@
+//! The Craig–Bampton reduced time model (issue 15 item 4) against the full finite-element
+//! model: the steady 1X/2X/3X disk amplitudes with a breathing crack, gravity and unbalance
+//! within 0.5 % for speeds up to half the N-th natural frequency; the static sag the crack
+//! breathes about exact; the kept DOFs' outputs physical; bad requests refused.
+
+use std::f64::consts::PI;
+
+use rotorcrack::analysis::stations;
+use rotorcrack::modal::{Solver, analyse};
+use rotorcrack::rotor::{CrackDefinition, Rotor};
+use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+use rotorcrack::unbalance::Unbalance;
+
+fn cracked_paper_rotor() -> Rotor {
+    let mut def = rotorcrack::paper::paper_rotor(5.0, 0.0).unwrap();
+    def.cracks.push(CrackDefinition {
+        position_m: 0.35 * def.length_m,
+        depth_ratio: 0.5,
+        orientation_rad: 0.0,
+    });
+    Rotor::new(def).unwrap()
+}
+
+fn options(rotor: &Rotor, speed_rad_s: f64, modes: usize) -> SimulationOptions {
+    SimulationOptions {
+        gravity: true,
+        unbalance: vec![Unbalance {
+            node: stations::reference_node(rotor),
+            amount_kg_m: 1e-4,
+            phase_rad: 0.0,
+        }],
+        damping_ratio: 0.02,
+        initial: InitialState::Static,
+        initial_speed_rad_s: speed_rad_s,
+        reduced_modes: modes,
+        ..Default::default()
+    }
+}
+
+/// Amplitudes of the 1X, 2X and 3X components of the disk's v displacement in steady state:
+/// 2 s to settle (the slowest mode decays by e^-13 with 2 % damping), then a discrete Fourier
+/// sum over 40 whole revolutions sampled 200 times each.
+fn harmonics(rotor: &Rotor, speed: f64, modes: usize) -> [f64; 3] {
+    let mut sim = Simulator::new(rotor, options(rotor, speed, modes)).unwrap();
+    let segment = SpeedSegment::constant(speed);
+    for _ in 0..20_000 {
+        sim.step(1e-4, segment, [0.0, 0.0]).unwrap();
+    }
+    let h = 2.0 * PI / speed / 200.0;
+    let samples: Vec<f64> = (0..8000)
+        .map(|_| {
+            sim.step(h, segment, [0.0, 0.0]).unwrap();
+            sim.outputs().probe_displacement_m[0]
+        })
+        .collect();
+    [1.0, 2.0, 3.0].map(|order| {
+        let (mut c, mut s) = (0.0, 0.0);
+        for (k, v) in samples.iter().enumerate() {
+            let phase = order * speed * h * k as f64;
+            c += v * phase.cos();
+            s += v * phase.sin();
+        }
+        2.0 * c.hypot(s) / samples.len() as f64
+    })
+}
+
+#[test]
+fn harmonics_match_the_full_model_up_to_half_the_nth_frequency() {
+    let rotor = cracked_paper_rotor();
+    let modes = 8;
+    // the N-th natural frequency of the full model at standstill (modes counted one by one,
+    // so the 8th is the fourth bending pair, 789 Hz)
+    let full_modes = analyse(&rotor, 0.0, modes, Solver::Dense).unwrap();
+    let w_n = full_modes.modes[modes - 1].frequency_rad_s;
+    assert!(
+        (w_n / (2.0 * PI) - 789.2).abs() < 1.0,
+        "{}",
+        w_n / (2.0 * PI)
+    );
+    let (mut worst, mut strongest_2x): (f64, f64) = (0.0, 0.0);
+    for share in [0.1, 0.3, 0.5] {
+        let speed = share * w_n;
+        let full = harmonics(&rotor, speed, 0);
+        let reduced = harmonics(&rotor, speed, modes);
+        for k in 0..3 {
+            let error = (reduced[k] - full[k]).abs() / full[k];
+            worst = worst.max(error);
+            assert!(
+                error < 5e-3,
+                "{}X at {speed:.0} rad/s: reduced {:e} m, full {:e} m ({:.3} %)",
+                k + 1,
+                reduced[k],
+                full[k],
+                100.0 * error
+            );
+        }
+        // the 2X and 3X components are the crack's (a linear rotor has none): well above the
+        // Fourier sum's leakage at every speed
+        assert!(
+            full[1] > 1e-4 * full[0] && full[2] > 1e-4 * full[0],
+            "{full:?}"
+        );
+        strongest_2x = strongest_2x.max(full[1] / full[0]);
+    }
+    assert!(strongest_2x > 0.05, "{strongest_2x}");
+    // measured 3.4e-4 (2X at half the 8th frequency): far inside the bound, and not zero
+    assert!(worst > 1e-7, "{worst}");
+}
+
+#[test]
+fn the_reduced_model_is_much_smaller_and_its_sag_is_exact() {
+    let rotor = cracked_paper_rotor();
+    let full = Simulator::new(&rotor, options(&rotor, 0.0, 0)).unwrap();
+    let reduced = Simulator::new(&rotor, options(&rotor, 0.0, 8)).unwrap();
+    let basis = reduced.reduction().unwrap();
+    assert_eq!(basis.full_size(), rotor.dof_count());
+    assert!(
+        reduced.dof_count() < rotor.dof_count() / 2,
+        "{}",
+        reduced.dof_count()
+    );
+    assert_eq!(basis.frequencies_hz().len(), 8);
+    // gravity's static vector makes the static sag the full model's, at every free DOF
+    let q_full = full.state().displacement.clone();
+    let q_red = reduced.free_displacement();
+    let scale = q_full.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(scale > 1e-6, "{scale}");
+    for (a, b) in q_full.iter().zip(q_red.iter()) {
+        assert!((a - b).abs() <= 1e-9 * scale, "{a} vs {b}");
+    }
+    // kept DOFs are physical: the outputs read there are the full model's
+    let (o_full, o_red) = (full.outputs(), reduced.outputs());
+    for k in 0..2 {
+        assert!(
+            (o_full.probe_displacement_m[k] - o_red.probe_displacement_m[k]).abs() <= 1e-9 * scale
+        );
+        for b in 0..2 {
+            let (f, r) = (o_full.bearing_force_n[b][k], o_red.bearing_force_n[b][k]);
+            assert!(
+                (f - r).abs() <= 1e-7 * f.abs().max(1.0),
+                "bearing {b}: {f} vs {r}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_reduced_model_keeps_energy_like_the_full_one() {
+    // undamped, constant speed, no crack: Newmark conserves ½q̇ᵀMq̇ + ½qᵀKq in the reduced
+    // coordinates as in the full ones (the projection keeps M and K symmetric, G skew)
+    let def = rotorcrack::paper::paper_rotor(5.0, 0.0).unwrap();
+    let rotor = Rotor::new(def).unwrap();
+    let mut opts = options(&rotor, 300.0, 6);
+    opts.gravity = false;
+    opts.damping_ratio = 0.0;
+    opts.unbalance.clear();
+    let mut sim = Simulator::new(&rotor, opts).unwrap();
+    sim.apply_impulse(stations::reference_node(&rotor), [1e-3, 0.0])
+        .unwrap();
+    let e0 = sim.energy().unwrap();
+    assert!(e0 > 0.0);
+    for _ in 0..20_000 {
+        sim.step(5e-5, SpeedSegment::constant(300.0), [0.0, 0.0])
+            .unwrap();
+    }
+    let e1 = sim.energy().unwrap();
+    assert!(((e1 - e0) / e0).abs() < 1e-9, "{e0} -> {e1}");
+}
+
+#[test]
+fn impossible_reductions_are_refused_with_the_reason() {
+    let rotor = cracked_paper_rotor();
+    let too_many = Simulator::new(&rotor, options(&rotor, 0.0, 10_000)).unwrap_err();
+    let text = too_many.to_string();
+    assert!(
+        text.contains("reduced_modes") && text.contains("interior"),
+        "{text}"
+    );
+    let mut opts = options(&rotor, 0.0, 4);
+    opts.kept_nodes = vec![rotor.node_count()];
+    let text = Simulator::new(&rotor, opts).unwrap_err().to_string();
+    assert!(text.contains("kept_nodes"), "{text}");
+    // a state of the full model does not fit the reduced one
+    let full = Simulator::new(&rotor, options(&rotor, 0.0, 0)).unwrap();
+    let mut reduced = Simulator::new(&rotor, options(&rotor, 0.0, 4)).unwrap();
+    let text = reduced
+        .set_state(full.state().clone())
+        .unwrap_err()
+        .to_string();
+    assert!(text.contains("reduced model"), "{text}");
+}
