@@ -189,3 +189,44 @@ fn impossible_reductions_are_refused_with_the_reason() {
         .to_string();
     assert!(text.contains("reduced model"), "{text}");
 }
+
+#[test]
+fn a_tap_between_kept_nodes_rings_the_reduced_model_like_the_full_one() {
+    // the blow lands at 0.2 L, an interior node of the reduced model: it loads the modes through
+    // T's rows there (a kept-DOF-only load would drop it); exact propagation of both models, a
+    // 2 ms half-sine whose content (up to about 750 Hz) lies below the 8th frequency (789 Hz);
+    // measured 1.8e-6 of the swing
+    use rotorcrack::transient::{Impulse, TransientOptions, run};
+    let rotor = cracked_paper_rotor();
+    let record = |modes: usize| {
+        let impulse = Impulse::tap(&rotor, Some(0.2), 0.1, 2e-3, 45.0, 0.1).unwrap();
+        assert!(!rotor.bearing_nodes.contains(&impulse.node));
+        let mut simulation = options(&rotor, 0.0, modes);
+        simulation.unbalance.clear();
+        let run = run(
+            &rotor,
+            &TransientOptions {
+                simulation,
+                final_speed_rad_s: 0.0,
+                duration_s: 0.1,
+                step_s: 1e-4,
+                sample_every: 1,
+                impulse: Some(impulse),
+            },
+        )
+        .unwrap();
+        run.samples
+            .iter()
+            .map(|o| o.probe_displacement_m[0])
+            .collect::<Vec<f64>>()
+    };
+    let (full, reduced) = (record(0), record(8));
+    let sag = full[0];
+    let swing = full.iter().fold(0.0f64, |m, v| m.max((v - sag).abs()));
+    assert!(swing > 1e-7, "{swing}");
+    let worst = full
+        .iter()
+        .zip(&reduced)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(worst < 5e-3 * swing, "{worst:e} of a swing of {swing:e}");
+}

@@ -62,3 +62,34 @@ fn centre_unbalance_of_a_rigid_rotor_matches_the_closed_form() {
         assert!(rel(vb, exact) < tol, "bearing node {vb} vs {exact}");
     }
 }
+
+#[test]
+fn a_speed_sweep_assembled_once_equals_one_assembly_per_speed() {
+    // `unbalance::run` assembles M, C + C_s and K once and adds each speed's iΩ²G while the LU
+    // is filled; `steady_state` assembles T(iΩ) at each speed: the same numbers up to rounding
+    use rotorcrack::analysis::damping::RayleighDamping;
+    use rotorcrack::unbalance::{UnbalanceOptions, run};
+    let rotor =
+        rotorcrack::rotor::Rotor::new(rotorcrack::paper::paper_rotor(5.0, 0.0).unwrap()).unwrap();
+    let speeds: Vec<f64> = (1..=12).map(|k| 150.0 * k as f64).collect();
+    let options = UnbalanceOptions::at_reference_node(&rotor, speeds.clone(), 1e-4, 0.02);
+    let swept = run(&rotor, &options).unwrap();
+    let cs = RayleighDamping::fit(&rotor, 0.02)
+        .unwrap()
+        .matrix(&rotor)
+        .unwrap();
+    let node = rotor.disk_nodes[0];
+    let dof = rotor.reduced(node, 0).unwrap();
+    for (k, &speed) in speeds.iter().enumerate() {
+        let one = steady_state(&rotor, &options.unbalance, Some(&cs), speed).unwrap();
+        let z = one.displacement[dof];
+        let got = &swept.response[k][0].v;
+        assert!(
+            (got.amplitude - z.norm()).abs() <= 1e-12 * z.norm(),
+            "{speed}: {} vs {}",
+            got.amplitude,
+            z.norm()
+        );
+        assert!((got.phase_deg - z.arg().to_degrees()).abs() < 1e-9);
+    }
+}

@@ -467,11 +467,13 @@ impl Rotor {
     /// every step kept, 1e-4 kg m unbalance at the first disk; a tap: 4 s at rest, step 2e-5 s,
     /// every 10th kept, no unbalance. A dict of arrays over the samples with the columns of
     /// `rotorcrack simulate --csv` (time_s, speed_rad_s, angle_rad, disk1_v_m, …; `t_s` is
-    /// time_s), plus method ("newmark" or "matrix-exponential") and step_s.
+    /// time_s), plus method ("newmark" or "matrix-exponential") and step_s. `reduced_modes=N`
+    /// integrates the Craig–Bampton model with N fixed-interface modes (as `simulate
+    /// --reduced-modes N`; 0: the full model).
     #[pyo3(signature = (
         duration_s=None, speed_rpm=None, *, ramp_rpm=None, step_s=None, unbalance_kg_m=None,
         damping_ratio=0.0, gravity=true, sample_every=None, tap=false, tap_position=None,
-        tap_impulse_n_s=0.1, tap_duration_s=1e-3, tap_direction_deg=45.0
+        tap_impulse_n_s=0.1, tap_duration_s=1e-3, tap_direction_deg=45.0, reduced_modes=0
     ))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
@@ -490,7 +492,13 @@ impl Rotor {
         tap_impulse_n_s: f64,
         tap_duration_s: f64,
         tap_direction_deg: f64,
+        reduced_modes: i64,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let reduced_modes = if reduced_modes == 0 {
+            0
+        } else {
+            count("reduced_modes", reduced_modes)?
+        };
         let defaults = if tap {
             transient::record::TAP_DEFAULTS
         } else {
@@ -546,6 +554,7 @@ impl Rotor {
                 damping_ratio: finite("damping_ratio", damping_ratio)?,
                 initial: InitialState::Static,
                 initial_speed_rad_s: start_rpm * RAD_S_PER_RPM,
+                reduced_modes,
                 ..Default::default()
             },
             final_speed_rad_s: stop_rpm * RAD_S_PER_RPM,

@@ -84,6 +84,23 @@ def test_simulate_equals_the_cli_csv(cli, tmp_path):
         np.testing.assert_array_equal(got[name], values, err_msg=name)
 
 
+def test_reduced_simulate_equals_the_cli_csv(cli, tmp_path):
+    path = tmp_path / "r.csv"
+    cli("simulate", "--crack", "0.35:0.5:0", "--duration", 0.05, "--speed-rpm", 2470,
+        "--reduced-modes", 8, "--quiet", "--csv", path)
+    expected = csv_columns(path.read_text())
+    cracked = rc.Rotor.default().with_crack(position=0.35, depth_ratio=0.5, orientation_deg=0.0)
+    got = cracked.simulate(duration_s=0.05, speed_rpm=2470.0, reduced_modes=8)
+    for name, values in expected.items():
+        np.testing.assert_array_equal(got[name], values, err_msg=name)
+    full = cracked.simulate(duration_s=0.05, speed_rpm=2470.0)
+    assert not np.array_equal(full["disk1_v_m"], got["disk1_v_m"])  # another model ran
+    swing = np.ptp(full["disk1_v_m"])
+    assert np.max(np.abs(full["disk1_v_m"] - got["disk1_v_m"])) < 5e-3 * swing
+    with pytest.raises(ValueError, match="reduced_modes"):
+        cracked.simulate(duration_s=0.01, reduced_modes=-1)
+
+
 def test_tap_equals_the_cli_csv(cli, tmp_path):
     path = tmp_path / "tap.csv"
     cli("simulate", "--tap", "--duration", 0.2, "--tap-position", 0.3, "--quiet", "--csv", path)

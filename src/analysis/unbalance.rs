@@ -71,15 +71,36 @@ pub fn steady_state(
     structural: Option<&Banded>,
     speed_rad_s: f64,
 ) -> Result<SteadyState> {
+    let t = quadratic(rotor, structural, speed_rad_s)?;
+    solve(rotor, unbalance, &t, &[], speed_rad_s)
+}
+
+/// $T$ at `speed_rad_s`: M, $C + C_s + \Omega G$, K.
+fn quadratic(
+    rotor: &Rotor,
+    structural: Option<&Banded>,
+    speed_rad_s: f64,
+) -> Result<QuadraticBand> {
     let t = rotor.quadratic_band(speed_rad_s)?;
-    let t = match structural {
+    Ok(match structural {
         Some(s) => QuadraticBand::new(
             t.mass.clone(),
             Banded::combination(&[(1.0, &t.damping), (1.0, s)])?,
             t.stiffness.clone(),
         )?,
         None => t,
-    };
+    })
+}
+
+/// The steady response with $T(i\Omega) + \sum_j c_jA_j$ (`t` and `extra` hold the speed's
+/// matrices together).
+fn solve(
+    rotor: &Rotor,
+    unbalance: &[Unbalance],
+    t: &QuadraticBand,
+    extra: &[(c64, &Banded)],
+    speed_rad_s: f64,
+) -> Result<SteadyState> {
     let n = rotor.dof_count();
     let mut f = vec![c64::new(0.0, 0.0); n];
     let w2 = speed_rad_s * speed_rad_s;
@@ -99,12 +120,14 @@ pub fn steady_state(
             f[r] += e * c64::new(0.0, -1.0);
         }
     }
-    let lu = t.factor(c64::new(0.0, speed_rad_s)).map_err(|_| {
-        Error::Unsolvable(format!(
-            "the rotor has an undamped natural frequency at {speed_rad_s} rad/s: \
-             the steady response is unbounded (add damping)"
-        ))
-    })?;
+    let lu = t
+        .factor_with(c64::new(0.0, speed_rad_s), extra)
+        .map_err(|_| {
+            Error::Unsolvable(format!(
+                "the rotor has an undamped natural frequency at {speed_rad_s} rad/s: \
+                 the steady response is unbounded (add damping)"
+            ))
+        })?;
     lu.solve_in_place(&mut f);
     let mut warnings = Vec::new();
     if !rotor.cracks.is_empty() {
@@ -264,13 +287,41 @@ pub fn run(rotor: &Rotor, options: &UnbalanceOptions) -> Result<UnbalanceRespons
     }
     let mut warnings = rotor.warnings.clone();
     warnings.extend(rotor.speed_warnings(&options.speeds_rad_s));
+    // without bearings or masses tabulated against speed, M, C + C_s and K are the same at every
+    // speed: assembled once, the speed's iΩ·ΩG added while the LU is filled
+    let speed_independent = !rotor.has_speed_dependent_mass()
+        && rotor
+            .definition
+            .bearings
+            .iter()
+            .all(|(_, b)| b.speeds_rad_s.is_empty());
+    let fixed = if speed_independent {
+        let (k, c) = rotor.stiffness_damping_band(0.0)?;
+        let c = match &structural {
+            Some(s) => Banded::combination(&[(1.0, &c), (1.0, s)])?,
+            None => c,
+        };
+        Some(QuadraticBand::new(rotor.mass_band().clone(), c, k)?)
+    } else {
+        None
+    };
+    let gyroscopic = rotor.gyroscopic_band();
     // every speed is its own problem: solved in parallel, collected in speed order
     // (the first error in speed order is the one reported, whichever thread met it first)
     let rows: Vec<Result<(Vec<StationResponse>, Vec<String>)>> = options
         .speeds_rad_s
         .par_iter()
         .map(|&speed| {
-            let res = steady_state(rotor, &options.unbalance, structural.as_ref(), speed)?;
+            let res = match &fixed {
+                Some(t) => solve(
+                    rotor,
+                    &options.unbalance,
+                    t,
+                    &[(c64::new(0.0, speed * speed), gyroscopic)],
+                    speed,
+                )?,
+                None => steady_state(rotor, &options.unbalance, structural.as_ref(), speed)?,
+            };
             let bearings = rotor
                 .definition
                 .bearings

@@ -94,7 +94,19 @@ impl QuadraticBand {
 
     /// LU factorisation of $T(\lambda)$.
     pub fn factor(&self, lambda: c64) -> Result<ComplexBandLu> {
-        ComplexBandLu::factor(self, lambda)
+        ComplexBandLu::factor(self, lambda, &[])
+    }
+
+    /// LU factorisation of $T(\lambda) + \sum_j c_jA_j$ (same size; e.g. a speed's $i\Omega^2G$
+    /// added to a speed-independent $T$, so that a frequency sweep assembles nothing per speed).
+    pub fn factor_with(&self, lambda: c64, extra: &[(c64, &Banded)]) -> Result<ComplexBandLu> {
+        if extra.iter().any(|(_, a)| a.size() != self.size()) {
+            return Err(Error::numerical(
+                "complex band LU",
+                "an added term differs in size",
+            ));
+        }
+        ComplexBandLu::factor(self, lambda, extra)
     }
 }
 
@@ -116,7 +128,7 @@ pub struct ComplexBandLu {
 }
 
 impl ComplexBandLu {
-    fn factor(t: &QuadraticBand, lambda: c64) -> Result<Self> {
+    fn factor(t: &QuadraticBand, lambda: c64, extra: &[(c64, &Banded)]) -> Result<Self> {
         if !(lambda.re.is_finite() && lambda.im.is_finite()) {
             return Err(Error::numerical(
                 "complex band LU",
@@ -124,11 +136,13 @@ impl ComplexBandLu {
             ));
         }
         let n = t.size();
-        let band: Band = t
-            .mass
-            .band()
-            .union(t.damping.band())
-            .union(t.stiffness.band());
+        let band: Band = extra.iter().fold(
+            t.mass
+                .band()
+                .union(t.damping.band())
+                .union(t.stiffness.band()),
+            |b, (_, a)| b.union(a.band()),
+        );
         let kl = band.lower;
         let ku_fill = (band.upper + kl).min(n.saturating_sub(1));
         let w = kl + ku_fill + 1;
@@ -157,6 +171,13 @@ impl ComplexBandLu {
                     for (x, v) in dst.iter_mut().zip(a) {
                         *x += coef * *v;
                     }
+                }
+            }
+            for (coef, a) in extra {
+                let (lo_a, values) = a.row(i);
+                let dst = &mut row[lo_a + kl - i..lo_a + kl - i + values.len()];
+                for (x, v) in dst.iter_mut().zip(values) {
+                    *x += *coef * *v;
                 }
             }
         }

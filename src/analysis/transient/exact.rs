@@ -95,12 +95,7 @@ pub(super) fn run(
     }) = pulse
     {
         let w = std::f64::consts::PI / duration_s;
-        let mut b = vec![0.0; n];
-        for (axis, j) in impulse_n_s.iter().enumerate() {
-            if let Some(r) = sim.index(node, axis) {
-                b[r] += 0.5 * w * j;
-            }
-        }
+        let mut b = sim.translation_load(node, impulse_n_s.map(|j| 0.5 * w * j));
         lu.solve_in_place(&mut b);
         for i in 0..n {
             a[(n + i, is)] = b[i];

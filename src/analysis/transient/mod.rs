@@ -766,23 +766,7 @@ impl Simulator {
                 "must be finite",
             ));
         }
-        let mut jump = vec![0.0; self.dof_count()];
-        for (axis, j) in impulse_n_s.iter().enumerate() {
-            if let Some(d) = self.rotor.reduced(node, axis) {
-                match &self.reduction {
-                    Some(red) => {
-                        // Tᵀ e_d J: a kept DOF is its own coordinate; an interior one loads the
-                        // modes through its row of T
-                        let mut e = vec![0.0; red.full_size()];
-                        e[d] = *j;
-                        for (x, y) in jump.iter_mut().zip(red.project_vector(&e)) {
-                            *x += y;
-                        }
-                    }
-                    None => jump[d] += j,
-                }
-            }
-        }
+        let mut jump = self.translation_load(node, impulse_n_s);
         if self.mass_lu.is_none() {
             self.mass_lu = Some(BandedLu::factor(&self.mass)?);
         }
@@ -794,6 +778,29 @@ impl Simulator {
             *v += dv;
         }
         self.recompute_acceleration()
+    }
+
+    /// A load `force` along Y and Z at mesh node `node` as a vector of the simulated
+    /// coordinates: on the free DOFs, or $T^Tf$ in a reduced model (a kept node's DOFs are
+    /// coordinates themselves; an interior node loads the modes through its rows of T).
+    pub fn translation_load(&self, node: usize, force: [f64; 2]) -> Vec<f64> {
+        let mut f = vec![0.0; self.dof_count()];
+        let mut full = self
+            .reduction
+            .as_ref()
+            .map(|red| vec![0.0; red.full_size()]);
+        for (axis, value) in force.iter().enumerate() {
+            if let Some(d) = self.rotor.reduced(node, axis) {
+                match &mut full {
+                    Some(v) => v[d] += value,
+                    None => f[d] += value,
+                }
+            }
+        }
+        if let (Some(red), Some(v)) = (&self.reduction, full) {
+            f = red.project_vector(&v);
+        }
+        f
     }
 
     /// The rotor being simulated.
