@@ -894,6 +894,35 @@ fn common_sections(x: &mut String) {
     );
 }
 
+/// ` unit=… relativeQuantity=… min=… max=…` of a variable (those it has), the same in FMI 2.0
+/// and 3.0.
+fn quantity_attributes(v: &Variable) -> String {
+    let mut attrs = String::new();
+    if let Some(u) = v.unit {
+        let _ = write!(attrs, r#" unit="{}""#, xml_escape(u));
+    }
+    if v.relative {
+        attrs.push_str(r#" relativeQuantity="true""#);
+    }
+    if let Some(m) = v.min {
+        let _ = write!(attrs, r#" min="{}""#, num(m));
+    }
+    if let Some(m) = v.max {
+        let _ = write!(attrs, r#" max="{}""#, num(m));
+    }
+    attrs
+}
+
+/// ` start="…"` of a variable with a start value (FMI 3.0 writes a String's as a child element).
+fn start_attribute(v: &Variable) -> String {
+    match v.start {
+        Some(Start::Real(s)) => format!(r#" start="{}""#, num(s)),
+        Some(Start::Boolean(b)) => format!(r#" start="{b}""#),
+        Some(Start::String(s)) => format!(r#" start="{}""#, xml_escape(s)),
+        None => String::new(),
+    }
+}
+
 /// `modelDescription.xml` without the GUID (the GUID is a hash of this text).
 fn description_body(guid: &str) -> String {
     let mut x = String::new();
@@ -925,31 +954,8 @@ fn description_body(guid: &str) -> String {
             v.vr,
             xml_escape(v.description)
         );
-        let mut attrs = String::new();
-        if let Some(u) = v.unit {
-            let _ = write!(attrs, r#" unit="{}""#, xml_escape(u));
-        }
-        if v.relative {
-            attrs.push_str(r#" relativeQuantity="true""#);
-        }
-        if let Some(m) = v.min {
-            let _ = write!(attrs, r#" min="{}""#, num(m));
-        }
-        if let Some(m) = v.max {
-            let _ = write!(attrs, r#" max="{}""#, num(m));
-        }
-        match v.start {
-            Some(Start::Real(s)) => {
-                let _ = write!(attrs, r#" start="{}""#, num(s));
-            }
-            Some(Start::Boolean(b)) => {
-                let _ = write!(attrs, r#" start="{b}""#);
-            }
-            Some(Start::String(s)) => {
-                let _ = write!(attrs, r#" start="{}""#, xml_escape(s));
-            }
-            None => {}
-        }
+        let mut attrs = quantity_attributes(v);
+        attrs.push_str(&start_attribute(v));
         let tag = match v.kind {
             Kind::Real => "Real",
             Kind::Boolean => "Boolean",
@@ -1056,18 +1062,7 @@ fn description3_body(token: &str) -> String {
         if let Some(i) = initial {
             let _ = write!(attrs, r#" initial="{i}""#);
         }
-        if let Some(u) = v.unit {
-            let _ = write!(attrs, r#" unit="{}""#, xml_escape(u));
-        }
-        if v.relative {
-            attrs.push_str(r#" relativeQuantity="true""#);
-        }
-        if let Some(m) = v.min {
-            let _ = write!(attrs, r#" min="{}""#, num(m));
-        }
-        if let Some(m) = v.max {
-            let _ = write!(attrs, r#" max="{}""#, num(m));
-        }
+        attrs.push_str(&quantity_attributes(v));
         let description = xml_escape(v.description);
         match (v.kind, v.start) {
             (Kind::String, start) => {
@@ -1080,16 +1075,8 @@ fn description3_body(token: &str) -> String {
                     r#"    <String{attrs} description="{description}"><Start value="{start}"/></String>"#
                 );
             }
-            (kind, start) => {
-                match start {
-                    Some(Start::Real(s)) => {
-                        let _ = write!(attrs, r#" start="{}""#, num(s));
-                    }
-                    Some(Start::Boolean(b)) => {
-                        let _ = write!(attrs, r#" start="{b}""#);
-                    }
-                    _ => {}
-                }
+            (kind, _) => {
+                attrs.push_str(&start_attribute(v));
                 let tag = if kind == Kind::Real {
                     "Float64"
                 } else {

@@ -28,8 +28,8 @@ use std::path::PathBuf;
 
 use super::{
     Component, Logger, Logger3, c_text, deserialize, done, free_instance, free_state, get_arrays,
-    get_state, none_of, quiet_panics, register_instance, serialize, serialized_size, set_arrays,
-    set_debug_logging, set_state, slice, text, with_instance, write_out,
+    get_state, get_strings, none_of, quiet_panics, register_instance, serialize, serialized_size,
+    set_arrays, set_debug_logging, set_state, set_strings, slice, text, with_instance, write_out,
 };
 use crate::calls::{Abi, Call};
 use crate::instance::{Failure, Instance, Status};
@@ -440,15 +440,7 @@ pub unsafe extern "C" fn fmi3GetString(
         scalar_counts(nvr, n_values)?;
         // SAFETY: arrays of `nvr` elements (the master's obligation)
         let (vrs, out) = unsafe { get_arrays(vr, nvr, values) }?;
-        let mut strings = Vec::with_capacity(nvr);
-        for v in vrs {
-            strings.push(c_text(&comp.instance.get_string(*v)?));
-        }
-        for (o, s) in out.iter_mut().zip(&strings) {
-            *o = s.as_ptr();
-        }
-        comp.strings = strings;
-        Ok(Status::Ok)
+        get_strings(comp, vrs, out)
     })
 }
 
@@ -466,14 +458,12 @@ pub unsafe extern "C" fn fmi3SetString(
 ) -> c_int {
     with3(c, Call::SetString, "fmi3SetString", |comp| {
         scalar_counts(nvr, n_values)?;
-        // SAFETY: arrays of `nvr` elements (the master's obligation)
-        let (vrs, vals) = unsafe { set_arrays(vr, nvr, values) }?;
-        for (v, p) in vrs.iter().zip(vals) {
-            // SAFETY: each value is a NUL-terminated string
-            let s = unsafe { text(*p, "string value") }?;
-            comp.instance.set_string(*v, s)?;
+        // SAFETY: arrays of `nvr` elements; each value a NUL-terminated string (the master's
+        // obligation)
+        unsafe {
+            let (vrs, vals) = set_arrays(vr, nvr, values)?;
+            set_strings(comp, vrs, vals)
         }
-        Ok(Status::Ok)
     })
 }
 

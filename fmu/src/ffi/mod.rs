@@ -509,6 +509,40 @@ pub(crate) unsafe fn set_debug_logging(
     Ok(Status::Ok)
 }
 
+/// String getter of both versions: the strings stay valid until the next call on the instance.
+pub(crate) fn get_strings(
+    comp: &mut Component,
+    vrs: &[u32],
+    out: &mut [*const c_char],
+) -> Result<Status, Failure> {
+    let mut strings = Vec::with_capacity(vrs.len());
+    for v in vrs {
+        strings.push(c_text(&comp.instance.get_string(*v)?));
+    }
+    for (o, s) in out.iter_mut().zip(&strings) {
+        *o = s.as_ptr();
+    }
+    comp.strings = strings;
+    Ok(Status::Ok)
+}
+
+/// String setter of both versions.
+///
+/// # Safety
+/// Each value is NULL or a NUL-terminated string.
+pub(crate) unsafe fn set_strings(
+    comp: &mut Component,
+    vrs: &[u32],
+    values: &[*const c_char],
+) -> Result<Status, Failure> {
+    for (v, p) in vrs.iter().zip(values) {
+        // SAFETY: NULL or NUL-terminated (the master's obligation)
+        let s = unsafe { text(*p, "string value") }?;
+        comp.instance.set_string(*v, s)?;
+    }
+    Ok(Status::Ok)
+}
+
 /// Register a new component (Box) as live and return its handle.
 pub(crate) fn register_instance(comp: Box<Component>) -> *mut c_void {
     let ptr = Box::into_raw(comp) as *mut c_void;
