@@ -237,7 +237,8 @@ pub struct Outputs {
 #[derive(Debug, Clone)]
 struct Effective {
     key: [f64; 3],
-    lu: BandedLu,
+    /// solves with the effective matrix S
+    solver: StepSolver,
     /// $D = C + C_s + \Omega G$
     damping: Banded,
     /// $W = S^{-1}U$ (columns)
@@ -245,9 +246,24 @@ struct Effective {
     /// $Z = U^TW$, row-major 4m × 4m
     z: Vec<f64>,
     bearings: Vec<BearingCoefficients>,
-    /// a reduced model's step in dense form (its matrices are full: dense row-major products
-    /// beat band sweeps and triangular solves there)
-    dense: Option<DenseStep>,
+}
+
+/// How a step solves with S: band LU for the full model; one dense product for a reduced
+/// model, whose matrices are full (dense products beat band sweeps and triangular solves there).
+#[derive(Debug, Clone)]
+enum StepSolver {
+    Band(BandedLu),
+    Dense(DenseStep),
+}
+
+impl StepSolver {
+    /// `b` ← $S^{-1}b$.
+    fn solve(&self, b: &mut [f64]) {
+        match self {
+            StepSolver::Band(lu) => lu.solve_in_place(b),
+            StepSolver::Dense(d) => d.solve_alone(b),
+        }
+    }
 }
 
 /// A reduced model's step as one dense product: the displacement at the end of the step is
@@ -290,6 +306,15 @@ impl DenseStep {
         })
     }
 
+    /// `b` ← $S^{-1}b$ (the operator's first block; for the Woodbury columns, not per step).
+    fn solve_alone(&self, b: &mut [f64]) {
+        let r = b.len();
+        let x: Vec<f64> = (0..r)
+            .map(|i| (0..r).map(|j| self.operator_t[(j, i)] * b[j]).sum())
+            .collect();
+        b.copy_from_slice(&x);
+    }
+
     /// `rhs` ← $S^{-1}(\mathrm{rhs} + Mx_1 + Dx_2)$.
     fn solve(&mut self, x1: &[f64], x2: &[f64], rhs: &mut [f64]) {
         let r = rhs.len();
@@ -315,6 +340,11 @@ pub struct Simulator {
     /// the Craig–Bampton basis when the model is reduced: then every matrix, vector and index
     /// below is in reduced coordinates
     reduction: Option<std::sync::Arc<Reduction>>,
+    /// a reduced model's $T^TKT$ and $T^TCT$ with the bearings at `initial_speed_rad_s`, and
+    /// those bearings' coefficients: bearings act on kept DOFs only, so at another speed the
+    /// reduced K and C are these plus the bearings' change at their coordinates (no projection
+    /// per speed)
+    reduced_kc: Option<std::sync::Arc<(Banded, Banded, Vec<BearingCoefficients>)>>,
     mass: Banded,
     gyroscopic: Banded,
     /// V-plane rows of G
@@ -511,8 +541,24 @@ impl Simulator {
             tmp: vec![0.0; 2 * n],
             small: vec![0.0; m4 * (m4 + 2)],
             rotor: rotor.clone(),
+            reduced_kc: None,
             reduction,
         };
+        if let Some(red) = &sim.reduction {
+            let speed = sim.options.initial_speed_rad_s;
+            let (k, c) = rotor.stiffness_damping_band(speed)?;
+            let bearings = rotor
+                .definition
+                .bearings
+                .iter()
+                .map(|(_, b)| b.at(speed))
+                .collect::<Result<Vec<_>>>()?;
+            sim.reduced_kc = Some(std::sync::Arc::new((
+                red.project(&k)?,
+                red.project(&c)?,
+                bearings,
+            )));
+        }
         sim.initialise()?;
         Ok(sim)
     }
@@ -580,11 +626,26 @@ impl Simulator {
 
     /// K and C (bearings, seals) at `speed_rad_s` in the simulated coordinates.
     pub(super) fn stiffness_damping(&self, speed_rad_s: f64) -> Result<(Banded, Banded)> {
-        let (k, c) = self.rotor.stiffness_damping_band(speed_rad_s)?;
-        match &self.reduction {
-            Some(r) => Ok((r.project(&k)?, r.project(&c)?)),
-            None => Ok((k, c)),
+        let Some(base) = &self.reduced_kc else {
+            return self.rotor.stiffness_damping_band(speed_rad_s);
+        };
+        let (k0, c0, bearings0) = base.as_ref();
+        let (mut k, mut c) = (k0.clone(), c0.clone());
+        if self.speed_dependent && speed_rad_s != self.options.initial_speed_rad_s {
+            let bearings = self.rotor.definition.bearings.iter().map(|(_, b)| b);
+            for ((b, at0), &node) in bearings.zip(bearings0).zip(&self.rotor.bearing_nodes) {
+                let now = b.at(speed_rad_s)?;
+                for (r, ra) in (0..2).filter_map(|a| Some((a, self.index(node, a)?))) {
+                    for (s, sb) in (0..2).filter_map(|a| Some((a, self.index(node, a)?))) {
+                        let dk = now.stiffness_n_m[(r, s)] - at0.stiffness_n_m[(r, s)];
+                        let dc = now.damping_ns_m[(r, s)] - at0.damping_ns_m[(r, s)];
+                        k.add(ra, sb, dk)?;
+                        c.add(ra, sb, dc)?;
+                    }
+                }
+            }
         }
+        Ok((k, c))
     }
 
     /// The displacement of every free DOF [m, rad] (the state itself for the full model, its
@@ -923,21 +984,20 @@ impl Simulator {
             (2.0 * speed / h, &self.gyroscopic),
             (accel, &self.k_st),
         ];
-        let lu = BandedLu::factor_terms(&terms)?;
-        let dense = match self.reduction {
-            Some(_) => Some(DenseStep::new(
+        let solver = match self.reduction {
+            Some(_) => StepSolver::Dense(DenseStep::new(
                 &Banded::combination(&terms)?,
                 &self.mass,
                 &damping,
             )?),
-            None => None,
+            None => StepSolver::Band(BandedLu::factor_terms(&terms)?),
         };
         let w: Vec<Vec<f64>> = self
             .basis
             .iter()
             .map(|u| {
                 let mut x = u.clone();
-                lu.solve_in_place(&mut x);
+                solver.solve(&mut x);
                 x
             })
             .collect();
@@ -959,12 +1019,11 @@ impl Simulator {
             .collect::<Result<Vec<_>>>()?;
         self.effective = Some(Effective {
             key,
-            lu,
+            solver,
             damping,
             w,
             z,
             bearings,
-            dense,
         });
         Ok(())
     }
@@ -1119,11 +1178,11 @@ impl Simulator {
             *t2 = a1 * u + v;
         }
         let eff = self.effective.as_mut().expect("factorised above");
-        match &mut eff.dense {
-            Some(d) => d.solve(x1, x2, rhs),
-            None => {
+        match &mut eff.solver {
+            StepSolver::Dense(d) => d.solve(x1, x2, rhs),
+            StepSolver::Band(lu) => {
                 mul_add_pair(&self.mass, x1, &eff.damping, x2, rhs);
-                eff.lu.solve_in_place(rhs);
+                lu.solve_in_place(rhs);
             }
         }
         let eff = self.effective.as_ref().expect("factorised above");
@@ -1363,4 +1422,49 @@ fn solve_small(a: &mut [f64], b: &mut [f64], n: usize) -> Result<()> {
         b[k] = (b[k] - s) / a[k * n + k];
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_reduced_models_speed_dependent_bearings_equal_the_projection_at_every_speed() {
+        // the stepped compressor's bearings and seal are tabulated against speed: the reduced
+        // K(Ω), C(Ω) built from the projection at the start speed plus the bearings' change at
+        // their kept coordinates must equal TᵀK(Ω)T, TᵀC(Ω)T projected afresh
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("examples/models/stepped_compressor.toml");
+        let rotor = crate::model::ModelFile::from_path(&path)
+            .unwrap()
+            .build()
+            .unwrap();
+        let options = SimulationOptions {
+            initial_speed_rad_s: 300.0,
+            reduced_modes: 6,
+            ..Default::default()
+        };
+        let sim = Simulator::new(&rotor, options).unwrap();
+        assert!(sim.speed_dependent);
+        let red = sim.reduction().unwrap();
+        for speed in [0.0, 300.0, 555.0, 1100.0] {
+            let (k, c) = sim.stiffness_damping(speed).unwrap();
+            let (kf, cf) = rotor.stiffness_damping_band(speed).unwrap();
+            for (got, full) in [(k, kf), (c, cf)] {
+                let want = red.project(&full).unwrap();
+                let scale = want.max_abs();
+                let (a, b) = (got.to_dense().unwrap(), want.to_dense().unwrap());
+                for i in 0..a.nrows() {
+                    for j in 0..a.ncols() {
+                        assert!(
+                            (a[(i, j)] - b[(i, j)]).abs() <= 1e-12 * scale,
+                            "{speed} rad/s ({i}, {j}): {} vs {}",
+                            a[(i, j)],
+                            b[(i, j)]
+                        );
+                    }
+                }
+            }
+        }
+    }
 }
