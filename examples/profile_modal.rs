@@ -20,6 +20,14 @@ fn main() {
         println!("{:.1} µs per LFC", t.elapsed().as_secs_f64() / 2000.0 * 1e6);
         return;
     }
+    if let Some(rest) = which.strip_prefix("transient") {
+        // `transient[-reduced][-held|-ramp]`: 20 simulated seconds at 10 kHz of the bench's
+        // cracked rotor; `-held` changes the speed every 1 ms (an FMU master's held input),
+        // `-ramp` at every step
+        let how = |w: &str| rest.contains(w);
+        transient(&rotor, how("reduced"), how("held"), how("ramp"));
+        return;
+    }
     if which == "campbell" {
         let speeds: Vec<f64> = (0..50).map(|i| 3141.6 * i as f64 / 49.0).collect();
         for orders in [vec![1.0], vec![]] {
@@ -50,5 +58,51 @@ fn main() {
     println!(
         "{:.1} µs per modal",
         t.elapsed().as_secs_f64() / 2000.0 * 1e6
+    );
+}
+
+fn transient(rotor: &rotorcrack::rotor::Rotor, reduced: bool, held: bool, ramp: bool) {
+    use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+    let mut def = rotor.definition.clone();
+    def.cracks.push(rotorcrack::rotor::CrackDefinition {
+        position_m: 0.35 * def.length_m,
+        depth_ratio: 0.5,
+        orientation_rad: 0.0,
+    });
+    let cracked = rotorcrack::rotor::Rotor::new(def).unwrap();
+    let speed = 2470.0 * std::f64::consts::PI / 30.0;
+    let options = SimulationOptions {
+        gravity: true,
+        unbalance: vec![rotorcrack::unbalance::Unbalance {
+            node: rotorcrack::analysis::stations::reference_node(&cracked),
+            amount_kg_m: 1e-4,
+            phase_rad: 0.0,
+        }],
+        damping_ratio: 0.02,
+        initial: InitialState::Static,
+        initial_speed_rad_s: speed,
+        reduced_modes: if reduced { 8 } else { 0 },
+        ..Default::default()
+    };
+    let mut sim = Simulator::new(&cracked, options).unwrap();
+    let t = std::time::Instant::now();
+    let steps = 200_000;
+    for k in 0..steps {
+        let segment = if ramp {
+            SpeedSegment {
+                start_rad_s: speed + 500.0 * 1e-4 * k as f64,
+                acceleration_rad_s2: 500.0,
+            }
+        } else if held {
+            SpeedSegment::constant(speed + (k / 10) as f64 * 1e-3)
+        } else {
+            SpeedSegment::constant(speed)
+        };
+        sim.step(1e-4, segment, [0.0, 0.0]).unwrap();
+    }
+    println!(
+        "{:.3} µs per step ({} coordinates)",
+        t.elapsed().as_secs_f64() / steps as f64 * 1e6,
+        sim.dof_count()
     );
 }

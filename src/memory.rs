@@ -25,9 +25,18 @@ pub fn gib(bytes: f64) -> f64 {
     bytes / 1024f64.powi(3)
 }
 
-/// `Ok` when `bytes` fit in [`BUDGET_FRACTION`] of the available memory; otherwise an error
-/// for `field` = `value` that says how much `what` would need.
+/// Requests this small pass without asking the system: reading `/proc/meminfo` costs tens of
+/// microseconds, more than a reduced model's whole refactorisation, and no machine that runs
+/// the process at all lacks 16 MiB.
+pub const ALWAYS_FITS_BYTES: f64 = 16.0 * 1024.0 * 1024.0;
+
+/// `Ok` when `bytes` fit in [`BUDGET_FRACTION`] of the available memory (or are below
+/// [`ALWAYS_FITS_BYTES`]); otherwise an error for `field` = `value` that says how much `what`
+/// would need.
 pub fn check(field: &str, value: impl ToString, what: &str, bytes: f64) -> Result<()> {
+    if bytes.is_finite() && (0.0..ALWAYS_FITS_BYTES).contains(&bytes) {
+        return Ok(());
+    }
     let available = available_bytes();
     if bytes.is_finite() && bytes <= BUDGET_FRACTION * available {
         return Ok(());

@@ -393,6 +393,7 @@ pub struct BandedLu {
     kl: usize,
     /// upper bandwidth of U including fill
     ku_fill: usize,
+
     /// row i holds columns i - kl ..= i + ku_fill
     width: usize,
     data: Vec<f64>,
@@ -409,6 +410,8 @@ pub struct BandedLu {
     lower_rows: Vec<f64>,
     /// 1 / U[i, i]
     inv_diag: Vec<f64>,
+    /// U by rows divided by its diagonal: `upper_rows[k·ku_used + t]` = U[k, k + 1 + t] / U[k, k]
+    upper_rows: Vec<f64>,
 }
 
 impl BandedLu {
@@ -441,6 +444,7 @@ impl BandedLu {
     pub fn factor_combination(terms: &[(f64, &Banded)]) -> Result<Self> {
         let (mut lu, _) = Self::filled(terms)?;
         lu.eliminate(1.0)?;
+        lu.set_upper_rows();
         Ok(lu)
     }
 
@@ -500,6 +504,7 @@ impl BandedLu {
                 lu.inv_diag[i] = 1.0 / lu.data[start];
             }
         }
+        lu.set_upper_rows();
         Ok(lu)
     }
 
@@ -520,6 +525,24 @@ impl BandedLu {
             scale: Vec::new(),
             lower_rows: Vec::new(),
             inv_diag: Vec::new(),
+            upper_rows: Vec::new(),
+        }
+    }
+
+    /// U's rows over its diagonal, for the back substitution (after any scaling was folded in).
+    fn set_upper_rows(&mut self) {
+        let (n, ku) = (self.n, self.ku_used);
+        self.upper_rows = vec![0.0; n * ku];
+        for k in 0..n {
+            let jmax = (k + ku).min(n - 1);
+            let row = self.at(k, k);
+            let d = self.inv_diag[k];
+            for (x, u) in self.upper_rows[k * ku..k * ku + jmax - k]
+                .iter_mut()
+                .zip(&self.data[row + 1..=row + jmax - k])
+            {
+                *x = u * d;
+            }
         }
     }
 
@@ -633,19 +656,29 @@ impl BandedLu {
                 }
             }
         } else {
-            // row-oriented, two partial sums: only the last term waits for b[i − 1]
-            for i in 1..n {
+            // row-oriented, the terms added oldest first as one chain of fused multiply–adds:
+            // the term that waits for b[i − 1] is the last, so rows follow each other one FMA
+            // latency apart (a sum split in partial sums would put three operations after it)
+            let head = if kl == RIM { n.min(kl) } else { n };
+            for i in 1..head {
                 let k0 = i.saturating_sub(kl);
                 let row = &self.lower_rows[i * kl + k0 + kl - i..(i + 1) * kl];
-                b[i] -= split_dot(row, &b[k0..i]);
+                b[i] = fma_chain(b[i], row, &b[k0..i]);
+            }
+            if kl == RIM && n > kl {
+                forward_rim(&self.lower_rows, b);
             }
         }
-        for k in (0..n).rev() {
-            let jmax = (k + self.ku_used).min(n - 1);
-            let row = self.at(k, k);
-            let s =
-                b[k] - split_dot_last_first(&self.data[row + 1..=row + jmax - k], &b[k + 1..=jmax]);
-            b[k] = s * self.inv_diag[k];
+        // the same for U over its diagonal, nearest column last: b[k] = b[k]/U_kk − Σ U'_kj b[j]
+        let ku = self.ku_used;
+        let tail = if ku == RIM { n.saturating_sub(ku) } else { 0 };
+        for k in (tail..n).rev() {
+            let jmax = (k + ku).min(n - 1);
+            let row = &self.upper_rows[k * ku..k * ku + jmax - k];
+            b[k] = fma_chain_reversed(b[k] * self.inv_diag[k], row, &b[k + 1..=jmax]);
+        }
+        if tail > 0 {
+            backward_rim(&self.upper_rows, &self.inv_diag, b, tail);
         }
         for (bi, d) in b.iter_mut().zip(&self.scale) {
             *bi *= d;
@@ -653,37 +686,83 @@ impl BandedLu {
     }
 }
 
-/// $\sum_t a_t b_t$ with two interleaved partial sums (halves the dependency chain).
+/// $t - \sum_j a_j b_j$ as one chain of fused multiply–adds in index order (the last term
+/// enters last).
 #[inline]
-fn split_dot(a: &[f64], b: &[f64]) -> f64 {
-    let (mut s0, mut s1) = (0.0, 0.0);
-    let mut pairs = a.chunks_exact(2).zip(b.chunks_exact(2));
-    for (x, y) in &mut pairs {
-        s0 += x[0] * y[0];
-        s1 += x[1] * y[1];
-    }
-    if a.len() % 2 == 1 {
-        s0 += a[a.len() - 1] * b[a.len() - 1];
-    }
-    s0 + s1
+fn fma_chain(t: f64, a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(t, |acc, (x, y)| (-x).mul_add(*y, acc))
 }
 
-/// As [`split_dot`], summing from the end so that the first term (the one that waits for the
-/// value just computed in a back substitution) enters last.
+/// The half-bandwidth of a 2-node beam mesh with 4 DOFs per node, for which the triangular
+/// sweeps have unrolled versions.
+const RIM: usize = 7;
+
+/// Forward sweep of rows `RIM..` of a unit lower factor with `RIM` sub-diagonals (rows by
+/// [`BandedLu::lower_rows`]). The last `RIM` solutions are carried in registers, a ring
+/// indexed by constants in blocks of `RIM` rows, so a row waits for the one before by one
+/// fused multiply–add, not by a store and a reload.
+fn forward_rim(lower_rows: &[f64], b: &mut [f64]) {
+    let n = b.len();
+    // w[(j + t) % RIM] = b[i + j − RIM + t] at row i + j of the block starting at i
+    let mut w: [f64; RIM] = b[..RIM].try_into().expect("n > RIM");
+    let mut i = RIM;
+    while i + RIM <= n {
+        let rows: &[f64; RIM * RIM] = lower_rows[i * RIM..(i + RIM) * RIM]
+            .try_into()
+            .expect("RIM entries per row");
+        for j in 0..RIM {
+            let mut acc = b[i + j];
+            for t in 0..RIM {
+                acc = (-rows[j * RIM + t]).mul_add(w[(j + t) % RIM], acc);
+            }
+            w[j] = acc;
+            b[i + j] = acc;
+        }
+        i += RIM;
+    }
+    for r in i..n {
+        let row = &lower_rows[r * RIM..(r + 1) * RIM];
+        b[r] = fma_chain(b[r], row, &b[r - RIM..r]);
+    }
+}
+
+/// Back substitution of rows `0..tail` (all rows below done) with `RIM` super-diagonals over
+/// the diagonal (rows by [`BandedLu::upper_rows`]), solutions carried in registers as in
+/// [`forward_rim`].
+fn backward_rim(upper_rows: &[f64], inv_diag: &[f64], b: &mut [f64], tail: usize) {
+    // w[(t + RIM − j) % RIM] = b[top − j + t] at row top − 1 − j of the block below `top`
+    let mut w: [f64; RIM] = b[tail..tail + RIM].try_into().expect("RIM rows below");
+    let mut top = tail;
+    while top >= RIM {
+        let k0 = top - RIM;
+        let rows: &[f64; RIM * RIM] = upper_rows[k0 * RIM..top * RIM]
+            .try_into()
+            .expect("RIM entries per row");
+        for j in 0..RIM {
+            let k = top - 1 - j;
+            let row = &rows[(k - k0) * RIM..(k - k0 + 1) * RIM];
+            let mut acc = b[k] * inv_diag[k];
+            for t in (0..RIM).rev() {
+                acc = (-row[t]).mul_add(w[(t + RIM - j) % RIM], acc);
+            }
+            w[RIM - 1 - j] = acc;
+            b[k] = acc;
+        }
+        top = k0;
+    }
+    for k in (0..top).rev() {
+        let row = &upper_rows[k * RIM..(k + 1) * RIM];
+        b[k] = fma_chain_reversed(b[k] * inv_diag[k], row, &b[k + 1..=k + RIM]);
+    }
+}
+
+/// As [`fma_chain`], in reverse index order (the first term enters last).
 #[inline]
-fn split_dot_last_first(a: &[f64], b: &[f64]) -> f64 {
-    let m = a.len();
-    let (mut s0, mut s1) = (0.0, 0.0);
-    let mut t = m;
-    while t >= 2 {
-        s0 += a[t - 1] * b[t - 1];
-        s1 += a[t - 2] * b[t - 2];
-        t -= 2;
-    }
-    if t == 1 {
-        s1 += a[0] * b[0];
-    }
-    s0 + s1
+fn fma_chain_reversed(t: f64, a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .rev()
+        .fold(t, |acc, (x, y)| (-x).mul_add(*y, acc))
 }
 
 /// Cholesky factorisation $A = LL^T$ of a symmetric positive definite band matrix (half-bandwidth
@@ -835,6 +914,48 @@ mod tests {
         lu.solve_in_place(&mut b);
         for i in 0..n {
             assert!((b[i] - x[i]).abs() < 1e-9, "{i}: {} vs {}", b[i], x[i]);
+        }
+    }
+
+    /// The unrolled sweeps for a half-bandwidth of 7 (a beam mesh's, carried in registers in
+    /// blocks of 7 rows) solve as the general ones do: sizes around and between whole blocks,
+    /// without swaps (diagonally dominant) and with them (a small diagonal).
+    #[test]
+    fn band_lu_with_half_bandwidth_seven_solves_at_every_size() {
+        for n in [1, 2, 7, 8, 13, 14, 15, 21, 30, 57] {
+            for small_diagonal in [false, true] {
+                let a = Mat::<f64>::from_fn(n, n, |i, j| {
+                    let d = j as i64 - i as i64;
+                    if !(-7..=7).contains(&d) {
+                        0.0
+                    } else if d == 0 {
+                        if small_diagonal {
+                            1e-3
+                        } else {
+                            20.0 + i as f64
+                        }
+                    } else {
+                        ((i * 13 + j * 7) % 11) as f64 * 0.25 - 1.25
+                    }
+                });
+                let band = Band::of(&a);
+                let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin() + 0.5).collect();
+                let mut b = vec![0.0; n];
+                Banded::from_dense(&a, band).mul_into(&x, &mut b);
+                let lu = BandedLu::factor(&Banded::from_dense(&a, band)).unwrap();
+                if n > 1 {
+                    // the swapped path is exercised too
+                    assert_eq!(lu.swapped, small_diagonal, "n = {n}");
+                }
+                lu.solve_in_place(&mut b);
+                for i in 0..n {
+                    let err = (b[i] - x[i]).abs();
+                    assert!(
+                        err < 1e-10,
+                        "n = {n}, small {small_diagonal}, row {i}: {err:e}"
+                    );
+                }
+            }
         }
     }
 

@@ -6,4 +6,5 @@ pub mod banded;
 pub mod complex_band;
 pub mod hessenberg;
 pub mod krylov;
+pub mod small_dense;
 pub mod tridiagonal;

@@ -239,8 +239,6 @@ struct Effective {
     key: [f64; 3],
     /// solves with the effective matrix S
     solver: StepSolver,
-    /// $D = C + C_s + \Omega G$
-    damping: Banded,
     /// $W = S^{-1}U$ (columns)
     w: Vec<Vec<f64>>,
     /// $Z = U^TW$, row-major 4m × 4m
@@ -248,11 +246,15 @@ struct Effective {
     bearings: Vec<BearingCoefficients>,
 }
 
-/// How a step solves with S: band LU for the full model; one dense product for a reduced
-/// model, whose matrices are full (dense products beat band sweeps and triangular solves there).
+/// How a step solves with S: band LU for the full model; dense products for a reduced model,
+/// whose matrices are full (dense products beat band sweeps and triangular solves there).
 #[derive(Debug, Clone)]
 enum StepSolver {
-    Band(BandedLu),
+    Band {
+        lu: Box<BandedLu>,
+        /// $D = C + C_s + \Omega G$
+        damping: Banded,
+    },
     Dense(DenseStep),
 }
 
@@ -260,72 +262,138 @@ impl StepSolver {
     /// `b` ← $S^{-1}b$.
     fn solve(&self, b: &mut [f64]) {
         match self {
-            StepSolver::Band(lu) => lu.solve_in_place(b),
+            StepSolver::Band { lu, .. } => lu.solve_in_place(b),
             StepSolver::Dense(d) => d.solve_alone(b),
         }
     }
 }
 
-/// A reduced model's step as one dense product: the displacement at the end of the step is
-/// $S^{-1}(f + Mx_1 + Dx_2) = [S^{-1}\;\; S^{-1}M\;\; S^{-1}D]\,(f, x_1, x_2)$, one
-/// matrix–vector product (faer's, vectorised for the CPU it runs on) instead of two band
-/// products and a triangular solve whose every row waits for the previous one.
+/// A reduced model's matrices as dense row-major ones, the speed-independent parts of S and D
+/// made once per step length (and per speed when a bearing is tabulated against it).
+#[derive(Debug, Clone)]
+struct DenseParts {
+    key: [f64; 2],
+    r: usize,
+    /// K + (2/h)(C + C_s) + (4/h²)M (r × r)
+    base: Vec<f64>,
+    /// $[M\;\; C + C_s]$ (r × 2r)
+    mass_damping: Vec<f64>,
+    gyroscopic: Vec<f64>,
+    k_st: Vec<f64>,
+}
+
+impl DenseParts {
+    fn new(
+        key: [f64; 2],
+        base: &Banded,
+        damping: &Banded,
+        mass: &Banded,
+        g: &Banded,
+        k_st: &Banded,
+    ) -> Self {
+        let r = base.size();
+        let dense = |m: &Banded| {
+            let mut a = vec![0.0; r * r];
+            for i in 0..r {
+                let (lo, row) = m.row(i);
+                a[i * r + lo..i * r + lo + row.len()].copy_from_slice(row);
+            }
+            a
+        };
+        let (m, c) = (dense(mass), dense(damping));
+        let mut mass_damping = vec![0.0; 2 * r * r];
+        for i in 0..r {
+            mass_damping[2 * i * r..(2 * i + 1) * r].copy_from_slice(&m[i * r..(i + 1) * r]);
+            mass_damping[(2 * i + 1) * r..(2 * i + 2) * r].copy_from_slice(&c[i * r..(i + 1) * r]);
+        }
+        Self {
+            key,
+            r,
+            base: dense(base),
+            mass_damping,
+            gyroscopic: dense(g),
+            k_st: dense(k_st),
+        }
+    }
+}
+
+/// A reduced model's step as two dense matrix–vector products (faer's, vectorised for the CPU
+/// it runs on): the right-hand side $f + [M\;\; D](x_1, x_2)$, then $S^{-1}$ times it, with
+/// $S^{-1}$ formed once per (Ω, Ω̇, h) by Gauss–Jordan elimination. A new speed costs one
+/// r × r inversion and no r × r × r products.
 #[derive(Debug, Clone)]
 struct DenseStep {
-    /// the transpose of the r × 3r operator (3r × r, column-major): the operator's rows are
-    /// contiguous, so the product is r dot products of length 3r (faster than 3r column
-    /// updates of length r, measured)
-    operator_t: faer::Mat<f64>,
-    /// (f, x₁, x₂)
+    /// $S^{-1}$, row-major (r × r): each product is r dot products over contiguous rows
+    /// (faster than column updates at these sizes, measured)
+    inverse: Vec<f64>,
+    /// $[M\;\; D]$, row-major (r × 2r)
+    mass_damping: Vec<f64>,
+    /// (x₁, x₂), then the right-hand side
     input: Vec<f64>,
 }
 
 impl DenseStep {
-    fn new(effective: &Banded, mass: &Banded, damping: &Banded) -> Result<Self> {
-        use faer::linalg::solvers::DenseSolveCore;
-        let s = effective.to_dense()?;
-        let r = s.nrows();
-        let lu = s.partial_piv_lu();
-        let inverse = lu.inverse();
-        let sm = &inverse * mass.to_dense()?;
-        let sd = &inverse * damping.to_dense()?;
-        let operator_t = faer::Mat::<f64>::from_fn(3 * r, r, |j, i| match j / r {
-            0 => inverse[(i, j)],
-            1 => sm[(i, j - r)],
-            _ => sd[(i, j - 2 * r)],
-        });
-        if (0..r).any(|j| (0..3 * r).any(|i| !operator_t[(i, j)].is_finite())) {
-            return Err(Error::numerical(
-                "reduced time step",
-                "the effective matrix is singular",
-            ));
+    fn new(parts: &DenseParts, speed: f64, accel: f64, h: f64) -> Result<Self> {
+        let r = parts.r;
+        let g = 2.0 * speed / h;
+        let mut inverse: Vec<f64> = parts
+            .base
+            .iter()
+            .zip(&parts.gyroscopic)
+            .zip(&parts.k_st)
+            .map(|((b, gy), k)| b + g * gy + accel * k)
+            .collect();
+        crate::linalg::small_dense::invert_in_place(&mut inverse, r).map_err(|_| {
+            Error::numerical("reduced time step", "the effective matrix is singular")
+        })?;
+        let mut mass_damping = parts.mass_damping.clone();
+        if speed != 0.0 {
+            for (i, gy) in parts.gyroscopic.chunks_exact(r).enumerate() {
+                let d = &mut mass_damping[(2 * i + 1) * r..(2 * i + 2) * r];
+                for (x, y) in d.iter_mut().zip(gy) {
+                    *x += speed * y;
+                }
+            }
         }
         Ok(Self {
-            operator_t,
-            input: vec![0.0; 3 * r],
+            inverse,
+            mass_damping,
+            input: vec![0.0; 2 * r],
         })
     }
 
-    /// `b` ← $S^{-1}b$ (the operator's first block; for the Woodbury columns, not per step).
+    /// `b` ← $S^{-1}b$ (for the Woodbury columns, not per step).
     fn solve_alone(&self, b: &mut [f64]) {
-        let r = b.len();
-        let x: Vec<f64> = (0..r)
-            .map(|i| (0..r).map(|j| self.operator_t[(j, i)] * b[j]).sum())
+        let x: Vec<f64> = self
+            .inverse
+            .chunks_exact(b.len())
+            .map(|row| row.iter().zip(b.iter()).map(|(a, y)| a * y).sum())
             .collect();
         b.copy_from_slice(&x);
     }
 
     /// `rhs` ← $S^{-1}(\mathrm{rhs} + Mx_1 + Dx_2)$.
     fn solve(&mut self, x1: &[f64], x2: &[f64], rhs: &mut [f64]) {
+        use faer::linalg::matmul::matmul;
         let r = rhs.len();
-        self.input[..r].copy_from_slice(rhs);
-        self.input[r..2 * r].copy_from_slice(x1);
-        self.input[2 * r..].copy_from_slice(x2);
-        faer::linalg::matmul::matmul(
+        self.input[..r].copy_from_slice(x1);
+        self.input[r..].copy_from_slice(x2);
+        // a row-major matrix is the column-major storage of its transpose
+        matmul(
+            faer::ColMut::from_slice_mut(rhs).as_mat_mut(),
+            faer::Accum::Add,
+            faer::MatRef::from_column_major_slice(&self.mass_damping, 2 * r, r).transpose(),
+            faer::ColRef::from_slice(&self.input).as_mat(),
+            1.0,
+            faer::Par::Seq,
+        );
+        let b = &mut self.input[..r];
+        b.copy_from_slice(rhs);
+        matmul(
             faer::ColMut::from_slice_mut(rhs).as_mat_mut(),
             faer::Accum::Replace,
-            self.operator_t.transpose(),
-            faer::ColRef::from_slice(&self.input).as_mat(),
+            faer::MatRef::from_column_major_slice(&self.inverse, r, r).transpose(),
+            faer::ColRef::from_slice(b).as_mat(),
             1.0,
             faer::Par::Seq,
         );
@@ -360,6 +428,8 @@ pub struct Simulator {
     effective: Option<Effective>,
     /// (key, K + (2/h)(C + C_s) + (4/h²)M, C + C_s) for the current step and speed
     static_part: Option<([f64; 2], Banded, Banded)>,
+    /// the same and M, G, K_st as dense matrices, for a reduced model
+    dense_parts: Option<DenseParts>,
     /// some bearing's coefficients depend on the speed
     speed_dependent: bool,
     /// factorised mass matrix, for accelerations consistent with new inputs
@@ -532,6 +602,7 @@ impl Simulator {
                 .chain([[index(probe_node, 2), index(probe_node, 3)]])
                 .collect(),
             static_part: None,
+            dense_parts: None,
             speed_dependent: rotor
                 .definition
                 .bearings
@@ -978,19 +1049,33 @@ impl Simulator {
             self.static_part = Some((static_key, base, c_total));
         }
         let (_, base, c_total) = self.static_part.as_ref().expect("built above");
-        let damping = Banded::combination(&[(1.0, c_total), (speed, &self.gyroscopic)])?;
-        let terms = [
-            (1.0, base),
-            (2.0 * speed / h, &self.gyroscopic),
-            (accel, &self.k_st),
-        ];
         let solver = match self.reduction {
-            Some(_) => StepSolver::Dense(DenseStep::new(
-                &Banded::combination(&terms)?,
-                &self.mass,
-                &damping,
-            )?),
-            None => StepSolver::Band(BandedLu::factor_terms(&terms)?),
+            Some(_) => {
+                if self
+                    .dense_parts
+                    .as_ref()
+                    .is_none_or(|d| d.key != static_key)
+                {
+                    self.dense_parts = Some(DenseParts::new(
+                        static_key,
+                        base,
+                        c_total,
+                        &self.mass,
+                        &self.gyroscopic,
+                        &self.k_st,
+                    ));
+                }
+                let parts = self.dense_parts.as_ref().expect("built above");
+                StepSolver::Dense(DenseStep::new(parts, speed, accel, h)?)
+            }
+            None => StepSolver::Band {
+                lu: Box::new(BandedLu::factor_terms(&[
+                    (1.0, base),
+                    (2.0 * speed / h, &self.gyroscopic),
+                    (accel, &self.k_st),
+                ])?),
+                damping: Banded::combination(&[(1.0, c_total), (speed, &self.gyroscopic)])?,
+            },
         };
         let w: Vec<Vec<f64>> = self
             .basis
@@ -1020,7 +1105,6 @@ impl Simulator {
         self.effective = Some(Effective {
             key,
             solver,
-            damping,
             w,
             z,
             bearings,
@@ -1180,8 +1264,8 @@ impl Simulator {
         let eff = self.effective.as_mut().expect("factorised above");
         match &mut eff.solver {
             StepSolver::Dense(d) => d.solve(x1, x2, rhs),
-            StepSolver::Band(lu) => {
-                mul_add_pair(&self.mass, x1, &eff.damping, x2, rhs);
+            StepSolver::Band { lu, damping } => {
+                mul_add_pair(&self.mass, x1, damping, x2, rhs);
                 lu.solve_in_place(rhs);
             }
         }

@@ -220,17 +220,28 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
         ..Default::default()
     };
     let (h, steps, accel) = (1e-4, 10_000, 500.0);
-    let second = |sim: Simulator, ramp: bool| {
+    // how the speed goes over the second: held, ramped (refactorised every step), or held for
+    // 1 ms at a time and then changed (a master that sets the speed at each communication
+    // point of 1 ms: one refactorisation per 10 steps)
+    #[derive(Clone, Copy)]
+    enum Speed {
+        Constant,
+        Ramp,
+        HeldPerMillisecond,
+    }
+    let second = |sim: Simulator, how: Speed| {
         move || {
             let mut s = sim.clone();
             for k in 0..steps {
-                let segment = if ramp {
-                    SpeedSegment {
+                let segment = match how {
+                    Speed::Ramp => SpeedSegment {
                         start_rad_s: speed + accel * (k as f64 * h),
                         acceleration_rad_s2: accel,
+                    },
+                    Speed::Constant => SpeedSegment::constant(speed),
+                    Speed::HeldPerMillisecond => {
+                        SpeedSegment::constant(speed + accel * 1e-3 * (k / 10) as f64)
                     }
-                } else {
-                    SpeedSegment::constant(speed)
                 };
                 s.step(h, segment, [0.0, 0.0])?;
             }
@@ -251,32 +262,44 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
         Job::new(
             "time response, 1 s at 10 kHz, breathing crack+gravity+unbalance",
             Some(20.0 * MILLISECOND),
-            second(full.clone(), false),
+            second(full.clone(), Speed::Constant),
         )
         .repeat_at_most(10),
         Job::new(
             "time response, 1 s at 10 kHz, speed ramp (refactorised every step)",
             None,
-            second(full, true),
+            second(full.clone(), Speed::Ramp),
+        )
+        .repeat_at_most(5),
+        Job::new(
+            "time response, 1 s at 10 kHz, speed changed every 1 ms",
+            None,
+            second(full, Speed::HeldPerMillisecond),
         )
         .repeat_at_most(5),
         // the target: 10 times below the full model
         Job::new(
             name(&reduced, "Craig-Bampton, 8 modes"),
             Some(2.0 * MILLISECOND),
-            second(reduced, false),
+            second(reduced.clone(), Speed::Constant),
         )
         .repeat_at_most(10),
         Job::new(
+            name(&reduced, "Craig-Bampton, 8 modes, speed changed every 1 ms"),
+            None,
+            second(reduced, Speed::HeldPerMillisecond),
+        )
+        .repeat_at_most(5),
+        Job::new(
             name(&long_full, "100-element shaft, full"),
             None,
-            second(long_full, false),
+            second(long_full, Speed::Constant),
         )
         .repeat_at_most(5),
         Job::new(
             name(&long_reduced, "100-element shaft, Craig-Bampton, 8 modes"),
             None,
-            second(long_reduced, false),
+            second(long_reduced, Speed::Constant),
         )
         .repeat_at_most(10),
         Job::new(
