@@ -168,11 +168,21 @@ fn package_fmu() -> Result<(PathBuf, PathBuf)> {
 fn write_fmu(path: &Path, files: Vec<(String, Vec<u8>)>) -> Result<PathBuf> {
     let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
+    let deflated = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default())
         .unix_permissions(0o644);
+    // The shared library is stored, not deflated (FMI allows both): every master unzips the FMU
+    // before the first step, and inflating the 5 MB library took fmpy 20.6 ms against 4.8 ms
+    // to copy it stored (medians of 15 extractions; the archive grows from 1.6 to 5.0 MB).
+    // Fat LTO with one codegen unit made the library only 6 % smaller for a 4-minute build.
+    let stored = deflated.compression_method(zip::CompressionMethod::Stored);
     for (name, bytes) in files {
+        let options = if name.starts_with("binaries/") {
+            stored
+        } else {
+            deflated
+        };
         // names use forward slashes and no leading folder, as FMI requires
         zip.start_file(name.as_str(), options)
             .map_err(|e| format!("zip {name}: {e}"))?;
