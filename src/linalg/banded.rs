@@ -550,11 +550,22 @@ impl BandedLu {
     fn eliminate(&mut self, threshold: f64) -> Result<()> {
         let (n, kl, ku_fill) = (self.n, self.kl, self.ku_fill);
         let lu = self;
-        let mut norm: f64 = 0.0;
-        for v in &lu.data {
-            norm = norm.max(v.abs());
+        // largest magnitude, and NaN when some entry is not finite (x·0 is NaN for ±∞ and NaN),
+        // in eight independent lanes: one running maximum waited for every entry
+        let (mut top, mut poison) = ([0.0f64; 8], [0.0f64; 8]);
+        let mut chunks = lu.data.chunks_exact(8);
+        for c in &mut chunks {
+            for t in 0..8 {
+                top[t] = top[t].max(c[t].abs());
+                poison[t] += c[t] * 0.0;
+            }
         }
-        if !norm.is_finite() {
+        for (t, v) in chunks.remainder().iter().enumerate() {
+            top[t] = top[t].max(v.abs());
+            poison[t] += v * 0.0;
+        }
+        let norm = top.iter().fold(0.0f64, |m, v| m.max(*v));
+        if poison.iter().any(|p| *p != 0.0) || !norm.is_finite() {
             return Err(Error::numerical(
                 "banded LU",
                 "matrix has non-finite entries",
@@ -914,6 +925,30 @@ mod tests {
         lu.solve_in_place(&mut b);
         for i in 0..n {
             assert!((b[i] - x[i]).abs() < 1e-9, "{i}: {} vs {}", b[i], x[i]);
+        }
+    }
+
+    /// An entry that is NaN or infinite anywhere in the band (here past the first chunk of eight
+    /// stored entries and in the remainder) is refused before elimination, with the reason.
+    #[test]
+    fn non_finite_entries_are_refused() {
+        for n in [3, 20] {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for at in [0, n / 2, n - 1] {
+                    let a = Mat::<f64>::from_fn(n, n, |i, j| {
+                        let d = j as i64 - i as i64;
+                        match d {
+                            0 if i == at => bad,
+                            0 => 4.0,
+                            -1 | 1 => -1.0,
+                            _ => 0.0,
+                        }
+                    });
+                    let err = BandedLu::factor(&Banded::from_dense(&a, Band::of(&a)))
+                        .expect_err("a non-finite entry must be refused");
+                    assert!(err.to_string().contains("non-finite"), "{err}");
+                }
+            }
         }
     }
 
