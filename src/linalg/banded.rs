@@ -217,6 +217,24 @@ impl Banded {
             return Err(Error::numerical("band matrix", "terms differ in size"));
         }
         let w = band.lower + band.upper + 1;
+        if terms.iter().all(|(_, a)| a.band == band) {
+            // one layout: both storages are sums of whole arrays (vectorised; no index per entry)
+            let sum = |of: fn(&Banded) -> &[f64]| {
+                let mut out = vec![0.0; n * w];
+                for (c, a) in terms.iter().filter(|(c, _)| *c != 0.0) {
+                    for (o, v) in out.iter_mut().zip(of(a)) {
+                        *o += c * v;
+                    }
+                }
+                out
+            };
+            return Ok(Self {
+                n,
+                band,
+                data: sum(|a| &a.data),
+                diagonals: sum(|a| &a.diagonals),
+            });
+        }
         let mut data = vec![0.0; n * w];
         for (c, a) in terms {
             if *c == 0.0 {
