@@ -33,7 +33,10 @@ fn probes_between_nodes_follow_the_static_sag() {
     let (fine, qf) = sagged(100);
     // at the nodes: the node values themselves
     for (n, &x) in coarse.nodes_m.iter().enumerate() {
-        let p = Probe::at(&coarse, x).unwrap().displacement_m(&q);
+        let probe = Probe::at(&coarse, x).unwrap();
+        // what a reduced model must keep for this reading: the node alone
+        assert_eq!(probe.nodes(), vec![n], "probe at node {n}");
+        let p = probe.displacement_m(&q);
         let node = [0, 1].map(|k| coarse.reduced(n, k).map_or(0.0, |i| q[i]));
         assert!((p[0] - node[0]).abs() <= 1e-15 && (p[1] - node[1]).abs() <= 1e-15);
     }
@@ -44,7 +47,9 @@ fn probes_between_nodes_follow_the_static_sag() {
     for w in coarse.nodes_m.windows(2).enumerate() {
         let (e, pair) = w;
         let x = 0.5 * (pair[0] + pair[1]);
-        let here = Probe::at(&coarse, x).unwrap().displacement_m(&q)[0];
+        let probe = Probe::at(&coarse, x).unwrap();
+        assert_eq!(probe.nodes(), vec![e, e + 1], "probe inside element {e}");
+        let here = probe.displacement_m(&q)[0];
         let reference = Probe::at(&fine, x).unwrap().displacement_m(&qf)[0];
         let v = |n: usize| coarse.reduced(n, 0).map_or(0.0, |i| q[i]);
         let linear = 0.5 * (v(e) + v(e + 1));

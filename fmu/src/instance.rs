@@ -536,11 +536,9 @@ impl Instance {
             },
             initial_speed_rad_s: self.inputs[0],
             reduced_modes: p.reduced_modes,
-            // a reduced model keeps the probes' elements physical: their readings stay exact
-            kept_nodes: probes
-                .iter()
-                .flat_map(|probe| [probe.element, probe.element + 1])
-                .collect(),
+            // a reduced model keeps the nodes the probes read physical, so that their readings
+            // stay exact: a probe on a node needs that node only, one inside an element both
+            kept_nodes: probes.iter().flat_map(|probe| probe.nodes()).collect(),
         };
         let sim = match supported {
             None => Simulator::new(&rotor, options).map_err(|e| e.to_string())?,

@@ -109,6 +109,17 @@ impl Probe {
         })
     }
 
+    /// The mesh nodes the reading depends on: both nodes of its element, or only the one it
+    /// sits on (the other node's shape weights are then zero).
+    pub fn nodes(&self) -> Vec<usize> {
+        [self.element, self.element + 1]
+            .into_iter()
+            .zip(self.shape.chunks_exact(2))
+            .filter(|(_, weights)| weights.iter().any(|w| *w != 0.0))
+            .map(|(node, _)| node)
+            .collect()
+    }
+
     /// The translation (v, w) \[m\] (or its rate, given velocities) from a vector on the free
     /// DOFs.
     pub fn displacement_m(&self, free: &[f64]) -> [f64; 2] {
