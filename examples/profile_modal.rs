@@ -21,11 +21,18 @@ fn main() {
         return;
     }
     if let Some(rest) = which.strip_prefix("transient") {
-        // `transient[-reduced][-held|-ramp]`: 20 simulated seconds at 10 kHz of the bench's
-        // cracked rotor; `-held` changes the speed every 1 ms (an FMU master's held input),
-        // `-ramp` at every step
+        // `transient[-reduced][-held|-ramp|-modal]`: 20 simulated seconds at 10 kHz of the
+        // bench's cracked rotor; `-held` changes the speed every 1 ms (an FMU master's held
+        // input), `-ramp` at every step; `-modal` takes the held-speed run in modal
+        // coordinates (`run_held`)
         let how = |w: &str| rest.contains(w);
-        transient(&rotor, how("reduced"), how("held"), how("ramp"));
+        transient(
+            &rotor,
+            how("reduced"),
+            how("held"),
+            how("ramp"),
+            how("modal"),
+        );
         return;
     }
     if which == "campbell" {
@@ -61,7 +68,7 @@ fn main() {
     );
 }
 
-fn transient(rotor: &rotorcrack::rotor::Rotor, reduced: bool, held: bool, ramp: bool) {
+fn transient(rotor: &rotorcrack::rotor::Rotor, reduced: bool, held: bool, ramp: bool, modal: bool) {
     use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
     let mut def = rotor.definition.clone();
     def.cracks.push(rotorcrack::rotor::CrackDefinition {
@@ -87,7 +94,11 @@ fn transient(rotor: &rotorcrack::rotor::Rotor, reduced: bool, held: bool, ramp: 
     let mut sim = Simulator::new(&cracked, options).unwrap();
     let t = std::time::Instant::now();
     let steps = 200_000;
-    for k in 0..steps {
+    if modal {
+        sim.run_held(1e-4, steps, speed, [0.0, 0.0], 0, |_| Ok(()))
+            .unwrap();
+    }
+    for k in 0..if modal { 0 } else { steps } {
         let segment = if ramp {
             SpeedSegment {
                 start_rad_s: speed + 500.0 * 1e-4 * k as f64,

@@ -230,3 +230,108 @@ fn a_tap_between_kept_nodes_rings_the_reduced_model_like_the_full_one() {
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     assert!(worst < 5e-3 * swing, "{worst:e} of a swing of {swing:e}");
 }
+
+#[test]
+fn held_speed_modal_steps_are_the_dense_steps() {
+    // run_held takes a reduced model's steps in its complex modal coordinates: the same Newmark
+    // map, so the samples and the final state must equal those of the step-by-step dense
+    // solve to rounding (the eigenvector matrix's conditioning), across a change of speed and
+    // of the probe force between two runs. Measured on the paper rotor: samples 1.0e-10 of
+    // the swing apart, the final displacements 4.8e-11, velocities 1.5e-9, accelerations
+    // 3.1e-9 of their largest entries
+    check_modal_against_dense(&cracked_paper_rotor(), 258.7, 300.0);
+    // a compressor on speed-dependent bearings and a seal (each speed its own K and C), with
+    // a crack
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/models/stepped_compressor.toml");
+    let mut def = rotorcrack::model::ModelFile::from_path(&path)
+        .unwrap()
+        .build()
+        .unwrap()
+        .definition;
+    def.cracks.push(CrackDefinition {
+        position_m: 0.4 * def.length_m,
+        depth_ratio: 0.4,
+        orientation_rad: 0.3,
+    });
+    check_modal_against_dense(&Rotor::new(def).unwrap(), 400.0, 555.0);
+}
+
+fn check_modal_against_dense(rotor: &Rotor, w1: f64, w2: f64) {
+    let make = || Simulator::new(rotor, options(rotor, w1, 8)).unwrap();
+    let (mut dense, mut modal) = (make(), make());
+    // bad input is refused before anything moves
+    let before = modal.state().clone();
+    for (h, speed) in [(0.0, w1), (f64::NAN, w1), (1e-4, f64::INFINITY)] {
+        assert!(
+            modal
+                .run_held(h, 10, speed, [0.0, 0.0], 1, |_| Ok(()))
+                .is_err()
+        );
+    }
+    assert_eq!(modal.state(), &before);
+    let legs = [(w1, [0.0, 0.0], 3000), (w2, [40.0, -25.0], 2000)];
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    for (speed, force, steps) in legs {
+        for k in 0..steps {
+            dense
+                .step(1e-4, SpeedSegment::constant(speed), force)
+                .unwrap();
+            if (k + 1) % 10 == 0 {
+                a.push(dense.outputs());
+            }
+        }
+        modal
+            .run_held(1e-4, steps, speed, force, 10, |o| {
+                b.push(o);
+                Ok(())
+            })
+            .unwrap();
+        assert!(
+            modal.modal_mode_count().is_some_and(|m| m >= 8),
+            "the modal path was not taken"
+        );
+    }
+    assert_eq!(a.len(), b.len());
+    let swing = a
+        .iter()
+        .map(|o| o.probe_displacement_m[0].abs())
+        .fold(0.0, f64::max);
+    let mut worst: f64 = 0.0;
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.time_s, y.time_s);
+        assert_eq!(x.angle_rad, y.angle_rad);
+        for k in 0..2 {
+            worst = worst.max((x.probe_displacement_m[k] - y.probe_displacement_m[k]).abs());
+            let f = (x.bearing_force_n[0][k], y.bearing_force_n[0][k]);
+            assert!((f.0 - f.1).abs() <= 1e-7 * f.0.abs().max(1.0), "{f:?}");
+        }
+    }
+    assert!(worst <= 1e-9 * swing, "{worst:e} of a swing {swing:e}");
+    let (s, t) = (dense.state(), modal.state());
+    let scale = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for (p, q) in [
+        (&s.displacement, &t.displacement),
+        (&s.velocity, &t.velocity),
+        (&s.acceleration, &t.acceleration),
+    ] {
+        let e = p
+            .iter()
+            .zip(q)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(e <= 1e-8 * scale(p), "{e:e} of {:e}", scale(p));
+    }
+    // the dense steps carry on from the modal run's state as from their own
+    let mut from_modal = modal.clone();
+    from_modal
+        .step(1e-4, SpeedSegment::constant(w2), [40.0, -25.0])
+        .unwrap();
+    dense
+        .step(1e-4, SpeedSegment::constant(w2), [40.0, -25.0])
+        .unwrap();
+    let e = (from_modal.outputs().probe_displacement_m[0]
+        - dense.outputs().probe_displacement_m[0])
+        .abs();
+    assert!(e <= 1e-9 * swing, "{e:e}");
+}

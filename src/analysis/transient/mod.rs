@@ -29,6 +29,7 @@
 
 pub mod breathing;
 pub mod exact;
+pub mod modal_step;
 pub mod record;
 pub mod reduction;
 pub mod ring_down;
@@ -430,6 +431,8 @@ pub struct Simulator {
     static_part: Option<([f64; 2], Banded, Banded)>,
     /// the same and M, G, K_st as dense matrices, for a reduced model
     dense_parts: Option<DenseParts>,
+    /// a reduced model's step in complex modal coordinates at one (Ω, h), for held speeds
+    modal: Option<std::sync::Arc<modal_step::ModalPropagator>>,
     /// some bearing's coefficients depend on the speed
     speed_dependent: bool,
     /// factorised mass matrix, for accelerations consistent with new inputs
@@ -603,6 +606,7 @@ impl Simulator {
                 .collect(),
             static_part: None,
             dense_parts: None,
+            modal: None,
             speed_dependent: rotor
                 .definition
                 .bearings
@@ -1145,29 +1149,7 @@ impl Simulator {
         }
         let h = h_s;
         let accel = segment.acceleration_rad_s2;
-        let t0 = self.state.time_s;
-        let changed = self.state.inputs.as_ref().is_some_and(|i| {
-            !i.agrees_with(segment.start_rad_s, accel, force_start_n)
-                || i.external.len() != self.external.len()
-                || i.external
-                    .iter()
-                    .zip(&self.external)
-                    .any(|(a, e)| *a != e.at(t0))
-        });
-        if changed {
-            let now = LoadInputs {
-                speed_rad_s: segment.start_rad_s,
-                acceleration_rad_s2: accel,
-                probe_force_n: force_start_n,
-                external: self.external_at(t0),
-            };
-            let kept = (self.state.acceleration.clone(), self.state.inputs.clone());
-            if let Err(e) = self.consistent_acceleration(now) {
-                // a failed step changes nothing
-                (self.state.acceleration, self.state.inputs) = kept;
-                return Err(e);
-            }
-        }
+        self.adopt_inputs(segment, force_start_n)?;
         let end = LoadInputs {
             speed_rad_s: segment.start_rad_s + accel * h,
             acceleration_rad_s2: accel,
@@ -1230,6 +1212,36 @@ impl Simulator {
         self.rhs = rhs;
         self.tmp = tmp;
         solved
+    }
+
+    /// Make the acceleration consistent with the inputs at the start of a step (`segment`'s
+    /// start speed and rate, the probe force `force_start_n`, the external loads now) when they
+    /// differ from those it was computed with; on failure nothing changes.
+    fn adopt_inputs(&mut self, segment: SpeedSegment, force_start_n: [f64; 2]) -> Result<()> {
+        let accel = segment.acceleration_rad_s2;
+        let t0 = self.state.time_s;
+        let changed = self.state.inputs.as_ref().is_some_and(|i| {
+            !i.agrees_with(segment.start_rad_s, accel, force_start_n)
+                || i.external.len() != self.external.len()
+                || i.external
+                    .iter()
+                    .zip(&self.external)
+                    .any(|(a, e)| *a != e.at(t0))
+        });
+        if changed {
+            let now = LoadInputs {
+                speed_rad_s: segment.start_rad_s,
+                acceleration_rad_s2: accel,
+                probe_force_n: force_start_n,
+                external: self.external_at(t0),
+            };
+            let kept = (self.state.acceleration.clone(), self.state.inputs.clone());
+            if let Err(e) = self.consistent_acceleration(now) {
+                (self.state.acceleration, self.state.inputs) = kept;
+                return Err(e);
+            }
+        }
+        Ok(())
     }
 
     /// Displacement at the end of the step into `rhs` (`tmp` is work space); the state is
@@ -1475,6 +1487,19 @@ fn woodbury(
 
 /// Gaussian elimination with partial pivoting on a small dense row-major system (in place).
 fn solve_small(a: &mut [f64], b: &mut [f64], n: usize) -> Result<()> {
+    if n == 4 {
+        // one cracked element: nalgebra's fixed-size LU (unrolled), the same partial pivoting
+        let m = Matrix4::from_row_slice(a);
+        let x = m
+            .lu()
+            .solve(&nalgebra::Vector4::from_column_slice(b))
+            .filter(|x| x.iter().all(|v| v.is_finite()))
+            .ok_or_else(|| {
+                Error::numerical("breathing update", "the low-rank correction is singular")
+            })?;
+        b.copy_from_slice(x.as_slice());
+        return Ok(());
+    }
     for k in 0..n {
         let p = (k..n)
             .max_by(|&i, &j| a[i * n + k].abs().total_cmp(&a[j * n + k].abs()))

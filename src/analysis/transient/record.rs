@@ -223,6 +223,27 @@ pub fn run_with_progress(
     }
     let mut samples = Vec::with_capacity(kept);
     samples.push(sim.outputs());
+    if accel == 0.0 && o.impulse.is_none() && sim.reduction().is_some() {
+        // a reduced model at a held speed: the same Newmark steps in modal coordinates, in
+        // runs of a thousand steps between progress reports
+        let mut done = 0;
+        while done < steps {
+            let run = (steps - done).min(1000 * o.sample_every);
+            sim.run_held(h, run, w0, [0.0, 0.0], o.sample_every, |out| {
+                samples.push(out);
+                Ok(())
+            })?;
+            done += run;
+            progress(done, steps);
+        }
+        return Ok(TransientRun {
+            method: Propagation::Newmark,
+            step_s: h,
+            steps,
+            acceleration_rad_s2: 0.0,
+            samples,
+        });
+    }
     for k in 0..steps {
         if let Some(i) = o.impulse {
             // each step's momentum half at its start, half at its end (second order in h;

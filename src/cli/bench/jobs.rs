@@ -248,8 +248,15 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
             Ok(())
         }
     };
+    let held = |sim: Simulator| {
+        move || {
+            let mut s = sim.clone();
+            s.run_held(h, steps, speed, [0.0, 0.0], 0, |_| Ok(()))
+        }
+    };
     let full = Simulator::new(&cracked, options(&cracked, 0))?;
     let reduced = Simulator::new(&cracked, options(&cracked, 8))?;
+    let reduced_for_setup = reduced.clone();
     let long_full = Simulator::new(&long, options(&long, 0))?;
     let long_reduced = Simulator::new(&long, options(&long, 8))?;
     let name = |sim: &Simulator, what: &str| {
@@ -287,7 +294,7 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
         Job::new(
             name(&reduced, "Craig-Bampton, 8 modes, speed changed every 1 ms"),
             None,
-            second(reduced, Speed::HeldPerMillisecond),
+            second(reduced.clone(), Speed::HeldPerMillisecond),
         )
         .repeat_at_most(5),
         Job::new(
@@ -299,7 +306,32 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
         Job::new(
             name(&long_reduced, "100-element shaft, Craig-Bampton, 8 modes"),
             None,
-            second(long_reduced, Speed::Constant),
+            second(long_reduced.clone(), Speed::Constant),
+        )
+        .repeat_at_most(10),
+        // the held-speed run in modal coordinates (run_held), its eigen-solve included
+        Job::new(
+            name(&reduced, "Craig-Bampton, 8 modes, modal steps (run_held)"),
+            Some(2.0 * MILLISECOND),
+            held(reduced.clone()),
+        )
+        .repeat_at_most(10),
+        Job::new(
+            name(
+                &long_reduced,
+                "100-element shaft, Craig-Bampton, 8 modes, modal steps (run_held)",
+            ),
+            Some(5.0 * MILLISECOND),
+            held(long_reduced.clone()),
+        )
+        .repeat_at_most(10),
+        Job::new(
+            "modal propagator of the 8-mode model (eigen-solve of the 2r state matrix, once per speed and step)",
+            None,
+            move || {
+                let mut s = reduced_for_setup.clone();
+                s.run_held(h, 1, speed, [0.0, 0.0], 0, |_| Ok(()))
+            },
         )
         .repeat_at_most(10),
         Job::new(
