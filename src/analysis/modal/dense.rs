@@ -53,8 +53,9 @@ pub fn symmetric_generalized(k: &Mat<f64>, m: &Mat<f64>) -> Result<SymmetricPair
     })
 }
 
-/// All eigenpairs of $\lambda^2 M + \lambda D + K$ from the balanced state matrix.
-pub fn state_space(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result<ComplexPairs> {
+/// The state matrix $A = \begin{bmatrix}0 & I\\ -M^{-1}K & -M^{-1}D\end{bmatrix}$ of
+/// $M\ddot q + D\dot q + Kq = 0$ in $x = (q, \dot q)$.
+pub fn state_matrix(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result<Mat<f64>> {
     let n = m.nrows();
     let llt = m
         .llt(Side::Lower)
@@ -69,6 +70,13 @@ pub fn state_space(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result<ComplexPa
             a[(n + i, n + j)] = -minv_d[(i, j)];
         }
     }
+    Ok(a)
+}
+
+/// All eigenpairs of $\lambda^2 M + \lambda D + K$ from the balanced state matrix.
+pub fn state_space(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result<ComplexPairs> {
+    let n = m.nrows();
+    let mut a = state_matrix(m, d, k)?;
     let scale = balance_in_place(&mut a);
     let eig = a
         .eigen()

@@ -30,6 +30,7 @@ use faer::linalg::solvers::Solve;
 use faer::{Mat, Side, c64};
 
 use super::{LoadInputs, Outputs, SHORTEST_IMPLICIT_STEP_S, Simulator, SpeedSegment, finite};
+use crate::analysis::modal::dense::state_matrix;
 use crate::error::{Error, Result};
 use crate::linalg::balance::balance_in_place;
 
@@ -147,15 +148,7 @@ impl ModalPropagator {
             .llt(Side::Lower)
             .map_err(|_| fail("the mass matrix is not positive definite".into()))?;
         let minv = llt.solve(Mat::<f64>::identity(r, r));
-        let (minv_k, minv_d) = (&minv * &k, &minv * &d);
-        let mut a = Mat::<f64>::zeros(2 * r, 2 * r);
-        for i in 0..r {
-            a[(i, r + i)] = 1.0;
-            for j in 0..r {
-                a[(r + i, j)] = -minv_k[(i, j)];
-                a[(r + i, r + j)] = -minv_d[(i, j)];
-            }
-        }
+        let mut a = state_matrix(&m, &d, &k)?;
         let scale = balance_in_place(&mut a);
         let eig = a.eigen().map_err(|e| fail(format!("{e:?}")))?;
         let values = eig.S().column_vector();
