@@ -113,6 +113,10 @@ pub struct ModalPropagator {
     gravity: Split,
     forces: Vec<Split>,
     cracks: Vec<Split>,
+    /// the same times h/α (what each enters w's update with)
+    gravity_in: Split,
+    forces_in: Vec<Split>,
+    cracks_in: Vec<Split>,
     /// the reduced DOFs the load columns act on
     force_dofs: Vec<usize>,
     /// $R_c$: $U_c^Tq = \mathrm{Re}\,R_c(w + \tfrac h2 b)$
@@ -286,10 +290,16 @@ impl ModalPropagator {
                 coupling[i * m4 + j] = v;
             }
         }
+        let gain = Split::collect(gain.into_iter());
+        let times_gain =
+            |col: &Split| Split::collect((0..kept.len()).map(|m| col.get(m) * gain.get(m)));
         Ok(Self {
             key: [speed_rad_s, h_s],
             mu: Split::collect(mu.into_iter()),
-            gain: Split::collect(gain.into_iter()),
+            gravity_in: times_gain(&gravity),
+            forces_in: forces.iter().map(times_gain).collect(),
+            cracks_in: cracks.iter().map(times_gain).collect(),
+            gain,
             inv_alpha,
             lambda: Split::collect(kept.iter().map(|&(i, _)| lam[i])),
             feed_gravity: feed(&gravity),
@@ -310,6 +320,21 @@ impl ModalPropagator {
         self.mu.re.len()
     }
 
+    /// The modal load b of `run`'s instant.
+    fn load_of(&self, run: &Running) -> Split {
+        if let Some(b) = &run.b0 {
+            return b.clone();
+        }
+        let mut b = self.gravity.clone();
+        for (v, col) in run.values.iter().zip(&self.forces) {
+            b.add_scaled(*v, col);
+        }
+        for (v, col) in run.g.iter().zip(&self.cracks) {
+            b.add_scaled(*v, col);
+        }
+        b
+    }
+
     /// $z = (w + \tfrac h2 b)/\alpha$
     fn modal_state(&self, w: &Split, b: &Split) -> Split {
         let half = 0.5 * self.key[1];
@@ -320,18 +345,20 @@ impl ModalPropagator {
     }
 }
 
-/// The running modal state: w and the modal load b of the current instant.
+/// The running modal state: w, and the modal load b of the current instant as the values of
+/// the load columns and the crack forces g (or, before the first step, b itself, from the
+/// state's acceleration).
 struct Running {
     w: Split,
-    b: Split,
+    b0: Option<Split>,
+    values: Vec<f64>,
+    g: Vec<f64>,
 }
 
-/// A modal step's work space: y*, the crack forces g, I + ΔX P and the load columns' values.
+/// A modal step's work space: y* and I + ΔX P.
 struct Work {
     y: Vec<f64>,
-    g: Vec<f64>,
     a: Vec<f64>,
-    values: Vec<f64>,
 }
 
 impl Simulator {
@@ -424,7 +451,13 @@ impl Simulator {
         let w0 = Split::collect(
             (0..modes).map(|i| z0.get(i) / p.inv_alpha.get(i) - b0.get(i) * c64::new(half, 0.0)),
         );
-        let mut run = Running { w: w0, b: b0 };
+        let m4 = p.cracks.len();
+        let mut run = Running {
+            w: w0,
+            b0: Some(b0),
+            values: vec![0.0; p.force_dofs.len()],
+            g: vec![0.0; m4],
+        };
         let output_dofs: Vec<usize> = self
             .probe_dofs
             .iter()
@@ -436,18 +469,17 @@ impl Simulator {
             .chain(self.bearing_dofs.iter().flatten().copied())
             .flatten()
             .collect();
-        let m4 = p.cracks.len();
         let mut rhs = std::mem::take(&mut self.rhs);
         let mut work = Work {
             y: vec![0.0; m4],
-            g: vec![0.0; m4],
             a: vec![0.0; m4 * m4],
-            values: vec![0.0; p.force_dofs.len()],
         };
         // the next instant is formed in `next` and swapped in when the step succeeds
         let mut next = Running {
             w: Split::zeros(modes),
-            b: Split::zeros(modes),
+            b0: None,
+            values: vec![0.0; p.force_dofs.len()],
+            g: vec![0.0; m4],
         };
         let mut outcome = Ok(());
         let mut done = 0;
@@ -509,28 +541,47 @@ impl Simulator {
         rhs: &mut [f64],
         work: &mut Work,
     ) -> Result<()> {
-        let Work { y, g, a, values } = work;
+        let Work { y, a } = work;
         {
-            // every slice cut to one length, so the loop runs without bounds checks
+            // w ← μw + (h/α)b, b as its load columns
             let n = run.w.re.len();
-            let (wre, wim, bre, bim) = (
-                &run.w.re[..n],
-                &run.w.im[..n],
-                &run.b.re[..n],
-                &run.b.im[..n],
-            );
-            let (mre, mim, gre, gim) = (
-                &p.mu.re[..n],
-                &p.mu.im[..n],
-                &p.gain.re[..n],
-                &p.gain.im[..n],
-            );
-            let (ore, oim) = (&mut next.w.re[..n], &mut next.w.im[..n]);
-            for i in 0..n {
-                ore[i] = mre[i] * wre[i] - mim[i] * wim[i] + gre[i] * bre[i] - gim[i] * bim[i];
-                oim[i] = mre[i] * wim[i] + mim[i] * wre[i] + gre[i] * bim[i] + gim[i] * bre[i];
+            let (wre, wim) = (&run.w.re[..n], &run.w.im[..n]);
+            let (mre, mim) = (&p.mu.re[..n], &p.mu.im[..n]);
+            let out = &mut next.w;
+            {
+                let (ore, oim) = (&mut out.re[..n], &mut out.im[..n]);
+                for i in 0..n {
+                    ore[i] = mre[i] * wre[i] - mim[i] * wim[i];
+                    oim[i] = mre[i] * wim[i] + mim[i] * wre[i];
+                }
+            }
+            match &run.b0 {
+                Some(b) => {
+                    let (ore, oim) = (&mut out.re[..n], &mut out.im[..n]);
+                    let (bre, bim) = (&b.re[..n], &b.im[..n]);
+                    let (gre, gim) = (&p.gain.re[..n], &p.gain.im[..n]);
+                    for i in 0..n {
+                        ore[i] += gre[i] * bre[i] - gim[i] * bim[i];
+                        oim[i] += gre[i] * bim[i] + gim[i] * bre[i];
+                    }
+                }
+                None => {
+                    out.add_scaled(1.0, &p.gravity_in);
+                    for (v, col) in run.values.iter().zip(&p.forces_in) {
+                        if *v != 0.0 {
+                            out.add_scaled(*v, col);
+                        }
+                    }
+                    for (v, col) in run.g.iter().zip(&p.cracks_in) {
+                        if *v != 0.0 {
+                            out.add_scaled(*v, col);
+                        }
+                    }
+                }
             }
         }
+        next.b0 = None;
+        let (values, g) = (&mut next.values, &mut next.g);
         let speed = p.key[0];
         self.load(angle1, speed, 0.0, probe_force_n, rhs);
         if !self.external.is_empty() {
@@ -572,19 +623,6 @@ impl Simulator {
                 "the response is no longer finite",
             ));
         }
-        let b = &mut next.b;
-        b.re.copy_from_slice(&p.gravity.re);
-        b.im.copy_from_slice(&p.gravity.im);
-        for (v, col) in values.iter().zip(&p.forces) {
-            if *v != 0.0 {
-                b.add_scaled(*v, col);
-            }
-        }
-        for (v, col) in g.iter().zip(&p.cracks) {
-            if *v != 0.0 {
-                b.add_scaled(*v, col);
-            }
-        }
         Ok(())
     }
 
@@ -592,9 +630,9 @@ impl Simulator {
     /// modal state into the state.
     fn materialise(&mut self, p: &ModalPropagator, run: &Running, dofs: &[usize]) {
         let r = self.dof_count();
-        let z = p.modal_state(&run.w, &run.b);
-        let zd =
-            Split::collect((0..p.mode_count()).map(|i| p.lambda.get(i) * z.get(i) + run.b.get(i)));
+        let b = p.load_of(run);
+        let z = p.modal_state(&run.w, &b);
+        let zd = Split::collect((0..p.mode_count()).map(|i| p.lambda.get(i) * z.get(i) + b.get(i)));
         let st = &mut self.state;
         for &d in dofs {
             st.displacement[d] = p.rows[d].real_dot(&z);

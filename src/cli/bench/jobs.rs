@@ -248,10 +248,10 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
             Ok(())
         }
     };
-    let held = |sim: Simulator| {
+    let held = |sim: Simulator, seconds: usize| {
         move || {
             let mut s = sim.clone();
-            s.run_held(h, steps, speed, [0.0, 0.0], 0, |_| Ok(()))
+            s.run_held(h, seconds * steps, speed, [0.0, 0.0], 0, |_| Ok(()))
         }
     };
     let full = Simulator::new(&cracked, options(&cracked, 0))?;
@@ -313,7 +313,7 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
         Job::new(
             name(&reduced, "Craig-Bampton, 8 modes, modal steps (run_held)"),
             Some(2.0 * MILLISECOND),
-            held(reduced.clone()),
+            held(reduced.clone(), 1),
         )
         .repeat_at_most(10),
         Job::new(
@@ -322,9 +322,17 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
                 "100-element shaft, Craig-Bampton, 8 modes, modal steps (run_held)",
             ),
             Some(5.0 * MILLISECOND),
-            held(long_reduced.clone()),
+            held(long_reduced.clone(), 1),
         )
         .repeat_at_most(10),
+        // the cost per simulated second once the eigen-solve is spread over a long run: 10 s,
+        // against 10 × the full model's 1 s (≈ 40 ms) / 10
+        Job::new(
+            "time response, 10 s at 10 kHz, 100-element shaft, Craig-Bampton, 8 modes, modal steps (run_held)",
+            Some(40.0 * MILLISECOND),
+            held(long_reduced.clone(), 10),
+        )
+        .repeat_at_most(5),
         Job::new(
             "modal propagator of the 8-mode model (eigen-solve of the 2r state matrix, once per speed and step)",
             None,
