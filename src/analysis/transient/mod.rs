@@ -432,7 +432,11 @@ pub struct Simulator {
     /// the same and M, G, K_st as dense matrices, for a reduced model
     dense_parts: Option<DenseParts>,
     /// a reduced model's step in complex modal coordinates at one (Ω, h), for held speeds
-    modal: Option<std::sync::Arc<modal_step::ModalPropagator>>,
+    /// (None inside: no usable modal basis there)
+    modal: Option<(
+        [f64; 2],
+        Option<std::sync::Arc<modal_step::ModalPropagator>>,
+    )>,
     /// some bearing's coefficients depend on the speed
     speed_dependent: bool,
     /// factorised mass matrix, for accelerations consistent with new inputs

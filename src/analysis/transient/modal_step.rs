@@ -207,11 +207,7 @@ impl ModalPropagator {
             .collect();
         // the basis must give back a real state: x = Σ c_i Re(V_i (V⁻¹x)_i)
         let x: Vec<f64> = (0..2 * r).map(|j| (j as f64 + 1.0).cos()).collect();
-        let z = Split::collect(inverse.iter().map(|row| {
-            let re: f64 = row.re.iter().zip(&x).map(|(a, b)| a * b).sum();
-            let im: f64 = row.im.iter().zip(&x).map(|(a, b)| a * b).sum();
-            c64::new(re, im)
-        }));
+        let z = coordinates(&inverse, &x);
         let worst = rows
             .iter()
             .zip(&x)
@@ -345,6 +341,16 @@ impl ModalPropagator {
     }
 }
 
+/// The advanced modes' coordinates $V^{-1}x$ of a real vector x over (q, q̇), from the rows
+/// `inverse` of $V^{-1}$.
+fn coordinates(inverse: &[Split], x: &[f64]) -> Split {
+    Split::collect(inverse.iter().map(|row| {
+        let re: f64 = row.re.iter().zip(x).map(|(a, b)| a * b).sum();
+        let im: f64 = row.im.iter().zip(x).map(|(a, b)| a * b).sum();
+        c64::new(re, im)
+    }))
+}
+
 /// The running modal state: w, and the modal load b of the current instant as the values of
 /// the load columns and the crack forces g (or, before the first step, b itself, from the
 /// state's acceleration).
@@ -365,7 +371,10 @@ impl Simulator {
     /// Modes the last [`Simulator::run_held`] advanced (one per conjugate pair), None when it
     /// took dense steps (a full model, or no modal basis at that speed).
     pub fn modal_mode_count(&self) -> Option<usize> {
-        self.modal.as_ref().map(|p| p.mode_count())
+        self.modal
+            .as_ref()
+            .and_then(|(_, p)| p.as_ref())
+            .map(|p| p.mode_count())
     }
 
     /// `steps` internal steps of `h_s` at the held speed `speed_rad_s` with the probe force
@@ -396,18 +405,15 @@ impl Simulator {
         finite("force_w_n", probe_force_n[1])?;
         let segment = SpeedSegment::constant(speed_rad_s);
         let modal = self.reduction.is_some() && h_s >= SHORTEST_IMPLICIT_STEP_S && steps > 0;
-        if modal
-            && self
-                .modal
-                .as_ref()
-                .is_none_or(|p| p.key != [speed_rad_s, h_s])
-        {
-            self.modal = ModalPropagator::new(self, speed_rad_s, h_s)
-                .ok()
-                .map(std::sync::Arc::new);
+        let key = [speed_rad_s, h_s];
+        if modal && self.modal.as_ref().is_none_or(|(k, _)| *k != key) {
+            // a basis that cannot be had is remembered as such: the dense steps are taken at
+            // this (speed, step) without trying the eigen-solve again
+            let built = ModalPropagator::new(self, speed_rad_s, h_s).ok();
+            self.modal = Some((key, built.map(std::sync::Arc::new)));
         }
         let propagator = match (&self.modal, modal) {
-            (Some(p), true) if p.key == [speed_rad_s, h_s] => p.clone(),
+            (Some((k, Some(p))), true) if *k == key => p.clone(),
             _ => {
                 for k in 0..steps {
                     self.step(h_s, segment, probe_force_n)?;
@@ -424,27 +430,9 @@ impl Simulator {
         let st = &self.state;
         // z₀ = V⁻¹x, b₀ = V⁻¹ẋ − Λz₀ (from the state's acceleration, whatever it is, as the
         // dense step uses it), w₀ = αz₀ − (h/2)b₀
-        let apply = |x: &[f64]| {
-            Split::collect(p.inverse.iter().map(|row| {
-                let re: f64 = row.re.iter().zip(x).map(|(a, b)| a * b).sum();
-                let im: f64 = row.im.iter().zip(x).map(|(a, b)| a * b).sum();
-                c64::new(re, im)
-            }))
-        };
-        let x: Vec<f64> = st
-            .displacement
-            .iter()
-            .chain(&st.velocity)
-            .copied()
-            .collect();
-        let xd: Vec<f64> = st
-            .velocity
-            .iter()
-            .chain(&st.acceleration)
-            .copied()
-            .collect();
-        let z0 = apply(&x);
-        let dz = apply(&xd);
+        let pair = |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().chain(b).copied().collect() };
+        let z0 = coordinates(&p.inverse, &pair(&st.displacement, &st.velocity));
+        let dz = coordinates(&p.inverse, &pair(&st.velocity, &st.acceleration));
         let half = 0.5 * h_s;
         let modes = p.mode_count();
         let b0 = Split::collect((0..modes).map(|i| dz.get(i) - p.lambda.get(i) * z0.get(i)));
@@ -513,9 +501,11 @@ impl Simulator {
             }
         }
         self.rhs = rhs;
-        let all: Vec<usize> = (0..r).collect();
-        self.materialise(p, &run, &all);
         if done > 0 {
+            // (a run whose first step failed leaves the state as it was, not its rounding
+            // through the modal basis)
+            let all: Vec<usize> = (0..r).collect();
+            self.materialise(p, &run, &all);
             self.state.speed_rad_s = speed_rad_s;
             self.state.inputs = Some(LoadInputs {
                 speed_rad_s,
