@@ -21,8 +21,9 @@
 //! Loads enter through a few columns of $V^{-1}B$: gravity (constant), the DOFs of the
 //! unbalances, probe force and external loads (all kept physically by the reduction), and the
 //! 4m crack directions. A real system's complex modes come in conjugate pairs, of which one
-//! is advanced and counted twice. A step costs about 2r complex multiply–adds per load column
-//! and per crack direction. Building the propagator costs one dense 2r × 2r eigen-solve, so it
+//! is advanced and counted twice. A step costs one complex multiply–add per advanced mode
+//! (one per pair plus the real modes: 42 for 35 coordinates on the paper rotor) per load
+//! column and per crack direction. Building the propagator costs one dense 2r × 2r eigen-solve, so it
 //! pays for runs of many steps at one speed: [`Simulator::run_held`] uses it, the per-step
 //! API keeps the dense step.
 
