@@ -7,12 +7,25 @@
 //! element, whatever the breathing law. The partly open compliance comes from a per-crack
 //! [`OrientationTable`] (error < 1e-7 of the open value), so one evaluation costs well under a
 //! microsecond instead of a crack-face quadrature.
+//!
+//! The turn itself costs no inverse. The rotation $T_\varphi$ from the fixed frame to a frame
+//! turned by φ is $\mathrm{diag}(Q, Q)$ with a plane rotation Q, and the cantilever flexibility
+//! $C_0$ and the load transfer $B(d)$ are built of 2 × 2 blocks $pI + qJ$ (J the quarter turn), which
+//! commute with Q. So with crack c at $\theta_c = \theta_{0,c} + \varphi$,
+//! $C_e(\varphi) = T_\varphi^T\big[C_0 + \sum_c B_c^T T_{\theta_{0,c}}^T C_c(\theta_c) T_{\theta_{0,c}} B_c\big]T_\varphi$
+//! and $X(\varphi) = T_\varphi^T Y(\varphi) T_\varphi$, where Y depends on φ only through the crack
+//! states; $X_{uc} = C_0^{-1}$ is unchanged by the turn. Hence
+//! $\Delta X(\varphi) = T_\varphi^T\,(Y - X_{uc})\,T_\varphi + (X_{uc} - X_0)$, and $Y - X_{uc}$ is
+//! zero for closed cracks and a constant made once for open ones: a 4 × 4 inverse is needed only
+//! while a crack is partly open.
 
 use nalgebra::{Matrix4, SMatrix};
 
 use crate::crack::breathing::{BreathingLaw, CrackState, element_kernel};
-use crate::crack::element::equilibrium_matrix;
-use crate::crack::flexibility::{CrackCompliance, Opening, crack_compliance_tube_cached};
+use crate::crack::element::{CrackInElement, equilibrium_matrix, kernel_of};
+use crate::crack::flexibility::{
+    CrackCompliance, Opening, crack_compliance_tube_cached, crack_frame_rotation,
+};
 use crate::crack::orientation::{OrientationTable, default_resolution};
 use crate::element::DOF_PER_NODE;
 use crate::element::shaft::ShaftElement;
@@ -29,6 +42,10 @@ struct Crack {
     open: CrackCompliance,
     /// partly open compliance against θ (partial law only)
     table: Option<OrientationTable>,
+    /// $T_{\theta_0}$, the crack frame at zero rotation (None for θ₀ = 0, the identity)
+    frame0: Option<Matrix4<f64>>,
+    /// $X_{uc} - Y_{open}$ of this crack alone (the scalar laws' change when it is open)
+    open_change: Matrix4<f64>,
 }
 
 /// An element that holds one or more cracks.
@@ -41,6 +58,12 @@ pub struct CrackedElement {
     cracks: Vec<Crack>,
     /// kernel at zero rotation (the state the rotor's stiffness matrix was built in)
     kernel0: Matrix4<f64>,
+    /// uncracked kernel $X_{uc}$ (the same in every frame)
+    uncracked: Matrix4<f64>,
+    /// $X_{uc} - X_0$: the kernel change while every crack is closed
+    offset: Matrix4<f64>,
+    /// $Y - X_{uc}$ with every crack fully open
+    all_open: Matrix4<f64>,
 }
 
 /// All cracked elements of a rotor, with their breathing law.
@@ -95,15 +118,21 @@ impl Breathing {
                         distance_from_node2_m: c.distance_from_node2_m,
                         open: c.open_compliance,
                         table,
+                        frame0: (c.definition.orientation_rad != 0.0)
+                            .then(|| crack_frame_rotation(c.definition.orientation_rad)),
+                        open_change: Matrix4::zeros(),
                     })
                 })
                 .collect::<Result<Vec<_>>>()?;
-            let mut el = CrackedElement {
+            let el = CrackedElement {
                 element,
                 dofs,
                 t: equilibrium_matrix(element.length_m),
                 cracks,
                 kernel0: Matrix4::zeros(),
+                uncracked: kernel_of(&element, [])?,
+                offset: Matrix4::zeros(),
+                all_open: Matrix4::zeros(),
             };
             // the kernel the rotor's stiffness matrix holds: direct quadrature at θ₀, so that
             // K(φ) = K_rotor + U (X_table(φ) − X₀) Uᵀ carries no table error of its own at φ = 0
@@ -133,8 +162,8 @@ impl Breathing {
                     })
                 })
                 .collect::<Result<Vec<_>>>()?;
-            el.kernel0 = element_kernel(&el.element, law, states)?;
-            elements.push(el);
+            let kernel0 = element_kernel(&el.element, law, states)?;
+            elements.push(el.at_rest(kernel0)?);
         }
         Ok(Self {
             law,
@@ -223,8 +252,12 @@ impl Breathing {
     /// Kernel changes $\Delta X_e(\varphi)$ of every cracked element with the shaft turned by
     /// `rotation_rad`, written into `out` (one 4×4 per element).
     pub fn kernel_changes(&self, rotation_rad: f64, out: &mut [Matrix4<f64>]) -> Result<()> {
+        if self.elements.is_empty() {
+            return Ok(());
+        }
+        let turn = crack_frame_rotation(rotation_rad);
         for (el, o) in self.elements.iter().zip(out.iter_mut()) {
-            *o = el.kernel(self.law, rotation_rad)? - el.kernel0;
+            *o = el.kernel_change(self.law, rotation_rad, &turn)?;
         }
         Ok(())
     }
@@ -247,7 +280,103 @@ impl Breathing {
     }
 }
 
+impl Crack {
+    /// This crack with crack-frame compliance `c` in the element, at zero rotation.
+    fn in_element(&self, c: &CrackCompliance) -> CrackInElement {
+        CrackInElement {
+            compliance: match &self.frame0 {
+                Some(t) => t.transpose() * c.matrix() * t,
+                None => c.matrix(),
+            },
+            distance_from_node2_m: self.distance_from_node2_m,
+        }
+    }
+
+    /// Partly open crack-frame compliance at θ (the open one without a table).
+    fn partial_at(&self, theta: f64) -> CrackCompliance {
+        self.table.as_ref().map_or(self.open, |t| t.at(theta))
+    }
+}
+
 impl CrackedElement {
+    /// This element with `kernel0` as its kernel at zero rotation, and the constant parts of
+    /// its kernel change made.
+    fn at_rest(mut self, kernel0: Matrix4<f64>) -> Result<Self> {
+        self.kernel0 = kernel0;
+        self.offset = self.uncracked - kernel0;
+        let open: Vec<CrackCompliance> = self.cracks.iter().map(|c| c.open).collect();
+        self.all_open = self.turned_change(&open)?;
+        for k in 0..self.cracks.len() {
+            let alone = self.cracks[k].in_element(&self.cracks[k].open);
+            self.cracks[k].open_change = self.uncracked - kernel_of(&self.element, [alone])?;
+        }
+        Ok(self)
+    }
+
+    /// $Y - X_{uc}$ for the cracks' crack-frame compliances `compliances` at zero rotation
+    /// (exactly zero when every crack is closed).
+    fn turned_change(&self, compliances: &[CrackCompliance]) -> Result<Matrix4<f64>> {
+        if compliances.iter().all(|c| *c == CrackCompliance::default()) {
+            return Ok(Matrix4::zeros());
+        }
+        let cracks = self.cracks.iter().zip(compliances);
+        Ok(kernel_of(&self.element, cracks.map(|(k, c)| k.in_element(c)))? - self.uncracked)
+    }
+
+    /// $\Delta X(\varphi) = T_\varphi^T (Y - X_{uc}) T_\varphi + (X_{uc} - X_0)$ (module docs) with
+    /// `turn` $= T_\varphi$, φ = `rotation_rad`.
+    fn kernel_change(
+        &self,
+        law: BreathingLaw,
+        rotation_rad: f64,
+        turn: &Matrix4<f64>,
+    ) -> Result<Matrix4<f64>> {
+        let inner = match law {
+            BreathingLaw::Open => self.all_open,
+            BreathingLaw::Mayes | BreathingLaw::Switching => {
+                let mut x = Matrix4::zeros();
+                for c in &self.cracks {
+                    let f = law
+                        .opening_fraction(c.orientation0_rad + rotation_rad)
+                        .unwrap_or(1.0);
+                    if f != 0.0 {
+                        x -= c.open_change * f;
+                    }
+                }
+                x
+            }
+            BreathingLaw::Partial => {
+                let mut states = [CrackCompliance::default(); 4];
+                let many: Vec<CrackCompliance>;
+                let states: &[CrackCompliance] = if self.cracks.len() <= states.len() {
+                    for (s, c) in states.iter_mut().zip(&self.cracks) {
+                        *s = c.partial_at(c.orientation0_rad + rotation_rad);
+                    }
+                    &states[..self.cracks.len()]
+                } else {
+                    many = self
+                        .cracks
+                        .iter()
+                        .map(|c| c.partial_at(c.orientation0_rad + rotation_rad))
+                        .collect();
+                    &many
+                };
+                if states.iter().zip(&self.cracks).all(|(s, c)| *s == c.open) {
+                    self.all_open
+                } else {
+                    self.turned_change(states)?
+                }
+            }
+        };
+        if inner == Matrix4::zeros() {
+            return Ok(self.offset);
+        }
+        Ok(turn.transpose() * inner * turn + self.offset)
+    }
+
+    /// The kernel by direct evaluation at the turned orientations (what
+    /// [`CrackedElement::kernel_change`] factors; kept for the test of that factoring).
+    #[cfg(test)]
     fn kernel(&self, law: BreathingLaw, rotation_rad: f64) -> Result<Matrix4<f64>> {
         let states = self.cracks.iter().map(|c| {
             let theta = c.orientation0_rad + rotation_rad;
@@ -259,5 +388,66 @@ impl CrackedElement {
             }
         });
         element_kernel(&self.element, law, states)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ModelFile;
+    use crate::rotor::CrackDefinition;
+
+    /// The factored kernel change (one 4 × 4 turn, inverses only while partly open) is the
+    /// direct one, $X(\varphi) - X_0$ from the crack states at the turned orientations, to
+    /// rounding: every law, a crack whose mouth starts away from the closed position, and two
+    /// cracks of different orientations in one element.
+    #[test]
+    fn turned_kernel_change_is_the_direct_one() {
+        let base = ModelFile::default_model().build().unwrap();
+        let l = base.definition.length_m;
+        for law in [
+            BreathingLaw::Partial,
+            BreathingLaw::Mayes,
+            BreathingLaw::Switching,
+            BreathingLaw::Open,
+        ] {
+            let mut def = base.definition.clone();
+            def.crack_model.breathing = law;
+            for (x, depth, theta) in [(0.3 * l, 0.5, 0.0), (0.7 * l, 0.6, 1.1)] {
+                def.cracks.push(CrackDefinition {
+                    position_m: x,
+                    depth_ratio: depth,
+                    orientation_rad: theta,
+                });
+            }
+            let rotor = Rotor::new(def).unwrap();
+            let mut breathing = Breathing::new(&rotor).unwrap();
+            assert_eq!(breathing.element_count(), 2);
+            // the mesher gives each crack an element; an element with both cracks is made here
+            let mut both = breathing.elements[0].clone();
+            let mut second = breathing.elements[1].cracks[0].clone();
+            second.distance_from_node2_m = 0.25 * both.element.length_m;
+            both.cracks.push(second);
+            let kernel0 = both.kernel(law, 0.0).unwrap();
+            breathing.elements.push(both.at_rest(kernel0).unwrap());
+            let mut worst: f64 = 0.0;
+            let mut opened = 0;
+            for k in 0..720 {
+                let phi = -3.0 + 0.0131 * k as f64;
+                let turn = crack_frame_rotation(phi);
+                for el in &breathing.elements {
+                    let direct = el.kernel(law, phi).unwrap() - el.kernel0;
+                    let factored = el.kernel_change(law, phi, &turn).unwrap();
+                    let scale = el.uncracked.norm();
+                    worst = worst.max((direct - factored).norm() / scale);
+                    if direct.norm() > 1e-3 * scale {
+                        opened += 1;
+                    }
+                }
+            }
+            assert!(worst < 1e-13, "{law:?}: {worst:e}");
+            // the sweep went through open states, not only the closed one
+            assert!(opened > 200, "{law:?}: {opened}");
+        }
     }
 }

@@ -29,6 +29,7 @@
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side, c64};
+use nalgebra::Matrix4;
 
 use super::{LoadInputs, Outputs, SHORTEST_IMPLICIT_STEP_S, Simulator, SpeedSegment, finite};
 use crate::analysis::modal::dense::state_matrix;
@@ -114,10 +115,9 @@ pub struct ModalPropagator {
     gravity: Split,
     forces: Vec<Split>,
     cracks: Vec<Split>,
-    /// the same times h/α (what each enters w's update with)
-    gravity_in: Split,
-    forces_in: Vec<Split>,
-    cracks_in: Vec<Split>,
+    /// the same times h/α (what each enters w's update with): gravity, then the load DOFs'
+    /// columns, then the crack directions'
+    columns_in: Vec<Split>,
     /// the reduced DOFs the load columns act on
     force_dofs: Vec<usize>,
     /// $R_c$: $U_c^Tq = \mathrm{Re}\,R_c(w + \tfrac h2 b)$
@@ -127,6 +127,8 @@ pub struct ModalPropagator {
     feed_gravity: Vec<f64>,
     feed_forces: Vec<Vec<f64>>,
     coupling: Vec<f64>,
+    /// P when m = 1
+    coupling4: Matrix4<f64>,
     /// row j of $V$ times each advanced mode's weight (2 for a conjugate pair's
     /// representative, 1 for a real mode), j over (q, q̇)
     rows: Vec<Split>,
@@ -293,14 +295,21 @@ impl ModalPropagator {
         Ok(Self {
             key: [speed_rad_s, h_s],
             mu: Split::collect(mu.into_iter()),
-            gravity_in: times_gain(&gravity),
-            forces_in: forces.iter().map(times_gain).collect(),
-            cracks_in: cracks.iter().map(times_gain).collect(),
+            columns_in: std::iter::once(&gravity)
+                .chain(&forces)
+                .chain(&cracks)
+                .map(times_gain)
+                .collect(),
             gain,
             inv_alpha,
             lambda: Split::collect(kept.iter().map(|&(i, _)| lam[i])),
             feed_gravity: feed(&gravity),
             feed_forces: forces.iter().map(feed).collect(),
+            coupling4: if m4 == 4 {
+                Matrix4::from_row_slice(&coupling)
+            } else {
+                Matrix4::zeros()
+            },
             coupling,
             gravity,
             forces,
@@ -315,6 +324,42 @@ impl ModalPropagator {
     /// Number of modes advanced (one per conjugate pair).
     pub fn mode_count(&self) -> usize {
         self.mu.re.len()
+    }
+
+    /// `out` = μ∘w + Σ value·column over `inputs` (indices into `columns_in`), and into `acc`
+    /// $\mathrm{Re}\,R_c\,$`out` (the first of four partial sums per crack direction c).
+    fn advance(&self, w: &Split, inputs: &[(f64, usize)], out: &mut Split, acc: &mut [f64]) {
+        let n = self.mode_count();
+        {
+            let (wre, wim) = (&w.re[..n], &w.im[..n]);
+            let (mre, mim) = (&self.mu.re[..n], &self.mu.im[..n]);
+            let (ore, oim) = (&mut out.re[..n], &mut out.im[..n]);
+            for i in 0..n {
+                ore[i] = mre[i] * wre[i] - mim[i] * wim[i];
+                oim[i] = mre[i] * wim[i] + mim[i] * wre[i];
+            }
+        }
+        for &(v, j) in inputs {
+            out.add_scaled(v, &self.columns_in[j]);
+        }
+        self.project_rows(out, acc);
+    }
+
+    /// $\mathrm{Re}\,R_c\,$`out` into the first of `acc`'s four entries per crack direction.
+    fn project_rows(&self, out: &Split, acc: &mut [f64]) {
+        for (row, sums) in self.crack_rows.iter().zip(acc.chunks_exact_mut(4)) {
+            sums.copy_from_slice(&[row.real_dot(out), 0.0, 0.0, 0.0]);
+        }
+    }
+
+    /// `out` = μ∘w + (h/α)∘b, and `acc` as in [`ModalPropagator::advance`] (the first step of a
+    /// run, whose b is known as such).
+    fn advance_from(&self, w: &Split, b: &Split, out: &mut Split, acc: &mut [f64]) {
+        for i in 0..self.mode_count() {
+            let v = self.mu.get(i) * w.get(i) + self.gain.get(i) * b.get(i);
+            (out.re[i], out.im[i]) = (v.re, v.im);
+        }
+        self.project_rows(out, acc);
     }
 
     /// The modal load b of `run`'s instant.
@@ -362,10 +407,13 @@ struct Running {
     g: Vec<f64>,
 }
 
-/// A modal step's work space: y* and I + ΔX P.
+/// A modal step's work space: y*, I + ΔX P, the partial sums of y* (four per crack direction)
+/// and the load columns that enter w's update as (value, index in `columns_in`).
 struct Work {
     y: Vec<f64>,
     a: Vec<f64>,
+    acc: Vec<f64>,
+    inputs: Vec<(f64, usize)>,
 }
 
 impl Simulator {
@@ -462,6 +510,8 @@ impl Simulator {
         let mut work = Work {
             y: vec![0.0; m4],
             a: vec![0.0; m4 * m4],
+            acc: vec![0.0; 4 * m4],
+            inputs: Vec::with_capacity(2 + p.force_dofs.len() + m4),
         };
         // the next instant is formed in `next` and swapped in when the step succeeds
         let mut next = Running {
@@ -532,57 +582,39 @@ impl Simulator {
         rhs: &mut [f64],
         work: &mut Work,
     ) -> Result<()> {
-        let Work { y, a } = work;
-        {
-            // w ← μw + (h/α)b, b as its load columns
-            let n = run.w.re.len();
-            let (wre, wim) = (&run.w.re[..n], &run.w.im[..n]);
-            let (mre, mim) = (&p.mu.re[..n], &p.mu.im[..n]);
-            let out = &mut next.w;
-            {
-                let (ore, oim) = (&mut out.re[..n], &mut out.im[..n]);
-                for i in 0..n {
-                    ore[i] = mre[i] * wre[i] - mim[i] * wim[i];
-                    oim[i] = mre[i] * wim[i] + mim[i] * wre[i];
-                }
-            }
-            match &run.b0 {
-                Some(b) => {
-                    let (ore, oim) = (&mut out.re[..n], &mut out.im[..n]);
-                    let (bre, bim) = (&b.re[..n], &b.im[..n]);
-                    let (gre, gim) = (&p.gain.re[..n], &p.gain.im[..n]);
-                    for i in 0..n {
-                        ore[i] += gre[i] * bre[i] - gim[i] * bim[i];
-                        oim[i] += gre[i] * bim[i] + gim[i] * bre[i];
-                    }
-                }
-                None => {
-                    out.add_scaled(1.0, &p.gravity_in);
-                    for (v, col) in run.values.iter().zip(&p.forces_in) {
-                        if *v != 0.0 {
-                            out.add_scaled(*v, col);
-                        }
-                    }
-                    for (v, col) in run.g.iter().zip(&p.cracks_in) {
-                        if *v != 0.0 {
-                            out.add_scaled(*v, col);
-                        }
-                    }
-                }
-            }
-        }
+        let Work { y, a, acc, inputs } = work;
         next.b0 = None;
-        let (values, g) = (&mut next.values, &mut next.g);
         let speed = p.key[0];
         self.load(angle1, speed, 0.0, probe_force_n, rhs);
         if !self.external.is_empty() {
             self.add_external(&self.external_at(t1), rhs);
         }
-        for (v, &d) in values.iter_mut().zip(&p.force_dofs) {
+        for (v, &d) in next.values.iter_mut().zip(&p.force_dofs) {
             *v = rhs[d] - self.gravity_force[d];
         }
+        // w ← μw + (h/α)b with b as its load columns, and y* from the new w, in one pass
+        match &run.b0 {
+            Some(b) => p.advance_from(&run.w, b, &mut next.w, acc),
+            None => {
+                // the columns with a nonzero value: gravity, the load DOFs, the crack forces
+                inputs.clear();
+                inputs.push((1.0, 0));
+                for (j, &v) in run.values.iter().enumerate() {
+                    if v != 0.0 {
+                        inputs.push((v, 1 + j));
+                    }
+                }
+                for (j, &v) in run.g.iter().enumerate() {
+                    if v != 0.0 {
+                        inputs.push((v, 1 + run.values.len() + j));
+                    }
+                }
+                p.advance(&run.w, inputs, &mut next.w, acc);
+            }
+        }
+        let (values, g) = (&next.values, &mut next.g);
         for (c, yc) in y.iter_mut().enumerate() {
-            let mut s = p.crack_rows[c].real_dot(&next.w) + p.feed_gravity[c];
+            let mut s = acc[4 * c..4 * c + 4].iter().sum::<f64>() + p.feed_gravity[c];
             for (v, feed) in values.iter().zip(&p.feed_forces) {
                 s += v * feed[c];
             }
@@ -592,7 +624,25 @@ impl Simulator {
         g.iter_mut().for_each(|v| *v = 0.0);
         if m4 > 0 {
             self.breathing.kernel_changes(angle1, &mut self.kernels)?;
-            if self.kernels.iter().any(|k| k.iter().any(|v| *v != 0.0)) {
+            if m4 == 4 {
+                // one cracked element: the same solve in fixed-size algebra
+                let kx = self.kernels[0];
+                if kx != Matrix4::zeros() {
+                    let a = Matrix4::identity() + kx * p.coupling4;
+                    let rhs = -(kx * nalgebra::Vector4::from_column_slice(y));
+                    let x = a
+                        .lu()
+                        .solve(&rhs)
+                        .filter(|x| x.iter().all(|v| v.is_finite()))
+                        .ok_or_else(|| {
+                            Error::numerical(
+                                "breathing update",
+                                "the low-rank correction is singular",
+                            )
+                        })?;
+                    g.copy_from_slice(x.as_slice());
+                }
+            } else if self.kernels.iter().any(|k| *k != Matrix4::zeros()) {
                 // (I + ΔX P) g = −ΔX y*
                 for i in 0..m4 {
                     let (e, li) = (i / 4, i % 4);
@@ -608,7 +658,7 @@ impl Simulator {
                 super::solve_small(a, g, m4)?;
             }
         }
-        if y.iter().chain(g.iter()).any(|v| !v.is_finite()) {
+        if !(y.iter().all(|v| v.is_finite()) && g.iter().all(|v| v.is_finite())) {
             return Err(Error::numerical(
                 "time step",
                 "the response is no longer finite",
