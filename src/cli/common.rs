@@ -177,3 +177,31 @@ pub fn time_it(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Result<(f64,
     t.sort_by(f64::total_cmp);
     Ok((t[t.len() / 2], t[0]))
 }
+
+/// Median and minimum time of `job`, and the median over samples of the speed-up
+/// `scale` × t(`baseline`) / t(`job`), the two timed in turn `repeat` times (after a warm-up of
+/// each), so that the speed-up compares runs made under the same load of the machine.
+pub fn time_against(
+    repeat: usize,
+    mut job: impl FnMut() -> Result<()>,
+    mut baseline: impl FnMut() -> Result<()>,
+    scale: f64,
+) -> Result<(f64, f64, f64)> {
+    let timed = |f: &mut dyn FnMut() -> Result<()>| -> Result<f64> {
+        let start = Instant::now();
+        f()?;
+        Ok(start.elapsed().as_secs_f64())
+    };
+    timed(&mut job)?;
+    timed(&mut baseline)?;
+    let (mut t, mut ratio) = (Vec::with_capacity(repeat), Vec::with_capacity(repeat));
+    for _ in 0..repeat.max(1) {
+        let b = timed(&mut baseline)?;
+        let j = timed(&mut job)?;
+        t.push(j);
+        ratio.push(scale * b / j.max(1e-12));
+    }
+    t.sort_by(f64::total_cmp);
+    ratio.sort_by(f64::total_cmp);
+    Ok((t[t.len() / 2], t[0], ratio[ratio.len() / 2]))
+}

@@ -281,13 +281,17 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
         Job::new(
             "time response, 1 s at 10 kHz, speed changed every 1 ms",
             None,
-            second(full, Speed::HeldPerMillisecond),
+            second(full.clone(), Speed::HeldPerMillisecond),
         )
         .repeat_at_most(5),
-        // the target: 10 times below the full model
-        Job::new(
+        // the target: 10 times below the full model per simulated second, the two
+        // timed in turn in the same run
+        Job::against(
             name(&reduced, "Craig-Bampton, 8 modes"),
-            Some(2.0 * MILLISECOND),
+            "full",
+            10.0,
+            1.0,
+            second(full.clone(), Speed::Constant),
             second(reduced.clone(), Speed::Constant),
         )
         .repeat_at_most(10),
@@ -300,36 +304,48 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
         Job::new(
             name(&long_full, "100-element shaft, full"),
             None,
-            second(long_full, Speed::Constant),
+            second(long_full.clone(), Speed::Constant),
         )
         .repeat_at_most(5),
-        Job::new(
+        Job::against(
             name(&long_reduced, "100-element shaft, Craig-Bampton, 8 modes"),
-            None,
+            "full",
+            10.0,
+            1.0,
+            second(long_full.clone(), Speed::Constant),
             second(long_reduced.clone(), Speed::Constant),
         )
         .repeat_at_most(10),
         // the held-speed run in modal coordinates (run_held), its eigen-solve included
-        Job::new(
+        Job::against(
             name(&reduced, "Craig-Bampton, 8 modes, modal steps (run_held)"),
-            Some(2.0 * MILLISECOND),
+            "full",
+            10.0,
+            1.0,
+            second(full, Speed::Constant),
             held(reduced.clone(), 1),
         )
         .repeat_at_most(10),
-        Job::new(
+        Job::against(
             name(
                 &long_reduced,
                 "100-element shaft, Craig-Bampton, 8 modes, modal steps (run_held)",
             ),
-            Some(5.0 * MILLISECOND),
+            "full",
+            10.0,
+            1.0,
+            second(long_full.clone(), Speed::Constant),
             held(long_reduced.clone(), 1),
         )
         .repeat_at_most(10),
         // the cost per simulated second once the eigen-solve is spread over a long run: 10 s,
-        // against 10 × the full model's 1 s (≈ 40 ms) / 10
-        Job::new(
+        // against 10 × the full model's 1 s
+        Job::against(
             "time response, 10 s at 10 kHz, 100-element shaft, Craig-Bampton, 8 modes, modal steps (run_held)",
-            Some(40.0 * MILLISECOND),
+            "full (per s)",
+            10.0,
+            10.0,
+            second(long_full, Speed::Constant),
             held(long_reduced.clone(), 10),
         )
         .repeat_at_most(5),

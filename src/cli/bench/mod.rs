@@ -3,7 +3,10 @@
 //! Every job is a name, a target (a number of seconds, or none) and a function timed by
 //! [`time_it`]; the table prints the median and minimum time and whether the median meets the
 //! target. `--check` makes a missed target an error (exit status 1), for a machine that is
-//! not shared. The jobs are set up by the functions of [`jobs`], one per topic.
+//! not shared. A job may instead be judged against a baseline timed in the same run
+//! ([`Job::against`]): the two are sampled in turn, so that a machine that slows down or speeds
+//! up during the run slows both, and the verdict is on the median of the per-sample speed-ups.
+//! The jobs are set up by the functions of [`jobs`], one per topic.
 
 use clap::Args;
 
@@ -44,6 +47,18 @@ pub struct Job<'a> {
     pub max_repeat: usize,
     /// The work of one sample.
     pub run: Box<dyn FnMut() -> Result<()> + 'a>,
+    /// A baseline to beat by a factor instead of a time target.
+    pub baseline: Option<Baseline<'a>>,
+}
+
+/// What a job is compared with: `run`'s time times `scale` against the job's time (e.g. 10 for
+/// a baseline of 1 simulated second against a job of 10), to be at least `speedup` times it.
+pub struct Baseline<'a> {
+    /// Shown in the target column.
+    pub label: String,
+    pub scale: f64,
+    pub speedup: f64,
+    pub run: Box<dyn FnMut() -> Result<()> + 'a>,
 }
 
 impl<'a> Job<'a> {
@@ -58,7 +73,28 @@ impl<'a> Job<'a> {
             target_s,
             max_repeat: usize::MAX,
             run: Box::new(run),
+            baseline: None,
         }
+    }
+
+    /// A job that must be at least `speedup` times faster than `baseline` (whose time is
+    /// multiplied by `scale` first), both timed in turn in the same run.
+    pub fn against(
+        name: impl Into<String>,
+        label: impl Into<String>,
+        speedup: f64,
+        scale: f64,
+        baseline: impl FnMut() -> Result<()> + 'a,
+        run: impl FnMut() -> Result<()> + 'a,
+    ) -> Self {
+        let mut job = Self::new(name, None, run);
+        job.baseline = Some(Baseline {
+            label: label.into(),
+            scale,
+            speedup,
+            run: Box::new(baseline),
+        });
+        job
     }
 
     /// At most `n` samples.
@@ -95,7 +131,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         rayon::current_num_threads()
     );
     println!(
-        "{:<70} {:>11} {:>11} {:>11}  verdict",
+        "{:<70} {:>11} {:>11} {:>16}  verdict",
         "job", "median", "min", "target"
     );
     let mut missed = Vec::new();
@@ -116,22 +152,40 @@ pub fn run(a: BenchArgs) -> Result<()> {
             {
                 continue;
             }
-            let (median, min) = time_it(a.repeat.min(job.max_repeat), &mut job.run)?;
-            let (target, verdict) = match job.target_s {
-                Some(t) if median <= t => (seconds(t), "met"),
-                Some(t) => {
+            let repeat = a.repeat.min(job.max_repeat);
+            let (median, min, target, verdict) = if let Some(base) = job.baseline.as_mut() {
+                let (median, min, ratio) =
+                    time_against(repeat, &mut job.run, &mut base.run, base.scale)?;
+                let target = format!("{:.0}× {}", base.speedup, base.label);
+                let verdict = if ratio >= base.speedup {
+                    format!("met ({ratio:.1}×)")
+                } else {
                     missed.push(format!(
-                        "{}: {} > {}",
-                        job.name,
-                        seconds(median),
-                        seconds(t)
+                        "{}: {ratio:.1}× < {:.0}× {}",
+                        job.name, base.speedup, base.label
                     ));
-                    (seconds(t), "MISSED")
-                }
-                None => ("-".to_string(), ""),
+                    format!("MISSED ({ratio:.1}×)")
+                };
+                (median, min, target, verdict)
+            } else {
+                let (median, min) = time_it(repeat, &mut job.run)?;
+                let (target, verdict) = match job.target_s {
+                    Some(t) if median <= t => (seconds(t), "met".to_string()),
+                    Some(t) => {
+                        missed.push(format!(
+                            "{}: {} > {}",
+                            job.name,
+                            seconds(median),
+                            seconds(t)
+                        ));
+                        (seconds(t), "MISSED".to_string())
+                    }
+                    None => ("-".to_string(), String::new()),
+                };
+                (median, min, target, verdict)
             };
             println!(
-                "{:<70} {:>11} {:>11} {:>11}  {verdict}",
+                "{:<70} {:>11} {:>11} {:>16}  {verdict}",
                 job.name,
                 seconds(median),
                 seconds(min),
