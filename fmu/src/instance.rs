@@ -595,31 +595,52 @@ impl Instance {
         }
     }
 
-    fn check_settable(&mut self, var: &variables::Variable) -> CallResult {
+    /// Whether `var` may be set now. A fixed parameter may be set after initialisation only
+    /// to the value it has (`unchanged`): a no-op, which lets a master that restores a saved
+    /// state right after instantiation and then applies its start values again (fmusim's
+    /// `--initial-fmu-state-file`) go on; any other value is refused, since it could not take
+    /// effect. Ok(false): nothing to do.
+    fn check_settable(
+        &mut self,
+        var: &variables::Variable,
+        unchanged: bool,
+        current: impl FnOnce() -> String,
+    ) -> CallResult<bool> {
         match var.causality {
             Causality::Output => {
                 Err(self.fail(format!("{} is an output: it cannot be set", var.name)))
             }
             Causality::Parameter => {
                 if matches!(self.mode, Mode::Instantiated | Mode::Initialization) {
-                    Ok(())
+                    Ok(true)
+                } else if unchanged {
+                    Ok(false)
                 } else {
+                    let (name, state) = (var.name, self.abi.mode_name(self.mode));
                     Err(self.fail(format!(
-                        "{} is a fixed parameter: it can only be set before the end of \
-                         initialisation (mode is {:?})",
-                        var.name, self.mode
+                        "{name} is a fixed parameter: it can only be set before the end of \
+                         initialisation (the instance is in the {state} state, where it keeps \
+                         its value {}: it can be set only to that)",
+                        current()
                     )))
                 }
             }
             // the calling-sequence table already allowed the setter in this state
-            Causality::Input => Ok(()),
+            Causality::Input => Ok(true),
         }
     }
 
     /// `fmi2SetReal`.
     pub fn set_real(&mut self, v: u32, value: f64) -> CallResult {
         let var = self.variable(v, Kind::Real)?;
-        self.check_settable(var)?;
+        let current = if var.causality == Causality::Parameter {
+            self.read_real(v, &mut None)?
+        } else {
+            f64::NAN
+        };
+        if !self.check_settable(var, value == current, || shown(current))? {
+            return Ok(());
+        }
         if !value.is_finite() {
             return Err(self.fail(format!("{} = {}: must be finite", var.name, shown(value))));
         }
@@ -701,7 +722,10 @@ impl Instance {
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, v: u32, value: bool) -> CallResult {
         let var = self.variable(v, Kind::Boolean)?;
-        self.check_settable(var)?;
+        let current = self.get_boolean(v)?;
+        if !self.check_settable(var, value == current, || current.to_string())? {
+            return Ok(());
+        }
         match v {
             vr::GRAVITY => self.params.gravity = value,
             vr::START_AT_REST => self.params.start_at_rest = value,
@@ -716,7 +740,10 @@ impl Instance {
     /// `fmi2SetString`.
     pub fn set_string(&mut self, v: u32, value: &str) -> CallResult {
         let var = self.variable(v, Kind::String)?;
-        self.check_settable(var)?;
+        let current = self.get_string(v)?;
+        if !self.check_settable(var, value == current, || format!("{current:?}"))? {
+            return Ok(());
+        }
         self.params.model_file = value.to_string();
         Ok(())
     }

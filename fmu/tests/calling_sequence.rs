@@ -329,12 +329,31 @@ fn a_tiny_legal_step_succeeds_and_a_state_restores_before_initialisation() {
         let mut own = [0.0];
         fmi2GetReal(a, [vr::CRACK1_DEPTH].as_ptr(), 1, own.as_mut_ptr());
         assert_eq!(w[1], own[0]);
+        // fmusim then applies its start values again: a fixed parameter set to the value the
+        // state holds is a no-op, not an error
+        assert_eq!(
+            fmi2SetReal(b, [vr::CRACK1_DEPTH].as_ptr(), 1, own.as_ptr()),
+            OK,
+            "{}",
+            last_log()
+        );
         // and it steps on from there like the original
         assert_eq!(fmi2DoStep(b, 1e-300 + 1e-3, 1e-3, 1), OK, "{}", last_log());
         assert_eq!(fmi2DoStep(a, 1e-300 + 1e-3, 1e-3, 1), OK);
         fmi2GetReal(a, [vr::DISK_V].as_ptr(), 1, v.as_mut_ptr());
         fmi2GetReal(b, [vr::DISK_V].as_ptr(), 1, w.as_mut_ptr());
         assert_eq!(w[0].to_bits(), v[0].to_bits());
+        // another value can no longer take effect: refused, with the value it has
+        let other = own[0] + 0.1;
+        assert_eq!(
+            fmi2SetReal(b, [vr::CRACK1_DEPTH].as_ptr(), 1, &other),
+            ERROR
+        );
+        let log = last_log();
+        assert!(
+            log.contains("fixed parameter") && log.contains("can be set only to that"),
+            "{log}"
+        );
         fmi2FreeFMUstate(a, &mut state);
         fmi2FreeFMUstate(b, &mut restored);
         fmi2FreeInstance(a);

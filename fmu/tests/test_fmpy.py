@@ -379,8 +379,10 @@ def test_bad_steps_and_call_sequences(unzipped, md):
     assert "error state" in rec.text()
     s.reset()
     initialise(s, md)
+    depth = s.getReal([vr(md, "crack1.depth_ratio")])[0]
+    s.setReal([vr(md, "crack1.depth_ratio")], [depth])  # the value it has: a no-op
     expect_error(s.setReal, [vr(md, "crack1.depth_ratio")], [0.3])  # fixed after init
-    assert "fixed parameter" in rec.text()
+    assert "fixed parameter" in rec.text() and "stepComplete" in rec.text()
     s.reset()
     initialise(s, md, stop=0.01)
     expect_error(s.doStep, 0.0, 0.5)  # past stopTime

@@ -311,8 +311,10 @@ def test_bad_steps_and_call_sequences(unzipped, md):
     assert math.isfinite(s.getFloat64([vr(md, "disk.v_m")])[0])  # getters answer in Error
     s.reset()
     initialise(s, md)
+    depth = s.getFloat64([vr(md, "crack1.depth_ratio")])[0]
+    s.setFloat64([vr(md, "crack1.depth_ratio")], [depth])  # the value it has: a no-op
     expect_error(s.setFloat64, [vr(md, "crack1.depth_ratio")], [0.3])  # fixed after init
-    assert "fixed parameter" in log.text()
+    assert "fixed parameter" in log.text() and "Step Mode" in log.text()
     s.reset()
     initialise(s, md, stop=0.01)
     expect_error(s.doStep, 0.0, 0.5)  # past stopTime
