@@ -327,7 +327,7 @@ impl ModalPropagator {
     }
 
     /// `out` = μ∘w + Σ value·column over `inputs` (indices into `columns_in`), and into `acc`
-    /// $\mathrm{Re}\,R_c\,$`out` (the first of four partial sums per crack direction c).
+    /// $\mathrm{Re}\,R_c\,$`out` (one entry per crack direction c).
     fn advance(&self, w: &Split, inputs: &[(f64, usize)], out: &mut Split, acc: &mut [f64]) {
         let n = self.mode_count();
         {
@@ -345,10 +345,10 @@ impl ModalPropagator {
         self.project_rows(out, acc);
     }
 
-    /// $\mathrm{Re}\,R_c\,$`out` into the first of `acc`'s four entries per crack direction.
+    /// $\mathrm{Re}\,R_c\,$`out` into `acc`, one entry per crack direction.
     fn project_rows(&self, out: &Split, acc: &mut [f64]) {
-        for (row, sums) in self.crack_rows.iter().zip(acc.chunks_exact_mut(4)) {
-            sums.copy_from_slice(&[row.real_dot(out), 0.0, 0.0, 0.0]);
+        for (row, a) in self.crack_rows.iter().zip(acc.iter_mut()) {
+            *a = row.real_dot(out);
         }
     }
 
@@ -407,8 +407,8 @@ struct Running {
     g: Vec<f64>,
 }
 
-/// A modal step's work space: y*, I + ΔX P, the partial sums of y* (four per crack direction)
-/// and the load columns that enter w's update as (value, index in `columns_in`).
+/// A modal step's work space: y*, I + ΔX P, the new w's share of y* (one entry per crack
+/// direction) and the load columns that enter w's update as (value, index in `columns_in`).
 struct Work {
     y: Vec<f64>,
     a: Vec<f64>,
@@ -510,7 +510,7 @@ impl Simulator {
         let mut work = Work {
             y: vec![0.0; m4],
             a: vec![0.0; m4 * m4],
-            acc: vec![0.0; 4 * m4],
+            acc: vec![0.0; m4],
             inputs: Vec::with_capacity(2 + p.force_dofs.len() + m4),
         };
         // the next instant is formed in `next` and swapped in when the step succeeds
@@ -614,7 +614,7 @@ impl Simulator {
         }
         let (values, g) = (&next.values, &mut next.g);
         for (c, yc) in y.iter_mut().enumerate() {
-            let mut s = acc[4 * c..4 * c + 4].iter().sum::<f64>() + p.feed_gravity[c];
+            let mut s = acc[c] + p.feed_gravity[c];
             for (v, feed) in values.iter().zip(&p.feed_forces) {
                 s += v * feed[c];
             }
