@@ -56,8 +56,6 @@ pub struct CrackedElement {
     dofs: [Option<usize>; 8],
     t: SMatrix<f64, 8, 4>,
     cracks: Vec<Crack>,
-    /// kernel at zero rotation (the state the rotor's stiffness matrix was built in)
-    kernel0: Matrix4<f64>,
     /// uncracked kernel $X_{uc}$ (the same in every frame)
     uncracked: Matrix4<f64>,
     /// $X_{uc} - X_0$: the kernel change while every crack is closed
@@ -129,7 +127,6 @@ impl Breathing {
                 dofs,
                 t: equilibrium_matrix(element.length_m),
                 cracks,
-                kernel0: Matrix4::zeros(),
                 uncracked: kernel_of(&element, [])?,
                 offset: Matrix4::zeros(),
                 all_open: Matrix4::zeros(),
@@ -299,10 +296,9 @@ impl Crack {
 }
 
 impl CrackedElement {
-    /// This element with `kernel0` as its kernel at zero rotation, and the constant parts of
-    /// its kernel change made.
+    /// This element with `kernel0` as its kernel at zero rotation (the state the rotor's
+    /// stiffness matrix was built in), and the constant parts of its kernel change made.
     fn at_rest(mut self, kernel0: Matrix4<f64>) -> Result<Self> {
-        self.kernel0 = kernel0;
         self.offset = self.uncracked - kernel0;
         let open: Vec<CrackCompliance> = self.cracks.iter().map(|c| c.open).collect();
         self.all_open = self.turned_change(&open)?;
@@ -436,7 +432,8 @@ mod tests {
                 let phi = -3.0 + 0.0131 * k as f64;
                 let turn = crack_frame_rotation(phi);
                 for el in &breathing.elements {
-                    let direct = el.kernel(law, phi).unwrap() - el.kernel0;
+                    // X₀ = X_uc − offset
+                    let direct = el.kernel(law, phi).unwrap() - (el.uncracked - el.offset);
                     let factored = el.kernel_change(law, phi, &turn).unwrap();
                     let scale = el.uncracked.norm();
                     worst = worst.max((direct - factored).norm() / scale);
