@@ -4,11 +4,12 @@
 //!
 //! `cargo run --release --example identify_from_spectrum`
 
-use rotorcrack::identify::{self, IdentifyOptions, Measurements};
-use rotorcrack::model::ModelFile;
-use rotorcrack::rotor::{CrackDefinition, Rotor};
+use rotorcrack::analysis::identify::{self, IdentifyOptions, Measurements};
+use rotorcrack::analysis::transient::ring_down::RingDown;
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::rotor::Rotor;
 use rotorcrack::signal::PeakOptions;
-use rotorcrack::transient::ring_down::RingDown;
 
 fn main() -> rotorcrack::Result<()> {
     // the default rotor with its disk off midspan, so that the two sides are told apart

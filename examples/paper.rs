@@ -9,8 +9,8 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use rotorcrack::analysis::modal::Whirl;
 use rotorcrack::crack::flexibility::FlexibilityOptions;
-use rotorcrack::modal::Whirl;
 use rotorcrack::paper;
 use rotorcrack::plot::{self, Panel, Profile};
 

@@ -1,13 +1,18 @@
 //! Runs hot paths in a loop (for `perf record` and quick timing); not a documented example.
 fn main() {
-    let rotor = rotorcrack::model::ModelFile::default_model()
+    let rotor = rotorcrack::model::file::ModelFile::default_model()
         .build()
         .unwrap();
     let which = std::env::args().nth(1).unwrap_or_default();
     if which == "lfc" || which == "lfc-after-dense" {
         if which == "lfc-after-dense" {
-            let _ = rotorcrack::modal::analyse(&rotor, 300.0, 8, rotorcrack::modal::Solver::Dense)
-                .unwrap();
+            let _ = rotorcrack::analysis::modal::analyse(
+                &rotor,
+                300.0,
+                8,
+                rotorcrack::analysis::modal::Solver::Dense,
+            )
+            .unwrap();
         }
         use rotorcrack::crack::flexibility::{FlexibilityOptions, Opening, crack_compliance};
         let m = rotorcrack::paper::graded_material(5.0, 0.0);
@@ -38,16 +43,16 @@ fn main() {
     if which == "campbell" {
         let speeds: Vec<f64> = (0..50).map(|i| 3141.6 * i as f64 / 49.0).collect();
         for orders in [vec![1.0], vec![]] {
-            let opts = rotorcrack::campbell::CampbellOptions {
+            let opts = rotorcrack::analysis::campbell::CampbellOptions {
                 speeds_rad_s: speeds.clone(),
                 orders: orders.clone(),
                 ..Default::default()
             };
-            let c = rotorcrack::campbell::run(&rotor, &opts).unwrap();
+            let c = rotorcrack::analysis::campbell::run(&rotor, &opts).unwrap();
             println!("full solves: {}", c.full_solves);
             let t = std::time::Instant::now();
             for _ in 0..10 {
-                rotorcrack::campbell::run(&rotor, &opts).unwrap();
+                rotorcrack::analysis::campbell::run(&rotor, &opts).unwrap();
             }
             println!(
                 "campbell 50 speeds, orders {orders:?}: {:.1} ms",
@@ -59,8 +64,13 @@ fn main() {
     let t = std::time::Instant::now();
     for _ in 0..2000 {
         let speed = if which == "damped" { 300.0 } else { 0.0 };
-        let _ = rotorcrack::modal::analyse(&rotor, speed, 8, rotorcrack::modal::Solver::Krylov)
-            .unwrap();
+        let _ = rotorcrack::analysis::modal::analyse(
+            &rotor,
+            speed,
+            8,
+            rotorcrack::analysis::modal::Solver::Krylov,
+        )
+        .unwrap();
     }
     println!(
         "{:.1} µs per modal",
@@ -68,19 +78,28 @@ fn main() {
     );
 }
 
-fn transient(rotor: &rotorcrack::rotor::Rotor, reduced: bool, held: bool, ramp: bool, modal: bool) {
-    use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+fn transient(
+    rotor: &rotorcrack::model::rotor::Rotor,
+    reduced: bool,
+    held: bool,
+    ramp: bool,
+    modal: bool,
+) {
+    use rotorcrack::analysis::transient::{
+        InitialState, SimulationOptions, Simulator, SpeedSegment,
+    };
     let mut def = rotor.definition.clone();
-    def.cracks.push(rotorcrack::rotor::CrackDefinition {
-        position_m: 0.35 * def.length_m,
-        depth_ratio: 0.5,
-        orientation_rad: 0.0,
-    });
-    let cracked = rotorcrack::rotor::Rotor::new(def).unwrap();
+    def.cracks
+        .push(rotorcrack::model::definition::CrackDefinition {
+            position_m: 0.35 * def.length_m,
+            depth_ratio: 0.5,
+            orientation_rad: 0.0,
+        });
+    let cracked = rotorcrack::model::rotor::Rotor::new(def).unwrap();
     let speed = 2470.0 * std::f64::consts::PI / 30.0;
     let options = SimulationOptions {
         gravity: true,
-        unbalance: vec![rotorcrack::unbalance::Unbalance {
+        unbalance: vec![rotorcrack::analysis::unbalance::Unbalance {
             node: rotorcrack::analysis::stations::reference_node(&cracked),
             amount_kg_m: 1e-4,
             phase_rad: 0.0,

@@ -31,7 +31,7 @@
 //! **Analyses** ([`analysis`], each `run(&Rotor, &Options) -> Result<Output>`)
 //! * [`modal`], [`campbell`], [`unbalance`], [`transient`], [`sweep`], [`identify`],
 //!   with [`damping`] and [`analysis::stations`] shared by them. The short paths
-//!   (`rotorcrack::modal`, …) are re-exports of `rotorcrack::analysis::…`.
+//!   (`rotorcrack::analysis::modal`, …) are re-exports of `rotorcrack::analysis::…`.
 //!
 //! **Around the analyses**
 //! * [`signal`]: spectra and resonance peaks of sampled signals.
@@ -64,17 +64,12 @@ pub mod quadrature;
 // the model
 pub mod crack;
 pub mod element;
-pub mod geometry;
 pub mod material;
-pub mod mesh;
 pub mod model;
-pub mod ross;
-pub mod rotor;
 pub mod section;
 
 // analyses
 pub mod analysis;
-pub use analysis::{campbell, damping, identify, modal, sweep, transient, unbalance};
 
 // around the analyses
 pub mod paper;

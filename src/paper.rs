@@ -10,8 +10,9 @@ use crate::analysis::modal::{Mode, Plane, Solver, analyse, frequency_parameter};
 use crate::crack::flexibility::{CrackCompliance, FlexibilityOptions, Opening, crack_compliance};
 use crate::error::Result;
 use crate::material::{Constituent, REFERENCE_TEMPERATURE_K};
-use crate::model::ModelFile;
-use crate::rotor::{CrackDefinition, CrackModel, EndCondition, Rotor, RotorDefinition};
+use crate::model::definition::{CrackDefinition, CrackModel, EndCondition, RotorDefinition};
+use crate::model::file::ModelFile;
+use crate::model::rotor::Rotor;
 use crate::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial, ShearCoefficient};
 
 /// Shaft radius of the paper's rotor \[m\].

@@ -9,9 +9,9 @@
 //!    `modal_rotating_analytic.rs` with $\omega = \Omega$ (forward) and $\omega = -\Omega$ (backward).
 
 use crate::common::*;
-use rotorcrack::campbell::{self, CampbellOptions};
+use rotorcrack::analysis::campbell::{self, CampbellOptions};
+use rotorcrack::analysis::modal::{Solver, Whirl};
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
-use rotorcrack::modal::{Solver, Whirl};
 
 fn speeds(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n)

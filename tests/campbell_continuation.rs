@@ -5,10 +5,11 @@
 //! whirl directions and critical speeds.
 
 use crate::common::*;
-use rotorcrack::campbell::{self, Campbell, CampbellOptions};
+use rotorcrack::analysis::campbell::{self, Campbell, CampbellOptions};
+use rotorcrack::analysis::modal::Solver;
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
-use rotorcrack::modal::Solver;
-use rotorcrack::rotor::{CrackDefinition, EndCondition::*, Rotor};
+use rotorcrack::model::definition::{CrackDefinition, EndCondition::*};
+use rotorcrack::model::rotor::Rotor;
 
 fn sweep(rotor: &Rotor, top_rad_s: f64, n: usize, modes: usize, solver: Solver) -> Campbell {
     let speeds: Vec<f64> = (0..n)
@@ -101,7 +102,7 @@ fn damped_anisotropic_cross_coupled_rotor_matches_dense_sweep() {
 #[test]
 fn undamped_paper_rotor_matches_dense_sweep() {
     // degenerate pairs at rest (isotropic): the first steps must be solved in full
-    let rotor = rotorcrack::model::ModelFile::default_model()
+    let rotor = rotorcrack::model::file::ModelFile::default_model()
         .build()
         .unwrap();
     let full = assert_same(&rotor, 3141.6, 30, 8);
@@ -118,7 +119,7 @@ fn paper_rotor_bench_grid_needs_no_dense_fallback() {
     // nearly repeated complex pairs; the Hessenberg QR once stalled on it and the whole solve
     // fell back to the dense solver (correct, but 30× slower). The QR itself is tested on that
     // matrix in linalg::hessenberg; here: the sweep must not report a fallback.
-    let rotor = rotorcrack::model::ModelFile::default_model()
+    let rotor = rotorcrack::model::file::ModelFile::default_model()
         .build()
         .unwrap();
     let full = assert_same(&rotor, 30000.0 * std::f64::consts::PI / 30.0, 50, 8);
@@ -142,7 +143,7 @@ fn damped_isotropic_rotor_splits_its_repeated_pairs() {
 
 #[test]
 fn cracked_rotor_matches_dense_sweep() {
-    let file = rotorcrack::model::ModelFile::default_model();
+    let file = rotorcrack::model::file::ModelFile::default_model();
     let mut def = file.definition().unwrap();
     def.cracks = vec![CrackDefinition {
         position_m: 0.4 * def.length_m,

@@ -470,7 +470,7 @@ fn identify_map_on_the_shipped_files() {
 
 #[test]
 fn identify_batch_reports_every_file_and_a_failing_one() {
-    use rotorcrack::model::{CrackSpec, ModelFile};
+    use rotorcrack::model::file::{CrackSpec, ModelFile};
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("identify-batch");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -483,12 +483,12 @@ fn identify_batch_reports_every_file_and_a_failing_one() {
             depth_ratio: *d,
             orientation_deg: 180.0,
         });
-        let modes = rotorcrack::modal::run(
+        let modes = rotorcrack::analysis::modal::run(
             &model.build().unwrap(),
-            &rotorcrack::modal::ModalOptions {
+            &rotorcrack::analysis::modal::ModalOptions {
                 speed_rad_s: 0.0,
                 modes: 6,
-                solver: rotorcrack::modal::Solver::Krylov,
+                solver: rotorcrack::analysis::modal::Solver::Krylov,
             },
         )
         .unwrap();

@@ -5,9 +5,9 @@
 //! element that moves with the crack (mesh::node_positions_with_cracks) it does not.
 
 use crate::common::*;
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::rotor::CrackDefinition;
-use rotorcrack::rotor::EndCondition::*;
+use rotorcrack::analysis::modal::{Solver, analyse};
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::definition::EndCondition::*;
 
 fn omega1(x_m: f64) -> f64 {
     let mut d = beam(1.25, 0.1, 25, [SimplySupported, SimplySupported]);
@@ -79,7 +79,7 @@ fn rotation_equals_a_rotor_built_at_the_turned_orientation() {
         assert!(diff <= 1e-9 * kd.norm_max(), "{law:?}: {diff}");
         // a closed crack (θ = 0) opening as the shaft turns half a revolution softens the shaft
         let closed = make(0.0);
-        let w_closed = rotorcrack::modal::analyse_system(
+        let w_closed = rotorcrack::analysis::modal::analyse_system(
             &closed,
             &closed.system(0.0).unwrap(),
             1,
@@ -88,7 +88,7 @@ fn rotation_equals_a_rotor_built_at_the_turned_orientation() {
         .unwrap()
         .modes[0]
             .frequency_rad_s;
-        let w_open = rotorcrack::modal::analyse_system(
+        let w_open = rotorcrack::analysis::modal::analyse_system(
             &closed,
             &closed
                 .system_at_rotation(0.0, std::f64::consts::PI)

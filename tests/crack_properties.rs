@@ -4,13 +4,13 @@
 
 use crate::common::*;
 use proptest::prelude::*;
+use rotorcrack::analysis::modal::{Solver, analyse};
 use rotorcrack::crack::element::{CrackInElement, cracked_stiffness};
 use rotorcrack::crack::flexibility::{FlexibilityOptions, Opening, crack_compliance, fixed_frame};
 use rotorcrack::element::shaft::ShaftElement;
 use rotorcrack::material::Constituent;
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::rotor::CrackDefinition;
-use rotorcrack::rotor::EndCondition::*;
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::definition::EndCondition::*;
 use rotorcrack::section::{
     CeramicAt, GradationLaw, GradedMaterial, SectionProperties, ShaftMaterial, ShearCoefficient,
 };

@@ -4,12 +4,13 @@
 //! than the fitting model, and the whole chain from vibration signals.
 
 use crate::common::gauss;
-use rotorcrack::identify::{
+use rotorcrack::analysis::identify::{
     self, CrackCount, Forward, IdentifyOptions, Measurements, Parameterisation,
 };
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::model::{Coefficient, ModelFile};
-use rotorcrack::rotor::{CrackDefinition, Rotor};
+use rotorcrack::analysis::modal::{Solver, analyse};
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::file::{Coefficient, ModelFile};
+use rotorcrack::model::rotor::Rotor;
 
 /// The paper rotor with its disk moved off midspan (no mirror symmetry).
 fn asymmetric() -> ModelFile {
@@ -304,7 +305,7 @@ fn finer_mesh_measurements_fit_the_coarser_model() {
             &IdentifyOptions::default(),
         )
         .unwrap();
-        let within = |c: &rotorcrack::identify::CrackEstimate| {
+        let within = |c: &rotorcrack::analysis::identify::CrackEstimate| {
             (c.position - x).abs() <= 3.0 * c.position_std
                 && (c.depth_ratio - d).abs() <= 3.0 * c.depth_ratio_std
         };
@@ -331,8 +332,8 @@ fn finer_mesh_measurements_fit_the_coarser_model() {
 /// out of the peak frequencies first: it belongs to the synthetic signal, not to the method.
 #[test]
 fn crack_is_identified_from_simulated_signals() {
+    use rotorcrack::analysis::transient::ring_down::RingDown;
     use rotorcrack::signal::PeakOptions;
-    use rotorcrack::transient::ring_down::RingDown;
     let file = asymmetric();
     let (x, d) = (0.3, 0.6);
     let mut def = file.definition().unwrap();
@@ -366,7 +367,7 @@ fn crack_is_identified_from_simulated_signals() {
         c.depth_ratio_std,
         id.residual_rms
     );
-    let within = |c: &rotorcrack::identify::CrackEstimate| {
+    let within = |c: &rotorcrack::analysis::identify::CrackEstimate| {
         (c.position - x).abs() <= 3.0 * c.position_std.max(1e-3)
             && (c.depth_ratio - d).abs() <= 3.0 * c.depth_ratio_std.max(1e-3)
     };
@@ -411,8 +412,8 @@ fn two_cracks_on_a_symmetric_rotor_list_the_mirror() {
 /// the Jacobian falls back to differences of the eigen-solves for the complex modes).
 #[test]
 fn spinning_peaks_with_whirl_labels_are_fitted() {
-    use rotorcrack::identify::measurement::{MeasuredPeak, WhirlLabel};
-    use rotorcrack::modal::Whirl;
+    use rotorcrack::analysis::identify::measurement::{MeasuredPeak, WhirlLabel};
+    use rotorcrack::analysis::modal::Whirl;
     let file = asymmetric();
     let rotor = cracked(&file, &[(0.35, 0.55, 180.0)]);
     let mut peaks: Vec<MeasuredPeak> = lowest_hz(&rotor, 4)

@@ -2,11 +2,14 @@
 //! frequency shifts, L1-sparse with bounds (clarabel), λ by the discrepancy principle.
 
 use crate::common::gauss;
-use rotorcrack::identify::damage_map::{DamageMapOptions, chi2_95, nonnegative_l1_least_squares};
-use rotorcrack::identify::{self, Measurements, damage_map};
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::model::ModelFile;
-use rotorcrack::rotor::{CrackDefinition, Rotor};
+use rotorcrack::analysis::identify::damage_map::{
+    DamageMapOptions, chi2_95, nonnegative_l1_least_squares,
+};
+use rotorcrack::analysis::identify::{self, Measurements, damage_map};
+use rotorcrack::analysis::modal::{Solver, analyse};
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::rotor::Rotor;
 
 /// The paper rotor with its disk moved off midspan (no mirror symmetry).
 fn asymmetric() -> ModelFile {

@@ -4,9 +4,9 @@
 //! measurement-side errors on by name.
 
 use argmin::core::{Error as ArgminError, Executor, Jacobian, Operator, State, TerminationReason};
-use rotorcrack::identify::lm::BoundedLevenbergMarquardt;
-use rotorcrack::identify::{self, IdentifyOptions, Measurements};
-use rotorcrack::model::ModelFile;
+use rotorcrack::analysis::identify::lm::BoundedLevenbergMarquardt;
+use rotorcrack::analysis::identify::{self, IdentifyOptions, Measurements};
+use rotorcrack::model::file::ModelFile;
 
 /// r(p) = p − 1 on every component; `fail_beyond`: evaluations with p₀ above it fail (a model
 /// outside its validity); `fail_jacobian`: the Jacobian always fails.

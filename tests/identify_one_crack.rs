@@ -1,10 +1,11 @@
-//! One-crack identification from standstill frequencies (`rotorcrack::identify`), on synthetic
+//! One-crack identification from standstill frequencies (`rotorcrack::analysis::identify`), on synthetic
 //! measurements made by the forward model with a seeded crack.
 
 use crate::common::gauss;
-use rotorcrack::identify::{IdentifyOptions, Measurements, identify_one_crack};
-use rotorcrack::model::ModelFile;
-use rotorcrack::rotor::{CrackDefinition, Rotor};
+use rotorcrack::analysis::identify::{IdentifyOptions, Measurements, identify_one_crack};
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::rotor::Rotor;
 
 /// The paper rotor with its disk moved off midspan (no mirror symmetry).
 fn asymmetric() -> ModelFile {
@@ -22,11 +23,11 @@ fn frequencies(file: &ModelFile, crack: Option<(f64, f64)>, n: usize) -> Vec<f64
             orientation_rad: std::f64::consts::PI,
         });
     }
-    rotorcrack::modal::analyse(
+    rotorcrack::analysis::modal::analyse(
         &Rotor::new(def).unwrap(),
         0.0,
         n,
-        rotorcrack::modal::Solver::Krylov,
+        rotorcrack::analysis::modal::Solver::Krylov,
     )
     .unwrap()
     .modes
@@ -188,7 +189,7 @@ fn noise_trials(nfreq: usize) -> (usize, usize, usize) {
         let id =
             identify_one_crack(&file.build().unwrap(), &m, &IdentifyOptions::default()).unwrap();
         // the truth, or the estimate of any listed alternative, within 3σ
-        let within = |c: &rotorcrack::identify::CrackEstimate| {
+        let within = |c: &rotorcrack::analysis::identify::CrackEstimate| {
             (c.position - x).abs() <= 3.0 * c.position_std
                 && (c.depth_ratio - d).abs() <= 3.0 * c.depth_ratio_std
         };
@@ -196,7 +197,7 @@ fn noise_trials(nfreq: usize) -> (usize, usize, usize) {
         if within(best) || id.alternatives.iter().any(|a| within(&a.cracks[0])) {
             covered += 1;
         }
-        let near = |c: &rotorcrack::identify::CrackEstimate| {
+        let near = |c: &rotorcrack::analysis::identify::CrackEstimate| {
             (c.position - x).abs() <= 0.01 && (c.depth_ratio - d).abs() <= 0.03
         };
         if near(best) {

@@ -11,8 +11,8 @@
 
 use crate::common::*;
 use nalgebra::{Matrix4, Vector4};
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::rotor::EndCondition::{self, *};
+use rotorcrack::analysis::modal::{Solver, analyse};
+use rotorcrack::model::definition::EndCondition::{self, *};
 
 const D: f64 = 0.1;
 const L: f64 = 1.25;

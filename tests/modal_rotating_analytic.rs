@@ -12,9 +12,9 @@
 
 use crate::common::*;
 use faer::c64;
+use rotorcrack::analysis::modal::{Solver, Whirl, analyse};
 use rotorcrack::material::IsotropicProperties;
-use rotorcrack::modal::{Solver, Whirl, analyse};
-use rotorcrack::rotor::EndCondition::*;
+use rotorcrack::model::definition::EndCondition::*;
 use rotorcrack::section::ShaftMaterial;
 
 #[test]
@@ -178,7 +178,7 @@ fn gyroscopic_gate_values() {
 /// The Krylov solver agrees with the dense oracle on the default paper rotor at speed.
 #[test]
 fn krylov_matches_dense_on_paper_rotor() {
-    let rotor = rotorcrack::model::ModelFile::default_model()
+    let rotor = rotorcrack::model::file::ModelFile::default_model()
         .build()
         .unwrap();
     for speed in [0.0, 1000.0, 5000.0] {

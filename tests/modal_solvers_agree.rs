@@ -4,9 +4,10 @@
 //! bearings and cracks that do and do not couple the planes.
 
 use crate::common::*;
+use rotorcrack::analysis::modal::{Solver, analyse};
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::rotor::{CrackDefinition, EndCondition::*, Rotor, RotorDefinition};
+use rotorcrack::model::definition::{CrackDefinition, EndCondition::*, RotorDefinition};
+use rotorcrack::model::rotor::Rotor;
 
 fn check(name: &str, rotor: &Rotor, tolerance: f64) {
     for count in [1usize, 2, 3, 5, 8, 11] {

@@ -1,6 +1,7 @@
 //! The model file: the embedded default, TOML/JSON equivalence, and clear errors for bad input.
 
-use rotorcrack::model::{DEFAULT_MODEL_TOML, ModelFile};
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::load::DEFAULT_MODEL_TOML;
 
 fn err_of(text: &str) -> String {
     match ModelFile::from_toml(text).and_then(|m| m.build()) {
@@ -27,18 +28,18 @@ fn json_and_toml_describe_the_same_rotor() {
     let m = ModelFile::default_model();
     let json = serde_json::to_string(&m).unwrap();
     let back = ModelFile::from_json(&json).unwrap();
-    let a = rotorcrack::modal::analyse(
+    let a = rotorcrack::analysis::modal::analyse(
         &m.build().unwrap(),
         0.0,
         4,
-        rotorcrack::modal::Solver::Krylov,
+        rotorcrack::analysis::modal::Solver::Krylov,
     )
     .unwrap();
-    let b = rotorcrack::modal::analyse(
+    let b = rotorcrack::analysis::modal::analyse(
         &back.build().unwrap(),
         0.0,
         4,
-        rotorcrack::modal::Solver::Krylov,
+        rotorcrack::analysis::modal::Solver::Krylov,
     )
     .unwrap();
     for (x, y) in a.modes.iter().zip(&b.modes) {
@@ -121,11 +122,11 @@ fn bearing_tables_are_checked() {
         "position = 1.0\nspeeds_rpm = [0.0, 1000.0]\nkvv_n_m = [1.0e7, 2.0e7]",
     );
     let rotor = ModelFile::from_toml(&ok).unwrap().build().unwrap();
-    let r = rotorcrack::modal::analyse(
+    let r = rotorcrack::analysis::modal::analyse(
         &rotor,
         2000.0 * std::f64::consts::PI / 30.0,
         2,
-        rotorcrack::modal::Solver::Krylov,
+        rotorcrack::analysis::modal::Solver::Krylov,
     )
     .unwrap();
     assert!(
@@ -135,11 +136,11 @@ fn bearing_tables_are_checked() {
         "{:?}",
         r.warnings
     );
-    let inside = rotorcrack::modal::analyse(
+    let inside = rotorcrack::analysis::modal::analyse(
         &rotor,
         500.0 * std::f64::consts::PI / 30.0,
         2,
-        rotorcrack::modal::Solver::Krylov,
+        rotorcrack::analysis::modal::Solver::Krylov,
     )
     .unwrap();
     assert!(inside.warnings.iter().all(|w| !w.contains("extrapolated")));
@@ -159,8 +160,13 @@ fn material_kinds_reject_foreign_keys() {
 fn unsupported_rotor_reports_rigid_body_modes() {
     let text = "[shaft]\nlength_m = 1.0\ndiameter_m = 0.05\nelements = 10\n[material]\nkind = \"homogeneous\"\nyoungs_modulus_pa = 2.1e11\npoisson_ratio = 0.3\ndensity_kg_m3 = 7800.0\n";
     let rotor = ModelFile::from_toml(text).unwrap().build().unwrap();
-    let res =
-        rotorcrack::modal::analyse(&rotor, 0.0, 4, rotorcrack::modal::Solver::Krylov).unwrap();
+    let res = rotorcrack::analysis::modal::analyse(
+        &rotor,
+        0.0,
+        4,
+        rotorcrack::analysis::modal::Solver::Krylov,
+    )
+    .unwrap();
     assert_eq!(res.rigid_body_modes, 4);
     assert!(
         res.warnings.iter().any(|w| w.contains("no bearing")),
@@ -177,8 +183,13 @@ fn unsupported_rotor_reports_rigid_body_modes() {
     // Spinning, the free rigid rotor keeps zero roots for translation and precession, and its tilt
     // becomes a forward nutation at ω = Ω I_p / I_t (Euler's equations of a free symmetric body).
     let speed = 500.0;
-    let res =
-        rotorcrack::modal::analyse(&rotor, speed, 4, rotorcrack::modal::Solver::Krylov).unwrap();
+    let res = rotorcrack::analysis::modal::analyse(
+        &rotor,
+        speed,
+        4,
+        rotorcrack::analysis::modal::Solver::Krylov,
+    )
+    .unwrap();
     let (l, d, rho) = (1.0f64, 0.05f64, 7800.0);
     let (area, inertia) = (
         std::f64::consts::PI * d * d / 4.0,
@@ -188,7 +199,10 @@ fn unsupported_rotor_reports_rigid_body_modes() {
     let it = rho * area * l.powi(3) / 12.0 + rho * inertia * l;
     let nutation = speed * ip / it;
     assert_eq!(res.rigid_body_modes, 3);
-    assert_eq!(res.modes[0].whirl, rotorcrack::modal::Whirl::Forward);
+    assert_eq!(
+        res.modes[0].whirl,
+        rotorcrack::analysis::modal::Whirl::Forward
+    );
     assert!(
         (res.modes[0].frequency_rad_s / nutation - 1.0).abs() < 1e-6,
         "{} vs {nutation}",
@@ -268,8 +282,8 @@ fn huge_meshes_are_refused_with_the_memory_they_need() {
         .build()
         .unwrap();
     let coarse = ModelFile::default_model().build().unwrap();
-    let w = |r: &rotorcrack::rotor::Rotor| {
-        rotorcrack::modal::analyse(r, 0.0, 2, rotorcrack::modal::Solver::Krylov)
+    let w = |r: &rotorcrack::model::rotor::Rotor| {
+        rotorcrack::analysis::modal::analyse(r, 0.0, 2, rotorcrack::analysis::modal::Solver::Krylov)
             .unwrap()
             .modes[0]
             .frequency_rad_s

@@ -12,14 +12,14 @@
 //! * docs/physics.md §7 sensitivities (homogeneous SS steel, L/D = 12.5, midspan open crack).
 
 use crate::common::*;
+use rotorcrack::analysis::modal::{Plane, Solver, analyse};
 use rotorcrack::crack::flexibility::{
     CrackCompliance, FlexibilityOptions, Opening, crack_compliance,
 };
 use rotorcrack::material::Constituent;
-use rotorcrack::modal::{Plane, Solver, analyse};
+use rotorcrack::model::definition::EndCondition::*;
+use rotorcrack::model::definition::{CrackDefinition, RotorDefinition};
 use rotorcrack::paper;
-use rotorcrack::rotor::EndCondition::*;
-use rotorcrack::rotor::{CrackDefinition, RotorDefinition};
 use rotorcrack::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial};
 
 fn graded(k: f64, rise: f64) -> ShaftMaterial {
@@ -293,7 +293,7 @@ fn lfc_trends_of_section_4_2() {
 #[test]
 fn two_crack_trends_of_section_4_5() {
     let reduction = |theta2: f64, rise: f64| {
-        let mut file = rotorcrack::model::ModelFile::default_model();
+        let mut file = rotorcrack::model::file::ModelFile::default_model();
         file.material.temperature_rise_k = Some(rise);
         let healthy = file.build().unwrap();
         let mut def = file.definition().unwrap();
@@ -305,7 +305,7 @@ fn two_crack_trends_of_section_4_5() {
         let w0 = analyse(&healthy, 0.0, 1, Solver::Krylov).unwrap().modes[0].frequency_rad_s;
         let res = analyse(&cracked, 0.0, 2, Solver::Krylov).unwrap();
         // ω_1V: of the two lowest (planar) modes, the one polarised closest to Y
-        let off_y = |m: &rotorcrack::modal::Mode| {
+        let off_y = |m: &rotorcrack::analysis::modal::Mode| {
             let p = m.polarisation_deg.expect("planar at rest");
             p.min(180.0 - p)
         };
@@ -332,7 +332,7 @@ fn two_crack_trends_of_section_4_5() {
         hot[3] - cold[3]
     );
     // the larger of two cracks dominates: a 0.8 crack with a 0.2 crack ≈ the 0.8 crack alone
-    let mut file = rotorcrack::model::ModelFile::default_model()
+    let mut file = rotorcrack::model::file::ModelFile::default_model()
         .definition()
         .unwrap();
     let w_of = |cracks: Vec<CrackDefinition>, def: &mut RotorDefinition| {

@@ -12,12 +12,12 @@
 
 use crate::common::*;
 use crate::data::number;
+use rotorcrack::analysis::modal::{Solver, analyse, frequency_parameter};
 use rotorcrack::material::Constituent;
-use rotorcrack::modal::{Solver, analyse, frequency_parameter};
-use rotorcrack::rotor::EndCondition::{self, *};
+use rotorcrack::model::definition::EndCondition::{self, *};
 use rotorcrack::section::{CeramicAt, GradationLaw, GradedMaterial, ShaftMaterial};
 
-fn fundamental_hz(def: rotorcrack::rotor::RotorDefinition) -> f64 {
+fn fundamental_hz(def: rotorcrack::model::definition::RotorDefinition) -> f64 {
     let rotor = build(def);
     analyse(&rotor, 0.0, 1, Solver::Krylov).unwrap().modes[0].frequency_hz
 }
@@ -79,7 +79,11 @@ fn table1_with_disk_cc_to_ss_ratio() {
     );
 }
 
-fn graded_shaft(k: f64, rise: f64, at: CeramicAt) -> rotorcrack::rotor::RotorDefinition {
+fn graded_shaft(
+    k: f64,
+    rise: f64,
+    at: CeramicAt,
+) -> rotorcrack::model::definition::RotorDefinition {
     let mut d = beam(1.25, 0.1, 25, [SimplySupported, SimplySupported]);
     d.material = ShaftMaterial::Graded(Box::new(GradedMaterial {
         metal: Constituent::sus304(),
@@ -93,7 +97,7 @@ fn graded_shaft(k: f64, rise: f64, at: CeramicAt) -> rotorcrack::rotor::RotorDef
 }
 
 /// ϖ of the first three distinct bending modes.
-fn varpi(def: rotorcrack::rotor::RotorDefinition) -> [f64; 3] {
+fn varpi(def: rotorcrack::model::definition::RotorDefinition) -> [f64; 3] {
     let rotor = build(def);
     let res = analyse(&rotor, 0.0, 6, Solver::Krylov).unwrap();
     let w: Vec<f64> = res

@@ -3,9 +3,9 @@
 //! the static sag of a coarse mesh to what a four-times finer mesh computes.
 
 use rotorcrack::analysis::stations::Probe;
-use rotorcrack::model::ModelFile;
-use rotorcrack::rotor::Rotor;
-use rotorcrack::transient::{InitialState, SimulationOptions, Simulator};
+use rotorcrack::analysis::transient::{InitialState, SimulationOptions, Simulator};
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::rotor::Rotor;
 
 fn sagged(elements: usize) -> (Rotor, Vec<f64>) {
     let mut def = ModelFile::default_model().definition().unwrap();

@@ -7,11 +7,12 @@
 use crate::common::*;
 use nalgebra::Matrix2;
 use proptest::prelude::*;
-use rotorcrack::campbell::{self, CampbellOptions};
+use rotorcrack::analysis::campbell::{self, CampbellOptions};
+use rotorcrack::analysis::modal::{Solver, analyse};
 use rotorcrack::crack::breathing::BreathingLaw;
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::rotor::{CrackDefinition, EndCondition, Rotor, RotorDefinition};
+use rotorcrack::model::definition::{CrackDefinition, EndCondition, RotorDefinition};
+use rotorcrack::model::rotor::Rotor;
 
 fn end() -> impl Strategy<Value = EndCondition> {
     prop_oneof![

@@ -10,8 +10,8 @@
 //!   the cubic spline) and a seal (3-point tables: the parabola), at 0 (the journal tables start
 //!   there; the seal's is extrapolated), 500 and 1000 rad/s.
 
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::model::ModelFile;
+use rotorcrack::analysis::modal::{Solver, analyse};
+use rotorcrack::model::file::ModelFile;
 
 fn data(name: &str) -> std::path::PathBuf {
     std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -83,7 +83,7 @@ fn a_stepped_hollow_layered_ross_rotor_with_tables_has_ross_modes() {
 #[test]
 fn export_then_import_gives_the_same_rotor() {
     let file = ModelFile::from_path(&data("stepped_hollow.toml")).unwrap();
-    let text = rotorcrack::ross::to_toml(&file).unwrap();
+    let text = rotorcrack::model::ross::to_toml(&file).unwrap();
     let again = ModelFile::from_toml(&text).unwrap();
     let (a, b) = (file.build().unwrap(), again.build().unwrap());
     for speed in [0.0, 700.0] {

@@ -12,13 +12,13 @@
 //!   is refused by name.
 
 use crate::common::*;
+use rotorcrack::analysis::modal::{Solver, analyse};
 use rotorcrack::crack::flexibility::{
     FlexibilityOptions, Opening, crack_compliance, crack_compliance_tube,
 };
-use rotorcrack::geometry::{Segment, Tube};
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::model::ModelFile;
-use rotorcrack::rotor::{CrackDefinition, EndCondition::*, RotorDefinition};
+use rotorcrack::model::definition::{CrackDefinition, EndCondition::*, RotorDefinition};
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::geometry::{Segment, Tube};
 use rotorcrack::section::ShaftMaterial;
 
 fn steel_tube(outer: [f64; 2], inner: [f64; 2]) -> Tube {
@@ -239,7 +239,7 @@ fn a_layer_adds_its_matrices() {
         build(beam(5.0, 0.1, 40, [SimplySupported; 2])),
         build(with_layer(5.0)),
     );
-    let translation_mass = |r: &rotorcrack::rotor::Rotor| {
+    let translation_mass = |r: &rotorcrack::model::rotor::Rotor| {
         let u: Vec<f64> = r
             .free_dofs
             .iter()
@@ -258,7 +258,7 @@ fn a_layer_adds_its_matrices() {
         translation_mass(&build(free_layered)),
     );
     assert!(rel(ms, ml) < 1e-12, "{ms} vs {ml}");
-    let f = |r: &rotorcrack::rotor::Rotor| {
+    let f = |r: &rotorcrack::model::rotor::Rotor| {
         let m = analyse(r, 0.0, 4, Solver::Krylov).unwrap();
         [m.modes[0].frequency_rad_s, m.modes[2].frequency_rad_s]
     };
@@ -321,7 +321,9 @@ fn a_crack_reaching_the_bore_is_refused_by_name() {
         depth_ratio: 0.45,
         orientation_rad: std::f64::consts::PI,
     });
-    let e = rotorcrack::rotor::Rotor::new(deep).unwrap_err().to_string();
+    let e = rotorcrack::model::rotor::Rotor::new(deep)
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("crack[0].depth_ratio") && e.contains("bore"),
         "{e}"
@@ -423,7 +425,7 @@ fn stepped_compressor() -> ModelFile {
 
 #[test]
 fn a_crack_is_identified_on_the_stepped_hollow_rotor() {
-    use rotorcrack::identify::{self, IdentifyOptions, Measurements};
+    use rotorcrack::analysis::identify::{self, IdentifyOptions, Measurements};
     let file = stepped_compressor();
     let healthy = file.build().unwrap();
     // a crack in the hollow body (bore ratio 0.38: the deepest crack that stays in the wall
@@ -454,7 +456,7 @@ fn a_crack_is_identified_on_the_stepped_hollow_rotor() {
 
 #[test]
 fn a_crack_map_of_the_stepped_rotor_and_a_depth_past_the_bore() {
-    use rotorcrack::sweep::{self, SweepGrid};
+    use rotorcrack::analysis::sweep::{self, SweepGrid};
     let rotor = stepped_compressor().build().unwrap();
     let grid = |depths: Vec<f64>| SweepGrid {
         positions: vec![0.1, 0.3, 0.5, 0.7, 0.9],
@@ -535,7 +537,7 @@ fn tabulated_added_mass_acts_at_its_speed() {
     let other_constant = analyse(&constant, 2.0 * speed, 4, Solver::Krylov).unwrap();
     assert!(other.modes[0].frequency_rad_s < other_constant.modes[0].frequency_rad_s);
     // the time response takes a speed-independent mass only, and says so
-    let e = rotorcrack::transient::Simulator::new(&table, Default::default())
+    let e = rotorcrack::analysis::transient::Simulator::new(&table, Default::default())
         .unwrap_err()
         .to_string();
     assert!(e.contains("added mass"), "{e}");

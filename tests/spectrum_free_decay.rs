@@ -13,11 +13,12 @@
 //! (0.5 Hz bins) the two Hann main lobes overlap and the interpolated frequency was 0.2 bin off,
 //! the documented limit of the interpolation (peaks closer than about four bins).
 
-use rotorcrack::damping::RayleighDamping;
-use rotorcrack::model::ModelFile;
-use rotorcrack::rotor::{CrackDefinition, Rotor};
+use rotorcrack::analysis::damping::RayleighDamping;
+use rotorcrack::analysis::transient::ring_down::RingDown;
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::rotor::Rotor;
 use rotorcrack::signal::{PeakOptions, find_peaks};
-use rotorcrack::transient::ring_down::RingDown;
 
 #[test]
 fn free_decay_peaks_match_the_damped_natural_frequencies() {
@@ -51,10 +52,14 @@ fn free_decay_peaks_match_the_damped_natural_frequencies() {
     sys.damping =
         rotorcrack::linalg::banded::Banded::combination(&[(1.0, &sys.damping), (1.0, &cs)])
             .unwrap();
-    let modes =
-        rotorcrack::modal::analyse_system(&rotor, &sys, 4, rotorcrack::modal::Solver::Krylov)
-            .unwrap()
-            .modes;
+    let modes = rotorcrack::analysis::modal::analyse_system(
+        &rotor,
+        &sys,
+        4,
+        rotorcrack::analysis::modal::Solver::Krylov,
+    )
+    .unwrap()
+    .modes;
     let options = PeakOptions {
         min_relative: 0.01,
         min_frequency_hz: 10.0,

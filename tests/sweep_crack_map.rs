@@ -1,10 +1,11 @@
-//! Crack maps (`rotorcrack::sweep`): each grid point equals a direct solve of that cracked rotor,
+//! Crack maps (`rotorcrack::analysis::sweep`): each grid point equals a direct solve of that cracked rotor,
 //! the result does not depend on the number of threads, the symmetric paper rotor gives
 //! mirror-symmetric maps, and frequencies fall with the temperature rise.
 
-use rotorcrack::model::ModelFile;
-use rotorcrack::rotor::{CrackDefinition, Rotor};
-use rotorcrack::sweep::{self, SweepGrid};
+use rotorcrack::analysis::sweep::{self, SweepGrid};
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::rotor::Rotor;
 
 fn grid() -> SweepGrid {
     SweepGrid {
@@ -47,11 +48,11 @@ fn grid_points_equal_direct_solves_and_threads_do_not_matter() {
         depth_ratio: 0.6,
         orientation_rad: 60f64.to_radians(),
     });
-    let direct = rotorcrack::modal::analyse(
+    let direct = rotorcrack::analysis::modal::analyse(
         &Rotor::new(def).unwrap(),
         0.0,
         4,
-        rotorcrack::modal::Solver::Krylov,
+        rotorcrack::analysis::modal::Solver::Krylov,
     )
     .unwrap();
     for (a, m) in p.frequencies_hz.iter().zip(&direct.modes) {

@@ -5,9 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use rotorcrack::analysis::transient::{InitialState, SimulationOptions, Simulator};
 use rotorcrack::element::bearing::Bearing;
-use rotorcrack::rotor::EndCondition;
-use rotorcrack::transient::{InitialState, SimulationOptions, Simulator};
+use rotorcrack::model::definition::EndCondition;
 
 fn run(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_rotorcrack"))
@@ -252,15 +252,16 @@ fn an_impulse_delivers_its_momentum() {
 /// start is first order: 1.7e-8 and 8.4e-9 m.)
 #[test]
 fn the_exact_tap_is_what_newmark_converges_to() {
-    use rotorcrack::transient::{self, Impulse, Propagation, TransientOptions};
-    let file = rotorcrack::model::ModelFile::default_model();
+    use rotorcrack::analysis::transient::{self, Impulse, Propagation, TransientOptions};
+    let file = rotorcrack::model::file::ModelFile::default_model();
     let mut def = file.definition().unwrap();
-    def.cracks.push(rotorcrack::rotor::CrackDefinition {
-        position_m: 0.35 * def.length_m,
-        depth_ratio: 0.5,
-        orientation_rad: std::f64::consts::PI,
-    });
-    let rotor = rotorcrack::rotor::Rotor::new(def).unwrap();
+    def.cracks
+        .push(rotorcrack::model::definition::CrackDefinition {
+            position_m: 0.35 * def.length_m,
+            depth_ratio: 0.5,
+            orientation_rad: std::f64::consts::PI,
+        });
+    let rotor = rotorcrack::model::rotor::Rotor::new(def).unwrap();
     let simulation = SimulationOptions {
         gravity: true,
         damping_ratio: 0.01,
@@ -305,7 +306,7 @@ fn the_exact_tap_is_what_newmark_converges_to() {
             }
             sim.step(
                 h,
-                rotorcrack::transient::SpeedSegment::constant(0.0),
+                rotorcrack::analysis::transient::SpeedSegment::constant(0.0),
                 [0.0; 2],
             )
             .unwrap();

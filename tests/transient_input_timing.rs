@@ -4,9 +4,9 @@
 //! equals the same speed given as the initial value; a force ramp (an input with its first
 //! derivative) is followed to second order as well.
 
-use rotorcrack::model::ModelFile;
-use rotorcrack::rotor::Rotor;
-use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+use rotorcrack::analysis::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::rotor::Rotor;
 
 fn rotor() -> Rotor {
     ModelFile::default_model().build().unwrap()
@@ -108,7 +108,7 @@ fn a_speed_set_after_the_start_equals_the_initial_value() {
         let mut options = quiet(initial);
         options.gravity = true;
         options.initial = InitialState::Static;
-        options.unbalance = vec![rotorcrack::transient::Unbalance {
+        options.unbalance = vec![rotorcrack::analysis::transient::Unbalance {
             node: 12,
             amount_kg_m: 1e-4,
             phase_rad: 0.0,
@@ -147,7 +147,7 @@ fn an_external_bearing_reproduces_the_models_own() {
     external.bearings[0].1 = Bearing::constant(BearingCoefficients::default());
     let options = SimulationOptions {
         gravity: true,
-        unbalance: vec![rotorcrack::transient::Unbalance {
+        unbalance: vec![rotorcrack::analysis::transient::Unbalance {
             node: 12,
             amount_kg_m: 1e-4,
             phase_rad: 0.0,

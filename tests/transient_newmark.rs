@@ -1,5 +1,5 @@
-//! Time-domain core (`rotorcrack::transient`) against references it does not share code with:
-//! * the frequency-domain steady unbalance response (`rotorcrack::unbalance`, one complex band
+//! Time-domain core (`rotorcrack::analysis::transient`) against references it does not share code with:
+//! * the frequency-domain steady unbalance response (`rotorcrack::analysis::unbalance`, one complex band
 //!   solve per speed) for an uncracked damped rotor, including at the first critical speed;
 //! * energy conservation of Newmark's average acceleration (exact for C = 0, constant Ω, K);
 //! * a brute-force integrator that re-assembles the dense K(φ) through
@@ -13,12 +13,15 @@ use std::f64::consts::{PI, TAU};
 use faer::Mat;
 use faer::c64;
 use faer::linalg::solvers::Solve;
+use rotorcrack::analysis::damping::RayleighDamping;
+use rotorcrack::analysis::transient::{
+    InitialState, SimulationOptions, Simulator, SpeedSegment, Unbalance,
+};
+use rotorcrack::analysis::unbalance::steady_state;
 use rotorcrack::crack::breathing::BreathingLaw;
-use rotorcrack::damping::RayleighDamping;
-use rotorcrack::model::ModelFile;
-use rotorcrack::rotor::{CrackDefinition, Rotor};
-use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment, Unbalance};
-use rotorcrack::unbalance::steady_state;
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::rotor::Rotor;
 
 fn paper_rotor(cracks: &[(f64, f64, f64)], law: BreathingLaw) -> Rotor {
     let mut def = ModelFile::default_model().definition().unwrap();
@@ -315,9 +318,14 @@ fn crack_harmonics(rotor: &Rotor, speed: f64) -> [f64; 3] {
 fn breathing_crack_shows_super_harmonics_and_subcritical_resonances() {
     let shallow = paper_rotor(&[(0.45, 0.3, 0.0)], BreathingLaw::Partial);
     let deep = paper_rotor(&[(0.45, 0.6, 0.0)], BreathingLaw::Partial);
-    let w1 = rotorcrack::modal::analyse(&deep, 0.0, 2, rotorcrack::modal::Solver::Krylov)
-        .unwrap()
-        .modes[0]
+    let w1 = rotorcrack::analysis::modal::analyse(
+        &deep,
+        0.0,
+        2,
+        rotorcrack::analysis::modal::Solver::Krylov,
+    )
+    .unwrap()
+    .modes[0]
         .frequency_rad_s;
     // 2X and 3X grow with depth (off resonance)
     let off = 0.4 * w1;

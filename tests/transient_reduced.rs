@@ -5,11 +5,12 @@
 
 use std::f64::consts::PI;
 
+use rotorcrack::analysis::modal::{Solver, analyse};
 use rotorcrack::analysis::stations;
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::rotor::{CrackDefinition, Rotor};
-use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
-use rotorcrack::unbalance::Unbalance;
+use rotorcrack::analysis::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+use rotorcrack::analysis::unbalance::Unbalance;
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::rotor::Rotor;
 
 fn cracked_paper_rotor() -> Rotor {
     let mut def = rotorcrack::paper::paper_rotor(5.0, 0.0).unwrap();
@@ -196,7 +197,7 @@ fn a_tap_between_kept_nodes_rings_the_reduced_model_like_the_full_one() {
     // T's rows there (a kept-DOF-only load would drop it); exact propagation of both models, a
     // 2 ms half-sine whose content (up to about 750 Hz) lies below the 8th frequency (789 Hz);
     // measured 1.8e-6 of the swing
-    use rotorcrack::transient::{Impulse, TransientOptions, run};
+    use rotorcrack::analysis::transient::{Impulse, TransientOptions, run};
     let rotor = cracked_paper_rotor();
     let record = |modes: usize| {
         let impulse = Impulse::tap(&rotor, Some(0.2), 0.1, 2e-3, 45.0, 0.1).unwrap();
@@ -244,7 +245,7 @@ fn held_speed_modal_steps_are_the_dense_steps() {
     // a crack
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("examples/models/stepped_compressor.toml");
-    let mut def = rotorcrack::model::ModelFile::from_path(&path)
+    let mut def = rotorcrack::model::file::ModelFile::from_path(&path)
         .unwrap()
         .build()
         .unwrap()

@@ -21,9 +21,12 @@
 //! uΩ = 15 kg m/s, p 2.9e-3 of a 1.45 kg m²/s gyroscopic part (ratios 3.2–3.6 on halving h).
 //! With the Ω' K_st term removed, p drifts by 3.0e-2 at both steps: caught by both checks.
 
+use rotorcrack::analysis::transient::{
+    InitialState, SimulationOptions, Simulator, SpeedSegment, Unbalance,
+};
 use rotorcrack::element::bearing::Bearing;
-use rotorcrack::rotor::{EndCondition, Rotor};
-use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment, Unbalance};
+use rotorcrack::model::definition::EndCondition;
+use rotorcrack::model::rotor::Rotor;
 
 fn free_rotor() -> Rotor {
     let mut def = crate::common::beam(1.0, 0.05, 20, [EndCondition::Free; 2]);

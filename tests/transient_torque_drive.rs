@@ -17,9 +17,10 @@
 //!   laterally) a constant torque gives Ω = Ω₀ + T t / J exactly (the trapezoidal rule is exact
 //!   for it), with J the shaft's ρI_p L plus the disks' I_p plus the added inertia.
 
+use rotorcrack::analysis::transient::{InitialState, SimulationOptions, Simulator, Unbalance};
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
-use rotorcrack::rotor::{CrackDefinition, EndCondition, Rotor};
-use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, Unbalance};
+use rotorcrack::model::definition::{CrackDefinition, EndCondition};
+use rotorcrack::model::rotor::Rotor;
 
 fn rotor(crack: bool) -> Rotor {
     let mut def = crate::common::beam(0.8, 0.04, 16, [EndCondition::Free; 2]);

@@ -1,4 +1,4 @@
-//! Frequency-domain unbalance response (`rotorcrack::unbalance`) against the closed form of a
+//! Frequency-domain unbalance response (`rotorcrack::analysis::unbalance`) against the closed form of a
 //! rigid rotor on two identical damped isotropic bearings (e.g. Friswell et al., *Dynamics of
 //! Rotating Machines*, §3.5): an unbalance u at the centre excites only the cylindrical mode,
 //! whose steady response is
@@ -13,7 +13,7 @@
 //! stiffer still, every deviation fell 4–10× (checked), so they are the shaft's flexibility.
 
 use faer::c64;
-use rotorcrack::unbalance::{Unbalance, steady_state};
+use rotorcrack::analysis::unbalance::{Unbalance, steady_state};
 
 use crate::common::*;
 
@@ -68,9 +68,10 @@ fn a_speed_sweep_assembled_once_equals_one_assembly_per_speed() {
     // `unbalance::run` assembles M, C + C_s and K once and adds each speed's iΩ²G while the LU
     // is filled; `steady_state` assembles T(iΩ) at each speed: the same numbers up to rounding
     use rotorcrack::analysis::damping::RayleighDamping;
-    use rotorcrack::unbalance::{UnbalanceOptions, run};
+    use rotorcrack::analysis::unbalance::{UnbalanceOptions, run};
     let rotor =
-        rotorcrack::rotor::Rotor::new(rotorcrack::paper::paper_rotor(5.0, 0.0).unwrap()).unwrap();
+        rotorcrack::model::rotor::Rotor::new(rotorcrack::paper::paper_rotor(5.0, 0.0).unwrap())
+            .unwrap();
     let speeds: Vec<f64> = (1..=12).map(|k| 150.0 * k as f64).collect();
     let options = UnbalanceOptions::at_reference_node(&rotor, speeds.clone(), 1e-4, 0.02);
     let swept = run(&rotor, &options).unwrap();

@@ -7,13 +7,14 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 use rotorcrack::analysis::stations::{self, Probe};
-use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
-use rotorcrack::model::ModelFile;
-use rotorcrack::rotor::{CrackDefinition, Rotor};
-use rotorcrack::transient::{
+use rotorcrack::analysis::transient::{
     InitialState, Outputs, SimulationOptions, Simulator, SpeedSegment, State,
 };
-use rotorcrack::unbalance::Unbalance;
+use rotorcrack::analysis::unbalance::Unbalance;
+use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::rotor::Rotor;
 
 use crate::calls::{Abi, Call};
 use crate::variables::{self, Causality, Kind, Start, vr};

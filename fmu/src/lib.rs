@@ -1,6 +1,6 @@
 //! # rotorcrack-fmu
 //!
-//! The `rotorcrack` time-domain model ([`rotorcrack::transient`]) as an FMI 2.0 and an FMI 3.0
+//! The `rotorcrack` time-domain model ([`rotorcrack::analysis::transient`]) as an FMI 2.0 and an FMI 3.0
 //! Co-Simulation FMU, from one library. Layers, from the master down:
 //!
 //! 1. [`ffi`]: the C entry points, two thin ABI layers ([`ffi::fmi2`]: `fmi2Instantiate`,
@@ -17,7 +17,7 @@
 //!
 //! A call flows `fmi2SetReal(c, vr, n, v)` → registry lookup → `Instance::set_real(vr, v)` →
 //! the table's bounds → the parameter; at `fmi2ExitInitializationMode` the parameters become a
-//! [`rotorcrack::rotor::Rotor`] and a [`rotorcrack::transient::Simulator`]; `fmi2DoStep(t, h)`
+//! [`rotorcrack::model::rotor::Rotor`] and a [`rotorcrack::analysis::transient::Simulator`]; `fmi2DoStep(t, h)`
 //! → `Simulator::advance(h, max_internal_step_s, …)`.
 
 pub mod calls;

@@ -4,8 +4,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use rotorcrack::model::ModelFile;
-use rotorcrack::modal::{Solver, analyse};
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::analysis::modal::{Solver, analyse};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {

@@ -6,12 +6,15 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
+use rotorcrack::analysis::campbell::{self, CampbellOptions};
+use rotorcrack::analysis::modal::{self, ModalOptions, Solver, frequency_parameter};
 use rotorcrack::analysis::stations;
-use rotorcrack::campbell::{self, CampbellOptions};
-use rotorcrack::modal::{self, ModalOptions, Solver, frequency_parameter};
-use rotorcrack::model::{CrackSpec, DEFAULT_MODEL_LABEL, ModelFile};
-use rotorcrack::transient::{self, InitialState, SimulationOptions, TransientOptions, sensors};
-use rotorcrack::unbalance::{self, Unbalance, UnbalanceOptions};
+use rotorcrack::analysis::transient::{
+    self, InitialState, SimulationOptions, TransientOptions, sensors,
+};
+use rotorcrack::analysis::unbalance::{self, Unbalance, UnbalanceOptions};
+use rotorcrack::model::file::{CrackSpec, ModelFile};
+use rotorcrack::model::load::DEFAULT_MODEL_LABEL;
 
 use crate::convert::*;
 
@@ -30,7 +33,7 @@ const UNBALANCE_SPEEDS_RPM: (f64, f64, usize) = (500.0, 15000.0, 146);
 #[pyclass(frozen, module = "rotorcrack", name = "Rotor")]
 pub struct Rotor {
     model: ModelFile,
-    built: rotorcrack::rotor::Rotor,
+    built: rotorcrack::model::rotor::Rotor,
     label: String,
 }
 
@@ -45,7 +48,7 @@ impl Rotor {
     }
 
     /// The assembled rotor.
-    pub fn built(&self) -> &rotorcrack::rotor::Rotor {
+    pub fn built(&self) -> &rotorcrack::model::rotor::Rotor {
         &self.built
     }
 

@@ -6,9 +6,9 @@ use numpy::PyArray3;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 
-use rotorcrack::identify::{CrackCount, IdentifyOptions, Measurements};
-use rotorcrack::modal::{self, ModalOptions, Solver};
-use rotorcrack::sweep::SweepGrid;
+use rotorcrack::analysis::identify::{CrackCount, IdentifyOptions, Measurements};
+use rotorcrack::analysis::modal::{self, ModalOptions, Solver};
+use rotorcrack::analysis::sweep::SweepGrid;
 
 use crate::convert::*;
 use crate::rotor::{Rotor, count};
@@ -42,7 +42,7 @@ pub fn sweep<'py>(
     };
     let built = rotor.built();
     let map = py
-        .detach(|| rotorcrack::sweep::run(built, &grid))
+        .detach(|| rotorcrack::analysis::sweep::run(built, &grid))
         .or_raise()?;
     // the points come with the position varying fastest: [depth][position][mode] in memory
     let (np, nd, nm) = (grid.positions.len(), grid.depth_ratios.len(), grid.modes);
@@ -130,14 +130,14 @@ pub fn identify<'py>(
     let mut doc = py
         .detach(|| {
             if map {
-                let m = rotorcrack::identify::damage_map(
+                let m = rotorcrack::analysis::identify::damage_map(
                     built,
                     &measured,
-                    &rotorcrack::identify::DamageMapOptions::default(),
+                    &rotorcrack::analysis::identify::DamageMapOptions::default(),
                 )?;
                 Ok(serde_json::to_value(&m))
             } else {
-                let id = rotorcrack::identify::run(built, &measured, &options)?;
+                let id = rotorcrack::analysis::identify::run(built, &measured, &options)?;
                 Ok(serde_json::to_value(&id))
             }
         })

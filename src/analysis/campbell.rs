@@ -16,7 +16,7 @@ use crate::analysis::modal::{
     Mode, Plane, Solver, Whirl, analyse, analyse_system_from, make_mode, mark_degenerate_pairs,
 };
 use crate::error::{Error, Result};
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 
 /// A mode counts as unstable when its log decrement is below `-LOG_DEC_TOLERANCE`; values within
 /// ±this are numerically zero (an undamped rotor is marginally stable, δ ≡ 0).

@@ -11,7 +11,7 @@
 use crate::analysis::modal::{self, Solver};
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 
 /// Rayleigh damping fitted to one damping ratio.
 #[derive(Debug, Clone, Copy, PartialEq)]

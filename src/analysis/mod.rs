@@ -1,4 +1,4 @@
-//! The analyses of a built [`Rotor`](crate::rotor::Rotor), one module each, all of the same
+//! The analyses of a built [`Rotor`](crate::model::rotor::Rotor), one module each, all of the same
 //! shape: an options struct validated by the library and
 //! `run(&Rotor, &Options) -> Result<Output>`.
 //!

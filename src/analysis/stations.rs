@@ -4,8 +4,8 @@
 //! is the first disk of the model and, on a shaft without disks, the mesh node nearest
 //! midspan.
 
-use crate::mesh;
-use crate::rotor::Rotor;
+use crate::model::mesh;
+use crate::model::rotor::Rotor;
 
 /// Node of "the disk": the first disk, else the node nearest midspan.
 pub fn reference_node(rotor: &Rotor) -> usize {

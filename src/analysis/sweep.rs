@@ -13,7 +13,8 @@ use serde::Serialize;
 use crate::analysis::modal::{Solver, analyse};
 use crate::analysis::{Progress, no_progress};
 use crate::error::{Error, Result};
-use crate::rotor::{CrackDefinition, Rotor};
+use crate::model::definition::CrackDefinition;
+use crate::model::rotor::Rotor;
 
 /// The grid of a crack map.
 #[derive(Debug, Clone, PartialEq)]

@@ -20,7 +20,7 @@ use crate::analysis::table::Column;
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
 use crate::linalg::complex_band::QuadraticBand;
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 
 /// An unbalance at one node.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

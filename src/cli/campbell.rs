@@ -6,7 +6,7 @@ use clap::Args;
 use serde_json::json;
 
 use rotorcrack::Result;
-use rotorcrack::campbell::{self, CampbellOptions};
+use rotorcrack::analysis::campbell::{self, CampbellOptions};
 use rotorcrack::plot;
 
 use super::common::*;
@@ -42,7 +42,7 @@ pub struct CampbellArgs {
     solver: SolverArg,
 }
 
-fn whirl_name(w: rotorcrack::modal::Whirl) -> String {
+fn whirl_name(w: rotorcrack::analysis::modal::Whirl) -> String {
     format!("{w:?}").to_lowercase()
 }
 
@@ -125,9 +125,9 @@ pub fn run(a: CampbellArgs) -> Result<()> {
         print!("{s:>10.1}");
         for m in &res.modes {
             let tag = match m.whirl[k] {
-                rotorcrack::modal::Whirl::Forward => "F",
-                rotorcrack::modal::Whirl::Backward => "B",
-                rotorcrack::modal::Whirl::None => " ",
+                rotorcrack::analysis::modal::Whirl::Forward => "F",
+                rotorcrack::analysis::modal::Whirl::Backward => "B",
+                rotorcrack::analysis::modal::Whirl::None => " ",
             };
             print!(
                 " {:>12.3}{tag}",
@@ -168,7 +168,7 @@ pub fn run(a: CampbellArgs) -> Result<()> {
 fn write_campbell_csv(
     path: &Path,
     speeds_rpm: &[f64],
-    res: &rotorcrack::campbell::Campbell,
+    res: &rotorcrack::analysis::campbell::Campbell,
 ) -> Result<()> {
     let mut out = String::from("speed_rpm");
     for i in 0..res.modes.len() {

@@ -5,8 +5,8 @@ use std::time::Instant;
 
 use clap::Args;
 
-use rotorcrack::modal::Solver;
-use rotorcrack::model::ModelFile;
+use rotorcrack::analysis::modal::Solver;
+use rotorcrack::model::file::ModelFile;
 use rotorcrack::{Error, Result};
 
 /// rad/s per rpm.
@@ -46,7 +46,7 @@ pub fn load(arg: &ModelArg) -> Result<(ModelFile, String)> {
         Some(p) => Ok((ModelFile::from_path(p)?, p.display().to_string())),
         None => Ok((
             ModelFile::default_model(),
-            rotorcrack::model::DEFAULT_MODEL_LABEL.into(),
+            rotorcrack::model::load::DEFAULT_MODEL_LABEL.into(),
         )),
     }
 }
@@ -89,7 +89,7 @@ pub fn write_html(
     path: &std::path::Path,
     command: &str,
     label: &str,
-    rotor: &rotorcrack::rotor::Rotor,
+    rotor: &rotorcrack::model::rotor::Rotor,
     sections: Vec<rotorcrack::report::Section>,
 ) -> Result<()> {
     let mut page = rotorcrack::report::Report::new(

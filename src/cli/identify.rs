@@ -9,7 +9,7 @@ use std::time::Instant;
 use clap::Args;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use rotorcrack::identify::{self, CrackCount, IdentifyOptions, Measurements};
+use rotorcrack::analysis::identify::{self, CrackCount, IdentifyOptions, Measurements};
 use rotorcrack::{Error, Result as RcResult};
 
 use super::common::*;
@@ -87,7 +87,7 @@ pub fn identification_section(
 fn run_map(
     a: &IdentifyArgs,
     label: &str,
-    rotor: &rotorcrack::rotor::Rotor,
+    rotor: &rotorcrack::model::rotor::Rotor,
     measured: &Measurements,
 ) -> RcResult<()> {
     let start = Instant::now();
@@ -268,7 +268,7 @@ fn run_batch(
     a: &IdentifyArgs,
     folder: &std::path::Path,
     label: &str,
-    rotor: &rotorcrack::rotor::Rotor,
+    rotor: &rotorcrack::model::rotor::Rotor,
     options: &IdentifyOptions,
 ) -> RcResult<()> {
     let files = batch_files(folder)?;
@@ -411,20 +411,21 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
         id.residual_rms
     );
     let fit_orientation = a.fit_orientation;
-    let show =
-        |out: &mut std::io::StdoutLock, what: &str, c: &rotorcrack::identify::CrackEstimate| {
-            let orientation = match (c.orientation_deg, c.orientation_deg_std) {
-                (Some(t), Some(s)) => format!("{t:.1} ± {s:.1}°"),
-                _ if !fit_orientation => "180° (fully open; not fitted)".to_string(),
-                _ => "not identifiable".to_string(),
-            };
-            let _ = writeln!(
-                out,
-                "{what}: position {} of L, depth α/R {}, orientation {orientation}",
-                value(c.identifiable.position, c.position, c.position_std),
-                value(c.identifiable.depth_ratio, c.depth_ratio, c.depth_ratio_std),
-            );
+    let show = |out: &mut std::io::StdoutLock,
+                what: &str,
+                c: &rotorcrack::analysis::identify::CrackEstimate| {
+        let orientation = match (c.orientation_deg, c.orientation_deg_std) {
+            (Some(t), Some(s)) => format!("{t:.1} ± {s:.1}°"),
+            _ if !fit_orientation => "180° (fully open; not fitted)".to_string(),
+            _ => "not identifiable".to_string(),
         };
+        let _ = writeln!(
+            out,
+            "{what}: position {} of L, depth α/R {}, orientation {orientation}",
+            value(c.identifiable.position, c.position, c.position_std),
+            value(c.identifiable.depth_ratio, c.depth_ratio, c.depth_ratio_std),
+        );
+    };
     if !id.map_starts.is_empty() {
         let at: Vec<String> = id
             .map_starts

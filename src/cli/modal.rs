@@ -4,7 +4,7 @@ use clap::Args;
 use serde_json::json;
 
 use rotorcrack::Result;
-use rotorcrack::modal::{self, ModalOptions, frequency_parameter};
+use rotorcrack::analysis::modal::{self, ModalOptions, frequency_parameter};
 
 use super::common::*;
 
@@ -41,7 +41,7 @@ pub struct ModalArgs {
 /// `--plot-shapes`: per mode, the shape's real part (the deflection when the largest
 /// translation peaks) and its negated imaginary part (a quarter period later) in both planes.
 fn plot_shapes(
-    rotor: &rotorcrack::rotor::Rotor,
+    rotor: &rotorcrack::model::rotor::Rotor,
     res: &modal::ModalResult,
     speed_rpm: f64,
     path: &std::path::Path,
@@ -192,8 +192,8 @@ pub fn run(a: ModalArgs) -> Result<()> {
     );
     for (i, (m, p)) in res.modes.iter().zip(&params).enumerate() {
         let plane = match (m.plane, m.polarisation_deg) {
-            (Some(rotorcrack::modal::Plane::V), _) => "V".to_string(),
-            (Some(rotorcrack::modal::Plane::H), _) => "H".to_string(),
+            (Some(rotorcrack::analysis::modal::Plane::V), _) => "V".to_string(),
+            (Some(rotorcrack::analysis::modal::Plane::H), _) => "H".to_string(),
             (Some(_), Some(deg)) => format!("{deg:.1}°"),
             _ => "-".to_string(),
         };

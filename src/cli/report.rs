@@ -7,12 +7,12 @@ use std::time::Instant;
 
 use clap::Args;
 
-use rotorcrack::campbell::{self, CampbellOptions};
-use rotorcrack::identify::{self, IdentifyOptions, Measurements};
-use rotorcrack::modal::{self, ModalOptions};
+use rotorcrack::analysis::campbell::{self, CampbellOptions};
+use rotorcrack::analysis::identify::{self, IdentifyOptions, Measurements};
+use rotorcrack::analysis::modal::{self, ModalOptions};
+use rotorcrack::analysis::sweep::{self, SweepGrid};
+use rotorcrack::analysis::unbalance::{self, UnbalanceOptions};
 use rotorcrack::report::{self, Report};
-use rotorcrack::sweep::{self, SweepGrid};
-use rotorcrack::unbalance::{self, UnbalanceOptions};
 use rotorcrack::{Error, Result};
 
 use super::common::*;

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use rotorcrack::model::ModelFile;
+use rotorcrack::model::file::ModelFile;
 use rotorcrack::{Error, Result};
 
 use super::common::*;
@@ -60,5 +60,5 @@ pub fn import(a: ImportArgs) -> Result<()> {
 
 pub fn export(a: ExportArgs) -> Result<()> {
     let (file, _) = load(&a.model)?;
-    emit(&rotorcrack::ross::to_toml(&file)?, &a.output)
+    emit(&rotorcrack::model::ross::to_toml(&file)?, &a.output)
 }

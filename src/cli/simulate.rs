@@ -11,11 +11,13 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
 use rotorcrack::analysis::stations;
+use rotorcrack::analysis::transient::{
+    self, InitialState, SimulationOptions, TransientOptions, sensors,
+};
+use rotorcrack::analysis::unbalance::Unbalance;
+use rotorcrack::model::definition::CrackDefinition;
 use rotorcrack::plot::{self, Panel, Profile};
-use rotorcrack::rotor::CrackDefinition;
 use rotorcrack::signal::{amplitude_spectrum, order_amplitude};
-use rotorcrack::transient::{self, InitialState, SimulationOptions, TransientOptions, sensors};
-use rotorcrack::unbalance::Unbalance;
 use rotorcrack::{Error, Result};
 
 use super::common::*;
@@ -193,7 +195,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     for c in &a.crack {
         def.cracks.push(parse_crack(c, def.length_m)?);
     }
-    let rotor = rotorcrack::rotor::Rotor::new(def)?;
+    let rotor = rotorcrack::model::rotor::Rotor::new(def)?;
     let (w0, w1) = (start_rpm * RAD_S_PER_RPM, stop_rpm * RAD_S_PER_RPM);
     let node = stations::reference_node(&rotor);
     let first = &stations::named(&rotor)[0];

@@ -9,8 +9,8 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
+use rotorcrack::analysis::sweep::{self, SweepGrid};
 use rotorcrack::plot::{self, HeatPanel, subscript};
-use rotorcrack::sweep::{self, SweepGrid};
 use rotorcrack::{Error, Result};
 
 use super::common::*;

@@ -7,8 +7,8 @@ use std::path::PathBuf;
 use clap::Args;
 use serde_json::json;
 
+use rotorcrack::analysis::unbalance::{self, Phasor, UnbalanceOptions};
 use rotorcrack::plot::{self, Panel, Profile};
-use rotorcrack::unbalance::{self, Phasor, UnbalanceOptions};
 use rotorcrack::{Error, Result};
 
 use super::common::*;

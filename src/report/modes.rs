@@ -10,7 +10,7 @@ use serde_json::json;
 use super::{Figure, RPM_PER_RAD_S, Section, Table, cell, colour, grey};
 use crate::analysis::modal::{ModalResult, Plane, Whirl};
 use crate::error::Result;
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 
 /// Phases of one animation period.
 const FRAMES: usize = 24;

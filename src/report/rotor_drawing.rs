@@ -7,8 +7,8 @@ use plotly::{Plot, Scatter};
 
 use super::{Figure, Section, Table, cell, colour, grey};
 use crate::error::Result;
-use crate::geometry::segment_starts;
-use crate::rotor::Rotor;
+use crate::model::geometry::segment_starts;
+use crate::model::rotor::Rotor;
 
 /// Outline of a tube between `x0` and `x1` with radii (outer, inner) at both ends, upper half
 /// then lower half, as one closed path (a `None` gap between the halves).

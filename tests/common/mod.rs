@@ -3,7 +3,8 @@
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::element::disk::Disk;
 use rotorcrack::material::IsotropicProperties;
-use rotorcrack::rotor::{EndCondition, Rotor, RotorDefinition};
+use rotorcrack::model::definition::{EndCondition, RotorDefinition};
+use rotorcrack::model::rotor::Rotor;
 use rotorcrack::section::{ShaftMaterial, ShearCoefficient};
 
 /// Steel of docs/physics.md §6: E = 210 GPa, ν = 0.3, ρ = 7800 kg/m³.
@@ -140,7 +141,7 @@ pub fn offset_disk() -> OffsetDisk {
 /// A (nearly) rigid rotor: steel-density shaft 10⁴ times stiffer than steel, L = 0.5 m,
 /// D = 0.05 m, 20 elements, free ends, an 8 kg disk at midspan, bearings at fractions of the
 /// length; returns the rotor and its total mass [kg].
-pub fn rigid_rotor(bearings: Vec<(f64, Bearing)>) -> (rotorcrack::rotor::Rotor, f64) {
+pub fn rigid_rotor(bearings: Vec<(f64, Bearing)>) -> (rotorcrack::model::rotor::Rotor, f64) {
     let (l, dia) = (0.5_f64, 0.05_f64);
     let rho = 7800.0;
     let mut def = beam(l, dia, 20, [EndCondition::Free, EndCondition::Free]);

@@ -121,8 +121,10 @@ fn package_fmu() -> Result<(PathBuf, PathBuf)> {
     let target = target_dir();
     let so = target.join("release/librotorcrack_fmu.so");
     let binary = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
-    let model_toml = root().join("examples/models/paper_rotor.toml");
-    let model = std::fs::read(&model_toml).map_err(|e| format!("{}: {e}", model_toml.display()))?;
+    // the library's embedded default model, byte for byte
+    let model = rotorcrack::model::load::DEFAULT_MODEL_TOML
+        .as_bytes()
+        .to_vec();
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let fmi2 = write_fmu(

@@ -56,7 +56,7 @@ use crate::crack::flexibility::{Opening, crack_compliance_tube_cached, fixed_fra
 use crate::element::shaft::ElementMatrix;
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
-use crate::rotor::{Rotor, SystemMatrices};
+use crate::model::rotor::{Rotor, SystemMatrices};
 use nalgebra::SVector;
 
 use super::forward::{Forward, Parameterisation, match_peaks, modes_for};
@@ -877,8 +877,8 @@ fn place(rotor: &Rotor, setup: &Setup, u: &[f64], run: &[ElementLoss]) -> Result
 /// Depth ratio of the open crack at `position_m` whose bending compliances (both planes)
 /// add up to `flexibility` (bisection; the compliance grows with depth).
 fn equivalent_depth(rotor: &Rotor, position_m: f64, flexibility: f64) -> Result<Option<f64>> {
-    let starts = crate::geometry::segment_starts(&rotor.shaft);
-    let (segment, t) = crate::geometry::locate(&starts, position_m);
+    let starts = crate::model::geometry::segment_starts(&rotor.shaft);
+    let (segment, t) = crate::model::geometry::locate(&starts, position_m);
     let body = &rotor.shaft[segment].body;
     let (outer, inner) = body.diameters_at(t);
     let options = rotor.definition.crack_model.flexibility;
@@ -915,8 +915,8 @@ fn equivalent_depth(rotor: &Rotor, position_m: f64, flexibility: f64) -> Result<
 mod tests {
     use super::*;
     use crate::analysis::modal::analyse;
-    use crate::model::ModelFile;
-    use crate::rotor::CrackDefinition;
+    use crate::model::definition::CrackDefinition;
+    use crate::model::file::ModelFile;
 
     /// The spring sensitivities dz/du equal central differences of the eigen-solves of the
     /// spring-modified system, at a damaged state (so that the pairs are split and each

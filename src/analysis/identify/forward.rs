@@ -25,7 +25,8 @@ use crate::crack::depth_orientation::{
 use crate::crack::flexibility::{CrackCompliance, Opening, crack_compliance_cached};
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
-use crate::rotor::{CrackDefinition, Rotor};
+use crate::model::definition::CrackDefinition;
+use crate::model::rotor::Rotor;
 use crate::section::ShaftMaterial;
 
 use super::measurement::{MeasuredPeak, Measurements, PlaneLabel, WhirlLabel, plane_of, whirl_of};

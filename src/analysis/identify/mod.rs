@@ -37,7 +37,7 @@ use serde::Serialize;
 
 use crate::analysis::{Progress, no_progress};
 use crate::error::{Error, Result};
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 pub use damage_map::{DamageMap, DamageMapOptions, damage_map};
 pub use forward::{Forward, Parameterisation};
 pub use measurement::Measurements;

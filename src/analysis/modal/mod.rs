@@ -18,7 +18,7 @@ use crate::linalg::banded::{Banded, BandedLu};
 use crate::linalg::krylov::{
     ComplexPairs, KrylovStart, SymmetricPairs, arnoldi_state_space, lanczos_shift_invert,
 };
-use crate::rotor::{Rotor, SystemMatrices};
+use crate::model::rotor::{Rotor, SystemMatrices};
 pub use whirl::Whirl;
 
 /// Plane of a planar mode.

@@ -30,7 +30,7 @@ use crate::crack::orientation::{OrientationTable, default_resolution};
 use crate::element::DOF_PER_NODE;
 use crate::element::shaft::ShaftElement;
 use crate::error::{Error, Result};
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 
 /// One crack inside a cracked element.
 #[derive(Debug, Clone)]
@@ -390,8 +390,8 @@ impl CrackedElement {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::ModelFile;
-    use crate::rotor::CrackDefinition;
+    use crate::model::definition::CrackDefinition;
+    use crate::model::file::ModelFile;
 
     /// The factored kernel change (one 4 × 4 turn, inverses only while partly open) is the
     /// direct one, $X(\varphi) - X_0$ from the crack states at the turned orientations, to

@@ -20,7 +20,7 @@ use super::{Impulse, Simulator, TransientOptions};
 use crate::analysis::Progress;
 use crate::error::{Error, Result};
 use crate::linalg::banded::BandedLu;
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 
 /// Largest free-DOF count the dense propagation takes; larger rotors are integrated by Newmark
 /// (with its period error stated). At 600 DOFs the 1203-state matrices are 12 MB each, the

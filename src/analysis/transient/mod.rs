@@ -47,7 +47,7 @@ use crate::element::DOF_PER_NODE;
 use crate::element::bearing::BearingCoefficients;
 use crate::error::{Error, Result};
 use crate::linalg::banded::{Banded, BandedLu, mul_add_pair};
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 use breathing::Breathing;
 use reduction::Reduction;
 
@@ -1549,7 +1549,7 @@ mod tests {
         // their kept coordinates must equal TᵀK(Ω)T, TᵀC(Ω)T projected afresh
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("examples/models/stepped_compressor.toml");
-        let rotor = crate::model::ModelFile::from_path(&path)
+        let rotor = crate::model::file::ModelFile::from_path(&path)
             .unwrap()
             .build()
             .unwrap();

@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::{Outputs, SimulationOptions, Simulator, SpeedSegment};
 use crate::analysis::{Progress, no_progress};
 use crate::error::{Error, Result};
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 
 /// Defaults of a run (`rotorcrack simulate`, the Python package's `Rotor.simulate`): simulated
 /// time \[s\], integration step \[s\], steps per kept sample, unbalance at "the disk" \[kg m\].
@@ -74,7 +74,7 @@ impl Impulse {
         let node = match position {
             None => crate::analysis::stations::reference_node(rotor),
             Some(p) if p.is_finite() && (0.0..=1.0).contains(&p) => {
-                crate::mesh::nearest_node(&rotor.nodes_m, p * rotor.definition.length_m)
+                crate::model::mesh::nearest_node(&rotor.nodes_m, p * rotor.definition.length_m)
             }
             Some(p) => {
                 return Err(Error::invalid(

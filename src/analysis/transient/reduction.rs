@@ -39,7 +39,7 @@ use crate::analysis::modal::dense::symmetric_generalized;
 use crate::element::DOF_PER_NODE;
 use crate::error::{Error, Result};
 use crate::linalg::banded::{Band, Banded};
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 
 /// Largest free-DOF count reduced (the split and the fixed-interface modes are computed with
 /// dense matrices: 4 000 DOFs need 128 MB per matrix and a few seconds).

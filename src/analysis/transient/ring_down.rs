@@ -4,7 +4,7 @@
 
 use super::{InitialState, SimulationOptions, Simulator, SpeedSegment};
 use crate::error::{Error, Result};
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 use crate::signal::{PeakOptions, SensorPeaks, find_peaks};
 
 /// The test: pulse, record length and sampling.

@@ -10,7 +10,7 @@
 use super::Outputs;
 use crate::analysis::stations;
 use crate::analysis::table::Column;
-use crate::rotor::Rotor;
+use crate::model::rotor::Rotor;
 
 /// The samples of a run on `rotor` as columns, in the order of the module documentation.
 pub fn columns(rotor: &Rotor, samples: &[Outputs]) -> Vec<Column> {

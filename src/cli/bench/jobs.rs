@@ -5,8 +5,16 @@
 use std::f64::consts::PI;
 
 use rotorcrack::Result;
+use rotorcrack::analysis::campbell::{self, CampbellOptions};
+use rotorcrack::analysis::identify::damage_map::Regularisation;
+use rotorcrack::analysis::identify::{
+    self, CrackCount, DamageMapOptions, IdentifyOptions, Measurements,
+};
+use rotorcrack::analysis::modal::{Solver, analyse};
 use rotorcrack::analysis::stations;
-use rotorcrack::campbell::{self, CampbellOptions};
+use rotorcrack::analysis::sweep::{self, SweepGrid};
+use rotorcrack::analysis::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
+use rotorcrack::analysis::unbalance::Unbalance;
 use rotorcrack::crack::depth_orientation::{
     DEFAULT_DEPTH_RANGE, DEFAULT_RESOLUTION, DepthOrientationTable,
 };
@@ -14,13 +22,8 @@ use rotorcrack::crack::flexibility::{
     FlexibilityOptions, Opening, crack_compliance, crack_compliance_cached,
 };
 use rotorcrack::crack::table::ComplianceTable;
-use rotorcrack::identify::damage_map::Regularisation;
-use rotorcrack::identify::{self, CrackCount, DamageMapOptions, IdentifyOptions, Measurements};
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::rotor::{CrackDefinition, Rotor};
-use rotorcrack::sweep::{self, SweepGrid};
-use rotorcrack::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
-use rotorcrack::unbalance::Unbalance;
+use rotorcrack::model::definition::CrackDefinition;
+use rotorcrack::model::rotor::Rotor;
 
 use super::Job;
 use crate::cli::common::RAD_S_PER_RPM;
@@ -468,7 +471,7 @@ pub fn identification(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
 /// Real rotors: a 100-element ROSS file read, built and solved; the same shaft as segments
 /// and as the uniform shorthand.
 pub fn real_rotors(_rotor: &Rotor) -> Result<Vec<Job<'_>>> {
-    use rotorcrack::model::ModelFile;
+    use rotorcrack::model::file::ModelFile;
     let shorthand = |elements: usize| {
         format!(
             "[shaft]\nlength_m = 1.5\ndiameter_m = 0.08\nelements = {elements}\n\
@@ -482,7 +485,7 @@ pub fn real_rotors(_rotor: &Rotor) -> Result<Vec<Job<'_>>> {
              cww_ns_m = 1e3\n"
         )
     };
-    let ross_text = rotorcrack::ross::to_toml(&ModelFile::from_toml(&shorthand(100))?)?;
+    let ross_text = rotorcrack::model::ross::to_toml(&ModelFile::from_toml(&shorthand(100))?)?;
     let speed = 3000.0 * RAD_S_PER_RPM;
     let uniform = ModelFile::from_toml(&shorthand(100))?;
     // the same shaft as four segments meshed as the shorthand is (disk at 0.4 L = 0.6 m)

@@ -10,7 +10,7 @@
 
 use clap::Args;
 
-use rotorcrack::rotor::Rotor;
+use rotorcrack::model::rotor::Rotor;
 use rotorcrack::{Error, Result};
 
 use super::common::*;

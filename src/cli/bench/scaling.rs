@@ -12,10 +12,11 @@ use std::time::Instant;
 
 use nalgebra::Matrix2;
 use rotorcrack::Result;
+use rotorcrack::analysis::modal::{Solver, analyse};
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::material::IsotropicProperties;
-use rotorcrack::modal::{Solver, analyse};
-use rotorcrack::rotor::{EndCondition, Rotor, RotorDefinition};
+use rotorcrack::model::definition::{EndCondition, RotorDefinition};
+use rotorcrack::model::rotor::Rotor;
 use rotorcrack::section::{ShaftMaterial, ShearCoefficient};
 
 use crate::cli::common::RAD_S_PER_RPM;

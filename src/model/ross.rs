@@ -27,7 +27,7 @@ use std::fmt::Write as _;
 use serde_json::Value;
 
 use crate::error::{Error, Result};
-use crate::model::{
+use crate::model::file::{
     BearingSpec, Coefficient, DiameterSpec, DiskSpec, EndsSpec, LayerSpec, MaterialKind,
     MaterialSpec, ModelFile, SegmentSpec, ShaftSpec, ShearSpec,
 };
@@ -443,7 +443,7 @@ pub fn to_toml(file: &ModelFile) -> Result<String> {
         .definition
         .ends
         .iter()
-        .any(|e| *e != crate::rotor::EndCondition::Free)
+        .any(|e| *e != crate::model::definition::EndCondition::Free)
     {
         return Err(Error::invalid(
             "ends",
@@ -451,7 +451,7 @@ pub fn to_toml(file: &ModelFile) -> Result<String> {
             "ROSS has no end conditions: model the supports as bearings",
         ));
     }
-    let starts = crate::geometry::segment_starts(&rotor.shaft);
+    let starts = crate::model::geometry::segment_starts(&rotor.shaft);
     let mut out = String::from("ross_version = \"2.3.0\"\n\n[parameters]\n\n");
     let mut k = 0;
     for e in 0..rotor.nodes_m.len() - 1 {

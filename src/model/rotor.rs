@@ -9,184 +9,22 @@
 
 use std::sync::Arc;
 
-use serde::{Deserialize, Serialize};
-
-use crate::crack::breathing::{BreathingLaw, CrackState, element_kernel};
-use crate::crack::element::equilibrium_matrix;
-use crate::crack::flexibility::{
-    CrackCompliance, FlexibilityOptions, Opening, crack_compliance_tube_cached,
-};
 use crate::element::DOF_PER_NODE;
-use crate::element::bearing::{Bearing, BearingCoefficients};
-use crate::element::disk::Disk;
+use crate::element::bearing::BearingCoefficients;
 use crate::element::shaft::ElementMatrix;
 use crate::element::shaft::ShaftElement;
 use crate::error::{Error, Result};
-use crate::geometry::{self, Segment, Tube};
 use crate::linalg::banded::{Band, BandAssembler, Banded};
 use crate::linalg::complex_band::QuadraticBand;
-use crate::material::REFERENCE_TEMPERATURE_K;
 use crate::memory;
-use crate::mesh;
-use crate::section::{SectionProperties, ShaftMaterial, ShearCoefficient};
-
-/// Support condition at a shaft end.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum EndCondition {
-    /// $v = w = 0$, rotations free.
-    SimplySupported,
-    /// All four DOFs zero.
-    Clamped,
-    /// Nothing removed (supports, if any, come from bearings).
-    #[default]
-    Free,
-}
-
-/// Everything needed to build a rotor, in SI units with positions in metres.
-#[derive(Debug, Clone)]
-pub struct RotorDefinition {
-    /// Shaft length \[m\].
-    pub length_m: f64,
-    /// Shaft outer diameter \[m\].
-    pub diameter_m: f64,
-    /// Requested number of shaft elements (the mesh may add nodes at stations, see [`mesh`]).
-    pub elements: usize,
-    /// Shaft material.
-    pub material: ShaftMaterial,
-    /// Shear coefficient rule.
-    pub shear: ShearCoefficient,
-    /// Disks with their axial position \[m\].
-    pub disks: Vec<(f64, Disk)>,
-    /// Bearings with their axial position \[m\].
-    pub bearings: Vec<(f64, Bearing)>,
-    /// Left and right end conditions.
-    pub ends: [EndCondition; 2],
-    /// Transverse cracks.
-    pub cracks: Vec<CrackDefinition>,
-    /// Crack flexibility and breathing model (shared by all cracks).
-    pub crack_model: CrackModel,
-    /// The shaft as segments from left to right ([`crate::geometry`]). Empty: one solid
-    /// cylinder of `diameter_m` and `material` meshed with `elements` (the uniform shorthand).
-    /// Given: they are the shaft, `length_m` must be their total length, `diameter_m` their
-    /// largest outer diameter (used for the crack-interaction distance), and `material` and
-    /// `elements` are not used.
-    pub segments: Vec<Segment>,
-}
-
-impl RotorDefinition {
-    /// The shaft's segments: the given ones, or the one solid cylinder of the uniform shorthand.
-    pub fn shaft_segments(&self) -> Vec<Segment> {
-        if self.segments.is_empty() {
-            vec![Segment {
-                length_m: self.length_m,
-                elements: self.elements,
-                body: Tube::solid(self.diameter_m, self.material.clone()),
-                layers: Vec::new(),
-            }]
-        } else {
-            self.segments.clone()
-        }
-    }
-
-    /// True for the uniform solid shorthand (no segments given).
-    pub fn is_uniform(&self) -> bool {
-        self.segments.is_empty()
-    }
-
-    /// Uniform temperature rise of the shaft over the 300 K reference \[K\] (0 for a homogeneous
-    /// material, which does not depend on temperature).
-    pub fn temperature_rise_k(&self) -> f64 {
-        match &self.material {
-            ShaftMaterial::Homogeneous(_) => 0.0,
-            ShaftMaterial::Graded(g) => g.temperature_k - REFERENCE_TEMPERATURE_K,
-        }
-    }
-
-    /// The same rotor with its graded shaft at `rise_k` above the 300 K reference (a crack map
-    /// over temperature, a fitted temperature rise). A homogeneous shaft accepts only 0.
-    pub fn at_temperature_rise(&self, rise_k: f64) -> Result<Self> {
-        let mut def = self.clone();
-        match &mut def.material {
-            ShaftMaterial::Homogeneous(_) if rise_k == 0.0 => {}
-            ShaftMaterial::Homogeneous(_) => {
-                return Err(Error::invalid(
-                    "material.temperature_rise_k",
-                    rise_k,
-                    "a homogeneous material does not depend on temperature; use a graded one",
-                ));
-            }
-            ShaftMaterial::Graded(g) => {
-                g.temperature_k = REFERENCE_TEMPERATURE_K + rise_k;
-                g.validate()?;
-            }
-        }
-        // every graded tube of a segmented shaft is at the same uniform temperature
-        for tube in def
-            .segments
-            .iter_mut()
-            .flat_map(|s| std::iter::once(&mut s.body).chain(s.layers.iter_mut()))
-        {
-            if let ShaftMaterial::Graded(g) = &mut tube.material {
-                g.temperature_k = REFERENCE_TEMPERATURE_K + rise_k;
-                g.validate()?;
-            }
-        }
-        Ok(def)
-    }
-}
-
-/// One transverse crack.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CrackDefinition {
-    /// Axial position \[m\], strictly inside the shaft.
-    pub position_m: f64,
-    /// Depth ratio α/R ∈ [0, 1).
-    pub depth_ratio: f64,
-    /// The paper's θ \[rad\]: crack-mouth angle from the position where the static (−Y) bending
-    /// load closes it, towards +Z; π is fully open.
-    pub orientation_rad: f64,
-}
-
-/// Crack model options.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct CrackModel {
-    /// Flexibility integration options.
-    pub flexibility: FlexibilityOptions,
-    /// How the orientation sets the opening.
-    pub breathing: BreathingLaw,
-}
-
-/// A crack placed in the mesh.
-#[derive(Debug, Clone, Copy)]
-pub struct PlacedCrack {
-    /// The crack as defined.
-    pub definition: CrackDefinition,
-    /// Element that contains it.
-    pub element: usize,
-    /// Distance from the element's right node \[m\].
-    pub distance_from_node2_m: f64,
-    /// Fully open compliance in the crack frame.
-    pub open_compliance: CrackCompliance,
-    /// Segment of the shaft that holds it (its body's material is the cracked one).
-    pub segment: usize,
-    /// Outer radius of the cracked section at the crack \[m\].
-    pub radius_m: f64,
-    /// Bore ratio r_i/r_o of the cracked section at the crack (0: solid).
-    pub bore_ratio: f64,
-}
-
-/// The sections of one shaft element: its segment's body at the element's middle and the
-/// layers on it.
-#[derive(Debug, Clone)]
-pub struct ElementSections {
-    /// Index of the segment.
-    pub segment: usize,
-    /// The body's section (the one cracks cut).
-    pub body: SectionProperties,
-    /// The layers' sections.
-    pub layers: Vec<SectionProperties>,
-}
+use crate::model::definition::{EndCondition, RotorDefinition};
+use crate::model::geometry::ElementSections;
+use crate::model::geometry::{self, Segment, Tube};
+use crate::model::mesh;
+use crate::model::placed_crack::{
+    ComplianceSource, PlacedCrack, cracked_element_stiffness, place_cracks, validate_cracks,
+};
+use crate::section::SectionProperties;
 
 /// Global matrices at one speed, on the free DOFs, in band storage (all four in one band).
 #[derive(Debug, Clone)]
@@ -808,8 +646,6 @@ fn check_memory(elements: usize, max_nodes: usize) -> Result<()> {
     })
 }
 
-/// Call `f(a, b, ra, rb)` for every pair of local DOFs `a`, `b` < `count` of the block starting
-/// at global DOF `base` whose global DOFs are both free (`ra`, `rb` their reduced indices).
 /// Stiffness (with its cracks), mass and gyroscopic matrices of shaft element `e`, its layers
 /// added (they share the element's nodes, as ROSS's do).
 fn element_matrices(
@@ -845,6 +681,8 @@ fn element_matrices(
     Ok([ke, me, ge])
 }
 
+/// Call `f(a, b, ra, rb)` for every pair of local DOFs `a`, `b` < `count` of the block starting
+/// at global DOF `base` whose global DOFs are both free (`ra`, `rb` their reduced indices).
 fn for_free_pairs(
     reduced_index: &[Option<usize>],
     base: usize,
@@ -872,174 +710,4 @@ fn check_station(field: &str, x_m: f64, length_m: f64) -> Result<()> {
         ));
     }
     Ok(())
-}
-
-/// Check crack parameters before meshing; returns remarks for cracks closer than one diameter.
-fn validate_cracks(d: &RotorDefinition, shaft: &[Segment], starts: &[f64]) -> Result<Vec<String>> {
-    d.crack_model.flexibility.validate()?;
-    let mut warnings = Vec::new();
-    for (i, c) in d.cracks.iter().enumerate() {
-        let x = c.position_m;
-        if !(x.is_finite() && x > 0.0 && x < d.length_m) {
-            return Err(Error::invalid(
-                format!("crack[{i}].position"),
-                x / d.length_m,
-                "must lie strictly inside the shaft, in (0, 1)",
-            ));
-        }
-        if !(c.depth_ratio.is_finite()
-            && (0.0..=crate::crack::MAX_DEPTH_RATIO).contains(&c.depth_ratio))
-        {
-            return Err(Error::invalid(
-                format!("crack[{i}].depth_ratio"),
-                c.depth_ratio,
-                format!(
-                    "α/R must lie in [0, {}]: a deeper crack leaves a ligament under 5 % of the \
-                     radius, where the crack's compliance model has no support (the same limit \
-                     as identify and the FMU)",
-                    crate::crack::MAX_DEPTH_RATIO
-                ),
-            ));
-        }
-        if !c.orientation_rad.is_finite() {
-            return Err(Error::invalid(
-                format!("crack[{i}].orientation_deg"),
-                c.orientation_rad.to_degrees(),
-                "must be finite",
-            ));
-        }
-        for (j, o) in d.cracks.iter().enumerate().take(i) {
-            let gap = (o.position_m - x).abs();
-            if gap <= 1e-9 * d.length_m {
-                return Err(Error::invalid(
-                    format!("crack[{i}].position"),
-                    x / d.length_m,
-                    format!(
-                        "coincides with crack[{j}]; two cracks at one section cannot be separated"
-                    ),
-                ));
-            }
-            let local = |x: f64| {
-                let (k, t) = geometry::locate(starts, x);
-                shaft[k].body.diameters_at(t).0
-            };
-            if gap < local(x).max(local(o.position_m)) {
-                warnings.push(format!(
-                    "crack[{j}] and crack[{i}] are {gap:.3} m apart, less than one diameter: the model treats them as non-interacting"
-                ));
-            }
-        }
-    }
-    Ok(warnings)
-}
-
-/// A source of crack compliances: (depth ratio, opening) → crack-frame compliance.
-pub type ComplianceSource<'a> = &'a (dyn Fn(f64, Opening) -> Result<CrackCompliance> + Sync);
-
-/// The compliance of crack `c` at `depth_ratio` from `source`, else by memoised quadrature on
-/// its own section.
-fn compliance_of(
-    d: &RotorDefinition,
-    shaft: &[Segment],
-    c: &PlacedCrack,
-    depth_ratio: f64,
-    opening: Opening,
-    source: Option<ComplianceSource>,
-) -> Result<CrackCompliance> {
-    match source {
-        Some(f) => f(depth_ratio, opening),
-        None => crack_compliance_tube_cached(
-            &shaft[c.segment].body.material,
-            c.radius_m,
-            c.bore_ratio,
-            depth_ratio,
-            opening,
-            &d.crack_model.flexibility,
-        ),
-    }
-}
-
-/// Put every crack into the element that contains it and compute its open compliance.
-///
-/// A crack cuts the body of the segment its element lies in, at the local diameters (a crack
-/// exactly at a step belongs to the element right of it, like a crack at any station, and so
-/// to the segment on the right; place it a little to the left to crack the other side).
-fn place_cracks(
-    d: &RotorDefinition,
-    shaft: &[Segment],
-    starts: &[f64],
-    sites: &[mesh::CrackSite],
-    sections: &[ElementSections],
-    source: Option<ComplianceSource>,
-) -> Result<Vec<PlacedCrack>> {
-    let mut placed = Vec::with_capacity(d.cracks.len());
-    for (i, c) in d.cracks.iter().enumerate() {
-        let site = sites[i];
-        let segment = sections[site.element].segment;
-        let t = ((c.position_m - starts[segment]) / shaft[segment].length_m).clamp(0.0, 1.0);
-        let (outer, inner) = shaft[segment].body.diameters_at(t);
-        let mut crack = PlacedCrack {
-            definition: *c,
-            element: site.element,
-            distance_from_node2_m: site.distance_from_node2_m,
-            open_compliance: CrackCompliance::default(),
-            segment,
-            radius_m: 0.5 * outer,
-            bore_ratio: inner / outer,
-        };
-        crack.open_compliance =
-            compliance_of(d, shaft, &crack, c.depth_ratio, Opening::Full, source).map_err(|e| {
-                match e {
-                    Error::InvalidParameter { value, reason, .. } => Error::InvalidParameter {
-                        field: format!("crack[{i}].depth_ratio"),
-                        value,
-                        reason,
-                    },
-                    other => other,
-                }
-            })?;
-        placed.push(crack);
-    }
-    Ok(placed)
-}
-
-/// Stiffness of an element with cracks at their orientation, under the chosen breathing law.
-fn cracked_element_stiffness(
-    el: &ShaftElement,
-    cracks: &[&PlacedCrack],
-    d: &RotorDefinition,
-    shaft: &[Segment],
-    source: Option<ComplianceSource>,
-) -> Result<ElementMatrix> {
-    let law = d.crack_model.breathing;
-    let states = cracks
-        .iter()
-        .map(|c| {
-            let theta = c.definition.orientation_rad;
-            let partial = if law == BreathingLaw::Partial {
-                compliance_of(
-                    d,
-                    shaft,
-                    c,
-                    c.definition.depth_ratio,
-                    Opening::Partial {
-                        orientation_rad: theta,
-                    },
-                    source,
-                )?
-            } else {
-                c.open_compliance
-            };
-            Ok(CrackState {
-                orientation_rad: theta,
-                distance_from_node2_m: c.distance_from_node2_m,
-                open: c.open_compliance,
-                partial,
-            })
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let t = equilibrium_matrix(el.length_m);
-    let k = t * element_kernel(el, law, states)? * t.transpose();
-    // exact symmetry (the product is symmetric up to rounding)
-    Ok(0.5 * (k + k.transpose()))
 }

@@ -140,3 +140,15 @@ pub fn locate(starts: &[f64], x_m: f64) -> (usize, f64) {
     let (a, b) = (starts[i], starts[i + 1]);
     (i, ((x_m - a) / (b - a)).clamp(0.0, 1.0))
 }
+
+/// The sections of one shaft element: its segment's body at the element's middle and the
+/// layers on it.
+#[derive(Debug, Clone)]
+pub struct ElementSections {
+    /// Index of the segment.
+    pub segment: usize,
+    /// The body's section (the one cracks cut).
+    pub body: SectionProperties,
+    /// The layers' sections.
+    pub layers: Vec<SectionProperties>,
+}
