@@ -20,23 +20,35 @@ pub enum Error {
         reason: String,
     },
     /// The model file could not be parsed (syntax error, unknown key, wrong type).
-    #[error("cannot read model file: {0}")]
-    ModelFile(String),
+    #[error("cannot read model file: {}{message}", in_file(file))]
+    ModelFile {
+        /// The file it was read from (None: text given directly).
+        file: Option<String>,
+        /// What is wrong, in the parser's or the format's words.
+        message: String,
+    },
     /// A measurement file (or a spectrum's JSON read as one) could not be parsed or holds
     /// nothing identification can use.
     #[error("cannot read measurement file: {0}")]
     MeasurementFile(String),
     /// An input/output failure, with the path involved.
-    #[error("{path}: {message}")]
+    #[error("{path}: {source}")]
     Io {
         /// File that could not be read or written.
         path: String,
-        /// The operating-system message.
-        message: String,
+        /// The operating system's error (or the reader's, for a file's content).
+        #[source]
+        source: std::io::Error,
     },
     /// The model is well formed but the requested analysis cannot be carried out on it.
-    #[error("cannot analyse this model: {0}")]
-    Unsolvable(String),
+    #[error("cannot analyse this model: {reason}")]
+    Unsolvable {
+        /// Why, in words a user can act on.
+        reason: String,
+        /// The error of the component that refused, where there is one.
+        #[source]
+        source: Option<Box<dyn std::error::Error + Send + Sync>>,
+    },
     /// A numerical routine did not converge or met a singular matrix.
     #[error("numerical failure in {routine}: {message}")]
     Numerical {
@@ -46,8 +58,21 @@ pub enum Error {
         message: String,
     },
     /// A plot could not be drawn.
-    #[error("plotting failed: {0}")]
-    Plot(String),
+    #[error("plotting failed: {message}")]
+    Plot {
+        /// What failed.
+        message: String,
+        /// The drawing library's error, where there is one.
+        #[source]
+        source: Option<Box<dyn std::error::Error + Send + Sync>>,
+    },
+}
+
+/// `"FILE: "` when the model text came from a file, else nothing.
+fn in_file(file: &Option<String>) -> String {
+    file.as_deref()
+        .map(|f| format!("{f}: "))
+        .unwrap_or_default()
 }
 
 impl Error {
@@ -61,6 +86,30 @@ impl Error {
             field: field.into(),
             value: value.to_string(),
             reason: reason.into(),
+        }
+    }
+
+    /// [`Error::ModelFile`] of text not (yet) tied to a file.
+    pub fn model_file(message: impl Into<String>) -> Self {
+        Error::ModelFile {
+            file: None,
+            message: message.into(),
+        }
+    }
+
+    /// [`Error::Unsolvable`] without an underlying error.
+    pub fn unsolvable(reason: impl Into<String>) -> Self {
+        Error::Unsolvable {
+            reason: reason.into(),
+            source: None,
+        }
+    }
+
+    /// [`Error::Plot`] without an underlying error.
+    pub fn plot(message: impl Into<String>) -> Self {
+        Error::Plot {
+            message: message.into(),
+            source: None,
         }
     }
 

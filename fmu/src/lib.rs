@@ -7,7 +7,7 @@
 //!    `fmi2DoStep`, …; [`ffi::fmi3`]: `fmi3InstantiateCoSimulation`, `fmi3DoStep`, …) over what
 //!    they share: pointer checks, the registry of live handles, `catch_unwind`, status codes,
 //!    the master's logger. The only module of the project with `unsafe`.
-//!    Every entry point passes through one wrapper that checks the call against [`calls`],
+//!    Every entry point passes through one wrapper that checks the call against [`calling_sequence`],
 //!    the calling-sequence table, before it runs, and maps outcomes to statuses.
 //! 2. [`instance`]: one instance in safe Rust: the FMI state machine (Instantiated →
 //!    Initialization Mode → stepComplete ⇄ stepFailed → Terminated; Error, Fatal), parameters and inputs by value
@@ -20,7 +20,9 @@
 //! [`rotorcrack::model::rotor::Rotor`] and a [`rotorcrack::analysis::transient::Simulator`]; `fmi2DoStep(t, h)`
 //! → `Simulator::advance(h, max_internal_step_s, …)`.
 
-pub mod calls;
+pub mod calling_sequence;
 pub mod ffi;
 pub mod instance;
+pub mod model_description;
+pub mod status;
 pub mod variables;

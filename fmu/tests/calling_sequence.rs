@@ -7,10 +7,11 @@
 use std::cell::RefCell;
 use std::ffi::{CStr, c_char, c_int, c_void};
 
-use rotorcrack_fmu::calls::{ALL_CALLS, ALL_MODES, Call};
+use rotorcrack_fmu::calling_sequence::Mode;
+use rotorcrack_fmu::calling_sequence::{ALL_CALLS, ALL_MODES, Call};
 use rotorcrack_fmu::ffi::*;
-use rotorcrack_fmu::instance::Mode;
-use rotorcrack_fmu::variables::{self, vr};
+use rotorcrack_fmu::model_description;
+use rotorcrack_fmu::variables::vr;
 
 const OK: c_int = 0;
 const DISCARD: c_int = 2;
@@ -69,7 +70,7 @@ fn last_log() -> String {
 }
 
 fn instantiate(callbacks: &Callbacks) -> *mut c_void {
-    let guid = std::ffi::CString::new(variables::guid()).unwrap();
+    let guid = std::ffi::CString::new(model_description::guid()).unwrap();
     // SAFETY: valid strings and callbacks that outlive the instance
     let c = unsafe {
         fmi2Instantiate(

@@ -8,10 +8,11 @@
 use std::cell::RefCell;
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 
-use rotorcrack_fmu::calls::{ALL_MODES, Call};
+use rotorcrack_fmu::calling_sequence::Mode;
+use rotorcrack_fmu::calling_sequence::{ALL_MODES, Call};
 use rotorcrack_fmu::ffi::*;
-use rotorcrack_fmu::instance::Mode;
-use rotorcrack_fmu::variables::{self, vr};
+use rotorcrack_fmu::model_description;
+use rotorcrack_fmu::variables::vr;
 
 const OK: c_int = 0;
 const DISCARD: c_int = 2;
@@ -37,7 +38,7 @@ fn last_log() -> String {
 }
 
 fn instantiate() -> *mut c_void {
-    let token = CString::new(variables::instantiation_token()).unwrap();
+    let token = CString::new(model_description::instantiation_token()).unwrap();
     // SAFETY: valid strings; the logger is a plain function
     let c = unsafe {
         fmi3InstantiateCoSimulation(
@@ -343,7 +344,7 @@ fn the_same_model_through_both_abis_gives_the_same_outputs_bit_for_bit() {
         step_finished: std::ptr::null(),
         env: std::ptr::null_mut(),
     };
-    let guid = CString::new(variables::guid()).unwrap();
+    let guid = CString::new(model_description::guid()).unwrap();
     let mut out2 = Vec::new();
     // SAFETY: valid strings and callbacks (no logger), live instance, valid arrays
     unsafe {

@@ -13,7 +13,8 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 
 use libfuzzer_sys::fuzz_target;
 use rotorcrack_fmu::ffi::*;
-use rotorcrack_fmu::variables::{self, VARIABLES, vr};
+use rotorcrack_fmu::model_description;
+use rotorcrack_fmu::variables::{VARIABLES, vr};
 
 unsafe extern "C" fn log3(
     _env: *mut c_void,
@@ -112,7 +113,7 @@ fn check(status: c_int) {
 
 fuzz_target!(|data: &[u8]| {
     let mut b = Bytes(data);
-    let token = CString::new(variables::instantiation_token()).expect("no NUL in the token");
+    let token = CString::new(model_description::instantiation_token()).expect("no NUL in the token");
     let wrong = c"{00000000-0000-0000-0000-000000000000}";
     let mut instances: Vec<Instance> = Vec::new();
     let mut blobs: Vec<Vec<u8>> = Vec::new();

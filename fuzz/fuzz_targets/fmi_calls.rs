@@ -13,7 +13,8 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 
 use libfuzzer_sys::fuzz_target;
 use rotorcrack_fmu::ffi::*;
-use rotorcrack_fmu::variables::{self, VARIABLES, vr};
+use rotorcrack_fmu::model_description;
+use rotorcrack_fmu::variables::{VARIABLES, vr};
 
 unsafe extern "C" fn logger(
     _env: *mut c_void,
@@ -135,7 +136,7 @@ fuzz_target!(|data: &[u8]| {
         step_finished: std::ptr::null(),
         env: std::ptr::null_mut(),
     };
-    let guid = CString::new(variables::guid()).expect("no NUL in the GUID");
+    let guid = CString::new(model_description::guid()).expect("no NUL in the GUID");
     let mut instances: Vec<Instance> = Vec::new();
     let mut blobs: Vec<Vec<u8>> = Vec::new();
     let mut ops = 0;

@@ -16,7 +16,11 @@ fuzz_target!(|data: &[u8]| {
         // meshes between 20 000 and 10⁸ elements are accepted and allocate up to gigabytes,
         // beyond the fuzzer's memory limit (tests/model_file.rs builds 200 000); larger ones
         // are refused before allocation, which is exercised here
-        if (20_000..100_000_000).contains(&file.shaft.elements) {
+        if file
+            .shaft
+            .elements
+            .is_some_and(|e| (20_000..100_000_000).contains(&e))
+        {
             continue;
         }
         let Ok(rotor) = file.build() else { continue };

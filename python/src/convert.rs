@@ -16,7 +16,7 @@ pub fn py_error(e: Error) -> PyErr {
     let message = e.to_string();
     match e {
         Error::Io { .. } => PyOSError::new_err(message),
-        Error::Numerical { .. } | Error::Plot(_) => PyRuntimeError::new_err(message),
+        Error::Numerical { .. } | Error::Plot { .. } => PyRuntimeError::new_err(message),
         _ => PyValueError::new_err(message),
     }
 }

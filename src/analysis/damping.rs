@@ -40,7 +40,7 @@ impl RayleighDamping {
         let wa = modes
             .first()
             .map(|m| m.frequency_rad_s)
-            .ok_or_else(|| Error::Unsolvable("no natural frequency to fit damping to".into()))?;
+            .ok_or_else(|| Error::unsolvable("no natural frequency to fit damping to"))?;
         let wb = modes
             .iter()
             .map(|m| m.frequency_rad_s)

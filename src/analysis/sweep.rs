@@ -60,7 +60,7 @@ pub struct CrackMap {
 fn lowest(rotor: &Rotor, modes: usize) -> Result<Vec<f64>> {
     let r = analyse(rotor, 0.0, modes, Solver::Krylov)?;
     if r.modes.len() < modes {
-        return Err(Error::Unsolvable(format!(
+        return Err(Error::unsolvable(format!(
             "the rotor has {} elastic modes, fewer than the {modes} asked for",
             r.modes.len()
         )));

@@ -123,7 +123,7 @@ fn solve(
     let lu = t
         .factor_with(c64::new(0.0, speed_rad_s), extra)
         .map_err(|_| {
-            Error::Unsolvable(format!(
+            Error::unsolvable(format!(
                 "the rotor has an undamped natural frequency at {speed_rad_s} rad/s: \
                  the steady response is unbounded (add damping)"
             ))

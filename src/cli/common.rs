@@ -65,12 +65,12 @@ pub fn write_text(path: &std::path::Path, text: &str) -> Result<()> {
             .write_all(text.as_bytes())
             .map_err(|e| Error::Io {
                 path: "standard output".into(),
-                message: e.to_string(),
+                source: e,
             });
     }
     std::fs::write(path, text).map_err(|e| Error::Io {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e,
     })
 }
 

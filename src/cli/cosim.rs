@@ -32,7 +32,10 @@ pub struct CosimArgs {
 }
 
 fn fmi_err(e: fmi_master::Error) -> Error {
-    Error::Unsolvable(e.to_string())
+    Error::Unsolvable {
+        reason: e.to_string(),
+        source: Some(Box::new(e)),
+    }
 }
 
 pub fn run(a: CosimArgs) -> Result<()> {

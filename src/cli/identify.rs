@@ -207,7 +207,7 @@ fn crack_count(text: &str) -> RcResult<CrackCount> {
 fn batch_files(folder: &std::path::Path) -> RcResult<Vec<PathBuf>> {
     let io = |e: std::io::Error| Error::Io {
         path: folder.display().to_string(),
-        message: e.to_string(),
+        source: e,
     };
     let mut files: Vec<PathBuf> = std::fs::read_dir(folder)
         .map_err(io)?

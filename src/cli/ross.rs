@@ -42,7 +42,7 @@ pub fn import(a: ImportArgs) -> Result<()> {
     // check that it builds before writing anything
     let rotor = file.build()?;
     let text = toml::to_string(&file)
-        .map_err(|e| Error::Unsolvable(format!("the model cannot be written as TOML: {e}")))?;
+        .map_err(|e| Error::unsolvable(format!("the model cannot be written as TOML: {e}")))?;
     let header = format!(
         "# Imported from the ROSS file {} by rotorcrack import-ross: {} segments, {} disks, {} \
          bearings/seals; {} mesh nodes.\n\n",

@@ -129,12 +129,13 @@ pub struct Signals {
 pub fn read_signals(path: &PathBuf) -> Result<Signals> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e,
     })?;
     let file = path.display().to_string();
     let bad = |line: usize, why: String| Error::Io {
         path: format!("{file}:{line}"),
-        message: why,
+        // the content, not the reading, is wrong: an invalid-data error with the reason
+        source: std::io::Error::new(std::io::ErrorKind::InvalidData, why),
     };
     let mut lines = text
         .lines()

@@ -28,7 +28,7 @@ impl ModelFile {
     fn from_ross_or(text: &str, json: bool, error: String) -> Result<Self> {
         match crate::model::ross::parse(text, json) {
             Ok(v) if crate::model::ross::is_ross(&v) => crate::model::ross::from_value(&v),
-            _ => Err(Error::ModelFile(error)),
+            _ => Err(Error::model_file(error)),
         }
     }
 
@@ -36,14 +36,20 @@ impl ModelFile {
     pub fn from_path(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
             path: path.display().to_string(),
-            message: e.to_string(),
+            source: e,
         })?;
         let parsed = match path.extension().and_then(|e| e.to_str()) {
             Some(ext) if ext.eq_ignore_ascii_case("json") => Self::from_json(&text),
             _ => Self::from_toml(&text),
         };
         parsed.map_err(|e| match e {
-            Error::ModelFile(m) => Error::ModelFile(format!("{}: {m}", path.display())),
+            Error::ModelFile {
+                file: None,
+                message,
+            } => Error::ModelFile {
+                file: Some(path.display().to_string()),
+                message,
+            },
             other => other,
         })
     }

@@ -48,10 +48,10 @@ pub fn is_ross(value: &Value) -> bool {
 /// Parse TOML or JSON text into a generic value (for [`is_ross`] and [`from_value`]).
 pub fn parse(text: &str, json: bool) -> Result<Value> {
     if json {
-        serde_json::from_str(text).map_err(|e| Error::ModelFile(e.to_string()))
+        serde_json::from_str(text).map_err(|e| Error::model_file(e.to_string()))
     } else {
-        let v: toml::Value = toml::from_str(text).map_err(|e| Error::ModelFile(e.to_string()))?;
-        serde_json::to_value(v).map_err(|e| Error::ModelFile(e.to_string()))
+        let v: toml::Value = toml::from_str(text).map_err(|e| Error::model_file(e.to_string()))?;
+        serde_json::to_value(v).map_err(|e| Error::model_file(e.to_string()))
     }
 }
 
@@ -63,13 +63,13 @@ pub fn from_text(text: &str, json: bool) -> Result<ModelFile> {
 fn field<'a>(table: &'a Value, key: &str, name: &str) -> Result<&'a Value> {
     table
         .get(key)
-        .ok_or_else(|| Error::ModelFile(format!("ROSS element {name:?}: no field {key:?}")))
+        .ok_or_else(|| Error::model_file(format!("ROSS element {name:?}: no field {key:?}")))
 }
 
 fn number(table: &Value, key: &str, name: &str) -> Result<f64> {
     let v = field(table, key, name)?;
     v.as_f64().ok_or_else(|| {
-        Error::ModelFile(format!(
+        Error::model_file(format!(
             "ROSS element {name:?}: {key} = {v} is not a number"
         ))
     })
@@ -85,7 +85,7 @@ fn optional_number(table: &Value, key: &str, name: &str) -> Result<Option<f64>> 
 fn node(table: &Value, name: &str) -> Result<usize> {
     let n = number(table, "n", name)?;
     if !(n.is_finite() && n >= 0.0 && n.fract() == 0.0) {
-        return Err(Error::ModelFile(format!(
+        return Err(Error::model_file(format!(
             "ROSS element {name:?}: n = {n} is not a node index"
         )));
     }
@@ -106,7 +106,7 @@ struct Shaft {
 pub fn from_value(doc: &Value) -> Result<ModelFile> {
     let top = doc
         .as_object()
-        .ok_or_else(|| Error::ModelFile("a ROSS file is a table of elements".into()))?;
+        .ok_or_else(|| Error::model_file("a ROSS file is a table of elements"))?;
     let mut shafts = Vec::new();
     let mut disks = Vec::new();
     let mut bearings = Vec::new();
@@ -125,7 +125,7 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
                     ("gyroscopic", "gyroscopic terms"),
                 ] {
                     if table.get(flag).and_then(Value::as_bool) == Some(false) {
-                        return Err(Error::ModelFile(format!(
+                        return Err(Error::model_file(format!(
                             "ROSS element {name:?}: {flag} = false; rotorcrack's Timoshenko \
                              element always includes {what}"
                         )));
@@ -138,7 +138,7 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
                     ("beta", "element Rayleigh damping"),
                 ] {
                     if optional_number(table, k, name)?.is_some_and(|v| v != 0.0) {
-                        return Err(Error::ModelFile(format!(
+                        return Err(Error::model_file(format!(
                             "ROSS element {name:?}: {k} ≠ 0 ({what}) is not modelled by \
                              rotorcrack"
                         )));
@@ -147,14 +147,14 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
                 if let Some(m) = table.get("shear_method_calc").and_then(Value::as_str) {
                     let m = m.to_ascii_lowercase();
                     if m != "cowper" && m != "hutchinson" {
-                        return Err(Error::ModelFile(format!(
+                        return Err(Error::model_file(format!(
                             "ROSS element {name:?}: shear_method_calc = {m:?}; rotorcrack has \
                              \"cowper\" and \"hutchinson\""
                         )));
                     }
                     match &shear {
                         Some(s) if *s != m => {
-                            return Err(Error::ModelFile(format!(
+                            return Err(Error::model_file(format!(
                                 "ROSS element {name:?}: shear_method_calc {m:?} differs from \
                                  another element's {s:?}; rotorcrack uses one rule per rotor"
                             )));
@@ -194,7 +194,7 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
             )),
             "BearingElement" | "SealElement" => {
                 if table.get("n_link").is_some_and(|v| !v.is_null()) {
-                    return Err(Error::ModelFile(format!(
+                    return Err(Error::model_file(format!(
                         "ROSS element {name:?}: n_link (a bearing on another node or a \
                          support structure) is not modelled; rotorcrack's bearings connect a \
                          node to the ground"
@@ -203,7 +203,7 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
                 bearings.push((name.to_string(), class == "SealElement", table.clone()));
             }
             other => {
-                return Err(Error::ModelFile(format!(
+                return Err(Error::model_file(format!(
                     "ROSS element {name:?}: the element kind {other} cannot be represented in \
                      rotorcrack (shaft, disk, bearing and seal elements can)"
                 )));
@@ -211,7 +211,7 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
         }
     }
     if shafts.is_empty() {
-        return Err(Error::ModelFile("the ROSS file has no ShaftElement".into()));
+        return Err(Error::model_file("the ROSS file has no ShaftElement"));
     }
     shafts.sort_by_key(|s| s.n);
     // materials: one named table per distinct (name, rho, E, G)
@@ -221,7 +221,7 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
         // G as given: ν = E/(2G) − 1 may lie outside (0, 0.5) for mass-only layers
         let spec = MaterialSpec::homogeneous_e_g(*e, *g, *rho);
         if let Err(err) = spec.build() {
-            return Err(Error::ModelFile(format!(
+            return Err(Error::model_file(format!(
                 "ROSS element {owner:?}: material {n:?}: {err}"
             )));
         }
@@ -248,7 +248,7 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
     while i < shafts.len() {
         let n = shafts[i].n;
         if n != segments.len() {
-            return Err(Error::ModelFile(format!(
+            return Err(Error::model_file(format!(
                 "ROSS element {:?}: node {n} follows node {}; shaft elements must cover \
                  nodes 0, 1, 2, … without gaps",
                 shafts[i].name,
@@ -261,7 +261,7 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
         let body = group[0];
         for other in &group[1..] {
             if (other.length_m - body.length_m).abs() > 1e-9 * body.length_m {
-                return Err(Error::ModelFile(format!(
+                return Err(Error::model_file(format!(
                     "ROSS element {:?}: a layer on node {n} of length {} m, not the {} m of \
                      {:?}",
                     other.name, other.length_m, body.length_m, body.name
@@ -307,7 +307,7 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
     }
     let at_node = |n: usize, name: &str| -> Result<f64> {
         node_x.get(n).copied().ok_or_else(|| {
-            Error::ModelFile(format!(
+            Error::model_file(format!(
                 "ROSS element {name:?}: node {n} is not on the shaft (nodes 0..{})",
                 node_x.len() - 1
             ))
@@ -365,7 +365,7 @@ fn bearing_spec(
                 .iter()
                 .map(|v| {
                     v.as_f64().ok_or_else(|| {
-                        Error::ModelFile(format!("ROSS element {name:?}: {key} holds {v}"))
+                        Error::model_file(format!("ROSS element {name:?}: {key} holds {v}"))
                     })
                 })
                 .collect::<Result<Vec<_>>>()
@@ -373,7 +373,7 @@ fn bearing_spec(
             Some(v) => v
                 .as_f64()
                 .map(|x| Some(vec![x]))
-                .ok_or_else(|| Error::ModelFile(format!("ROSS element {name:?}: {key} = {v}"))),
+                .ok_or_else(|| Error::model_file(format!("ROSS element {name:?}: {key} = {v}"))),
         }
     };
     let frequency = values("frequency")?;
@@ -384,7 +384,7 @@ fn bearing_spec(
             None => Ok(Coefficient::Value(0.0)),
             Some(v) if v.len() == 1 => Ok(Coefficient::Value(v[0])),
             Some(v) if v.len() == rows && tabulated => Ok(Coefficient::Table(v)),
-            Some(v) => Err(Error::ModelFile(format!(
+            Some(v) => Err(Error::model_file(format!(
                 "ROSS element {name:?}: {key} has {} values for {rows} frequencies",
                 v.len()
             ))),

@@ -34,7 +34,7 @@ fn register_font() {
 }
 
 fn plot_err(e: impl std::fmt::Display) -> Error {
-    Error::Plot(e.to_string())
+    Error::plot(e.to_string())
 }
 
 /// The Okabe–Ito palette (Okabe & Ito 2008, "Color Universal Design"), told apart with any of
@@ -106,7 +106,7 @@ fn render(
             let png = rasterise(&svg)?;
             std::fs::write(path, png).map_err(|e| Error::Io {
                 path: path.display().to_string(),
-                message: e.to_string(),
+                source: e,
             })
         }
     }
@@ -146,7 +146,7 @@ fn rasterise(svg: &str) -> Result<Vec<u8>> {
         usvg::Tree::from_str(svg, &usvg::Options::default(), &resolvers).map_err(plot_err)?;
     let size = tree.size().to_int_size();
     let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
-        .ok_or_else(|| Error::Plot("the picture has no area".into()))?;
+        .ok_or_else(|| Error::plot("the picture has no area"))?;
     pixmap.fill(tiny_skia::Color::WHITE);
     resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
     pixmap.encode_png().map_err(plot_err)
@@ -502,7 +502,7 @@ where
             );
         }
         if !(xlo.is_finite() && xhi.is_finite() && lo.is_finite() && hi.is_finite()) {
-            return Err(Error::Plot(format!(
+            return Err(Error::plot(format!(
                 "panel '{}' has no finite data",
                 panel.title
             )));
@@ -817,7 +817,7 @@ where
         let (area, bar_area) = whole.split_horizontally(w.saturating_sub(120));
         let (nx, ny) = (p.xs.len(), p.ys.len());
         if nx == 0 || ny == 0 || p.values.len() != ny || p.values.iter().any(|r| r.len() != nx) {
-            return Err(Error::Plot(format!(
+            return Err(Error::plot(format!(
                 "panel '{}' has an inconsistent grid",
                 p.title
             )));
@@ -829,7 +829,7 @@ where
             .filter(|v| v.is_finite())
             .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
         if lo > hi {
-            return Err(Error::Plot(format!(
+            return Err(Error::plot(format!(
                 "panel '{}' has no finite value",
                 p.title
             )));

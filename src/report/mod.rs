@@ -51,7 +51,7 @@ impl Figure {
     /// The figure of a plotly.rs [`Plot`], drawn `height_px` high and as wide as the page.
     pub fn from_plot(plot: &Plot, height_px: u32) -> Result<Self> {
         let mut document: Value = serde_json::from_str(&plot.to_json())
-            .map_err(|e| Error::Plot(format!("plotly figure as JSON: {e}")))?;
+            .map_err(|e| Error::plot(format!("plotly figure as JSON: {e}")))?;
         document["config"] = serde_json::json!({"responsive": true, "displaylogo": false});
         Ok(Self {
             document,
@@ -285,7 +285,7 @@ impl Report {
     pub fn write(&self, path: &Path) -> Result<()> {
         std::fs::write(path, self.to_html()).map_err(|e| Error::Io {
             path: path.display().to_string(),
-            message: e.to_string(),
+            source: e,
         })
     }
 }

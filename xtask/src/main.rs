@@ -17,10 +17,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use rotorcrack_fmu::variables::{
-    self, Causality, DEFAULT_EXPERIMENT, MODEL_IDENTIFIER, VARIABLES, model_description,
-    model_description3,
-};
+use rotorcrack_fmu::model_description::{self, model_description, model_description3};
+use rotorcrack_fmu::variables::{Causality, DEFAULT_EXPERIMENT, MODEL_IDENTIFIER, VARIABLES};
 
 type Result<T> = std::result::Result<T, String>;
 
@@ -107,9 +105,9 @@ SI units throughout.</p>
 {rows}</table></body></html>
 "#,
         if fmi3 {
-            variables::instantiation_token()
+            model_description::instantiation_token()
         } else {
-            variables::guid()
+            model_description::guid()
         }
     )
 }

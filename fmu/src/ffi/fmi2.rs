@@ -4,19 +4,20 @@
 
 #![allow(non_snake_case)]
 
-use std::collections::HashSet;
 use std::ffi::{c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
 use super::{
-    Component, Logger, Logger2, c_text, deserialize, done, free_instance, free_state, get_arrays,
+    Component, LogSink, Logger, Logger2, deserialize, done, free_instance, free_state, get_arrays,
     get_state, get_strings, none_of, quiet_panics, register_instance, serialize, serialized_size,
     set_arrays, set_debug_logging, set_state, set_strings, slice, text, with_instance, write_out,
 };
-use crate::calls::{Abi, Call};
-use crate::instance::{Failure, Instance, Mode, Status};
-use crate::variables::{self, LOG_CATEGORIES};
+use crate::calling_sequence::Mode;
+use crate::calling_sequence::{Abi, Call};
+use crate::instance::Instance;
+use crate::model_description;
+use crate::status::{Failure, Status};
 
 const CO_SIMULATION: c_int = 1;
 const LAST_SUCCESSFUL_TIME: c_int = 2;
@@ -106,43 +107,38 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let name = unsafe { text(instance_name, "instanceName") }
             .unwrap_or("")
             .to_string();
-        let mut comp = Box::new(Component {
-            instance: Instance::new(&name, None),
-            abi: Abi::Fmi2,
-            logger: f.logger.map(Logger::Fmi2),
-            env: f.component_environment,
-            logging_on: logging_on != 0,
-            categories: vec![true; LOG_CATEGORIES.len()],
-            name: c_text(&name),
-            strings: Vec::new(),
-            states: HashSet::new(),
-        });
-        let refuse = |comp: &Component, why: String| {
-            comp.log(Status::Error, "logStatusError", &why);
+        let sink = LogSink::new(
+            f.logger.map(Logger::Fmi2),
+            f.component_environment,
+            logging_on != 0,
+            &name,
+        );
+        let refuse = |sink: &LogSink, why: String| {
+            sink.write(Status::Error, "logStatusError", &why);
             std::ptr::null_mut()
         };
         if instance_name.is_null() {
-            return refuse(&comp, "fmi2Instantiate: instanceName is NULL".into());
+            return refuse(&sink, "fmi2Instantiate: instanceName is NULL".into());
         }
         if fmu_type != CO_SIMULATION {
             return refuse(
-                &comp,
+                &sink,
                 format!(
                     "fmi2Instantiate: RotorCrack is a co-simulation FMU only (fmuType {fmu_type})"
                 ),
             );
         }
-        let expected = variables::guid();
+        let expected = model_description::guid();
         // SAFETY: as for the name
         match unsafe { text(guid, "fmuGUID") } {
             Ok(g) if g == expected => {}
             Ok(g) => {
                 return refuse(
-                    &comp,
+                    &sink,
                     format!("fmi2Instantiate: GUID {g} does not match this binary ({expected})"),
                 );
             }
-            Err(e) => return refuse(&comp, format!("fmi2Instantiate: {}", e.message)),
+            Err(e) => return refuse(&sink, format!("fmi2Instantiate: {}", e.message)),
         }
         let resources = if resource_location.is_null() {
             None
@@ -150,10 +146,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
             // SAFETY: as for the name
             match unsafe { text(resource_location, "fmuResourceLocation") } {
                 Ok(uri) => resource_path(uri),
-                Err(e) => return refuse(&comp, format!("fmi2Instantiate: {}", e.message)),
+                Err(e) => return refuse(&sink, format!("fmi2Instantiate: {}", e.message)),
             }
         };
-        comp.instance = Instance::new(&name, resources);
+        let comp = Component::new(Instance::new(&name, resources, Abi::Fmi2), Abi::Fmi2, sink);
         comp.log(
             Status::Ok,
             "logEvents",

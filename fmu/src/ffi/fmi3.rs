@@ -21,19 +21,20 @@
 
 #![allow(non_snake_case)]
 
-use std::collections::HashSet;
 use std::ffi::{c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
 use super::{
-    Component, Logger, Logger3, c_text, deserialize, done, free_instance, free_state, get_arrays,
-    get_state, get_strings, none_of, quiet_panics, register_instance, serialize, serialized_size,
-    set_arrays, set_debug_logging, set_state, set_strings, slice, text, with_instance, write_out,
+    Component, LogSink, Logger, Logger3, c_text, deserialize, done, free_instance, free_state,
+    get_arrays, get_state, get_strings, none_of, quiet_panics, register_instance, serialize,
+    serialized_size, set_arrays, set_debug_logging, set_state, set_strings, slice, text,
+    with_instance, write_out,
 };
-use crate::calls::{Abi, Call};
-use crate::instance::{Failure, Instance, Status};
-use crate::variables::{self, LOG_CATEGORIES};
+use crate::calling_sequence::{Abi, Call};
+use crate::instance::Instance;
+use crate::model_description;
+use crate::status::{Failure, Status};
 
 /// An FMI 3.0 entry point `name` on the live instance `c`, checked as `call`.
 fn with3(
@@ -98,19 +99,14 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         let name = unsafe { text(instance_name, "instanceName") }
             .unwrap_or("")
             .to_string();
-        let mut comp = Box::new(Component {
-            instance: Instance::new(&name, None),
-            abi: Abi::Fmi3,
-            logger: log_message.map(Logger::Fmi3),
-            env: environment,
+        let sink = LogSink::new(
+            log_message.map(Logger::Fmi3),
+            environment,
             logging_on,
-            categories: vec![true; LOG_CATEGORIES.len()],
-            name: c_text(&name),
-            strings: Vec::new(),
-            states: HashSet::new(),
-        });
-        let refuse = |comp: &Component, why: String| {
-            comp.log(
+            &name,
+        );
+        let refuse = |sink: &LogSink, why: String| {
+            sink.write(
                 Status::Error,
                 "logStatusError",
                 &format!("fmi3InstantiateCoSimulation: {why}"),
@@ -118,33 +114,33 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             std::ptr::null_mut()
         };
         if instance_name.is_null() {
-            return refuse(&comp, "instanceName is NULL".into());
+            return refuse(&sink, "instanceName is NULL".into());
         }
-        let expected = variables::instantiation_token();
+        let expected = model_description::instantiation_token();
         // SAFETY: as for the name
         match unsafe { text(instantiation_token, "instantiationToken") } {
             Ok(t) if t == expected => {}
             Ok(t) => {
                 return refuse(
-                    &comp,
+                    &sink,
                     format!(
                         "instantiationToken {t} does not match this binary ({expected}): the \
                          modelDescription.xml belongs to another build"
                     ),
                 );
             }
-            Err(e) => return refuse(&comp, e.message),
+            Err(e) => return refuse(&sink, e.message),
         }
         if event_mode_used {
             return refuse(
-                &comp,
+                &sink,
                 "eventModeUsed = true, but RotorCrack has no Event Mode (hasEventMode=\"false\")"
                     .into(),
             );
         }
         if n_required > 0 {
             return refuse(
-                &comp,
+                &sink,
                 format!(
                     "{n_required} required intermediate variables, but RotorCrack provides no \
                      intermediate update (providesIntermediateUpdate=\"false\")"
@@ -157,11 +153,10 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             // SAFETY: as for the name
             match unsafe { text(resource_path, "resourcePath") } {
                 Ok(p) => Some(PathBuf::from(p)),
-                Err(e) => return refuse(&comp, e.message),
+                Err(e) => return refuse(&sink, e.message),
             }
         };
-        comp.instance = Instance::new(&name, resources);
-        comp.instance.abi = Abi::Fmi3;
+        let comp = Component::new(Instance::new(&name, resources, Abi::Fmi3), Abi::Fmi3, sink);
         comp.log(
             Status::Ok,
             "logEvents",

@@ -32,8 +32,10 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::{Mutex, Once};
 
-use crate::calls::{Abi, Call};
-use crate::instance::{Failure, Instance, Snapshot, Status};
+use crate::calling_sequence::{Abi, Call};
+use crate::instance::Instance;
+use crate::instance::snapshot::Snapshot;
+use crate::status::{Failure, Status};
 use crate::variables::LOG_CATEGORIES;
 
 pub mod fmi2;
@@ -58,15 +60,68 @@ pub(crate) enum Logger {
 
 pub(crate) const ERROR: c_int = Status::Error as c_int;
 
-pub(crate) struct Component {
-    pub(crate) instance: Instance,
-    /// which FMI version's entry points created the instance (and may act on it)
-    pub(crate) abi: Abi,
+/// Where an instance's messages go: the master's logger callback, with what the master asked
+/// to hear (made before the instance, so that a refused instantiation is logged too).
+pub(crate) struct LogSink {
     pub(crate) logger: Option<Logger>,
     pub(crate) env: *mut c_void,
     pub(crate) logging_on: bool,
     pub(crate) categories: Vec<bool>,
     pub(crate) name: CString,
+}
+
+impl LogSink {
+    /// A sink for the instance `name`, every category on.
+    pub(crate) fn new(
+        logger: Option<Logger>,
+        env: *mut c_void,
+        logging_on: bool,
+        name: &str,
+    ) -> Self {
+        Self {
+            logger,
+            env,
+            logging_on,
+            categories: vec![true; LOG_CATEGORIES.len()],
+            name: c_text(name),
+        }
+    }
+
+    /// Send one message to the master, if its category is on (errors always are).
+    pub(crate) fn write(&self, status: Status, category: &str, message: &str) {
+        let Some(logger) = self.logger else { return };
+        let index = LOG_CATEGORIES.iter().position(|(n, _)| *n == category);
+        let enabled = status >= Status::Error
+            || (self.logging_on && index.is_none_or(|i| self.categories[i]));
+        if !enabled {
+            return;
+        }
+        let (cat, msg) = (c_text(category), c_text(message));
+        match logger {
+            // SAFETY: the logger is the master's callback; "%s" consumes exactly one string
+            Logger::Fmi2(logger) => unsafe {
+                logger(
+                    self.env,
+                    self.name.as_ptr(),
+                    status as c_int,
+                    cat.as_ptr(),
+                    c"%s".as_ptr(),
+                    msg.as_ptr(),
+                );
+            },
+            // SAFETY: the logger is the master's callback, given two NUL-terminated strings
+            Logger::Fmi3(logger) => unsafe {
+                logger(self.env, status as c_int, cat.as_ptr(), msg.as_ptr());
+            },
+        }
+    }
+}
+
+pub(crate) struct Component {
+    pub(crate) instance: Instance,
+    /// which FMI version's entry points created the instance (and may act on it)
+    pub(crate) abi: Abi,
+    pub(crate) sink: LogSink,
     /// strings handed out by the string getter (valid until the next call)
     pub(crate) strings: Vec<CString>,
     /// FMU states created by this instance
@@ -93,32 +148,19 @@ pub(crate) fn c_text(s: &str) -> CString {
 }
 
 impl Component {
+    /// A new component of `instance`, created through `abi`, logging to `sink`.
+    pub(crate) fn new(instance: Instance, abi: Abi, sink: LogSink) -> Box<Self> {
+        Box::new(Self {
+            instance,
+            abi,
+            sink,
+            strings: Vec::new(),
+            states: HashSet::new(),
+        })
+    }
+
     pub(crate) fn log(&self, status: Status, category: &str, message: &str) {
-        let Some(logger) = self.logger else { return };
-        let index = LOG_CATEGORIES.iter().position(|(n, _)| *n == category);
-        let enabled = status >= Status::Error
-            || (self.logging_on && index.is_none_or(|i| self.categories[i]));
-        if !enabled {
-            return;
-        }
-        let (cat, msg) = (c_text(category), c_text(message));
-        match logger {
-            // SAFETY: the logger is the master's callback; "%s" consumes exactly one string
-            Logger::Fmi2(logger) => unsafe {
-                logger(
-                    self.env,
-                    self.name.as_ptr(),
-                    status as c_int,
-                    cat.as_ptr(),
-                    c"%s".as_ptr(),
-                    msg.as_ptr(),
-                );
-            },
-            // SAFETY: the logger is the master's callback, given two NUL-terminated strings
-            Logger::Fmi3(logger) => unsafe {
-                logger(self.env, status as c_int, cat.as_ptr(), msg.as_ptr());
-            },
-        }
+        self.sink.write(status, category, message);
     }
 
     pub(crate) fn flush(&mut self) {
@@ -504,8 +546,8 @@ pub(crate) unsafe fn set_debug_logging(
             }
         }
     }
-    comp.logging_on = logging_on;
-    comp.categories = enabled;
+    comp.sink.logging_on = logging_on;
+    comp.sink.categories = enabled;
     Ok(Status::Ok)
 }
 

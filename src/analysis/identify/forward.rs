@@ -193,7 +193,7 @@ pub(super) fn match_peaks(
                 }
             };
             let Some(&j) = of_kind(p, &labels).get(rank) else {
-                return Err(Error::Unsolvable(format!(
+                return Err(Error::unsolvable(format!(
                     "the model has fewer matching modes than the measured peaks at {speed_rpm} rpm \
                      (peak at {} Hz is number {} of its kind)",
                     p.cracked_hz,

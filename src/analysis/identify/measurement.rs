@@ -280,7 +280,7 @@ impl Measurements {
     pub fn from_path(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
             path: path.display().to_string(),
-            message: e.to_string(),
+            source: e,
         })?;
         Self::from_json(&text).map_err(|e| match e {
             Error::MeasurementFile(m) => Error::MeasurementFile(format!("{}: {m}", path.display())),

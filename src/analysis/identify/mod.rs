@@ -394,7 +394,7 @@ fn fit_all(forward: &Forward, starts: Vec<Vec<f64>>, progress: Progress) -> Resu
         }
     }
     if distinct.is_empty() {
-        return Err(Error::Unsolvable("the search found no minimum".into()));
+        return Err(Error::unsolvable("the search found no minimum"));
     }
     Ok(distinct)
 }

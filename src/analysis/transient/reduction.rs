@@ -123,11 +123,10 @@ impl Reduction {
         let mut psi = Mat::<f64>::zeros(ni, nb);
         if ni > 0 {
             let llt = k_ii.llt(Side::Lower).map_err(|_| {
-                Error::Unsolvable(
+                Error::unsolvable(
                     "the reduced model needs the kept nodes to hold the shaft in place (with \
                      them fixed, the rest of the shaft is a mechanism): keep more nodes or use \
-                     the full model"
-                        .into(),
+                     the full model",
                 )
             })?;
             psi = -llt.solve(&k_ib);

@@ -170,7 +170,7 @@ pub fn campbell(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
-        .map_err(|e| rotorcrack::Error::Unsolvable(format!("thread pool: {e}")))?;
+        .map_err(|e| rotorcrack::Error::unsolvable(format!("thread pool: {e}")))?;
     let o50_one = o50.clone();
     Ok(vec![
         Job::new(

@@ -194,7 +194,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         }
     }
     if a.check && !missed.is_empty() {
-        return Err(Error::Unsolvable(format!(
+        return Err(Error::unsolvable(format!(
             "{} benchmark target(s) missed: {}",
             missed.len(),
             missed.join("; ")

@@ -86,7 +86,7 @@ fn measure(elements: usize, damped: bool, repeat: usize) -> Result<(f64, Option<
         let result = analyse(&rotor, speed, 8, Solver::Krylov)?;
         times.push(start.elapsed().as_secs_f64());
         if result.modes.len() < 8 {
-            return Err(rotorcrack::Error::Unsolvable(format!(
+            return Err(rotorcrack::Error::unsolvable(format!(
                 "only {} modes found on {elements} elements",
                 result.modes.len()
             )));

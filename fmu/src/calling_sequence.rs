@@ -16,8 +16,44 @@
 //! `fmi2FreeInstance` is accepted in every state (freeing is what a master does after an error,
 //! and refusing it would leak the instance); they are not in the table.
 
-use crate::instance::Mode;
+use serde::{Deserialize, Serialize};
+
 use Mode::*;
+
+/// The FMI 2.0 co-simulation state machine (the states of the calling-sequence table that a
+/// synchronous FMU reaches; which call is allowed where is this table).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Mode {
+    /// After `fmi2Instantiate` or `fmi2Reset`.
+    Instantiated,
+    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
+    Initialization,
+    /// Ready for the next `fmi2DoStep` (the standard's stepComplete).
+    StepComplete,
+    /// After `fmi2DoStep` returned `fmi2Discard`: the state is that of the step's start.
+    StepFailed,
+    /// After `fmi2Terminate`.
+    Terminated,
+    /// After a call returned `fmi2Error`: getters, reset, free or a state restore.
+    Error,
+    /// After an internal error (a caught panic): only free.
+    Fatal,
+}
+
+impl Mode {
+    /// The standard's name of the state.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Instantiated => "Instantiated",
+            Mode::Initialization => "Initialization Mode",
+            Mode::StepComplete => "stepComplete",
+            Mode::StepFailed => "stepFailed",
+            Mode::Terminated => "Terminated",
+            Mode::Error => "Error",
+            Mode::Fatal => "Fatal",
+        }
+    }
+}
 
 /// The FMI version whose C entry points an instance was created through.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

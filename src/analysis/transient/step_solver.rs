@@ -1,0 +1,350 @@
+//! The linear algebra of one Newmark step: the effective matrix factorised per (Ω, Ω̇, h) as a
+//! band LU or a reduced model's dense inverse, and the Woodbury update of the breathing cracks.
+
+use nalgebra::Matrix4;
+
+use super::*;
+use crate::element::bearing::BearingCoefficients;
+use crate::error::{Error, Result};
+use crate::linalg::banded::{Banded, BandedLu};
+use breathing::Breathing;
+
+/// Factorised effective matrix at one (Ω, Ω̇, h).
+#[derive(Debug, Clone)]
+pub(super) struct Effective {
+    pub(super) key: [f64; 3],
+    /// solves with the effective matrix S
+    pub(super) solver: StepSolver,
+    /// $W = S^{-1}U$ (columns)
+    pub(super) w: Vec<Vec<f64>>,
+    /// $Z = U^TW$, row-major 4m × 4m
+    pub(super) z: Vec<f64>,
+    pub(super) bearings: Vec<BearingCoefficients>,
+}
+
+/// How a step solves with S: band LU for the full model; dense products for a reduced model,
+/// whose matrices are full (dense products beat band sweeps and triangular solves there).
+#[derive(Debug, Clone)]
+pub(super) enum StepSolver {
+    Band {
+        lu: Box<BandedLu>,
+        /// $D = C + C_s + \Omega G$
+        damping: Banded,
+    },
+    Dense(DenseStep),
+}
+
+impl StepSolver {
+    /// `b` ← $S^{-1}b$.
+    pub(super) fn solve(&self, b: &mut [f64]) {
+        match self {
+            StepSolver::Band { lu, .. } => lu.solve_in_place(b),
+            StepSolver::Dense(d) => d.solve_alone(b),
+        }
+    }
+}
+
+/// A reduced model's matrices as dense row-major ones, the speed-independent parts of S and D
+/// made once per step length (and per speed when a bearing is tabulated against it).
+#[derive(Debug, Clone)]
+pub(super) struct DenseParts {
+    pub(super) key: [f64; 2],
+    pub(super) r: usize,
+    /// K + (2/h)(C + C_s) + (4/h²)M (r × r)
+    pub(super) base: Vec<f64>,
+    /// $[M\;\; C + C_s]$ (r × 2r)
+    pub(super) mass_damping: Vec<f64>,
+    pub(super) gyroscopic: Vec<f64>,
+    pub(super) k_st: Vec<f64>,
+}
+
+impl DenseParts {
+    pub(super) fn new(
+        key: [f64; 2],
+        base: &Banded,
+        damping: &Banded,
+        mass: &Banded,
+        g: &Banded,
+        k_st: &Banded,
+    ) -> Self {
+        let r = base.size();
+        let dense = |m: &Banded| {
+            let mut a = vec![0.0; r * r];
+            for i in 0..r {
+                let (lo, row) = m.row(i);
+                a[i * r + lo..i * r + lo + row.len()].copy_from_slice(row);
+            }
+            a
+        };
+        let (m, c) = (dense(mass), dense(damping));
+        let mut mass_damping = vec![0.0; 2 * r * r];
+        for i in 0..r {
+            mass_damping[2 * i * r..(2 * i + 1) * r].copy_from_slice(&m[i * r..(i + 1) * r]);
+            mass_damping[(2 * i + 1) * r..(2 * i + 2) * r].copy_from_slice(&c[i * r..(i + 1) * r]);
+        }
+        Self {
+            key,
+            r,
+            base: dense(base),
+            mass_damping,
+            gyroscopic: dense(g),
+            k_st: dense(k_st),
+        }
+    }
+}
+
+/// A reduced model's step as two dense matrix–vector products (faer's, vectorised for the CPU
+/// it runs on): the right-hand side $f + [M\;\; D](x_1, x_2)$, then $S^{-1}$ times it, with
+/// $S^{-1}$ formed once per (Ω, Ω̇, h) by Gauss–Jordan elimination. A new speed costs one
+/// r × r inversion and no r × r × r products.
+#[derive(Debug, Clone)]
+pub(super) struct DenseStep {
+    /// $S^{-1}$, row-major (r × r): each product is r dot products over contiguous rows
+    /// (faster than column updates at these sizes, measured)
+    pub(super) inverse: Vec<f64>,
+    /// $[M\;\; D]$, row-major (r × 2r)
+    pub(super) mass_damping: Vec<f64>,
+    /// (x₁, x₂), then the right-hand side
+    pub(super) input: Vec<f64>,
+}
+
+impl DenseStep {
+    pub(super) fn new(parts: &DenseParts, speed: f64, accel: f64, h: f64) -> Result<Self> {
+        let r = parts.r;
+        let g = 2.0 * speed / h;
+        let mut inverse: Vec<f64> = parts
+            .base
+            .iter()
+            .zip(&parts.gyroscopic)
+            .zip(&parts.k_st)
+            .map(|((b, gy), k)| b + g * gy + accel * k)
+            .collect();
+        crate::linalg::small_dense::invert_in_place(&mut inverse, r).map_err(|_| {
+            Error::numerical("reduced time step", "the effective matrix is singular")
+        })?;
+        let mut mass_damping = parts.mass_damping.clone();
+        if speed != 0.0 {
+            for (i, gy) in parts.gyroscopic.chunks_exact(r).enumerate() {
+                let d = &mut mass_damping[(2 * i + 1) * r..(2 * i + 2) * r];
+                for (x, y) in d.iter_mut().zip(gy) {
+                    *x += speed * y;
+                }
+            }
+        }
+        Ok(Self {
+            inverse,
+            mass_damping,
+            input: vec![0.0; 2 * r],
+        })
+    }
+
+    /// `b` ← $S^{-1}b$ (for the Woodbury columns, not per step).
+    pub(super) fn solve_alone(&self, b: &mut [f64]) {
+        let x: Vec<f64> = self
+            .inverse
+            .chunks_exact(b.len())
+            .map(|row| row.iter().zip(b.iter()).map(|(a, y)| a * y).sum())
+            .collect();
+        b.copy_from_slice(&x);
+    }
+
+    /// `rhs` ← $S^{-1}(\mathrm{rhs} + Mx_1 + Dx_2)$.
+    pub(super) fn solve(&mut self, x1: &[f64], x2: &[f64], rhs: &mut [f64]) {
+        use faer::linalg::matmul::matmul;
+        let r = rhs.len();
+        self.input[..r].copy_from_slice(x1);
+        self.input[r..].copy_from_slice(x2);
+        // a row-major matrix is the column-major storage of its transpose
+        matmul(
+            faer::ColMut::from_slice_mut(rhs).as_mat_mut(),
+            faer::Accum::Add,
+            faer::MatRef::from_column_major_slice(&self.mass_damping, 2 * r, r).transpose(),
+            faer::ColRef::from_slice(&self.input).as_mat(),
+            1.0,
+            faer::Par::Seq,
+        );
+        let b = &mut self.input[..r];
+        b.copy_from_slice(rhs);
+        matmul(
+            faer::ColMut::from_slice_mut(rhs).as_mat_mut(),
+            faer::Accum::Replace,
+            faer::MatRef::from_column_major_slice(&self.inverse, r, r).transpose(),
+            faer::ColRef::from_slice(b).as_mat(),
+            1.0,
+            faer::Par::Seq,
+        );
+    }
+}
+
+/// $x \leftarrow x - Wc$ with $(I + \Delta X Z)c = \Delta X U^T x$ ($\Delta X$ block diagonal).
+pub(super) fn woodbury(
+    breathing: &Breathing,
+    kernels: &[Matrix4<f64>],
+    w: &[Vec<f64>],
+    z: &[f64],
+    work: &mut [f64],
+    x: &mut [f64],
+) -> Result<()> {
+    let m4 = w.len();
+    if kernels.iter().all(|k| k.iter().all(|v| *v == 0.0)) {
+        return Ok(());
+    }
+    let (a, rest) = work.split_at_mut(m4 * m4);
+    let (p, c) = rest.split_at_mut(m4);
+    breathing.project(x, p);
+    // A = I + ΔX Z, c = ΔX p
+    for i in 0..m4 {
+        let (e, li) = (i / 4, i % 4);
+        let k = &kernels[e];
+        c[i] = (0..4).map(|j| k[(li, j)] * p[4 * e + j]).sum();
+        for j in 0..m4 {
+            let s: f64 = (0..4).map(|t| k[(li, t)] * z[(4 * e + t) * m4 + j]).sum();
+            a[i * m4 + j] = s + if i == j { 1.0 } else { 0.0 };
+        }
+    }
+    solve_small(a, c, m4)?;
+    for (wj, cj) in w.iter().zip(c.iter()) {
+        if *cj != 0.0 {
+            for (xi, wi) in x.iter_mut().zip(wj) {
+                *xi -= cj * wi;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Gaussian elimination with partial pivoting on a small dense row-major system (in place).
+pub(super) fn solve_small(a: &mut [f64], b: &mut [f64], n: usize) -> Result<()> {
+    if n == 4 {
+        // one cracked element: nalgebra's fixed-size LU, the same partial pivoting (0.05 µs per
+        // step against 0.09 µs for the loops below, measured with perf)
+        let m = Matrix4::from_row_slice(a);
+        let x = m
+            .lu()
+            .solve(&nalgebra::Vector4::from_column_slice(b))
+            .filter(|x| x.iter().all(|v| v.is_finite()))
+            .ok_or_else(|| {
+                Error::numerical("breathing update", "the low-rank correction is singular")
+            })?;
+        b.copy_from_slice(x.as_slice());
+        return Ok(());
+    }
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&i, &j| a[i * n + k].abs().total_cmp(&a[j * n + k].abs()))
+            .unwrap_or(k);
+        if a[p * n + k] == 0.0 || !a[p * n + k].is_finite() {
+            return Err(Error::numerical(
+                "breathing update",
+                "the low-rank correction is singular",
+            ));
+        }
+        if p != k {
+            for j in 0..n {
+                a.swap(k * n + j, p * n + j);
+            }
+            b.swap(k, p);
+        }
+        for i in k + 1..n {
+            let l = a[i * n + k] / a[k * n + k];
+            if l != 0.0 {
+                for j in k..n {
+                    a[i * n + j] -= l * a[k * n + j];
+                }
+                b[i] -= l * b[k];
+            }
+        }
+    }
+    for k in (0..n).rev() {
+        let s: f64 = (k + 1..n).map(|j| a[k * n + j] * b[j]).sum();
+        b[k] = (b[k] - s) / a[k * n + k];
+    }
+    Ok(())
+}
+
+impl Simulator {
+    pub(super) fn effective(&mut self, speed: f64, accel: f64, h: f64) -> Result<()> {
+        let key = [speed, accel, h];
+        if self.effective.as_ref().is_some_and(|e| e.key == key) {
+            return Ok(());
+        }
+        // K + (2/h)(C + C_s) + (4/h²)M and C + C_s change only with h, and with the speed when
+        // a bearing's coefficients are tabulated against it
+        let static_key = [if self.speed_dependent { speed } else { 0.0 }, h];
+        if self.static_part.as_ref().is_none_or(|s| s.0 != static_key) {
+            let (k, c) = self.stiffness_damping(speed)?;
+            let c_total = match &self.structural {
+                Some(s) => Banded::combination(&[(1.0, &c), (1.0, s)])?,
+                None => c,
+            };
+            let base = Banded::combination(&[
+                (1.0, &k),
+                (2.0 / h, &c_total),
+                (4.0 / (h * h), &self.mass),
+            ])?;
+            self.static_part = Some((static_key, base, c_total));
+        }
+        let (_, base, c_total) = self.static_part.as_ref().expect("built above");
+        let solver = match self.reduction {
+            Some(_) => {
+                if self
+                    .dense_parts
+                    .as_ref()
+                    .is_none_or(|d| d.key != static_key)
+                {
+                    self.dense_parts = Some(DenseParts::new(
+                        static_key,
+                        base,
+                        c_total,
+                        &self.mass,
+                        &self.gyroscopic,
+                        &self.k_st,
+                    ));
+                }
+                let parts = self.dense_parts.as_ref().expect("built above");
+                StepSolver::Dense(DenseStep::new(parts, speed, accel, h)?)
+            }
+            None => StepSolver::Band {
+                lu: Box::new(BandedLu::factor_terms(&[
+                    (1.0, base),
+                    (2.0 * speed / h, &self.gyroscopic),
+                    (accel, &self.k_st),
+                ])?),
+                damping: Banded::combination(&[(1.0, c_total), (speed, &self.gyroscopic)])?,
+            },
+        };
+        let w: Vec<Vec<f64>> = self
+            .basis
+            .iter()
+            .map(|u| {
+                let mut x = u.clone();
+                solver.solve(&mut x);
+                x
+            })
+            .collect();
+        let m4 = w.len();
+        let mut z = vec![0.0; m4 * m4];
+        let mut col = vec![0.0; m4];
+        for (j, wj) in w.iter().enumerate() {
+            self.breathing.project(wj, &mut col);
+            for i in 0..m4 {
+                z[i * m4 + j] = col[i];
+            }
+        }
+        let bearings = self
+            .rotor
+            .definition
+            .bearings
+            .iter()
+            .map(|(_, b)| b.at(speed))
+            .collect::<Result<Vec<_>>>()?;
+        self.effective = Some(Effective {
+            key,
+            solver,
+            w,
+            z,
+            bearings,
+        });
+        Ok(())
+    }
+}
