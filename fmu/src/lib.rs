@@ -20,7 +20,11 @@
 //! [`rotorcrack::model::rotor::Rotor`] and a [`rotorcrack::analysis::transient::Simulator`]; `fmi2DoStep(t, h)`
 //! → `Simulator::advance(h, max_internal_step_s, …)`.
 
+#![deny(unsafe_code)]
+
 pub mod calling_sequence;
+// the C ABI layers: the only place with `unsafe` (raw pointers from the master, exported symbols)
+#[allow(unsafe_code)]
 pub mod ffi;
 pub mod instance;
 pub mod model_description;

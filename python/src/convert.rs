@@ -107,10 +107,10 @@ pub fn json_to_python<'py>(
     py.import("json")?.call_method1("loads", (text,))
 }
 
-/// A dict of named columns ([`rotorcrack::analysis::table::Column`]) as 1-D arrays, in order.
+/// A dict of named columns ([`rotorcrack::analysis::columns::Column`]) as 1-D arrays, in order.
 pub fn columns_dict<'py>(
     py: Python<'py>,
-    columns: Vec<rotorcrack::analysis::table::Column>,
+    columns: Vec<rotorcrack::analysis::columns::Column>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     for c in columns {

@@ -503,9 +503,9 @@ impl Rotor {
             count("reduced_modes", reduced_modes)?
         };
         let defaults = if tap {
-            transient::record::TAP_DEFAULTS
+            transient::simulation::TAP_DEFAULTS
         } else {
-            transient::record::RUN_DEFAULTS
+            transient::simulation::RUN_DEFAULTS
         };
         let duration_s = duration_s.unwrap_or(defaults.0);
         let step_s = step_s.unwrap_or(defaults.1);

@@ -21,12 +21,12 @@
 //! sweep's temperature helper). No module here is used by the model.
 
 pub mod campbell;
+pub mod columns;
 pub mod damping;
 pub mod identify;
 pub mod modal;
 pub mod stations;
 pub mod sweep;
-pub mod table;
 pub mod transient;
 pub mod unbalance;
 

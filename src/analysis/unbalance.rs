@@ -14,9 +14,9 @@ use faer::c64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::analysis::columns::Column;
 use crate::analysis::damping::RayleighDamping;
 use crate::analysis::stations::{self, Station};
-use crate::analysis::table::Column;
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
 use crate::linalg::complex_band::QuadraticBand;

@@ -7,8 +7,8 @@ pub mod bench;
 pub mod campbell;
 pub mod common;
 pub mod cosim;
+pub mod crack_flexibility;
 pub mod identify;
-pub mod lfc;
 pub mod material;
 pub mod modal;
 pub mod report;
@@ -39,7 +39,7 @@ pub enum Command {
     Material(material::MaterialArgs),
     /// Nondimensional local flexibility coefficients of a crack in the paper's SS/ZrO2 shaft
     /// (paper §4.2, Fig. 3), one point or a sweep.
-    Lfc(lfc::LfcArgs),
+    Lfc(crack_flexibility::LfcArgs),
     /// Steady unbalance response against speed (frequency domain): amplitude and phase at the
     /// disks and bearings, a Bode plot.
     Unbalance(unbalance::UnbalanceArgs),
@@ -78,7 +78,7 @@ pub fn run(cli: Cli) -> rotorcrack::Result<()> {
         Command::Modal(a) => modal::run(a),
         Command::Campbell(a) => campbell::run(a),
         Command::Material(a) => material::run(a),
-        Command::Lfc(a) => lfc::run(a),
+        Command::Lfc(a) => crack_flexibility::run(a),
         Command::Unbalance(a) => unbalance::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Sweep(a) => sweep::run(a),

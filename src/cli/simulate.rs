@@ -154,9 +154,9 @@ pub fn parse_ramp(text: &str) -> Result<(f64, f64)> {
 pub fn run(a: SimulateArgs) -> Result<()> {
     // a tap test rings at rest by default, longer and with a finer step (see the flags' help)
     let defaults = if a.tap {
-        transient::record::TAP_DEFAULTS
+        transient::simulation::TAP_DEFAULTS
     } else {
-        transient::record::RUN_DEFAULTS
+        transient::simulation::RUN_DEFAULTS
     };
     let duration = a.duration.unwrap_or(defaults.0);
     let step = a.step.unwrap_or(defaults.1);
@@ -290,7 +290,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         None
     };
     if let Some(path) = &a.csv {
-        let text = rotorcrack::analysis::table::to_csv(&sensors::columns(&rotor, &samples));
+        let text = rotorcrack::analysis::columns::to_csv(&sensors::columns(&rotor, &samples));
         write_text(path, &text)?;
     }
     if let Some(path) = &a.html {

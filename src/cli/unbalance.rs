@@ -112,7 +112,7 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
         })
         .collect();
     if let Some(path) = &a.csv {
-        let text = rotorcrack::analysis::table::to_csv(&result.columns(&speeds_rpm));
+        let text = rotorcrack::analysis::columns::to_csv(&result.columns(&speeds_rpm));
         write_text(path, &text)?;
     }
     if let Some(path) = &a.plot {

@@ -24,7 +24,7 @@
 use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
 
-use super::sif::strip_factors;
+use super::boundary_correction::strip_factors;
 use crate::error::{Error, Result};
 use crate::quadrature::gauss_legendre_cached;
 use crate::section::ShaftMaterial;

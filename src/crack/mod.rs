@@ -6,13 +6,13 @@
 /// paper's fracture-mechanics integral grows without bound and no test data back it.
 pub const MAX_DEPTH_RATIO: f64 = 0.95;
 
+pub mod boundary_correction;
 pub mod breathing;
+pub mod compliance_table;
 pub mod depth_orientation;
 pub mod element;
 pub mod flexibility;
 pub mod orientation;
-pub mod sif;
-pub mod table;
 
 /// Materials shared by the crack modules' unit tests.
 #[cfg(test)]

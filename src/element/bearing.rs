@@ -16,6 +16,7 @@
 use nalgebra::Matrix2;
 
 use crate::error::{Error, Result};
+use crate::linalg::small_dense::solve_in_place;
 
 /// Eight bearing coefficients at one speed.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -139,69 +140,42 @@ fn not_a_knot_weights(s: &[f64], x: f64) -> Vec<f64> {
     // unknown second derivatives M_0 … M_{n-1}; interior rows
     // h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1} = 6 (Δ_i − Δ_{i-1}),
     // and for the data e_j the right-hand side of row i is 6 (Δ_i − Δ_{i-1}) of e_j
-    let mut a = vec![vec![0.0; n]; n];
-    let mut rhs = vec![vec![0.0; n]; n];
+    // row-major n × n matrix and n right-hand sides (row i, column j: data e_j)
+    let mut a = vec![0.0; n * n];
+    let mut m = vec![0.0; n * n];
     for i in 1..n - 1 {
-        a[i][i - 1] = h[i - 1];
-        a[i][i] = 2.0 * (h[i - 1] + h[i]);
-        a[i][i + 1] = h[i];
-        rhs[i][i - 1] = 6.0 / h[i - 1];
-        rhs[i][i] = -6.0 / h[i - 1] - 6.0 / h[i];
-        rhs[i][i + 1] = 6.0 / h[i];
+        a[i * n + i - 1] = h[i - 1];
+        a[i * n + i] = 2.0 * (h[i - 1] + h[i]);
+        a[i * n + i + 1] = h[i];
+        m[i * n + i - 1] = 6.0 / h[i - 1];
+        m[i * n + i] = -6.0 / h[i - 1] - 6.0 / h[i];
+        m[i * n + i + 1] = 6.0 / h[i];
     }
     // not-a-knot: the third derivative is continuous at s_1 and s_{n-2}
-    a[0][0] = h[1];
-    a[0][1] = -(h[0] + h[1]);
-    a[0][2] = h[0];
-    a[n - 1][n - 3] = h[n - 2];
-    a[n - 1][n - 2] = -(h[n - 3] + h[n - 2]);
-    a[n - 1][n - 1] = h[n - 3];
-    let m = solve_dense(a, rhs);
+    a[0] = h[1];
+    a[1] = -(h[0] + h[1]);
+    a[2] = h[0];
+    a[(n - 1) * n + n - 3] = h[n - 2];
+    a[(n - 1) * n + n - 2] = -(h[n - 3] + h[n - 2]);
+    a[(n - 1) * n + n - 1] = h[n - 3];
+    // the table's speeds are strictly increasing (checked when the bearing is made), which
+    // makes this system non-singular; should it fail all the same, the weights are NaN, which
+    // every factorisation downstream refuses as a non-finite entry
+    if solve_in_place(&mut a, &mut m, n, "bearing table spline").is_err() {
+        return vec![f64::NAN; n];
+    }
     let i = s[1..n - 1].partition_point(|&v| v <= x).min(n - 2);
     let (hi, t0, t1) = (h[i], x - s[i], s[i + 1] - x);
     (0..n)
         .map(|j| {
             let (fi, fi1) = (f64::from(u8::from(j == i)), f64::from(u8::from(j == i + 1)));
-            m[i][j] * t1.powi(3) / (6.0 * hi)
-                + m[i + 1][j] * t0.powi(3) / (6.0 * hi)
-                + (fi / hi - m[i][j] * hi / 6.0) * t1
-                + (fi1 / hi - m[i + 1][j] * hi / 6.0) * t0
+            let (mi, mi1) = (m[i * n + j], m[(i + 1) * n + j]);
+            mi * t1.powi(3) / (6.0 * hi)
+                + mi1 * t0.powi(3) / (6.0 * hi)
+                + (fi / hi - mi * hi / 6.0) * t1
+                + (fi1 / hi - mi1 * hi / 6.0) * t0
         })
         .collect()
-}
-
-/// Gaussian elimination with partial pivoting of a small dense system with several right-hand
-/// sides (`b` holds one row per equation).
-fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
-    let n = a.len();
-    for k in 0..n {
-        let p = (k..n)
-            .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
-            .unwrap_or(k);
-        a.swap(k, p);
-        b.swap(k, p);
-        let (pivot_row, pivot_rhs) = (a[k].clone(), b[k].clone());
-        for (row, bi) in a.iter_mut().zip(b.iter_mut()).skip(k + 1) {
-            let f = row[k] / pivot_row[k];
-            if f != 0.0 {
-                for (x, p) in row.iter_mut().zip(&pivot_row).skip(k) {
-                    *x -= f * p;
-                }
-                for (y, p) in bi.iter_mut().zip(&pivot_rhs) {
-                    *y -= f * p;
-                }
-            }
-        }
-    }
-    let cols = b.first().map_or(0, Vec::len);
-    let mut x = vec![vec![0.0; cols]; n];
-    for k in (0..n).rev() {
-        for c in 0..cols {
-            let sum: f64 = (k + 1..n).map(|j| a[k][j] * x[j][c]).sum();
-            x[k][c] = (b[k][c] - sum) / a[k][k];
-        }
-    }
-    x
 }
 
 #[cfg(test)]

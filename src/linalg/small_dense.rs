@@ -59,6 +59,53 @@ pub fn invert_in_place(a: &mut [f64], n: usize) -> Result<()> {
     Ok(())
 }
 
+/// Solve $A X = B$ in place by Gaussian elimination with partial pivoting: `a` (n × n,
+/// row-major) is overwritten by its eliminated form and `b` (n × m, row-major, m = `b.len() / n`
+/// right-hand sides) by the solution $X$. A pivot that is zero or not finite is an error:
+/// the matrix is singular to working precision. `what` names the caller in that error.
+pub fn solve_in_place(a: &mut [f64], b: &mut [f64], n: usize, what: &'static str) -> Result<()> {
+    assert_eq!(a.len(), n * n, "solve_in_place: a is not n × n");
+    assert!(
+        n > 0 && b.len().is_multiple_of(n),
+        "solve_in_place: b is not n × m"
+    );
+    let m = b.len() / n;
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&i, &j| a[i * n + k].abs().total_cmp(&a[j * n + k].abs()))
+            .unwrap_or(k);
+        if a[p * n + k] == 0.0 || !a[p * n + k].is_finite() {
+            return Err(Error::numerical(what, "the matrix is singular"));
+        }
+        if p != k {
+            for j in 0..n {
+                a.swap(k * n + j, p * n + j);
+            }
+            for c in 0..m {
+                b.swap(k * m + c, p * m + c);
+            }
+        }
+        for i in k + 1..n {
+            let l = a[i * n + k] / a[k * n + k];
+            if l != 0.0 {
+                for j in k..n {
+                    a[i * n + j] -= l * a[k * n + j];
+                }
+                for c in 0..m {
+                    b[i * m + c] -= l * b[k * m + c];
+                }
+            }
+        }
+    }
+    for k in (0..n).rev() {
+        for c in 0..m {
+            let s: f64 = (k + 1..n).map(|j| a[k * n + j] * b[j * m + c]).sum();
+            b[k * m + c] = (b[k * m + c] - s) / a[k * n + k];
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -111,6 +158,26 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn elimination_solves_several_right_hand_sides_and_refuses_a_singular_matrix() {
+        // a permutation-heavy 3 × 3 system (a zero leading entry forces a swap), two columns
+        let a = [0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0];
+        let x = [1.0, -2.0, 0.5, 3.0, -1.5, 0.25];
+        let mut b = vec![0.0; 6];
+        for i in 0..3 {
+            for c in 0..2 {
+                b[i * 2 + c] = (0..3).map(|k| a[i * 3 + k] * x[k * 2 + c]).sum();
+            }
+        }
+        let mut lu = a.to_vec();
+        solve_in_place(&mut lu, &mut b, 3, "test").unwrap();
+        for (got, want) in b.iter().zip(&x) {
+            assert!((got - want).abs() < 1e-14, "{got} vs {want}");
+        }
+        let mut s = vec![1.0, 2.0, 2.0, 4.0];
+        assert!(solve_in_place(&mut s, &mut [1.0, 1.0], 2, "test").is_err());
     }
 
     #[test]

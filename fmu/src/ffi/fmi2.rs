@@ -1,6 +1,13 @@
 //! The FMI 2.0 Co-Simulation C API (`fmi2Functions.h`), exported unmangled: a thin layer that
 //! turns C arguments into calls of [`crate::instance::Instance`] through the shared wrapper
 //! ([`super`]).
+//!
+//! # Safety contract of the entry points
+//!
+//! Every entry point is `unsafe extern "C"`. The master passes a component returned by
+//! fmi2Instantiate (anything else is refused by the registry) and arrays valid for the lengths
+//! it gives, as the standard requires; NULL arrays with a nonzero length and NULL out-pointers
+//! are refused with fmi2Error.
 
 #![allow(non_snake_case)]
 
@@ -169,17 +176,11 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
     free_instance(c, Abi::Fmi2);
 }
 
-// Every entry point below is `unsafe extern "C"`.
-//
-// # Safety
-// The master passes a component returned by fmi2Instantiate (anything else is refused by the
-// registry) and arrays valid for the lengths it gives, as the standard requires; NULL arrays
-// with a nonzero length and NULL out-pointers are refused with fmi2Error.
-
 /// `fmi2SetDebugLogging`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: *mut c_void,
@@ -196,7 +197,8 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 /// `fmi2SetupExperiment`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetupExperiment(
     c: *mut c_void,
@@ -217,7 +219,8 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 /// `fmi2EnterInitializationMode`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int {
     with_component(c, Call::EnterInitializationMode, |comp| {
@@ -228,7 +231,8 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int {
 /// `fmi2ExitInitializationMode`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int {
     with_component(c, Call::ExitInitializationMode, |comp| {
@@ -239,7 +243,8 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int {
 /// `fmi2Terminate`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> c_int {
     with_component(c, Call::Terminate, |comp| done(comp.instance.terminate()))
@@ -248,7 +253,8 @@ pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> c_int {
 /// `fmi2Reset`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> c_int {
     with_component(c, Call::Reset, |comp| {
@@ -261,7 +267,8 @@ pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> c_int {
 /// `fmi2GetReal`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetReal(
     c: *mut c_void,
@@ -279,7 +286,8 @@ pub unsafe extern "C" fn fmi2GetReal(
 /// `fmi2GetInteger`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetInteger(
     c: *mut c_void,
@@ -297,7 +305,8 @@ pub unsafe extern "C" fn fmi2GetInteger(
 /// `fmi2GetBoolean`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBoolean(
     c: *mut c_void,
@@ -318,7 +327,8 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 /// `fmi2GetString`: the strings stay valid until the next call on the instance.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetString(
     c: *mut c_void,
@@ -336,7 +346,8 @@ pub unsafe extern "C" fn fmi2GetString(
 /// `fmi2SetReal`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetReal(
     c: *mut c_void,
@@ -357,7 +368,8 @@ pub unsafe extern "C" fn fmi2SetReal(
 /// `fmi2SetInteger`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetInteger(
     c: *mut c_void,
@@ -375,7 +387,8 @@ pub unsafe extern "C" fn fmi2SetInteger(
 /// `fmi2SetBoolean`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetBoolean(
     c: *mut c_void,
@@ -396,7 +409,8 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 /// `fmi2SetString`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetString(
     c: *mut c_void,
@@ -417,7 +431,7 @@ pub unsafe extern "C" fn fmi2SetString(
 /// `fmi2GetFMUstate`: a new state when `*state` is NULL, else the given one overwritten.
 ///
 /// # Safety
-/// See the note above the entry points; `state` is valid for a read and a write.
+/// The [safety contract](self#safety-contract-of-the-entry-points) of every entry point; `state` is valid for a read and a write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void) -> c_int {
     // SAFETY: forwarded from the master
@@ -429,7 +443,8 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void
 /// `fmi2SetFMUstate`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, state: *mut c_void) -> c_int {
     with_component(c, Call::SetFmuState, |comp| set_state(comp, state))
@@ -438,7 +453,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, state: *mut c_void) -> 
 /// `fmi2FreeFMUstate`: a NULL `*state` is a no-op.
 ///
 /// # Safety
-/// See the note above the entry points; `state` is valid for a read and a write.
+/// The [safety contract](self#safety-contract-of-the-entry-points) of every entry point; `state` is valid for a read and a write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: *mut c_void, state: *mut *mut c_void) -> c_int {
     // SAFETY: forwarded from the master
@@ -450,7 +465,8 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: *mut c_void, state: *mut *mut c_voi
 /// `fmi2SerializedFMUstateSize`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     c: *mut c_void,
@@ -466,7 +482,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 /// `fmi2SerializeFMUstate`: the bytes, padded with spaces to `size`.
 ///
 /// # Safety
-/// See the note above the entry points; `bytes` is valid for `size` bytes.
+/// The [safety contract](self#safety-contract-of-the-entry-points) of every entry point; `bytes` is valid for `size` bytes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: *mut c_void,
@@ -483,7 +499,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 /// `fmi2DeSerializeFMUstate`: into `*state` when it is a state of this instance, else a new one.
 ///
 /// # Safety
-/// See the note above the entry points; `bytes` holds `size` bytes, `state` is valid for a read
+/// The [safety contract](self#safety-contract-of-the-entry-points) of every entry point; `bytes` holds `size` bytes, `state` is valid for a read
 /// and a write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
@@ -508,7 +524,8 @@ fn not_provided(c: *mut c_void, call: Call, why: &'static str) -> c_int {
 /// `fmi2GetDirectionalDerivative`: not provided.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: *mut c_void,
@@ -529,7 +546,8 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 /// `fmi2SetRealInputDerivatives`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: *mut c_void,
@@ -553,7 +571,8 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 /// `fmi2GetRealOutputDerivatives`: not provided.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: *mut c_void,
@@ -573,7 +592,8 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 /// cannot be completed.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2DoStep(
     c: *mut c_void,
@@ -592,7 +612,8 @@ pub unsafe extern "C" fn fmi2DoStep(
 /// `fmi2CancelStep`: never allowed (there is no step in progress).
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: *mut c_void) -> c_int {
     with_component(c, Call::CancelStep, |_| Ok(Status::Ok))
@@ -601,7 +622,8 @@ pub unsafe extern "C" fn fmi2CancelStep(c: *mut c_void) -> c_int {
 /// `fmi2GetStatus`: there is no pending step to report on.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStatus(c: *mut c_void, _kind: c_int, _value: *mut c_int) -> c_int {
     not_provided(
@@ -614,7 +636,8 @@ pub unsafe extern "C" fn fmi2GetStatus(c: *mut c_void, _kind: c_int, _value: *mu
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: *mut c_void, kind: c_int, value: *mut f64) -> c_int {
     with_component(c, Call::GetRealStatus, |comp| {
@@ -632,7 +655,8 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: *mut c_void, kind: c_int, value: *
 /// `fmi2GetIntegerStatus`: FMI 2.0 defines none.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(
     c: *mut c_void,
@@ -649,7 +673,8 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` (the FMU never asks the master to stop).
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: *mut c_void,
@@ -672,7 +697,8 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
 /// `fmi2GetStringStatus`: there is no pending step to describe.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi2Instantiate` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStringStatus(
     c: *mut c_void,

@@ -18,6 +18,13 @@
 //! * `fmi3Boolean` is a C `bool`, the logger is not variadic, the value reference of the
 //!   independent variable `time` ([`crate::variables::vr::TIME`]) reads the communication time;
 //! * FMI 3.0 has no input derivatives: a speed ramp is a sequence of speed values.
+//!
+//! # Safety contract of the entry points
+//!
+//! Every entry point is `unsafe extern "C"`. The master passes an instance returned by
+//! fmi3InstantiateCoSimulation (anything else is refused by the registry) and arrays valid for
+//! the lengths it gives, as the standard requires; NULL arrays with a nonzero length and NULL
+//! out-pointers are refused with fmi3Error.
 
 #![allow(non_snake_case)]
 
@@ -240,17 +247,11 @@ pub unsafe extern "C" fn fmi3FreeInstance(c: *mut c_void) {
     free_instance(c, Abi::Fmi3);
 }
 
-// Every entry point below is `unsafe extern "C"`.
-//
-// # Safety
-// The master passes an instance returned by fmi3InstantiateCoSimulation (anything else is
-// refused by the registry) and arrays valid for the lengths it gives, as the standard
-// requires; NULL arrays with a nonzero length and NULL out-pointers are refused with fmi3Error.
-
 /// `fmi3SetDebugLogging`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetDebugLogging(
     c: *mut c_void,
@@ -268,7 +269,8 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
 /// Mode (FMI 2.0's `fmi2SetupExperiment` and `fmi2EnterInitializationMode` in one).
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterInitializationMode(
     c: *mut c_void,
@@ -293,7 +295,8 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 /// `fmi3ExitInitializationMode`: builds the model; the instance is then in Step Mode.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int {
     with3(
@@ -307,7 +310,8 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int {
 /// `fmi3Terminate`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Terminate(c: *mut c_void) -> c_int {
     with3(c, Call::Terminate, "fmi3Terminate", |comp| {
@@ -318,7 +322,8 @@ pub unsafe extern "C" fn fmi3Terminate(c: *mut c_void) -> c_int {
 /// `fmi3Reset`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Reset(c: *mut c_void) -> c_int {
     with3(c, Call::Reset, "fmi3Reset", |comp| {
@@ -331,7 +336,8 @@ pub unsafe extern "C" fn fmi3Reset(c: *mut c_void) -> c_int {
 /// `fmi3GetFloat64` (the value reference [`crate::variables::vr::TIME`] reads the time).
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetFloat64(
     c: *mut c_void,
@@ -351,7 +357,8 @@ pub unsafe extern "C" fn fmi3GetFloat64(
 /// `fmi3SetFloat64`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetFloat64(
     c: *mut c_void,
@@ -374,7 +381,8 @@ pub unsafe extern "C" fn fmi3SetFloat64(
 /// `fmi3GetBoolean`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetBoolean(
     c: *mut c_void,
@@ -397,7 +405,8 @@ pub unsafe extern "C" fn fmi3GetBoolean(
 /// `fmi3SetBoolean`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetBoolean(
     c: *mut c_void,
@@ -422,7 +431,8 @@ pub unsafe extern "C" fn fmi3SetBoolean(
 /// `fmi3GetString`: the strings stay valid until the next call on the instance.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetString(
     c: *mut c_void,
@@ -442,7 +452,8 @@ pub unsafe extern "C" fn fmi3GetString(
 /// `fmi3SetString`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetString(
     c: *mut c_void,
@@ -469,7 +480,8 @@ macro_rules! no_variables_of_type {
         #[doc = concat!("`", stringify!($get), "`: RotorCrack has no ", $type_name, " variables.")]
         ///
         /// # Safety
-        /// See the note above the entry points.
+        /// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+        /// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $get(
             c: *mut c_void,
@@ -487,7 +499,8 @@ macro_rules! no_variables_of_type {
         #[doc = concat!("`", stringify!($set), "`: RotorCrack has no ", $type_name, " variables.")]
         ///
         /// # Safety
-        /// See the note above the entry points.
+        /// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+        /// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $set(
             c: *mut c_void,
@@ -517,7 +530,8 @@ no_variables_of_type!(fmi3GetUInt64, fmi3SetUInt64, u64, "UInt64");
 /// `fmi3GetBinary`: RotorCrack has no Binary variables.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetBinary(
     c: *mut c_void,
@@ -536,7 +550,8 @@ pub unsafe extern "C" fn fmi3GetBinary(
 /// `fmi3SetBinary`: RotorCrack has no Binary variables.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetBinary(
     c: *mut c_void,
@@ -555,7 +570,7 @@ pub unsafe extern "C" fn fmi3SetBinary(
 /// `fmi3GetFMUState`: a new state when `*state` is NULL, else the given one overwritten.
 ///
 /// # Safety
-/// See the note above the entry points; `state` is valid for a read and a write.
+/// The [safety contract](self#safety-contract-of-the-entry-points) of every entry point; `state` is valid for a read and a write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetFMUState(c: *mut c_void, state: *mut *mut c_void) -> c_int {
     with3(c, Call::GetFmuState, "fmi3GetFMUState", |comp| {
@@ -567,7 +582,8 @@ pub unsafe extern "C" fn fmi3GetFMUState(c: *mut c_void, state: *mut *mut c_void
 /// `fmi3SetFMUState`: restores the state, parameters included.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetFMUState(c: *mut c_void, state: *mut c_void) -> c_int {
     with3(c, Call::SetFmuState, "fmi3SetFMUState", |comp| {
@@ -578,7 +594,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(c: *mut c_void, state: *mut c_void) -> 
 /// `fmi3FreeFMUState`: a NULL `*state` is a no-op.
 ///
 /// # Safety
-/// See the note above the entry points; `state` is valid for a read and a write.
+/// The [safety contract](self#safety-contract-of-the-entry-points) of every entry point; `state` is valid for a read and a write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3FreeFMUState(c: *mut c_void, state: *mut *mut c_void) -> c_int {
     with3(c, Call::FreeFmuState, "fmi3FreeFMUState", |comp| {
@@ -590,7 +606,8 @@ pub unsafe extern "C" fn fmi3FreeFMUState(c: *mut c_void, state: *mut *mut c_voi
 /// `fmi3SerializedFMUStateSize`.
 ///
 /// # Safety
-/// See the note above the entry points.
+/// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     c: *mut c_void,
@@ -609,7 +626,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
 /// `fmi3SerializeFMUState`: the bytes, padded with spaces to `size`.
 ///
 /// # Safety
-/// See the note above the entry points; `bytes` is valid for `size` bytes.
+/// The [safety contract](self#safety-contract-of-the-entry-points) of every entry point; `bytes` is valid for `size` bytes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SerializeFMUState(
     c: *mut c_void,
@@ -629,7 +646,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
 /// `fmi3DeserializeFMUState`: into `*state` when it is a state of this instance, else a new one.
 ///
 /// # Safety
-/// See the note above the entry points; `bytes` holds `size` bytes, `state` is valid for a read
+/// The [safety contract](self#safety-contract-of-the-entry-points) of every entry point; `bytes` holds `size` bytes, `state` is valid for a read
 /// and a write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3DeserializeFMUState(
@@ -651,7 +668,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
 /// `lastSuccessfulTime` its start) when the step cannot be completed.
 ///
 /// # Safety
-/// See the note above the entry points; the four out-pointers are valid for a write.
+/// The [safety contract](self#safety-contract-of-the-entry-points) of every entry point; the four out-pointers are valid for a write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3DoStep(
     c: *mut c_void,
@@ -691,7 +708,8 @@ macro_rules! not_provided {
             #[doc = concat!("`", stringify!($name), "`: not provided (`fmi3Error`).")]
             ///
             /// # Safety
-            /// See the note above the entry points.
+            /// The handle is one `fmi3InstantiateCoSimulation` returned and arrays are valid for the lengths given: the
+/// [safety contract](self#safety-contract-of-the-entry-points) of every entry point.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn $name(c: *mut c_void, $( $arg: $t ),*) -> c_int {
                 $( let _ = $arg; )*

@@ -339,11 +339,10 @@ pub(crate) unsafe fn write_out<T>(p: *mut T, value: T, what: &str) -> Result<(),
     Ok(())
 }
 
-/// The snapshot behind an FMU state handle of this instance.
-pub(crate) fn own_state(
-    comp: &Component,
-    s: *mut c_void,
-) -> Result<&'static mut Snapshot, Failure> {
+/// The snapshot behind an FMU state handle of this instance, borrowed for as long as the
+/// instance is: the instance owns its states (it frees them with itself), so a state cannot
+/// outlive the borrow of its instance.
+pub(crate) fn own_state(comp: &mut Component, s: *mut c_void) -> Result<&mut Snapshot, Failure> {
     if s.is_null() {
         return Err(Failure::error("FMU state is NULL"));
     }

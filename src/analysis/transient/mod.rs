@@ -3,7 +3,7 @@
 //! Equation of motion on the free DOFs (our sign convention, see the crate docs):
 //! $$M\ddot q + (C + C_s + \Omega G)\dot q + (K(\varphi) + \dot\Omega K_{st})q = F_u + F_g + F_{ext},$$
 //! * $\varphi(t) = \int\Omega\,dt$, the shaft angle; every crack's orientation is $\theta_0 + \varphi$
-//!   and $K(\varphi)$ follows the rotor's breathing law ([`breathing`]);
+//!   and $K(\varphi)$ follows the rotor's breathing law ([`breathing_update`]);
 //! * $K_{st}$: the gyroscopic term comes from the kinetic energy $-\Omega\int\rho I_p\dot\Gamma\beta\,dx$
 //!   (plus $-\Omega I_p\dot\Gamma\beta$ per disk); Lagrange's equations of the V-plane DOFs
 //!   $(v, \Gamma)$ get $\frac{d}{dt}(-\Omega\,\cdot\,\beta) = -\Omega\dot\beta - \dot\Omega\beta$, so $K_{st}$ is the
@@ -30,8 +30,8 @@
 //! **Rooms**: this file holds the vocabulary (options, state, speed segment, outputs, the
 //! [`Simulator`] itself); `simulator` builds it and holds its state, `loads` the forces of an
 //! instant, `step_solver` the factorised effective matrix and the Woodbury update, `stepping`
-//! the Newmark steps and intervals, `outputs` what is reported. Around them: [`breathing`]
-//! (the rank-4 crack updates), [`record`] (a whole run), [`exact`], [`ring_down`],
+//! the Newmark steps and intervals, `outputs` what is reported. Around them: [`breathing_update`]
+//! (the rank-4 crack updates), [`simulation`] (a whole run), [`time_invariant`], [`ring_down`],
 //! [`reduction`] and [`modal_step`] (the Craig–Bampton model), [`spin_drive`], [`sensors`].
 
 mod loads;
@@ -40,17 +40,19 @@ mod simulator;
 mod step_solver;
 mod stepping;
 
-pub mod breathing;
-pub mod exact;
+pub mod breathing_update;
 pub mod modal_step;
-pub mod record;
 pub mod reduction;
 pub mod ring_down;
 pub mod sensors;
+pub mod simulation;
 pub mod spin_drive;
+pub mod time_invariant;
 
 pub use loads::LoadInputs;
-pub use record::{Impulse, Propagation, TransientOptions, TransientRun, run, run_with_progress};
+pub use simulation::{
+    Impulse, Propagation, TransientOptions, TransientRun, run, run_with_progress,
+};
 
 use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
@@ -59,7 +61,7 @@ pub use crate::analysis::unbalance::Unbalance;
 use crate::element::bearing::BearingCoefficients;
 use crate::linalg::banded::{Banded, BandedLu};
 use crate::model::rotor::Rotor;
-use breathing::Breathing;
+use breathing_update::Breathing;
 use loads::Forcing;
 use reduction::Reduction;
 use simulator::{finite, internal_steps};

@@ -4,7 +4,7 @@
 //!
 //! At a held speed Ω the reduced model is linear and time-invariant except for the breathing
 //! cracks: $M\ddot q + D\dot q + Kq = f(t) + Ug$, with $g = -\Delta X(\varphi)U^Tq$ (rank 4 per
-//! cracked element, [`super::breathing`]). In first-order form $x = (q, \dot q)$,
+//! cracked element, [`super::breathing_update`]). In first-order form $x = (q, \dot q)$,
 //! $\dot x = Ax + B(f + Ug)$ with $A = \begin{bmatrix}0 & I\\ -M^{-1}K & -M^{-1}D\end{bmatrix}$,
 //! $B = \begin{bmatrix}0\\ M^{-1}\end{bmatrix}$. Newmark's average-acceleration step with an
 //! acceleration consistent with the equation of motion is the trapezoidal rule on this

@@ -8,8 +8,8 @@
 //! law's open fraction in [0, 1]).
 
 use super::Outputs;
+use crate::analysis::columns::Column;
 use crate::analysis::stations;
-use crate::analysis::table::Column;
 use crate::model::rotor::Rotor;
 
 /// The samples of a run on `rotor` as columns, in the order of the module documentation.

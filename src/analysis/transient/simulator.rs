@@ -9,7 +9,7 @@ use crate::element::DOF_PER_NODE;
 use crate::error::{Error, Result};
 use crate::linalg::banded::{Banded, BandedLu};
 use crate::model::rotor::Rotor;
-use breathing::Breathing;
+use breathing_update::Breathing;
 use reduction::Reduction;
 
 /// The equal internal steps that fill a communication step of `duration_s`: as few as keep

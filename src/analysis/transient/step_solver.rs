@@ -7,7 +7,7 @@ use super::*;
 use crate::element::bearing::BearingCoefficients;
 use crate::error::{Error, Result};
 use crate::linalg::banded::{Banded, BandedLu};
-use breathing::Breathing;
+use breathing_update::Breathing;
 
 /// Factorised effective matrix at one (Ω, Ω̇, h).
 #[derive(Debug, Clone)]
@@ -229,37 +229,8 @@ pub(super) fn solve_small(a: &mut [f64], b: &mut [f64], n: usize) -> Result<()> 
         b.copy_from_slice(x.as_slice());
         return Ok(());
     }
-    for k in 0..n {
-        let p = (k..n)
-            .max_by(|&i, &j| a[i * n + k].abs().total_cmp(&a[j * n + k].abs()))
-            .unwrap_or(k);
-        if a[p * n + k] == 0.0 || !a[p * n + k].is_finite() {
-            return Err(Error::numerical(
-                "breathing update",
-                "the low-rank correction is singular",
-            ));
-        }
-        if p != k {
-            for j in 0..n {
-                a.swap(k * n + j, p * n + j);
-            }
-            b.swap(k, p);
-        }
-        for i in k + 1..n {
-            let l = a[i * n + k] / a[k * n + k];
-            if l != 0.0 {
-                for j in k..n {
-                    a[i * n + j] -= l * a[k * n + j];
-                }
-                b[i] -= l * b[k];
-            }
-        }
-    }
-    for k in (0..n).rev() {
-        let s: f64 = (k + 1..n).map(|j| a[k * n + j] * b[j]).sum();
-        b[k] = (b[k] - s) / a[k * n + k];
-    }
-    Ok(())
+    crate::linalg::small_dense::solve_in_place(a, b, n, "breathing update")
+        .map_err(|_| Error::numerical("breathing update", "the low-rank correction is singular"))
 }
 
 impl Simulator {

@@ -15,13 +15,13 @@ use rotorcrack::analysis::stations;
 use rotorcrack::analysis::sweep::{self, SweepGrid};
 use rotorcrack::analysis::transient::{InitialState, SimulationOptions, Simulator, SpeedSegment};
 use rotorcrack::analysis::unbalance::Unbalance;
+use rotorcrack::crack::compliance_table::ComplianceTable;
 use rotorcrack::crack::depth_orientation::{
     DEFAULT_DEPTH_RANGE, DEFAULT_RESOLUTION, DepthOrientationTable,
 };
 use rotorcrack::crack::flexibility::{
     FlexibilityOptions, Opening, crack_compliance, crack_compliance_cached,
 };
-use rotorcrack::crack::table::ComplianceTable;
 use rotorcrack::model::definition::CrackDefinition;
 use rotorcrack::model::rotor::Rotor;
 

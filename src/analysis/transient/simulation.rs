@@ -207,11 +207,11 @@ pub fn run_with_progress(
         ));
     }
     let mut sim = Simulator::new(rotor, o.simulation.clone())?;
-    if o.impulse.is_some() && super::exact::is_time_invariant(rotor, o) {
+    if o.impulse.is_some() && super::time_invariant::is_time_invariant(rotor, o) {
         // a tap on a time-invariant rotor: exact samples, no integrator error
         let interval = h * o.sample_every as f64;
         let count = steps / o.sample_every + 1;
-        let samples = super::exact::run(&mut sim, o, interval, count, progress)?;
+        let samples = super::time_invariant::run(&mut sim, o, interval, count, progress)?;
         progress(count, count);
         return Ok(TransientRun {
             method: Propagation::MatrixExponential,
