@@ -21,17 +21,17 @@
 //! **The model**
 //! * [`material`]: temperature-dependent constituents (paper Eq. 1).
 //! * [`section`]: graded circular sections, solid or tubes, and their effective EI, ρA, κGA (Eqs. 2–3).
-//! * [`geometry`]: the shaft as segments (stepped, hollow, conical, layered).
 //! * [`element`]: the Timoshenko shaft element, rigid disk, bearing.
 //! * [`crack`]: crack-face flexibility (fracture mechanics), breathing law, cracked element,
 //!   the fast compliance tables.
-//! * [`mesh`], [`rotor`]: node placement, assembly into band matrices on the free DOFs.
-//! * [`model`]: the TOML/JSON model file and its validation; [`ross`]: ROSS saved rotors in and out.
+//! * [`model`]: the model tier in one folder: the model file and ROSS files, the one loader,
+//!   the embedded default, the shaft's geometry and mesh, and the assembled
+//!   [`model::rotor::Rotor`] with its band matrices on the free DOFs.
 //!
 //! **Analyses** ([`analysis`], each `run(&Rotor, &Options) -> Result<Output>`)
-//! * [`modal`], [`campbell`], [`unbalance`], [`transient`], [`sweep`], [`identify`],
-//!   with [`damping`] and [`analysis::stations`] shared by them. The short paths
-//!   (`rotorcrack::analysis::modal`, …) are re-exports of `rotorcrack::analysis::…`.
+//! * [`analysis::modal`], [`analysis::campbell`], [`analysis::unbalance`],
+//!   [`analysis::transient`], [`analysis::sweep`], [`analysis::identify`], with
+//!   [`analysis::damping`] and [`analysis::stations`] shared by them.
 //!
 //! **Around the analyses**
 //! * [`signal`]: spectra and resonance peaks of sampled signals.

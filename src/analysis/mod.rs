@@ -12,7 +12,7 @@
 //! | [`identify`] | cracks (and a temperature rise) fitted to measured frequencies | [`identify::run`] |
 //!
 //! Shared here: [`Progress`] (the one progress callback of the long analyses), [`stations`]
-//! (which node stands for "the disk" when an analysis needs a default), [`table`] (results as
+//! (which node stands for "the disk" when an analysis needs a default), [`columns`] (results as
 //! named columns: the CSV files and the Python package's arrays), and [`damping`]
 //! (structural Rayleigh damping fitted with [`modal`], used by the forced analyses).
 //!

@@ -34,7 +34,7 @@ pub struct RotorDefinition {
     pub length_m: f64,
     /// Shaft outer diameter \[m\].
     pub diameter_m: f64,
-    /// Requested number of shaft elements (the mesh may add nodes at stations, see [`mesh`]).
+    /// Requested number of shaft elements (the mesh may add nodes at stations, see [`super::mesh`]).
     pub elements: usize,
     /// Shaft material.
     pub material: ShaftMaterial,

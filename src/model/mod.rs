@@ -1,7 +1,7 @@
 //! The model tier: what a rotor is, from the file a user writes to the assembled matrices.
 //!
 //! Rooms, in the order a model flows through them:
-//! * [`file`]: rotorcrack's model file (TOML or JSON), one serde struct per table, validated and
+//! * [`file`](mod@file): rotorcrack's model file (TOML or JSON), one serde struct per table, validated and
 //!   converted to a [`definition::RotorDefinition`];
 //! * [`ross`]: ROSS saved rotors, read into the same file structs and written from them;
 //! * [`load`]: the one loader that picks the format of a file or text, and the embedded default

@@ -6,7 +6,7 @@
 //!
 //! Both go through this module's one wrapper, `with_instance`, so every entry point that acts
 //! on an instance
-//! * is checked against the calling-sequence table ([`crate::calls`]) before it runs, which
+//! * is checked against the calling-sequence table ([`crate::calling_sequence`]) before it runs, which
 //!   also maps every outcome to its status;
 //! * checks its pointers (NULL arrays with a nonzero length, unknown component or state
 //!   handles) and returns an error status with a message instead of dereferencing them;
@@ -178,7 +178,7 @@ pub(crate) fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// Run `f` on the live component `c` as the entry point `name` of FMI version `abi`, which the
-/// calling-sequence table ([`crate::calls`]) knows as `call`: the handle is looked up in the
+/// calling-sequence table ([`crate::calling_sequence`]) knows as `call`: the handle is looked up in the
 /// registry (and must belong to an instance of that version), the call checked against the
 /// table before `f` runs, a panic inside caught, and the outcome mapped to the FMI status in
 /// one place:

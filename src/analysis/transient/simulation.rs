@@ -37,7 +37,7 @@ pub struct TransientOptions {
     pub sample_every: usize,
     /// A hammer blow from t = 0 (a tap test), if any. A tap on a time-invariant run (at rest,
     /// or at a constant speed without cracks; no unbalance) is propagated exactly
-    /// ([`super::exact`]), with samples every `step_s × sample_every`.
+    /// ([`super::time_invariant`]), with samples every `step_s × sample_every`.
     pub impulse: Option<Impulse>,
 }
 
@@ -124,7 +124,7 @@ impl Impulse {
 pub enum Propagation {
     /// Newmark's average acceleration with the fixed step `step_s` (period error ≈ (ωh)²/12).
     Newmark,
-    /// The exact propagator of a time-invariant run ([`super::exact`]), one step per sample.
+    /// The exact propagator of a time-invariant run ([`super::time_invariant`]), one step per sample.
     MatrixExponential,
 }
 
