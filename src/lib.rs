@@ -16,7 +16,7 @@
 //!   Hessenberg QR, balancing, complex band factorisation.
 //! * [`quadrature`]: Gauss–Legendre and adaptive Gauss–Kronrod rules.
 //! * [`memory`]: checks of user-driven allocations against the available memory.
-//! * [`error`]: the one error type ([`Error`], [`Result`]).
+//! * [`error`]: the one error type ([`Error`], [`Result`]); [`units`]: the rpm ↔ rad/s factor.
 //!
 //! **The model**
 //! * [`material`]: temperature-dependent constituents (paper Eq. 1).
@@ -60,6 +60,7 @@ pub mod error;
 pub mod linalg;
 pub mod memory;
 pub mod quadrature;
+pub mod units;
 
 // the model
 pub mod crack;

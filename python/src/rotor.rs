@@ -15,15 +15,9 @@ use rotorcrack::analysis::transient::{
 use rotorcrack::analysis::unbalance::{self, Unbalance, UnbalanceOptions};
 use rotorcrack::model::file::{CrackSpec, ModelFile};
 use rotorcrack::model::load::DEFAULT_MODEL_LABEL;
+use rotorcrack::units::RAD_S_PER_RPM;
 
 use crate::convert::*;
-
-/// rad/s per rpm.
-const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
-
-/// The speed grid of `unbalance` when none is given [rpm]: 500 to 15 000 in steps of 100, as
-/// `rotorcrack unbalance`.
-const UNBALANCE_SPEEDS_RPM: (f64, f64, usize) = (500.0, 15000.0, 146);
 
 /// A rotor-bearing model, validated and assembled. Build one with `Rotor.default()` (the
 /// embedded paper rotor), `Rotor.from_file(path)` (a TOML/JSON model file or a ROSS saved
@@ -94,12 +88,6 @@ pub fn count(name: &str, value: i64) -> PyResult<usize> {
     } else {
         Err(bad_argument(name, value, "must be at least 1"))
     }
-}
-
-fn grid(start: f64, stop: f64, count: usize) -> Vec<f64> {
-    (0..count)
-        .map(|i| start + (stop - start) * i as f64 / (count - 1) as f64)
-        .collect()
 }
 
 #[pymethods]
@@ -420,10 +408,7 @@ impl Rotor {
     ) -> PyResult<Bound<'py, PyDict>> {
         let speeds_rpm = match speeds_rpm {
             Some(s) => finite_list("speeds_rpm", s)?,
-            None => {
-                let (a, b, n) = UNBALANCE_SPEEDS_RPM;
-                grid(a, b, n)
-            }
+            None => rotorcrack::analysis::grid::UNBALANCE_SPEEDS_RPM.points(),
         };
         let rotor = &self.built;
         let mut options = UnbalanceOptions::at_reference_node(
@@ -502,18 +487,14 @@ impl Rotor {
         } else {
             count("reduced_modes", reduced_modes)?
         };
-        let defaults = if tap {
-            transient::simulation::TAP_DEFAULTS
-        } else {
-            transient::simulation::RUN_DEFAULTS
-        };
-        let duration_s = duration_s.unwrap_or(defaults.0);
-        let step_s = step_s.unwrap_or(defaults.1);
+        let defaults = transient::simulation::RunDefaults::of(tap);
+        let duration_s = duration_s.unwrap_or(defaults.duration_s);
+        let step_s = step_s.unwrap_or(defaults.step_s);
         let sample_every = match sample_every {
             Some(n) => count("sample_every", n)?,
-            None => defaults.2,
+            None => defaults.sample_every,
         };
-        let unbalance_kg_m = finite("unbalance_kg_m", unbalance_kg_m.unwrap_or(defaults.3))?;
+        let unbalance_kg_m = unbalance_kg_m.unwrap_or(defaults.unbalance_kg_m);
         let (start_rpm, stop_rpm) = match (ramp_rpm, speed_rpm) {
             (Some(_), Some(_)) => {
                 return Err(PyTypeError::new_err(
@@ -525,7 +506,7 @@ impl Rotor {
                 crate::convert::speed_rpm("ramp_rpm[1]", b)?,
             ),
             (None, s) => {
-                let rpm = s.unwrap_or(if tap { 0.0 } else { 3000.0 });
+                let rpm = s.unwrap_or(defaults.speed_rpm);
                 let rpm = crate::convert::speed_rpm("speed_rpm", rpm)?;
                 (rpm, rpm)
             }

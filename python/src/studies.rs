@@ -161,8 +161,8 @@ pub fn time_modal_in_rust(
     repeats: i64,
 ) -> PyResult<f64> {
     let options = ModalOptions {
-        speed_rad_s: crate::convert::speed_rpm("speed_rpm", speed_rpm)? * std::f64::consts::PI
-            / 30.0,
+        speed_rad_s: crate::convert::speed_rpm("speed_rpm", speed_rpm)?
+            * rotorcrack::units::RAD_S_PER_RPM,
         modes: count("modes", modes)?,
         solver: Solver::Krylov,
     };

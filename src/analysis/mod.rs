@@ -12,7 +12,8 @@
 //! | [`identify`] | cracks (and a temperature rise) fitted to measured frequencies | [`identify::run`] |
 //!
 //! Shared here: [`Progress`] (the one progress callback of the long analyses), [`stations`]
-//! (which node stands for "the disk" when an analysis needs a default), [`columns`] (results as
+//! (which node stands for "the disk" when an analysis needs a default), [`grid`] (evenly spaced
+//! grids and the default speed grids), [`columns`] (results as
 //! named columns: the CSV files and the Python package's arrays), and [`damping`]
 //! (structural Rayleigh damping fitted with [`modal`], used by the forced analyses).
 //!
@@ -23,6 +24,7 @@
 pub mod campbell;
 pub mod columns;
 pub mod damping;
+pub mod grid;
 pub mod identify;
 pub mod modal;
 pub mod stations;

@@ -16,8 +16,8 @@ pub struct CampbellArgs {
     #[command(flatten)]
     model: ModelArg,
     /// Speed grid START:STOP:COUNT [rpm].
-    #[arg(long, default_value = "0:30000:61")]
-    speeds_rpm: String,
+    #[arg(long, default_value_t = rotorcrack::analysis::grid::CAMPBELL_SPEEDS_RPM)]
+    speeds_rpm: rotorcrack::analysis::grid::Grid,
     /// Number of modes to track.
     #[arg(long, default_value_t = 8)]
     modes: usize,
@@ -47,7 +47,7 @@ fn whirl_name(w: rotorcrack::analysis::modal::Whirl) -> String {
 }
 
 pub fn run(a: CampbellArgs) -> Result<()> {
-    let speeds_rpm = parse_grid(&a.speeds_rpm)?;
+    let speeds_rpm = a.speeds_rpm.points();
     let (file, label) = load(&a.model)?;
     let rotor = file.build()?;
     let speeds: Vec<f64> = speeds_rpm.iter().map(|s| s * RAD_S_PER_RPM).collect();

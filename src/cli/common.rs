@@ -5,12 +5,12 @@ use std::time::Instant;
 
 use clap::Args;
 
+use rotorcrack::analysis::grid::Grid;
 use rotorcrack::analysis::modal::Solver;
 use rotorcrack::model::file::ModelFile;
 use rotorcrack::{Error, Result};
 
-/// rad/s per rpm.
-pub const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
+pub use rotorcrack::units::RAD_S_PER_RPM;
 
 #[derive(Args)]
 pub struct ModelArg {
@@ -122,43 +122,11 @@ pub fn parse_grid(text: &str) -> Result<Vec<f64>> {
     parse_range("--speeds-rpm", text, 0.0)
 }
 
-/// Largest COUNT of a START:STOP:COUNT grid (found by fuzzing: 8·10⁸ speeds asked for 6.4 GB
-/// before any analysis ran).
-pub const MAX_GRID_POINTS: usize = 10_000_000;
-
+/// The values of the grid `text` (START:STOP:COUNT) of the argument `flag`; START ≥ `min`.
 pub fn parse_range(flag: &str, text: &str, min: f64) -> Result<Vec<f64>> {
-    let bad = |why: &str| Error::invalid(flag, text, why.to_string());
-    let parts: Vec<&str> = text.split(':').collect();
-    if parts.len() != 3 {
-        return Err(bad("expected START:STOP:COUNT, e.g. 0:30000:61"));
-    }
-    let start: f64 = parts[0]
-        .trim()
-        .parse()
-        .map_err(|_| bad("START is not a number"))?;
-    let stop: f64 = parts[1]
-        .trim()
-        .parse()
-        .map_err(|_| bad("STOP is not a number"))?;
-    let count: usize = parts[2]
-        .trim()
-        .parse()
-        .map_err(|_| bad("COUNT is not a whole number"))?;
-    if count < 2 {
-        return Err(bad("COUNT must be at least 2"));
-    }
-    if count > MAX_GRID_POINTS {
-        return Err(bad(&format!(
-            "COUNT must be at most {MAX_GRID_POINTS} (each point is a model solve)"
-        )));
-    }
-    if !(start.is_finite() && stop.is_finite() && start >= min && stop > start) {
-        return Err(bad(&format!("need {min} <= START < STOP")));
-    }
-    Ok((0..count)
-        .map(|i| start + (stop - start) * i as f64 / (count - 1) as f64)
-        .collect())
+    Ok(Grid::parse(flag, text, min)?.points())
 }
+
 /// Median and minimum time of one call of `f` [s]: each sample runs `f` as often as fits in
 /// about 2 ms, so that short jobs are not dominated by timer resolution.
 pub fn time_it(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Result<(f64, f64)> {

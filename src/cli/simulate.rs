@@ -152,40 +152,17 @@ pub fn parse_ramp(text: &str) -> Result<(f64, f64)> {
 }
 
 pub fn run(a: SimulateArgs) -> Result<()> {
-    // a tap test rings at rest by default, longer and with a finer step (see the flags' help)
-    let defaults = if a.tap {
-        transient::simulation::TAP_DEFAULTS
-    } else {
-        transient::simulation::RUN_DEFAULTS
-    };
-    let duration = a.duration.unwrap_or(defaults.0);
-    let step = a.step.unwrap_or(defaults.1);
-    let sample_every = a.sample_every.unwrap_or(defaults.2);
-    let unbalance_kg_m = a.unbalance_kg_m.unwrap_or(defaults.3);
-    if !(duration.is_finite() && duration > 0.0) {
-        return Err(Error::invalid("--duration", duration, "must be positive"));
-    }
-    if !(step.is_finite() && step > 0.0 && step <= duration) {
-        return Err(Error::invalid(
-            "--step",
-            step,
-            "must be positive and no longer than the duration",
-        ));
-    }
-    if sample_every == 0 {
-        return Err(Error::invalid("--sample-every", 0, "must be at least 1"));
-    }
-    if !unbalance_kg_m.is_finite() {
-        return Err(Error::invalid(
-            "--unbalance-kg-m",
-            unbalance_kg_m,
-            "must be finite",
-        ));
-    }
+    // a tap test rings at rest by default, longer and with a finer step (see the flags' help);
+    // the library checks the values
+    let defaults = transient::simulation::RunDefaults::of(a.tap);
+    let duration = a.duration.unwrap_or(defaults.duration_s);
+    let step = a.step.unwrap_or(defaults.step_s);
+    let sample_every = a.sample_every.unwrap_or(defaults.sample_every);
+    let unbalance_kg_m = a.unbalance_kg_m.unwrap_or(defaults.unbalance_kg_m);
     let (start_rpm, stop_rpm) = match &a.ramp_rpm {
         Some(r) => parse_ramp(r)?,
         None => {
-            let rpm = a.speed_rpm.unwrap_or(if a.tap { 0.0 } else { 3000.0 });
+            let rpm = a.speed_rpm.unwrap_or(defaults.speed_rpm);
             check_speed_rpm("--speed-rpm", rpm)?;
             (rpm, rpm)
         }

@@ -18,8 +18,8 @@ pub struct UnbalanceArgs {
     #[command(flatten)]
     model: ModelArg,
     /// Speed grid START:STOP:COUNT [rpm].
-    #[arg(long, default_value = "500:15000:146")]
-    speeds_rpm: String,
+    #[arg(long, default_value_t = rotorcrack::analysis::grid::UNBALANCE_SPEEDS_RPM)]
+    speeds_rpm: rotorcrack::analysis::grid::Grid,
     /// Unbalance m·e at the first disk (midspan without disks) [kg m].
     #[arg(long, default_value_t = 1e-4)]
     unbalance_kg_m: f64,
@@ -48,7 +48,7 @@ pub struct UnbalanceArgs {
 }
 
 pub fn run(a: UnbalanceArgs) -> Result<()> {
-    let speeds_rpm = parse_grid(&a.speeds_rpm)?;
+    let speeds_rpm = a.speeds_rpm.points();
     if !a.unbalance_kg_m.is_finite() {
         return Err(Error::invalid(
             "--unbalance-kg-m",

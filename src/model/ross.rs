@@ -32,6 +32,7 @@ use crate::model::file::{
     MaterialSpec, ModelFile, SegmentSpec, ShaftSpec, ShearSpec,
 };
 use crate::section::ShaftMaterial;
+use crate::units::rpm_of_rad_s;
 
 /// Staircase elements per conical ROSS element (the midpoint rule's O(h²) error: 1/64 of one
 /// element's).
@@ -393,7 +394,7 @@ fn bearing_spec(
     // a table of one speed is a constant
     let speeds_rpm = frequency
         .filter(|f| f.len() > 1)
-        .map(|f| f.iter().map(|w| w * 30.0 / std::f64::consts::PI).collect());
+        .map(|f| f.iter().map(|&w| rpm_of_rad_s(w)).collect());
     let as_constant = |c: Coefficient| match c {
         Coefficient::Table(v) if rows == 1 => Coefficient::Value(v[0]),
         other => other,

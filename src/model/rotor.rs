@@ -570,7 +570,7 @@ impl Rotor {
     /// Remarks about analysing at `speeds_rad_s`: bearing or seal coefficient tables that
     /// are extrapolated at some of them (one line per bearing).
     pub fn speed_warnings(&self, speeds_rad_s: &[f64]) -> Vec<String> {
-        let rpm = |w: f64| w * 30.0 / std::f64::consts::PI;
+        let rpm = crate::units::rpm_of_rad_s;
         self.definition
             .bearings
             .iter()

@@ -6,7 +6,8 @@ use std::path::Path;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::{PALETTE, Panel, draw_panels, plot_err, render};
+use super::panels::draw_panels;
+use super::{PALETTE, Panel, plot_err, render};
 use crate::error::Result;
 
 /// Where the rotor's parts sit along the shaft \[m\], for drawing.

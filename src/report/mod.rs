@@ -27,7 +27,7 @@ pub mod response;
 pub mod rotor_drawing;
 
 /// rpm per rad/s.
-pub(crate) const RPM_PER_RAD_S: f64 = 30.0 / std::f64::consts::PI;
+pub(crate) use crate::units::RPM_PER_RAD_S;
 
 /// Colour `i` of the shared colour-blind-safe palette ([`crate::plot::PALETTE`]), cycling.
 pub(crate) fn colour(i: usize) -> Rgb {

@@ -28,6 +28,7 @@ use crate::linalg::banded::Banded;
 use crate::model::definition::CrackDefinition;
 use crate::model::rotor::Rotor;
 use crate::section::ShaftMaterial;
+use crate::units::RAD_S_PER_RPM;
 
 use super::measurement::{MeasuredPeak, Measurements, PlaneLabel, WhirlLabel, plane_of, whirl_of};
 
@@ -213,8 +214,6 @@ fn speeds_rpm(peaks: &[MeasuredPeak]) -> Vec<f64> {
     s.dedup();
     s
 }
-
-const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
 
 /// Modes to compute at a speed for `k` peaks there (labelled peaks need the modes of one plane
 /// or whirl, about every second one).

@@ -9,13 +9,48 @@ use crate::analysis::{Progress, no_progress};
 use crate::error::{Error, Result};
 use crate::model::rotor::Rotor;
 
-/// Defaults of a run (`rotorcrack simulate`, the Python package's `Rotor.simulate`): simulated
-/// time \[s\], integration step \[s\], steps per kept sample, unbalance at "the disk" \[kg m\].
-pub const RUN_DEFAULTS: (f64, f64, usize, f64) = (1.0, 1e-4, 1, 1e-4);
+/// What a recorded run takes when a face (`rotorcrack simulate`, the Python package's
+/// `Rotor.simulate`) leaves a value out: [`RunDefaults::RUN`] for a run, [`RunDefaults::TAP`]
+/// for a tap test. The faces take them from here and leave the checks to [`run`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunDefaults {
+    /// Simulated time \[s\].
+    pub duration_s: f64,
+    /// Integration step \[s\].
+    pub step_s: f64,
+    /// Steps per kept sample.
+    pub sample_every: usize,
+    /// Unbalance at "the disk" \[kg m\].
+    pub unbalance_kg_m: f64,
+    /// Spin speed of a constant-speed run \[rpm\].
+    pub speed_rpm: f64,
+}
 
-/// Defaults of a tap test, in the order of [`RUN_DEFAULTS`]: a longer decay, a step of 2e-5 s
-/// (Newmark's period error below 1e-4 up to 300 Hz), every tenth step kept, no unbalance.
-pub const TAP_DEFAULTS: (f64, f64, usize, f64) = (4.0, 2e-5, 10, 0.0);
+impl RunDefaults {
+    /// A run: one second at 10 kHz, every step kept, 1e-4 kg m of unbalance, 3000 rpm.
+    pub const RUN: Self = Self {
+        duration_s: 1.0,
+        step_s: 1e-4,
+        sample_every: 1,
+        unbalance_kg_m: 1e-4,
+        speed_rpm: 3000.0,
+    };
+
+    /// A tap test: a longer decay, a step of 2e-5 s (Newmark's period error below 1e-4 up to
+    /// 300 Hz), every tenth step kept, no unbalance, at rest.
+    pub const TAP: Self = Self {
+        duration_s: 4.0,
+        step_s: 2e-5,
+        sample_every: 10,
+        unbalance_kg_m: 0.0,
+        speed_rpm: 0.0,
+    };
+
+    /// The defaults of a tap test (`tap`) or of a run.
+    pub fn of(tap: bool) -> Self {
+        if tap { Self::TAP } else { Self::RUN }
+    }
+}
 
 /// Most integration steps one call takes (a run of 10⁹ steps is a mistake in the step size).
 pub const MAX_STEPS: f64 = 1e9;
@@ -162,8 +197,12 @@ pub fn run_with_progress(
             "must be finite and > 0",
         ));
     }
-    if !(o.step_s.is_finite() && o.step_s > 0.0) {
-        return Err(Error::invalid("step_s", o.step_s, "must be finite and > 0"));
+    if !(o.step_s.is_finite() && o.step_s > 0.0 && o.step_s <= o.duration_s) {
+        return Err(Error::invalid(
+            "step_s",
+            o.step_s,
+            "must be finite, > 0 and no longer than the simulated time",
+        ));
     }
     if o.sample_every == 0 {
         return Err(Error::invalid("sample_every", 0, "must be at least 1"));

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::element::bearing::{Bearing, BearingCoefficients};
 use crate::error::{Error, Result};
+use crate::units::rad_s_of_rpm;
 
 /// A bearing coefficient: one number, or one number per entry of `speeds_rpm`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -174,7 +175,7 @@ impl BearingSpec {
         let speeds_rad_s = self
             .speeds_rpm
             .as_ref()
-            .map(|s| s.iter().map(|v| v * std::f64::consts::PI / 30.0).collect())
+            .map(|s| s.iter().map(|&v| rad_s_of_rpm(v)).collect())
             .unwrap_or_default();
         // added mass: constant, or one value per table speed
         let mut mass = [0.0; 4];

@@ -1,0 +1,129 @@
+//! Evenly spaced grids of speeds, positions or depths, `START:STOP:COUNT` as users write them,
+//! and the default speed grids of the analyses that sweep over speed. Every face (the command
+//! line, Python) takes its defaults and its checks from here.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::error::{Error, Result};
+
+/// Largest COUNT of a grid (found by fuzzing: 8·10⁸ speeds asked for 6.4 GB before any
+/// analysis ran).
+pub const MAX_GRID_POINTS: usize = 10_000_000;
+
+/// `count` evenly spaced values from `start` to `stop`, both included.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    /// First value.
+    pub start: f64,
+    /// Last value.
+    pub stop: f64,
+    /// Number of values (≥ 2).
+    pub count: usize,
+}
+
+/// The speed grid of the unbalance response when none is given \[rpm\]: 500 to 15 000 in
+/// steps of 100.
+pub const UNBALANCE_SPEEDS_RPM: Grid = Grid {
+    start: 500.0,
+    stop: 15000.0,
+    count: 146,
+};
+
+/// The speed grid of the Campbell diagram when none is given \[rpm\]: 0 to 30 000 in steps of
+/// 500.
+pub const CAMPBELL_SPEEDS_RPM: Grid = Grid {
+    start: 0.0,
+    stop: 30000.0,
+    count: 61,
+};
+
+impl Grid {
+    /// Read `START:STOP:COUNT`; `field` names the argument in errors, and START must be at
+    /// least `min`.
+    pub fn parse(field: &str, text: &str, min: f64) -> Result<Self> {
+        let bad = |why: &str| Error::invalid(field, text, why.to_string());
+        let parts: Vec<&str> = text.split(':').collect();
+        if parts.len() != 3 {
+            return Err(bad("expected START:STOP:COUNT, e.g. 0:30000:61"));
+        }
+        let start: f64 = parts[0]
+            .trim()
+            .parse()
+            .map_err(|_| bad("START is not a number"))?;
+        let stop: f64 = parts[1]
+            .trim()
+            .parse()
+            .map_err(|_| bad("STOP is not a number"))?;
+        let count: usize = parts[2]
+            .trim()
+            .parse()
+            .map_err(|_| bad("COUNT is not a whole number"))?;
+        let grid = Grid { start, stop, count };
+        grid.check(field, text, min)?;
+        Ok(grid)
+    }
+
+    /// The checks of [`Grid::parse`] on a grid given as numbers (`shown` is how the field's
+    /// value is written in the error).
+    pub fn check(&self, field: &str, shown: &str, min: f64) -> Result<()> {
+        let bad = |why: &str| Error::invalid(field, shown, why.to_string());
+        if self.count < 2 {
+            return Err(bad("COUNT must be at least 2"));
+        }
+        if self.count > MAX_GRID_POINTS {
+            return Err(bad(&format!(
+                "COUNT must be at most {MAX_GRID_POINTS} (each point is a model solve)"
+            )));
+        }
+        let (start, stop) = (self.start, self.stop);
+        if !(start.is_finite() && stop.is_finite() && start >= min && stop > start) {
+            return Err(bad(&format!("need {min} <= START < STOP")));
+        }
+        Ok(())
+    }
+
+    /// The values, `start + (stop − start)·i/(count − 1)`.
+    pub fn points(&self) -> Vec<f64> {
+        let (start, stop, count) = (self.start, self.stop, self.count);
+        (0..count)
+            .map(|i| start + (stop - start) * i as f64 / (count - 1) as f64)
+            .collect()
+    }
+}
+
+impl fmt::Display for Grid {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}", self.start, self.stop, self.count)
+    }
+}
+
+/// A speed grid \[rpm\] from its text: START ≥ 0.
+impl FromStr for Grid {
+    type Err = Error;
+
+    fn from_str(text: &str) -> Result<Self> {
+        Grid::parse("speeds_rpm", text, 0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_grid_reads_back_as_written_and_refuses_what_it_cannot_be() {
+        let g = Grid::parse("x", "500:15000:146", 0.0).unwrap();
+        assert_eq!(g, UNBALANCE_SPEEDS_RPM);
+        assert_eq!(g.to_string(), "500:15000:146");
+        let p = g.points();
+        assert_eq!((p[0], p[145], p.len()), (500.0, 15000.0, 146));
+        assert_eq!(p[1], 600.0);
+        for text in [
+            "1:2", "a:2:3", "0:1:1", "2:1:5", "-1:1:3", "0:1:2.5", "0:inf:3",
+        ] {
+            assert!(Grid::parse("x", text, 0.0).is_err(), "{text}");
+        }
+        assert!(Grid::parse("x", "-720:720:5", -720.0).is_ok());
+    }
+}
