@@ -281,6 +281,64 @@ pub fn model_description3() -> String {
     description3_body(&instantiation_token())
 }
 
+/// `documentation/index.html` of the FMI 2.0 (`fmi3 = false`) or FMI 3.0 FMU: the model in
+/// words and every variable of the table.
+pub fn documentation(fmi3: bool) -> String {
+    let mut rows = String::new();
+    for v in VARIABLES {
+        let causality = match v.causality {
+            Causality::Parameter => "parameter (fixed)",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        };
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{causality}</td><td>{}</td><td>{}</td></tr>\n",
+            v.name,
+            v.vr,
+            v.unit.unwrap_or(""),
+            v.description
+                .replace('&', "&amp;")
+                .replace('<', "&lt;")
+        ));
+    }
+    let (t0, t1, h) = DEFAULT_EXPERIMENT;
+    let (version, id_name, ramps) = if fmi3 {
+        (
+            "3.0",
+            "Instantiation token",
+            "FMI 3.0 has no input derivatives: a speed ramp is a sequence of speed values (or \
+             use the FMI 2.0 FMU, whose fmi2SetRealInputDerivatives ramps the speed within a \
+             step). The independent variable <code>time</code> has value reference 1000.",
+        )
+    } else {
+        (
+            "2.0",
+            "GUID",
+            "A first derivative of <code>speed_rad_s</code> set with \
+             fmi2SetRealInputDerivatives turns the step into a speed ramp (with the Ω' terms of \
+             the gyroscopic and unbalance forces).",
+        )
+    };
+    format!(
+        r#"<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>{MODEL_IDENTIFIER}</title></head><body>
+<h1>{MODEL_IDENTIFIER}: cracked functionally graded rotor (FMI {version} co-simulation)</h1>
+<p>Equation of motion on the free DOFs of a Timoshenko finite-element rotor (4 DOFs per node,
+v, w along Y, Z; rotations β, Γ about Y, Z; spin Ω about +X):
+M q'' + (C + C<sub>s</sub> + Ω G) q' + (K(φ) + Ω' K<sub>st</sub>) q = F<sub>unbalance</sub> + F<sub>gravity</sub> + F<sub>ext</sub>,
+φ = ∫Ω dt. Every crack's orientation is θ<sub>0</sub> + φ; its stiffness follows the breathing
+law (partial opening under gravity by default). Newmark average acceleration with a fixed
+internal step no longer than <code>max_internal_step_s</code>, dividing each communication step.
+SI units throughout.</p>
+<p>Inputs are held over a communication step. {ramps} {id_name} {}; default experiment
+{t0}–{t1} s, step {h} s.</p>
+<table border="1" cellpadding="3"><tr><th>name</th><th>vr</th><th>causality</th><th>unit</th><th>description</th></tr>
+{rows}</table></body></html>
+"#,
+        if fmi3 { instantiation_token() } else { guid() }
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

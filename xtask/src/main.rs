@@ -4,7 +4,8 @@
 //!   (FMI 2.0: modelDescription.xml from the variable table, `binaries/linux64/RotorCrack.so`,
 //!   `resources/paper_rotor.toml`, `documentation/index.html`) and
 //!   `target/fmu/RotorCrack-fmi3.fmu` (FMI 3.0: its modelDescription.xml from the same table, the
-//!   same library under `binaries/x86_64-linux/`, which exports both APIs).
+//!   same library under `binaries/x86_64-linux/`, which exports both APIs). The files beside the
+//!   library are written by the FMU crate's `describe` tool; this task links no project crate.
 //! * `cargo xtask test`: every test: headless Chromium is installed when missing (Debian's
 //!   package, for the browser test of the HTML pages), `cargo test --release --workspace` (all but
 //!   the Python crate, which has no Rust tests), then the FMU is
@@ -16,9 +17,6 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
-
-use rotorcrack_fmu::model_description::{self, model_description, model_description3};
-use rotorcrack_fmu::variables::{Causality, DEFAULT_EXPERIMENT, MODEL_IDENTIFIER, VARIABLES};
 
 type Result<T> = std::result::Result<T, String>;
 
@@ -52,112 +50,68 @@ fn cargo() -> Command {
     Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
 }
 
-fn documentation(fmi3: bool) -> String {
-    let mut rows = String::new();
-    for v in VARIABLES {
-        let causality = match v.causality {
-            Causality::Parameter => "parameter (fixed)",
-            Causality::Input => "input",
-            Causality::Output => "output",
-        };
-        rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{causality}</td><td>{}</td><td>{}</td></tr>\n",
-            v.name,
-            v.vr,
-            v.unit.unwrap_or(""),
-            v.description
-                .replace('&', "&amp;")
-                .replace('<', "&lt;")
-        ));
-    }
-    let (t0, t1, h) = DEFAULT_EXPERIMENT;
-    let (version, id_name, ramps) = if fmi3 {
-        (
-            "3.0",
-            "Instantiation token",
-            "FMI 3.0 has no input derivatives: a speed ramp is a sequence of speed values (or \
-             use the FMI 2.0 FMU, whose fmi2SetRealInputDerivatives ramps the speed within a \
-             step). The independent variable <code>time</code> has value reference 1000.",
-        )
-    } else {
-        (
-            "2.0",
-            "GUID",
-            "A first derivative of <code>speed_rad_s</code> set with \
-             fmi2SetRealInputDerivatives turns the step into a speed ramp (with the Ω' terms of \
-             the gyroscopic and unbalance forces).",
-        )
-    };
-    format!(
-        r#"<!DOCTYPE html>
-<html><head><meta charset="utf-8"><title>{MODEL_IDENTIFIER}</title></head><body>
-<h1>{MODEL_IDENTIFIER}: cracked functionally graded rotor (FMI {version} co-simulation)</h1>
-<p>Equation of motion on the free DOFs of a Timoshenko finite-element rotor (4 DOFs per node,
-v, w along Y, Z; rotations β, Γ about Y, Z; spin Ω about +X):
-M q'' + (C + C<sub>s</sub> + Ω G) q' + (K(φ) + Ω' K<sub>st</sub>) q = F<sub>unbalance</sub> + F<sub>gravity</sub> + F<sub>ext</sub>,
-φ = ∫Ω dt. Every crack's orientation is θ<sub>0</sub> + φ; its stiffness follows the breathing
-law (partial opening under gravity by default). Newmark average acceleration with a fixed
-internal step no longer than <code>max_internal_step_s</code>, dividing each communication step.
-SI units throughout.</p>
-<p>Inputs are held over a communication step. {ramps} {id_name} {}; default experiment
-{t0}–{t1} s, step {h} s.</p>
-<table border="1" cellpadding="3"><tr><th>name</th><th>vr</th><th>causality</th><th>unit</th><th>description</th></tr>
-{rows}</table></body></html>
-"#,
-        if fmi3 {
-            model_description::instantiation_token()
-        } else {
-            model_description::guid()
-        }
-    )
-}
-
-/// Build the shared library and write target/fmu/RotorCrack.fmu (FMI 2.0) and
+/// Build the FMU's shared library and write target/fmu/RotorCrack.fmu (FMI 2.0) and
 /// target/fmu/RotorCrack-fmi3.fmu (FMI 3.0, the same library); returns their paths.
-fn package_fmu() -> Result<(PathBuf, PathBuf)> {
-    run(cargo().args(["build", "--release", "--package", "rotorcrack-fmu"]))?;
+///
+/// With `with_python`, the Python extension is built in the same cargo call: the two faces that
+/// run inside other people's processes then share one feature set of the lean library (no
+/// command line, no plots), which is compiled once, and `pip install ./python` finds it built.
+/// Built apart, each resolves the features of the shared crates its own way (pyo3's build
+/// dependencies turn on more of `syn`, numpy more of `matrixmultiply`), and the library and
+/// much under it are compiled again for each.
+///
+/// What the archives hold besides the library (descriptions, documentation, the default
+/// model) the FMU crate writes itself (its `describe` tool), so this task links none of the
+/// project's crates and builds in seconds.
+fn package_fmu(with_python: bool) -> Result<(PathBuf, PathBuf)> {
+    let mut build = cargo();
+    build.args(["build", "--release", "--package", "rotorcrack-fmu"]);
+    if with_python {
+        build.args(["--package", "rotorcrack-python"]);
+    }
+    run(&mut build)?;
     let target = target_dir();
+    let described = target.join("fmu/described");
+    let _ = std::fs::remove_dir_all(&described);
+    run(Command::new(target.join("release/describe")).arg(&described))?;
+    let read = |name: &str| {
+        let path = described.join(name);
+        std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    let id = String::from_utf8(read("model_identifier.txt")?)
+        .map_err(|e| format!("model_identifier.txt: {e}"))?;
     let so = target.join("release/librotorcrack_fmu.so");
     let binary = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
-    // the library's embedded default model, byte for byte
-    let model = rotorcrack::model::load::DEFAULT_MODEL_TOML
-        .as_bytes()
-        .to_vec();
+    let model = read("resources/paper_rotor.toml")?;
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let fmi2 = write_fmu(
-        &out_dir.join(format!("{MODEL_IDENTIFIER}.fmu")),
+        &out_dir.join(format!("{id}.fmu")),
         vec![
             (
                 "modelDescription.xml".into(),
-                model_description().into_bytes(),
+                read("fmi2/modelDescription.xml")?,
             ),
-            (
-                format!("binaries/linux64/{MODEL_IDENTIFIER}.so"),
-                binary.clone(),
-            ),
+            (format!("binaries/linux64/{id}.so"), binary.clone()),
             ("resources/paper_rotor.toml".into(), model.clone()),
             (
                 "documentation/index.html".into(),
-                documentation(false).into_bytes(),
+                read("fmi2/documentation/index.html")?,
             ),
         ],
     )?;
     let fmi3 = write_fmu(
-        &out_dir.join(format!("{MODEL_IDENTIFIER}-fmi3.fmu")),
+        &out_dir.join(format!("{id}-fmi3.fmu")),
         vec![
             (
                 "modelDescription.xml".into(),
-                model_description3().into_bytes(),
+                read("fmi3/modelDescription.xml")?,
             ),
-            (
-                format!("binaries/x86_64-linux/{MODEL_IDENTIFIER}.so"),
-                binary,
-            ),
+            (format!("binaries/x86_64-linux/{id}.so"), binary),
             ("resources/paper_rotor.toml".into(), model),
             (
                 "documentation/index.html".into(),
-                documentation(true).into_bytes(),
+                read("fmi3/documentation/index.html")?,
             ),
         ],
     )?;
@@ -260,40 +214,52 @@ fn chromium() -> Result<PathBuf> {
     })
 }
 
+/// Run `step` and print how long it took (the phases of the test command, for CI's budget).
+fn timed<T>(name: &str, step: impl FnOnce() -> Result<T>) -> Result<T> {
+    let start = std::time::Instant::now();
+    let out = step();
+    println!("xtask: {name} in {:.0} s", start.elapsed().as_secs_f64());
+    out
+}
+
 fn test() -> Result<()> {
-    let browser = chromium()?;
-    run(cargo()
-        // the Python binding crate has no Rust tests (pytest checks it below, built by maturin
-        // with its own features); leaving it out here saves compiling pyo3 and numpy twice
-        .args([
-            "test",
-            "--release",
-            "--workspace",
-            "--exclude",
-            "rotorcrack-python",
-        ])
-        .env("ROTORCRACK_CHROMIUM", &browser))?;
-    let (fmu, fmu3) = package_fmu()?;
-    let py = venv()?;
+    let browser = timed("browser", chromium)?;
+    timed("cargo test", || {
+        run(cargo()
+            // the Python binding crate has no Rust tests (pytest checks it below, built by maturin
+            // with its own features); leaving it out here saves compiling pyo3 and numpy twice
+            .args([
+                "test",
+                "--release",
+                "--workspace",
+                "--exclude",
+                "rotorcrack-python",
+            ])
+            .env("ROTORCRACK_CHROMIUM", &browser))
+    })?;
+    let (fmu, fmu3) = timed("FMU and Python extension build", || package_fmu(true))?;
+    let py = timed("venv", venv)?;
     let bin = target_dir().join("release/rotorcrack");
     if !bin.exists() {
         run(cargo().args(["build", "--release", "--bin", "rotorcrack"]))?;
     }
-    install_python_package(&py)?;
-    run(Command::new(&py)
-        .args([
-            "-m",
-            "pytest",
-            "-q",
-            "-p",
-            "no:cacheprovider",
-            "fmu/tests",
-            "python/tests",
-        ])
-        .env("ROTORCRACK_FMU", &fmu)
-        .env("ROTORCRACK_FMU3", &fmu3)
-        .env("ROTORCRACK_BIN", &bin))?;
-    readme_commands(&bin)
+    timed("pip install ./python", || install_python_package(&py))?;
+    timed("pytest", || {
+        run(Command::new(&py)
+            .args([
+                "-m",
+                "pytest",
+                "-q",
+                "-p",
+                "no:cacheprovider",
+                "fmu/tests",
+                "python/tests",
+            ])
+            .env("ROTORCRACK_FMU", &fmu)
+            .env("ROTORCRACK_FMU3", &fmu3)
+            .env("ROTORCRACK_BIN", &bin))
+    })?;
+    timed("README commands", || readme_commands(&bin))
 }
 
 /// Build the Python package (python/, maturin from the venv) and install it into the venv, as
@@ -440,7 +406,7 @@ fn readme_commands(bin: &Path) -> Result<()> {
 fn main() -> ExitCode {
     let task = std::env::args().nth(1).unwrap_or_default();
     let result = match task.as_str() {
-        "fmu" => package_fmu().map(|_| ()),
+        "fmu" => package_fmu(false).map(|_| ()),
         "test" => test(),
         "readme" => readme_commands(&target_dir().join("release/rotorcrack")),
         _ => Err("usage: cargo xtask fmu | test | readme\n  fmu     package target/fmu/RotorCrack.fmu\n  test    run every test (Rust, the FMU through fmpy and libcosim, the README's commands)\n  readme  run the README's commands (after `test` has built the binaries)".into()),
