@@ -1,6 +1,6 @@
 //! `rotorcrack campbell`: speed sweep, critical speeds, stability threshold.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use clap::Args;
 use serde_json::json;
@@ -15,6 +15,8 @@ use super::common::*;
 pub struct CampbellArgs {
     #[command(flatten)]
     model: ModelArg,
+    #[command(flatten)]
+    out: OutputArgs,
     /// Speed grid START:STOP:COUNT [rpm].
     #[arg(long, default_value_t = rotorcrack::analysis::grid::CAMPBELL_SPEEDS_RPM)]
     speeds_rpm: rotorcrack::analysis::grid::Grid,
@@ -24,19 +26,6 @@ pub struct CampbellArgs {
     /// Excitation orders for critical speeds, comma separated (1 = synchronous 1X).
     #[arg(long, default_value = "1", value_delimiter = ',')]
     orders: Vec<f64>,
-    /// Write the diagram as CSV to this file.
-    #[arg(long)]
-    csv: Option<PathBuf>,
-    /// Draw the diagram to this .png or .svg file.
-    #[arg(long)]
-    plot: Option<PathBuf>,
-    /// Write an interactive page (rotor drawing, Campbell diagram with values on hover,
-    /// stability) to this .html file; it opens offline in any browser.
-    #[arg(long)]
-    html: Option<PathBuf>,
-    /// Print one JSON document instead of a table.
-    #[arg(long)]
-    json: bool,
     /// Eigen-solver.
     #[arg(long, value_enum, default_value_t = SolverArg::Krylov)]
     solver: SolverArg,
@@ -59,10 +48,10 @@ pub fn run(a: CampbellArgs) -> Result<()> {
     };
     let res = campbell::run(&rotor, &opts)?;
     let to_rpm = |v: f64| v / RAD_S_PER_RPM;
-    if let Some(path) = &a.csv {
+    if let Some(path) = &a.out.csv {
         write_campbell_csv(path, &speeds_rpm, &res)?;
     }
-    if let Some(path) = &a.plot {
+    if let Some(path) = &a.out.plot {
         plot::campbell(
             &res,
             &a.orders,
@@ -70,11 +59,11 @@ pub fn run(a: CampbellArgs) -> Result<()> {
             path,
         )?;
     }
-    if let Some(path) = &a.html {
+    if let Some(path) = &a.out.html {
         let section = rotorcrack::report::campbell::section(&res, &a.orders)?;
         write_html(path, "campbell", &label, &rotor, vec![section])?;
     }
-    if a.json {
+    if a.out.json {
         let modes: Vec<_> = res
             .modes
             .iter()

@@ -19,6 +19,25 @@ pub struct ModelArg {
     model: Option<PathBuf>,
 }
 
+/// The outputs of a command besides its table on standard output: the same four flags on
+/// every command that writes all four (what each holds is in the command's `--help`).
+#[derive(Args)]
+pub struct OutputArgs {
+    /// Write the results as CSV to this file (`-`: standard output).
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Draw the command's figure to this .png or .svg file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Write the command's interactive page to this .html file; it opens offline in any
+    /// browser.
+    #[arg(long)]
+    pub html: Option<PathBuf>,
+    /// Print one JSON document instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
 #[derive(Clone, Copy, clap::ValueEnum)]
 pub enum SolverArg {
     Krylov,

@@ -34,6 +34,10 @@ pub enum Command {
     /// Natural whirl frequencies, log decrements and whirl directions at one spin speed.
     Modal(modal::ModalArgs),
     /// Campbell diagram over a speed range: tracked modes, critical speeds, stability threshold.
+    ///
+    /// --csv: the diagram (speed, each mode's frequency, log decrement and whirl); --plot: the
+    /// diagram with the excitation orders and critical speeds; --html: the rotor drawing, the
+    /// diagram with values on hover, stability.
     Campbell(campbell::CampbellArgs),
     /// Graded material: E, ν, ρ through the radius and the effective section properties (paper Fig. 2).
     Material(material::MaterialArgs),
@@ -42,12 +46,25 @@ pub enum Command {
     Lfc(crack_flexibility::LfcArgs),
     /// Steady unbalance response against speed (frequency domain): amplitude and phase at the
     /// disks and bearings, a Bode plot.
+    ///
+    /// --csv: the response at every speed and station; --plot: a Bode plot (amplitude and phase
+    /// against speed); --html: the rotor drawing and the Bode plot with values on hover.
     Unbalance(unbalance::UnbalanceArgs),
     /// Time response with breathing cracks, gravity and unbalance, at constant speed or over a
     /// speed ramp: orbit, signal, spectrum.
+    ///
+    /// --csv: the samples (`-`: standard output): time, speed and angle, then the sensors:
+    /// displacement and velocity of the first station (disk1 or midspan), displacement and
+    /// force of each bearing, then each crack's opening; --plot: orbit, time signal and
+    /// spectrum of the first station; --html: the rotor drawing, signals, orbit and spectrum;
+    /// --json: a summary instead of text.
     Simulate(simulate::SimulateArgs),
     /// Crack maps: the lowest frequencies (ratio to the rotor without the crack) over a grid of
     /// crack positions, depths, orientations and temperature rises.
+    ///
+    /// --csv: every grid point; --plot: the maps (ratio against position × depth, one panel per
+    /// mode, first orientation and temperature); --html: the rotor drawing and one map per mode
+    /// with values on hover.
     Sweep(sweep::SweepArgs),
     /// Fit one or two cracks (position, depth, optionally orientation) and optionally a
     /// temperature rise to measured frequencies or spectrum peaks, with standard deviations and

@@ -3,7 +3,6 @@
 //! spectrum.
 
 use std::io::Write;
-use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
@@ -26,6 +25,8 @@ use super::common::*;
 pub struct SimulateArgs {
     #[command(flatten)]
     model: ModelArg,
+    #[command(flatten)]
+    out: OutputArgs,
     /// Simulated time [s] [default: 1, with --tap 4].
     #[arg(long)]
     duration: Option<f64>,
@@ -81,21 +82,6 @@ pub struct SimulateArgs {
     /// Keep every N-th internal step in the output [default: 1, with --tap 10].
     #[arg(long)]
     sample_every: Option<usize>,
-    /// Write the samples as CSV (`-`: to standard output): time, speed and angle, then the
-    /// sensors: displacement and velocity of the first station (disk1 or midspan), displacement
-    /// and force of each bearing, then each crack's opening.
-    #[arg(long)]
-    csv: Option<PathBuf>,
-    /// Draw orbit, time signal and spectrum of the first station to this .png or .svg file.
-    #[arg(long)]
-    plot: Option<PathBuf>,
-    /// Write an interactive page (rotor drawing, signals, orbit, spectrum of the first station)
-    /// to this .html file; it opens offline in any browser.
-    #[arg(long)]
-    html: Option<PathBuf>,
-    /// Print a JSON summary instead of text.
-    #[arg(long)]
-    json: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -217,7 +203,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         sample_every,
         impulse,
     };
-    let bar = if a.quiet || a.json {
+    let bar = if a.quiet || a.out.json {
         ProgressBar::hidden()
     } else {
         let b = ProgressBar::new(0);
@@ -236,7 +222,14 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         // name the command's flags (`--duration`) rather than the library's fields
         flag_names(
             e,
-            |f| format!("--{}", f.trim_end_matches("_s").replace('_', "-")),
+            |f| {
+                if f.starts_with("unbalance[") {
+                    // the one unbalance this command places
+                    "--unbalance-kg-m".to_string()
+                } else {
+                    format!("--{}", f.trim_end_matches("_s").replace('_', "-"))
+                }
+            },
             |r| r,
         )
     })?;
@@ -266,11 +259,11 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     } else {
         None
     };
-    if let Some(path) = &a.csv {
+    if let Some(path) = &a.out.csv {
         let text = rotorcrack::analysis::columns::to_csv(&sensors::columns(&rotor, &samples));
         write_text(path, &text)?;
     }
-    if let Some(path) = &a.html {
+    if let Some(path) = &a.out.html {
         let section = rotorcrack::report::response::time_section(
             &rotorcrack::report::response::TimeSignals {
                 station: &first.name,
@@ -283,7 +276,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         )?;
         write_html(path, "simulate", &label, &rotor, vec![section])?;
     }
-    if let Some(path) = &a.plot {
+    if let Some(path) = &a.out.plot {
         // a run: the spectrum of the second half (after the start transient), up to 4X; a tap:
         // of the whole decay, up to a little above its highest resonance
         let half = if a.tap { 0 } else { samples.len() / 2 };
@@ -436,7 +429,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             "period_error_at_1000_hz": period_error(1000.0),
         })
     });
-    if a.json {
+    if a.out.json {
         print_json(&json!({
             "model": label,
             "method": method,
@@ -461,7 +454,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         return Ok(());
     }
     // the CSV on standard output keeps it clean: the summary goes to standard error then
-    let mut out: Box<dyn Write> = if a.csv.as_deref().is_some_and(is_stdout) {
+    let mut out: Box<dyn Write> = if a.out.csv.as_deref().is_some_and(is_stdout) {
         Box::new(std::io::stderr().lock())
     } else {
         Box::new(std::io::stdout().lock())

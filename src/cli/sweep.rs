@@ -2,7 +2,6 @@
 //! crack) over a grid of crack positions, depths, orientations and temperature rises.
 
 use std::io::Write;
-use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
@@ -19,6 +18,8 @@ use super::common::*;
 pub struct SweepArgs {
     #[command(flatten)]
     model: ModelArg,
+    #[command(flatten)]
+    out: OutputArgs,
     /// Crack positions START:STOP:COUNT as fractions of the length, inside (0, 1).
     #[arg(long, default_value = "0.05:0.95:19")]
     crack_position: String,
@@ -34,23 +35,9 @@ pub struct SweepArgs {
     /// Lowest modes to report.
     #[arg(long, default_value_t = 4)]
     modes: usize,
-    /// Write every grid point as CSV.
-    #[arg(long)]
-    csv: Option<PathBuf>,
-    /// Draw the maps (ratio against position × depth, one panel per mode, first orientation and
-    /// temperature) to this .png or .svg file.
-    #[arg(long)]
-    plot: Option<PathBuf>,
     /// With --plot: draw about this many contour lines at round ratios on each map.
     #[arg(long, default_value_t = 0)]
     contours: usize,
-    /// Write an interactive page (rotor drawing, one map per mode with values on hover, first
-    /// orientation and temperature) to this .html file; it opens offline in any browser.
-    #[arg(long)]
-    html: Option<PathBuf>,
-    /// Print one JSON document instead of a table.
-    #[arg(long)]
-    json: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -94,7 +81,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         * grid.depth_ratios.len()
         * grid.orientations_deg.len()
         * grid.temperature_rises_k.len();
-    let bar = if a.quiet || a.json {
+    let bar = if a.quiet || a.out.json {
         ProgressBar::hidden()
     } else {
         let b = ProgressBar::new(total as u64);
@@ -109,7 +96,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let map = sweep::run_with_progress(&rotor, &grid, &|done, _| bar.set_position(done as u64))?;
     let wall = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    if let Some(path) = &a.csv {
+    if let Some(path) = &a.out.csv {
         let mut text = String::from("position,depth_ratio,orientation_deg,temperature_rise_k");
         for m in 1..=a.modes {
             text.push_str(&format!(",ratio_{m}"));
@@ -133,7 +120,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         }
         write_text(path, &text)?;
     }
-    if let Some(path) = &a.plot {
+    if let Some(path) = &a.out.plot {
         let (nx, ny) = (grid.positions.len(), grid.depth_ratios.len());
         let panels = (0..a.modes.min(4))
             .map(|m| HeatPanel {
@@ -152,11 +139,11 @@ pub fn run(a: SweepArgs) -> Result<()> {
             .collect();
         plot::heatmaps(panels, path)?;
     }
-    if let Some(path) = &a.html {
+    if let Some(path) = &a.out.html {
         let section = rotorcrack::report::cracks::map_section(&map, &grid, a.modes.min(4))?;
         write_html(path, "sweep", &label, &rotor, vec![section])?;
     }
-    if a.json {
+    if a.out.json {
         print_json(&json!({
             "model": label,
             "modes": a.modes,

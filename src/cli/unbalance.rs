@@ -2,7 +2,6 @@
 //! plot of the disk and bearing amplitudes.
 
 use std::io::Write;
-use std::path::PathBuf;
 
 use clap::Args;
 use serde_json::json;
@@ -17,6 +16,8 @@ use super::common::*;
 pub struct UnbalanceArgs {
     #[command(flatten)]
     model: ModelArg,
+    #[command(flatten)]
+    out: OutputArgs,
     /// Speed grid START:STOP:COUNT [rpm].
     #[arg(long, default_value_t = rotorcrack::analysis::grid::UNBALANCE_SPEEDS_RPM)]
     speeds_rpm: rotorcrack::analysis::grid::Grid,
@@ -32,19 +33,6 @@ pub struct UnbalanceArgs {
     /// Rayleigh damping ratio fitted at the first two bending frequencies (0: bearings only).
     #[arg(long, default_value_t = 0.0)]
     damping_ratio: f64,
-    /// Write the response as CSV.
-    #[arg(long)]
-    csv: Option<PathBuf>,
-    /// Draw a Bode plot (amplitude and phase against speed) to this .png or .svg file.
-    #[arg(long)]
-    plot: Option<PathBuf>,
-    /// Write an interactive page (rotor drawing, Bode plot with values on hover) to this .html
-    /// file; it opens offline in any browser.
-    #[arg(long)]
-    html: Option<PathBuf>,
-    /// Print one JSON document instead of a table.
-    #[arg(long)]
-    json: bool,
 }
 
 pub fn run(a: UnbalanceArgs) -> Result<()> {
@@ -111,11 +99,11 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
                 .collect()
         })
         .collect();
-    if let Some(path) = &a.csv {
+    if let Some(path) = &a.out.csv {
         let text = rotorcrack::analysis::columns::to_csv(&result.columns(&speeds_rpm));
         write_text(path, &text)?;
     }
-    if let Some(path) = &a.plot {
+    if let Some(path) = &a.out.plot {
         let curve = |k: usize, which: usize, f: &dyn Fn(&Phasor) -> f64| Profile {
             markers: false,
             look: None,
@@ -163,12 +151,12 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
             path,
         )?;
     }
-    if let Some(path) = &a.html {
+    if let Some(path) = &a.out.html {
         let section =
             rotorcrack::report::response::unbalance_section(&result, a.unbalance_kg_m, &at)?;
         write_html(path, "unbalance", &label, &rotor, vec![section])?;
     }
-    if a.json {
+    if a.out.json {
         let points: Vec<_> = speeds_rpm
             .iter()
             .zip(&rows)
