@@ -217,26 +217,8 @@ impl Rotor {
                 "with_crack() needs exactly one of position (fraction of L) and position_m",
             ));
         }
-        for (name, v) in [
-            ("position", position),
-            ("position_m", position_m),
-            ("depth_ratio", Some(depth_ratio)),
-            ("orientation_deg", Some(orientation_deg)),
-        ] {
-            if let Some(v) = v {
-                finite(name, v)?;
-            }
-        }
-        if !(0.0..=rotorcrack::crack::MAX_DEPTH_RATIO).contains(&depth_ratio) {
-            return Err(bad_argument(
-                "depth_ratio",
-                depth_ratio,
-                &format!(
-                    "must lie in [0, {}] (deeper cracks are outside the flexibility model's range)",
-                    rotorcrack::crack::MAX_DEPTH_RATIO
-                ),
-            ));
-        }
+        // the values are checked by the library as the model is built: the same checks and
+        // messages as a crack in a model file (`crack[i].depth_ratio`, …)
         let mut model = self.model.clone();
         model.cracks.push(CrackSpec {
             position,
