@@ -322,12 +322,7 @@ pub fn run(rotor: &Rotor, options: &UnbalanceOptions) -> Result<UnbalanceRespons
                 )?,
                 None => steady_state(rotor, &options.unbalance, structural.as_ref(), speed)?,
             };
-            let bearings = rotor
-                .definition
-                .bearings
-                .iter()
-                .map(|(_, b)| b.at(speed))
-                .collect::<Result<Vec<_>>>()?;
+            let bearings = rotor.bearing_coefficients_at(speed)?;
             let at = |n: usize, d: usize| {
                 rotor
                     .reduced(n, d)

@@ -602,6 +602,16 @@ impl Rotor {
             .collect()
     }
 
+    /// Every bearing's coefficients at `speed_rad_s` (definition order), interpolated in its
+    /// speed table.
+    pub fn bearing_coefficients_at(&self, speed_rad_s: f64) -> Result<Vec<BearingCoefficients>> {
+        self.definition
+            .bearings
+            .iter()
+            .map(|(_, b)| b.at(speed_rad_s))
+            .collect()
+    }
+
     /// True when nothing holds the shaft laterally (no bearing and no supported end).
     pub fn is_unsupported(&self) -> bool {
         self.definition.bearings.is_empty()

@@ -46,20 +46,10 @@ pub struct Inputs {
 
 impl Inputs {
     /// The input with value reference `v`, if `v` is a Real input.
-    pub fn by_vr(&self, v: u32) -> Option<&Input> {
-        Some(match v {
-            vr::SPEED => &self.speed_rad_s,
-            vr::FORCE_V => &self.disk_force_n[0],
-            vr::FORCE_W => &self.disk_force_n[1],
-            vr::BEARING1_EXT_FV => &self.bearing_force_n[0],
-            vr::BEARING1_EXT_FW => &self.bearing_force_n[1],
-            vr::BEARING2_EXT_FV => &self.bearing_force_n[2],
-            vr::BEARING2_EXT_FW => &self.bearing_force_n[3],
-            vr::DISK_MOMENT_Y => &self.disk_moment_n_m[0],
-            vr::DISK_MOMENT_Z => &self.disk_moment_n_m[1],
-            vr::DRIVE_TORQUE => &self.drive_torque_n_m,
-            _ => return None,
-        })
+    pub fn by_vr(&self, v: u32) -> Option<Input> {
+        // one table of value references, in `by_vr_mut`, read through a copy (32 × f64)
+        let mut copy = *self;
+        copy.by_vr_mut(v).copied()
     }
 
     /// The input with value reference `v`, to change, if `v` is a Real input.

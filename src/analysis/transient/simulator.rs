@@ -185,12 +185,7 @@ impl Simulator {
         if let Some(red) = &sim.reduction {
             let speed = sim.options.initial_speed_rad_s;
             let (k, c) = rotor.stiffness_damping_band(speed)?;
-            let bearings = rotor
-                .definition
-                .bearings
-                .iter()
-                .map(|(_, b)| b.at(speed))
-                .collect::<Result<Vec<_>>>()?;
+            let bearings = rotor.bearing_coefficients_at(speed)?;
             sim.reduced_kc = Some(std::sync::Arc::new((
                 red.project(&k)?,
                 red.project(&c)?,

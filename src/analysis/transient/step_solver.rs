@@ -302,13 +302,7 @@ impl Simulator {
                 z[i * m4 + j] = col[i];
             }
         }
-        let bearings = self
-            .rotor
-            .definition
-            .bearings
-            .iter()
-            .map(|(_, b)| b.at(speed))
-            .collect::<Result<Vec<_>>>()?;
+        let bearings = self.rotor.bearing_coefficients_at(speed)?;
         self.effective = Some(Effective {
             key,
             solver,
