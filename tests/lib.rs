@@ -13,6 +13,7 @@ mod campbell_continuation;
 mod cli;
 mod crack_position_smoothness;
 mod crack_properties;
+mod harmonic_balance;
 mod identify_cracks;
 mod identify_damage_map;
 mod identify_lm_errors;

@@ -7,6 +7,7 @@
 //! | [`modal`] | damped whirl frequencies, log decrements, whirl directions, shapes at one speed | [`modal::run`] |
 //! | [`campbell`] | modes tracked over a speed grid, critical speeds, stability threshold | [`campbell::run`] |
 //! | [`unbalance`] | steady (harmonic) unbalance response over a speed grid | [`unbalance::run`] |
+//! | [`harmonic_balance`] | periodic steady state with breathing cracks: 1X, 2X, 3X order vectors over a speed grid | [`harmonic_balance::run`] |
 //! | [`transient`] | time response: breathing cracks, gravity, unbalance, speed ramps; ring-down | [`transient::run`] |
 //! | [`sweep`] | crack maps: frequency ratios over crack position × depth × orientation × temperature | [`sweep::run`] |
 //! | [`identify`] | cracks (and a temperature rise) fitted to measured frequencies | [`identify::run`] |
@@ -25,6 +26,7 @@ pub mod campbell;
 pub mod columns;
 pub mod damping;
 pub mod grid;
+pub mod harmonic_balance;
 pub mod identify;
 pub mod modal;
 pub mod stations;

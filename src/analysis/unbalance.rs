@@ -76,7 +76,7 @@ pub fn steady_state(
 }
 
 /// $T$ at `speed_rad_s`: M, $C + C_s + \Omega G$, K.
-fn quadratic(
+pub(crate) fn quadratic(
     rotor: &Rotor,
     structural: Option<&Banded>,
     speed_rad_s: f64,
@@ -101,25 +101,7 @@ fn solve(
     extra: &[(c64, &Banded)],
     speed_rad_s: f64,
 ) -> Result<SteadyState> {
-    let n = rotor.dof_count();
-    let mut f = vec![c64::new(0.0, 0.0); n];
-    let w2 = speed_rad_s * speed_rad_s;
-    for (i, u) in unbalance.iter().enumerate() {
-        if u.node >= rotor.node_count() || !u.amount_kg_m.is_finite() || !u.phase_rad.is_finite() {
-            return Err(Error::invalid(
-                format!("unbalance[{i}]"),
-                format!("node {} amount {}", u.node, u.amount_kg_m),
-                "node must exist and the amount be finite",
-            ));
-        }
-        let e = c64::new(u.phase_rad.cos(), u.phase_rad.sin()) * (u.amount_kg_m * w2);
-        if let Some(r) = rotor.reduced(u.node, 0) {
-            f[r] += e;
-        }
-        if let Some(r) = rotor.reduced(u.node, 1) {
-            f[r] += e * c64::new(0.0, -1.0);
-        }
-    }
+    let mut f = unbalance_load(rotor, unbalance, speed_rad_s)?;
     let lu = t
         .factor_with(c64::new(0.0, speed_rad_s), extra)
         .map_err(|_| {
@@ -142,6 +124,36 @@ fn solve(
         displacement: f,
         warnings,
     })
+}
+
+/// The complex amplitude $\hat F$ of the unbalance force on the free DOFs at `speed_rad_s`
+/// (module docs: $F = \mathrm{Re}(\hat F e^{i\Omega t})$, $\hat F_v = u\Omega^2e^{i\varphi_u}$,
+/// $\hat F_w = -iu\Omega^2e^{i\varphi_u}$).
+pub fn unbalance_load(
+    rotor: &Rotor,
+    unbalance: &[Unbalance],
+    speed_rad_s: f64,
+) -> Result<Vec<c64>> {
+    let n = rotor.dof_count();
+    let mut f = vec![c64::new(0.0, 0.0); n];
+    let w2 = speed_rad_s * speed_rad_s;
+    for (i, u) in unbalance.iter().enumerate() {
+        if u.node >= rotor.node_count() || !u.amount_kg_m.is_finite() || !u.phase_rad.is_finite() {
+            return Err(Error::invalid(
+                format!("unbalance[{i}]"),
+                format!("node {} amount {}", u.node, u.amount_kg_m),
+                "node must exist and the amount be finite",
+            ));
+        }
+        let e = c64::new(u.phase_rad.cos(), u.phase_rad.sin()) * (u.amount_kg_m * w2);
+        if let Some(r) = rotor.reduced(u.node, 0) {
+            f[r] += e;
+        }
+        if let Some(r) = rotor.reduced(u.node, 1) {
+            f[r] += e * c64::new(0.0, -1.0);
+        }
+    }
+    Ok(f)
 }
 
 /// Unwrap phases along a speed grid \[deg\] in place: a continuous lag instead of jumps at

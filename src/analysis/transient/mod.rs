@@ -77,6 +77,27 @@ pub const SHORTEST_IMPLICIT_STEP_S: f64 = 1e-12;
 /// Standard gravity [m/s²].
 pub const GRAVITY_M_S2: f64 = 9.80665;
 
+/// The weight on the free DOFs of `rotor`: gravity along −Y, $F_g = -g\,M\,\mathbf 1_v$ (the
+/// consistent mass times g on every v DOF; the same load in the time core and in harmonic
+/// balance).
+pub fn gravity_load(rotor: &Rotor) -> Vec<f64> {
+    let mass = rotor.mass_band();
+    let ones: Vec<f64> = rotor
+        .free_dofs
+        .iter()
+        .map(|&g| {
+            if g % crate::element::DOF_PER_NODE == 0 {
+                1.0
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let mut f = vec![0.0; rotor.dof_count()];
+    mass.mul_add(-GRAVITY_M_S2, &ones, &mut f);
+    f
+}
+
 /// How the simulation starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]

@@ -98,15 +98,11 @@ impl Simulator {
                 }
             }
         }
-        let mut gravity_force = vec![0.0; n];
-        if options.gravity {
-            let ones: Vec<f64> = rotor
-                .free_dofs
-                .iter()
-                .map(|&g| if g % DOF_PER_NODE == 0 { 1.0 } else { 0.0 })
-                .collect();
-            mass.mul_add(-GRAVITY_M_S2, &ones, &mut gravity_force);
-        }
+        let gravity_force = if options.gravity {
+            gravity_load(rotor)
+        } else {
+            vec![0.0; n]
+        };
         let probe_node = crate::analysis::stations::reference_node(rotor);
         let mut breathing = Breathing::new(rotor)?;
         let (mut mass, mut gyroscopic, mut k_st, mut structural, mut gravity_force) =

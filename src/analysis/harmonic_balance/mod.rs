@@ -1,0 +1,516 @@
+//! Periodic steady state of a rotor with breathing cracks at a constant spin speed, by harmonic
+//! balance: the 1X, 2X, 3X … order vectors a monitoring system records.
+//!
+//! At a constant speed Ω the shaft angle is φ = Ωt and the time core's equation of motion
+//! ([`crate::analysis::transient`]) reads
+//! $$M\ddot q + (C + C_s + \Omega G)\dot q + \big(K + U\Delta X(\varphi)U^T\big)q = F_g + F_u(\varphi),$$
+//! with the cracks' kernel change $\Delta X(\varphi)$ (rank 4 per cracked element,
+//! [`crate::analysis::transient::breathing_update`]), gravity $F_g$ and the unbalance at 1X. Its
+//! periodic solution is $q(t) = \sum_{k=-H}^{H} Q_k e^{ik\Omega t}$. Per harmonic the linear
+//! part is the band matrix $\Lambda_k = K - (k\Omega)^2M + ik\Omega(C + C_s + \Omega G)$, so with
+//! $Z_k = U^TQ_k$ and the crack forces' harmonics $G_k$ ([`aft`]):
+//! $$Q_k = \Lambda_k^{-1}F_k - \Lambda_k^{-1}U\,G_k(Z),\qquad
+//!   r_k(Z) = Z_k + R_k G_k(Z) - U^T\Lambda_k^{-1}F_k = 0,\quad R_k = U^T\Lambda_k^{-1}U.$$
+//! **Condensation.** Newton runs on the $(2H+1)\cdot 4m$ condensed unknowns only, with the exact
+//! Jacobian $\partial r_k/\partial Z_l = \delta_{kl}I + R_k\tilde D_{k-l}$. A speed costs $H+1$
+//! complex band factorisations ($\Lambda_{-k} = \bar\Lambda_k$), $4m + 1$ solves with each, and
+//! one dense solve of that small system.
+//!
+//! **One model with the time core.** The breathing follows the shaft angle (the laws of
+//! [`crate::crack::breathing`], the partial opening tabulated from the stress state of a shaft
+//! bent by its weight, as in the time core), so $G$ is linear in $Z$: Newton converges in one
+//! step, and the second residual evaluation confirms it (`newton_iterations` = 1). Speeds are
+//! therefore independent problems, solved in parallel; no continuation predictor is needed.
+//! Without cracks the 1X vector is [`crate::analysis::unbalance`]'s response.
+//!
+//! **Order vectors.** A DOF moves as $x(t) = \mathrm{Re}\sum_{k\ge0} X_k e^{ik\varphi}$ with
+//! $X_0 = Q_0$ and $X_k = 2Q_k$: amplitude $|X_k|$ (zero to peak), phase $\arg X_k$, so the kX
+//! component is $|X_k|\cos(k\varphi + \arg X_k)$ with φ = 0 when the keyphasor mark passes
+//! (the shaft angle of the time core and of `simulate --csv`). Bently Nevada's phase *lag* is
+//! $-\arg X_k$.
+
+pub mod aft;
+
+use faer::c64;
+use nalgebra::DMatrix;
+use rayon::prelude::*;
+
+use crate::analysis::damping::RayleighDamping;
+use crate::analysis::stations::{self, Station};
+use crate::analysis::transient::breathing_update::Breathing;
+use crate::analysis::transient::gravity_load;
+use crate::analysis::unbalance::{Unbalance, quadratic, unbalance_load};
+use crate::error::{Error, Result};
+use crate::linalg::banded::Banded;
+use crate::linalg::complex_band::{ComplexBandLu, QuadraticBand};
+use crate::model::rotor::Rotor;
+use aft::CrackForces;
+
+/// Harmonics kept when the caller leaves it open.
+pub const DEFAULT_HARMONICS: usize = 5;
+/// Most harmonics a run may ask for.
+pub const MAX_HARMONICS: usize = 64;
+/// Most Newton iterations per speed (one is enough for the angle-driven breathing; more means
+/// the Jacobian is wrong or the system singular, and is reported, not looped on).
+pub const MAX_NEWTON_ITERATIONS: usize = 6;
+/// Newton stops when $\|r\| \le$ this times $\|Z\|$.
+const NEWTON_TOLERANCE: f64 = 1e-11;
+
+/// Options of a harmonic-balance run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HarmonicBalanceOptions {
+    /// Spin speeds [rad/s] (finite, ≥ 0). At 0 the result is the slow roll: the static
+    /// deflection of the turning cracked shaft against its angle.
+    pub speeds_rad_s: Vec<f64>,
+    /// The unbalances.
+    pub unbalance: Vec<Unbalance>,
+    /// Structural Rayleigh damping ratio fitted at the first two bending modes (0: none).
+    pub damping_ratio: f64,
+    /// Gravity along −Y (it holds the crack in its weight-driven breathing).
+    pub gravity: bool,
+    /// Harmonics H kept (1..=[`MAX_HARMONICS`]).
+    pub harmonics: usize,
+    /// Shaft angles per revolution of the alternating frequency–time step (0:
+    /// [`aft::default_samples`]; else ≥ 4H + 1).
+    pub samples_per_revolution: usize,
+}
+
+impl HarmonicBalanceOptions {
+    /// Gravity on, [`DEFAULT_HARMONICS`], the default sampling, no unbalance.
+    pub fn new(speeds_rad_s: Vec<f64>, damping_ratio: f64) -> Self {
+        Self {
+            speeds_rad_s,
+            unbalance: Vec::new(),
+            damping_ratio,
+            gravity: true,
+            harmonics: DEFAULT_HARMONICS,
+            samples_per_revolution: 0,
+        }
+    }
+}
+
+/// The periodic steady state at one speed.
+#[derive(Debug, Clone)]
+pub struct PeriodicSolution {
+    /// Spin speed [rad/s].
+    pub speed_rad_s: f64,
+    /// $Q_k$ on the free DOFs, k = 0..=H.
+    pub harmonics: Vec<Vec<c64>>,
+    /// Newton iterations taken (0 without cracks).
+    pub newton_iterations: usize,
+    /// Final relative residual $\|r\|/\|Z\|$ (0 without cracks).
+    pub residual: f64,
+}
+
+impl PeriodicSolution {
+    /// The order vector $X_k$ of free DOF `dof` (module docs): $Q_0$ for k = 0, $2Q_k$ above.
+    pub fn order(&self, dof: usize, k: usize) -> c64 {
+        let q = self.harmonics[k][dof];
+        if k == 0 { q } else { q * 2.0 }
+    }
+
+    /// The displacement of free DOF `dof` at shaft angle `angle_rad`.
+    pub fn at_angle(&self, dof: usize, angle_rad: f64) -> f64 {
+        (0..self.harmonics.len())
+            .map(|k| {
+                let e = c64::new((k as f64 * angle_rad).cos(), (k as f64 * angle_rad).sin());
+                (self.order(dof, k) * e).re
+            })
+            .sum()
+    }
+}
+
+/// The order vectors $X_0 \dots X_H$ of one station's v and w translation \[m\].
+pub type StationOrders = [Vec<c64>; 2];
+
+/// Order vectors at the named stations over a speed grid.
+#[derive(Debug, Clone)]
+pub struct HarmonicBalanceResponse {
+    /// Spin speeds [rad/s], as asked.
+    pub speeds_rad_s: Vec<f64>,
+    /// Harmonics kept.
+    pub harmonics: usize,
+    /// The stations: the disks (or midspan) and the bearings ([`stations::named`]).
+    pub stations: Vec<Station>,
+    /// `orders[speed][station][direction][k]`: the order vector $X_k$, k = 0..=H, of the
+    /// station's v (direction 0) and w (direction 1) translation \[m\].
+    pub orders: Vec<Vec<StationOrders>>,
+    /// Newton iterations per speed.
+    pub newton_iterations: Vec<usize>,
+    /// Remarks: the rotor's, an undamped model.
+    pub warnings: Vec<String>,
+}
+
+/// Everything of a run that does not depend on the speed.
+pub struct Problem<'r> {
+    rotor: &'r Rotor,
+    harmonics: usize,
+    unbalance: Vec<Unbalance>,
+    gravity: Option<Vec<f64>>,
+    structural: Option<Banded>,
+    /// M, C + C_s, K when no bearing depends on the speed (the speed's ΩG is added per LU)
+    fixed: Option<QuadraticBand>,
+    /// the condensation basis U, as dense columns
+    basis: Vec<Vec<f64>>,
+    forces: CrackForces,
+}
+
+impl<'r> Problem<'r> {
+    /// Check `options` and prepare the speed-independent parts for `rotor`.
+    pub fn new(rotor: &'r Rotor, options: &HarmonicBalanceOptions) -> Result<Self> {
+        let h = options.harmonics;
+        if !(1..=MAX_HARMONICS).contains(&h) {
+            return Err(Error::invalid(
+                "harmonics",
+                h,
+                format!("must be in 1..={MAX_HARMONICS}"),
+            ));
+        }
+        let ratio = options.damping_ratio;
+        if !(ratio.is_finite() && ratio >= 0.0) {
+            return Err(Error::invalid(
+                "damping_ratio",
+                ratio,
+                "must be finite and >= 0",
+            ));
+        }
+        if rotor.has_speed_dependent_mass() {
+            return Err(Error::invalid(
+                "bearing added mass",
+                "tabulated against speed",
+                "harmonic balance takes a speed-independent mass matrix, as the time core does",
+            ));
+        }
+        for (i, u) in options.unbalance.iter().enumerate() {
+            if u.node >= rotor.node_count()
+                || !u.amount_kg_m.is_finite()
+                || !u.phase_rad.is_finite()
+            {
+                return Err(Error::invalid(
+                    format!("unbalance[{i}]"),
+                    format!("node {} amount {}", u.node, u.amount_kg_m),
+                    "node must exist and the amount and phase be finite",
+                ));
+            }
+        }
+        let samples = match options.samples_per_revolution {
+            0 => aft::default_samples(h),
+            n if n > 1 << 16 => {
+                return Err(Error::invalid(
+                    "samples_per_revolution",
+                    n,
+                    "must be at most 65536",
+                ));
+            }
+            n => n,
+        };
+        let structural = if ratio > 0.0 {
+            Some(RayleighDamping::fit(rotor, ratio)?.matrix(rotor)?)
+        } else {
+            None
+        };
+        let speed_independent = rotor
+            .definition
+            .bearings
+            .iter()
+            .all(|(_, b)| b.speeds_rad_s.is_empty());
+        let fixed = if speed_independent {
+            let (k, c) = rotor.stiffness_damping_band(0.0)?;
+            let c = match &structural {
+                Some(s) => Banded::combination(&[(1.0, &c), (1.0, s)])?,
+                None => c,
+            };
+            Some(QuadraticBand::new(rotor.mass_band().clone(), c, k)?)
+        } else {
+            None
+        };
+        let breathing = Breathing::new(rotor)?;
+        let forces = CrackForces::new(&breathing, h, samples)?;
+        Ok(Self {
+            rotor,
+            harmonics: h,
+            unbalance: options.unbalance.clone(),
+            gravity: options.gravity.then(|| gravity_load(rotor)),
+            structural,
+            fixed,
+            basis: breathing.basis(rotor.dof_count()),
+            forces,
+        })
+    }
+
+    /// $\Lambda_k$ at `speed_rad_s`, factorised.
+    fn factor(
+        &self,
+        speed_rad_s: f64,
+        k: usize,
+        local: Option<&QuadraticBand>,
+    ) -> Result<ComplexBandLu> {
+        let s = c64::new(0.0, k as f64 * speed_rad_s);
+        let lu = match (&self.fixed, local) {
+            (Some(t), _) => t.factor_with(
+                s,
+                &[(
+                    c64::new(0.0, k as f64 * speed_rad_s * speed_rad_s),
+                    self.rotor.gyroscopic_band(),
+                )],
+            ),
+            (None, Some(t)) => t.factor(s),
+            (None, None) => unreachable!("a speed-dependent model passes its matrices"),
+        };
+        lu.map_err(|_| {
+            Error::unsolvable(format!(
+                "harmonic {k} at {speed_rad_s} rad/s meets an undamped natural frequency \
+                 (or the rotor is not supported): the periodic response is unbounded (add damping)"
+            ))
+        })
+    }
+
+    /// The periodic steady state at `speed_rad_s`.
+    pub fn solve(&self, speed_rad_s: f64) -> Result<PeriodicSolution> {
+        if !(speed_rad_s.is_finite() && speed_rad_s >= 0.0) {
+            return Err(Error::invalid(
+                "speeds_rad_s",
+                speed_rad_s,
+                "speeds must be finite and >= 0",
+            ));
+        }
+        let rotor = self.rotor;
+        let (n, h, m) = (rotor.dof_count(), self.harmonics, self.forces.size());
+        let local = match self.fixed {
+            Some(_) => None,
+            None => Some(quadratic(rotor, self.structural.as_ref(), speed_rad_s)?),
+        };
+        let zero = c64::new(0.0, 0.0);
+        // loads: F_0 = F_g, F_1 = F̂_u / 2 (F_u = F̂ e^{iφ} + conj, halved)
+        let mut loads: Vec<Option<Vec<c64>>> = vec![None; h + 1];
+        if let Some(g) = &self.gravity {
+            loads[0] = Some(g.iter().map(|v| c64::new(*v, 0.0)).collect());
+        }
+        if !self.unbalance.is_empty() {
+            let f = unbalance_load(rotor, &self.unbalance, speed_rad_s)?;
+            loads[1] = Some(f.into_iter().map(|v| v * 0.5).collect());
+        }
+        // per harmonic: Y_k = Λ_k⁻¹F_k, W_k = Λ_k⁻¹U
+        let mut y = vec![vec![zero; n]; h + 1];
+        let mut w: Vec<Vec<Vec<c64>>> = Vec::with_capacity(h + 1);
+        for k in 0..=h {
+            let lu = self.factor(speed_rad_s, k, local.as_ref())?;
+            if let Some(f) = &loads[k] {
+                y[k].copy_from_slice(f);
+                lu.solve_in_place(&mut y[k]);
+            }
+            let mut cols = Vec::with_capacity(m);
+            for u in &self.basis {
+                let mut col: Vec<c64> = u.iter().map(|v| c64::new(*v, 0.0)).collect();
+                lu.solve_in_place(&mut col);
+                cols.push(col);
+            }
+            w.push(cols);
+        }
+        if m == 0 {
+            return Ok(PeriodicSolution {
+                speed_rad_s,
+                harmonics: y,
+                newton_iterations: 0,
+                residual: 0.0,
+            });
+        }
+        let project = |x: &[c64]| -> Vec<c64> {
+            self.basis
+                .iter()
+                .map(|u| u.iter().zip(x).map(|(a, b)| b * *a).sum())
+                .collect()
+        };
+        // condensed: R_k = UᵀW_k, Z_k^lin = UᵀY_k, for k = 0..=H; k < 0 by conjugation
+        let r_pos: Vec<DMatrix<c64>> = w
+            .iter()
+            .map(|cols| {
+                let mut r = DMatrix::<c64>::zeros(m, m);
+                for (b, col) in cols.iter().enumerate() {
+                    for (a, v) in project(col).into_iter().enumerate() {
+                        r[(a, b)] = v;
+                    }
+                }
+                r
+            })
+            .collect();
+        let hi = h as isize;
+        let size = (2 * h + 1) * m;
+        let block = |k: isize| ((k + hi) as usize) * m;
+        let r_of = |k: isize| -> DMatrix<c64> {
+            if k >= 0 {
+                r_pos[k as usize].clone()
+            } else {
+                r_pos[(-k) as usize].map(|v| v.conj())
+            }
+        };
+        let mut z_lin = vec![zero; size];
+        for k in 0..=hi {
+            let zl = project(&y[k as usize]);
+            for a in 0..m {
+                z_lin[block(k) + a] = zl[a];
+                z_lin[block(-k) + a] = zl[a].conj();
+            }
+        }
+        // J = I + R_k D̃_{k−l}: D̃ is block diagonal by element
+        let mut jac = DMatrix::<c64>::identity(size, size);
+        let elements = self.forces.elements();
+        for k in -hi..=hi {
+            let rk = r_of(k);
+            for l in -hi..=hi {
+                for e in 0..elements {
+                    let d = self.forces.coefficient(k - l, e);
+                    for a in 0..m {
+                        for c in 0..4 {
+                            let mut s = zero;
+                            for b in 0..4 {
+                                s += rk[(a, 4 * e + b)] * d[(b, c)];
+                            }
+                            jac[(block(k) + a, block(l) + 4 * e + c)] += s;
+                        }
+                    }
+                }
+            }
+        }
+        let lu = jac.lu();
+        let residual_of = |z: &[c64]| -> Vec<c64> {
+            let g = self.forces.force_harmonics(z);
+            let mut r = vec![zero; size];
+            for k in -hi..=hi {
+                let rk = r_of(k);
+                for a in 0..m {
+                    let mut s = z[block(k) + a] - z_lin[block(k) + a];
+                    for b in 0..m {
+                        s += rk[(a, b)] * g[block(k) + b];
+                    }
+                    r[block(k) + a] = s;
+                }
+            }
+            r
+        };
+        let norm = |v: &[c64]| v.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
+        let mut z = z_lin.clone();
+        let mut iterations = 0;
+        let mut relative;
+        loop {
+            let r = residual_of(&z);
+            let scale = norm(&z).max(norm(&z_lin));
+            relative = if scale > 0.0 { norm(&r) / scale } else { 0.0 };
+            if !relative.is_finite() {
+                return Err(Error::numerical(
+                    "harmonic balance",
+                    format!("the residual is not finite at {speed_rad_s} rad/s"),
+                ));
+            }
+            if relative <= NEWTON_TOLERANCE {
+                break;
+            }
+            if iterations == MAX_NEWTON_ITERATIONS {
+                return Err(Error::numerical(
+                    "harmonic balance",
+                    format!(
+                        "Newton did not converge in {MAX_NEWTON_ITERATIONS} iterations at \
+                         {speed_rad_s} rad/s (relative residual {relative:.3e})"
+                    ),
+                ));
+            }
+            let step = lu
+                .solve(&nalgebra::DVector::from_column_slice(&r))
+                .ok_or_else(|| {
+                    Error::unsolvable(format!(
+                        "the harmonic-balance Jacobian is singular at {speed_rad_s} rad/s"
+                    ))
+                })?;
+            for (zi, s) in z.iter_mut().zip(step.iter()) {
+                *zi -= s;
+            }
+            iterations += 1;
+        }
+        // Q_k = Y_k − W_k G_k
+        let g = self.forces.force_harmonics(&z);
+        let mut q = y;
+        for k in 0..=h {
+            let gk = &g[block(k as isize)..block(k as isize) + m];
+            for (col, gb) in w[k].iter().zip(gk) {
+                for (qi, wi) in q[k].iter_mut().zip(col) {
+                    *qi -= wi * gb;
+                }
+            }
+        }
+        Ok(PeriodicSolution {
+            speed_rad_s,
+            harmonics: q,
+            newton_iterations: iterations,
+            residual: relative,
+        })
+    }
+}
+
+/// Order vectors of `rotor` at the named stations over `options.speeds_rad_s`.
+pub fn run(rotor: &Rotor, options: &HarmonicBalanceOptions) -> Result<HarmonicBalanceResponse> {
+    if let Some(s) = options
+        .speeds_rad_s
+        .iter()
+        .find(|s| !(s.is_finite() && **s >= 0.0))
+    {
+        return Err(Error::invalid(
+            "speeds_rad_s",
+            s,
+            "speeds must be finite and >= 0",
+        ));
+    }
+    let problem = Problem::new(rotor, options)?;
+    let stations = stations::named(rotor);
+    let h = options.harmonics;
+    let rows: Vec<Result<(Vec<StationOrders>, usize)>> = options
+        .speeds_rad_s
+        .par_iter()
+        .map(|&speed| {
+            let sol = problem.solve(speed)?;
+            let row = stations
+                .iter()
+                .map(|st| {
+                    [0, 1].map(|d| {
+                        (0..=h)
+                            .map(|k| {
+                                rotor
+                                    .reduced(st.node, d)
+                                    .map_or(c64::new(0.0, 0.0), |r| sol.order(r, k))
+                            })
+                            .collect()
+                    })
+                })
+                .collect();
+            Ok((row, sol.newton_iterations))
+        })
+        .collect();
+    let mut orders = Vec::with_capacity(rows.len());
+    let mut newton_iterations = Vec::with_capacity(rows.len());
+    for r in rows {
+        let (row, it) = r?;
+        orders.push(row);
+        newton_iterations.push(it);
+    }
+    let mut warnings = rotor.warnings.clone();
+    warnings.extend(rotor.speed_warnings(&options.speeds_rad_s));
+    let undamped_bearings = rotor.definition.bearings.iter().all(|(_, b)| {
+        b.coefficients
+            .iter()
+            .all(|c| c.damping_ns_m.iter().all(|v| *v == 0.0))
+    });
+    if options.damping_ratio == 0.0 && undamped_bearings {
+        warnings.push(
+            "the model has no damping: order amplitudes near kX = a critical speed are unbounded \
+             (use --damping-ratio)"
+                .into(),
+        );
+    }
+    Ok(HarmonicBalanceResponse {
+        speeds_rad_s: options.speeds_rad_s.clone(),
+        harmonics: h,
+        stations,
+        orders,
+        newton_iterations,
+        warnings,
+    })
+}
