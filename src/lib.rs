@@ -34,7 +34,8 @@
 //!   [`analysis::damping`] and [`analysis::stations`] shared by them.
 //!
 //! **Around the analyses**
-//! * [`signal`]: spectra and resonance peaks of sampled signals.
+//! * [`signal`]: spectra and resonance peaks of sampled signals; [`order_tracking`]: 1X … KX
+//!   vectors of sampled signals against speed (computed order tracking).
 //! * [`paper`]: the data behind the seed paper's figures and tables.
 //! * `plot` (feature `plot`): static PNG/SVG pictures; `report` (feature `report`): interactive
 //!   HTML pages with plotly.js embedded.
@@ -73,6 +74,7 @@ pub mod section;
 pub mod analysis;
 
 // around the analyses
+pub mod order_tracking;
 pub mod paper;
 #[cfg(feature = "plot")]
 pub mod plot;

@@ -619,3 +619,126 @@ fn crack_maps_draw_contour_lines_on_request() {
     // segments on the map and the levels' ticks on the colour bar
     assert!(some >= none + 10, "{none} → {some}");
 }
+
+/// `simulate` at a constant speed → `track` of its CSV equals `orders` at that speed (the time
+/// core's steady state and harmonic balance, through both commands and both file formats), and
+/// bad input to both commands is refused with the flag named.
+#[test]
+fn track_of_a_simulated_run_equals_orders() {
+    let dir = std::env::temp_dir().join(format!("rotorcrack-track-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let signals = dir.join("run.csv");
+    let tracks = dir.join("tracks.csv");
+    let model = dir.join("orders.json");
+    let common = [
+        "--crack",
+        "0.35:0.5:20",
+        "--damping-ratio",
+        "0.05",
+        "--unbalance-kg-m",
+        "1e-4",
+    ];
+    let mut sim = vec![
+        "simulate",
+        "--speed-rpm",
+        "2000",
+        "--duration",
+        "1.5",
+        "--step",
+        "5e-5",
+    ];
+    sim.extend(common);
+    sim.extend([
+        "--sample-every",
+        "10",
+        "--quiet",
+        "--csv",
+        signals.to_str().unwrap(),
+    ]);
+    let out = rotorcrack(&sim);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = rotorcrack(&[
+        "track",
+        signals.to_str().unwrap(),
+        "-o",
+        tracks.to_str().unwrap(),
+        "--orders",
+        "4",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut orders = vec![
+        "orders",
+        "--speeds-rpm",
+        "2000:2100:2",
+        "-o",
+        model.to_str().unwrap(),
+    ];
+    orders.extend(common);
+    let out = rotorcrack(&orders);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let measured =
+        rotorcrack::analysis::order_tracks::OrderTracks::read(&tracks).expect("tracks CSV");
+    let predicted =
+        rotorcrack::analysis::order_tracks::OrderTracks::read(&model).expect("tracks JSON");
+    // the last window of the record (the points are in window order) against the model, every
+    // sensor, direction and order ≤ 3
+    let per_window = measured.sensors.len() * 2 * 4;
+    let last = &measured.points[measured.points.len() - per_window..];
+    let mut compared = 0;
+    for p in last.iter().filter(|p| p.order <= 3) {
+        let m = predicted
+            .points
+            .iter()
+            .find(|q| {
+                q.speed_rpm == 2000.0
+                    && q.sensor == p.sensor
+                    && q.direction == p.direction
+                    && q.order == p.order
+            })
+            .expect("the same sensors");
+        let e = (p.vector() - m.vector()).norm() / m.amplitude_m;
+        assert!(
+            e < 2e-3,
+            "{} {:?} {}X: {e:e}",
+            p.sensor,
+            p.direction,
+            p.order
+        );
+        assert!((p.speed_rpm - 2000.0).abs() < 1e-6);
+        compared += 1;
+    }
+    assert_eq!(compared, 3 * 2 * 3);
+    // positions come from the model in orders' file
+    assert_eq!(predicted.sensor("disk1").unwrap().position_m, Some(0.625));
+    for (args, flag) in [
+        (vec!["orders", "--harmonics", "0"], "--harmonics"),
+        (vec!["orders", "--damping-ratio=-1"], "--damping-ratio"),
+        (vec!["orders", "--crack", "0.3:0.5"], "--crack"),
+        (
+            vec!["track", signals.to_str().unwrap(), "--orders", "0"],
+            "--orders",
+        ),
+        (
+            vec!["track", signals.to_str().unwrap(), "--revolutions", "0"],
+            "--revolutions",
+        ),
+    ] {
+        let out = rotorcrack(&args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(flag), "{args:?}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

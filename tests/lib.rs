@@ -22,6 +22,7 @@ mod modal_beam_closed_form;
 mod modal_rotating_analytic;
 mod modal_solvers_agree;
 mod model_file;
+mod order_tracking;
 mod paper_gayen_cracks;
 mod paper_gayen_tables;
 mod probes_anywhere;

@@ -29,6 +29,7 @@ pub mod grid;
 pub mod harmonic_balance;
 pub mod identify;
 pub mod modal;
+pub mod order_tracks;
 pub mod stations;
 pub mod sweep;
 pub mod transient;

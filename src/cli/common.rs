@@ -61,7 +61,12 @@ pub fn print_json(doc: &serde_json::Value) {
 }
 
 pub fn load(arg: &ModelArg) -> Result<(ModelFile, String)> {
-    match &arg.model {
+    load_model_path(arg.model.clone())
+}
+
+/// The model at `path`, or the embedded one without a path, with its label.
+pub fn load_model_path(path: Option<PathBuf>) -> Result<(ModelFile, String)> {
+    match &path {
         Some(p) => Ok((ModelFile::from_path(p)?, p.display().to_string())),
         None => Ok((
             ModelFile::default_model(),

@@ -11,11 +11,13 @@ pub mod crack_flexibility;
 pub mod identify;
 pub mod material;
 pub mod modal;
+pub mod orders;
 pub mod report;
 pub mod ross;
 pub mod simulate;
 pub mod spectrum;
 pub mod sweep;
+pub mod track;
 pub mod unbalance;
 
 #[derive(Parser)]
@@ -50,6 +52,14 @@ pub enum Command {
     /// --csv: the response at every speed and station; --plot: a Bode plot (amplitude and phase
     /// against speed); --html: the rotor drawing and the Bode plot with values on hover.
     Unbalance(unbalance::UnbalanceArgs),
+    /// Order tracks (1X, 2X, 3X … at every disk and bearing) of the periodic steady state with
+    /// breathing cracks, gravity and unbalance, by harmonic balance over a speed grid.
+    ///
+    /// -o F.json|F.csv: the tracks file (the format `track` writes and `identify --orders`
+    /// reads); --csv: the same as CSV; --plot: Bode and polar plots of the first station;
+    /// --html: the rotor drawing, Bode plots of every station and the polar plot; --json: the
+    /// tracks file on standard output.
+    Orders(orders::OrdersArgs),
     /// Time response with breathing cracks, gravity and unbalance, at constant speed or over a
     /// speed ramp: orbit, signal, spectrum.
     ///
@@ -73,6 +83,12 @@ pub enum Command {
     /// Resonance peaks of measured signals (CSV: time, sensors): interpolated frequency and its
     /// uncertainty per peak.
     Spectrum(spectrum::SpectrumArgs),
+    /// Order tracking of signals (CSV: time, shaft angle, keyphasor or speed, displacement
+    /// sensors): the 1X … KX vectors of every sensor against speed, with a noise estimate.
+    ///
+    /// -o F.json|F.csv: the tracks file; --plot: Bode and polar plots of one sensor; --html:
+    /// Bode plots of every sensor and the polar plot; --json: the tracks on standard output.
+    Track(track::TrackArgs),
     /// Run an FMI 2.0 co-simulation FMU (this project's or any other) with the built-in
     /// master and write its outputs as CSV.
     Cosim(cosim::CosimArgs),
@@ -97,10 +113,12 @@ pub fn run(cli: Cli) -> rotorcrack::Result<()> {
         Command::Material(a) => material::run(a),
         Command::Lfc(a) => crack_flexibility::run(a),
         Command::Unbalance(a) => unbalance::run(a),
+        Command::Orders(a) => orders::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Identify(a) => identify::run(a),
         Command::Spectrum(a) => spectrum::run(a),
+        Command::Track(a) => track::run(a),
         Command::Cosim(a) => cosim::run(a),
         Command::ImportRoss(a) => ross::import(a),
         Command::ExportRoss(a) => ross::export(a),

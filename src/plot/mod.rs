@@ -13,11 +13,13 @@ use plotters::prelude::*;
 mod campbell;
 mod contour;
 mod heatmap;
+mod orders;
 mod panels;
 mod shapes;
 
 pub use campbell::campbell;
 pub use heatmap::{HeatPanel, heatmaps};
+pub use orders::order_tracks;
 pub use panels::{Dash, Look, Panel, Profile, panels, profiles};
 pub use shapes::{RotorSketch, mode_shapes};
 

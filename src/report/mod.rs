@@ -23,6 +23,7 @@ use crate::error::{Error, Result};
 pub mod campbell;
 pub mod cracks;
 pub mod modes;
+pub mod orders;
 pub mod response;
 pub mod rotor_drawing;
 

@@ -36,10 +36,11 @@ use nalgebra::DMatrix;
 use rayon::prelude::*;
 
 use crate::analysis::damping::RayleighDamping;
+use crate::analysis::order_tracks::{Direction, OrderTracks, Sensor, TrackPoint};
 use crate::analysis::stations::{self, Station};
 use crate::analysis::transient::breathing_update::Breathing;
 use crate::analysis::transient::gravity_load;
-use crate::analysis::unbalance::{Unbalance, quadratic, unbalance_load};
+use crate::analysis::unbalance::{Phasor, Unbalance, quadratic, unbalance_load};
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
 use crate::linalg::complex_band::{ComplexBandLu, QuadraticBand};
@@ -139,6 +140,45 @@ pub struct HarmonicBalanceResponse {
     pub newton_iterations: Vec<usize>,
     /// Remarks: the rotor's, an undamped model.
     pub warnings: Vec<String>,
+}
+
+impl HarmonicBalanceResponse {
+    /// The orders 1X..HX as tracks (exact: σ = 0) at `speeds_rpm` (the speeds as the caller
+    /// wrote them, one per speed of the run), each station with its axial position.
+    pub fn tracks(&self, rotor: &Rotor, speeds_rpm: &[f64]) -> OrderTracks {
+        let sensors = self
+            .stations
+            .iter()
+            .map(|s| Sensor {
+                name: s.name.clone(),
+                position_m: Some(rotor.nodes_m[s.node]),
+            })
+            .collect();
+        let mut points = Vec::new();
+        for (rpm, row) in speeds_rpm.iter().zip(&self.orders) {
+            for (st, orders) in self.stations.iter().zip(row) {
+                for (direction, xs) in [Direction::V, Direction::W].into_iter().zip(orders) {
+                    for (k, x) in xs.iter().enumerate().skip(1) {
+                        let p = Phasor::of(*x);
+                        points.push(TrackPoint {
+                            speed_rpm: *rpm,
+                            sensor: st.name.clone(),
+                            direction,
+                            order: k as u32,
+                            amplitude_m: p.amplitude,
+                            phase_deg: p.phase_deg,
+                            std_m: 0.0,
+                        });
+                    }
+                }
+            }
+        }
+        OrderTracks::new(
+            format!("harmonic balance, H = {}", self.harmonics),
+            sensors,
+            points,
+        )
+    }
 }
 
 /// Everything of a run that does not depend on the speed.

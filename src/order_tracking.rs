@@ -1,0 +1,497 @@
+//! Computed order tracking: the 1X … KX vectors of sampled sensor signals against speed, from the
+//! shaft angle (recorded, integrated from a speed signal, or interpolated between keyphasor
+//! pulses), in the tracks format of [`crate::analysis::order_tracks`].
+//!
+//! **Method.** The record is cut into windows of R whole revolutions of the shaft angle φ. In
+//! each window every channel is fitted by least squares with
+//! $x(t_j) = c_0 + \sum_{k=1}^{K} (a_k\cos k\varphi_j + b_k\sin k\varphi_j)$ at its own samples:
+//! with samples uniform in angle this is the DFT over whole revolutions of resampled data, and
+//! it needs no resampling (no interpolation error) when they are not. The kX vector is
+//! $X_k = a_k - ib_k$, so the component is $|X_k|\cos(k\varphi + \arg X_k)$, the phase convention
+//! of [`crate::analysis::order_tracks::PHASE_CONVENTION`]; $c_0$ (the probe gap) is not reported.
+//! A window's speed is its angle span over its time span.
+//!
+//! **Noise.** The residual variance $\hat\sigma^2 = \mathrm{RSS}/(N - 2K - 1)$ and the diagonal of
+//! $(A^TA)^{-1}$ give each vector part's standard deviation, about $\hat\sigma\sqrt{2/N}$ for N
+//! samples (the reported `std_m`). It counts the broadband noise and whatever the K orders do not
+//! explain (orders above K, resonances not locked to the speed).
+//!
+//! **Ramp rate.** The fit takes the vectors as constant over a window. On a run-up a vector
+//! changes by about $|dX/d\Omega|\,\dot\Omega\,T_w$ over the window's duration $T_w$; the
+//! tracks follow a resonance of half-power width $2\zeta\omega$ when that width is crossed in
+//! many windows. The documentation (docs/orders.md) gives the numbers for the embedded rotor.
+
+use crate::analysis::order_tracks::{Direction, OrderTracks, Sensor, TrackPoint};
+use crate::analysis::unbalance::Phasor;
+use crate::error::{Error, Result};
+use crate::linalg::small_dense::invert_in_place;
+use crate::units::rpm_of_rad_s;
+
+/// One sensor channel: a displacement along v or w.
+#[derive(Debug, Clone)]
+pub struct Channel {
+    /// Sensor name (`disk1`, `bearing1`, …).
+    pub sensor: String,
+    /// Direction.
+    pub direction: Direction,
+    /// Samples \[m\], one per time sample.
+    pub samples_m: Vec<f64>,
+}
+
+/// Options of the tracking.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingOptions {
+    /// Whole revolutions per window (≥ 1).
+    pub revolutions: usize,
+    /// Highest order fitted and reported (≥ 1).
+    pub max_order: u32,
+}
+
+impl Default for TrackingOptions {
+    fn default() -> Self {
+        Self {
+            revolutions: 4,
+            max_order: 5,
+        }
+    }
+}
+
+/// The shaft angle at each sample from a speed signal [rad/s], by the trapezoidal rule
+/// (0 at the first sample).
+pub fn angle_from_speed(time_s: &[f64], speed_rad_s: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(time_s.len());
+    let mut a = 0.0;
+    for i in 0..time_s.len() {
+        if i > 0 {
+            a += 0.5 * (speed_rad_s[i] + speed_rad_s[i - 1]) * (time_s[i] - time_s[i - 1]);
+        }
+        out.push(a);
+    }
+    out
+}
+
+/// The shaft angle at each sample from a keyphasor signal: each rising crossing of the level
+/// halfway between the signal's extremes is a pulse (its time interpolated between the two
+/// samples on the cubic through four), the angle is 2π·p at pulse p, and between pulses a cubic Hermite curve
+/// whose slopes at the pulses are those of the parabola through three neighbouring pulses
+/// (exact for a constant angular acceleration). Samples before the first pulse and after the
+/// last get NaN (no angle is known there).
+pub fn angle_from_keyphasor(time_s: &[f64], pulse: &[f64]) -> Result<Vec<f64>> {
+    let (lo, hi) = pulse
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+            (l.min(*v), h.max(*v))
+        });
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+        return Err(Error::invalid(
+            "keyphasor",
+            "a constant signal",
+            "the keyphasor column must pulse once per revolution",
+        ));
+    }
+    let level = 0.5 * (lo + hi);
+    let mut times = Vec::new();
+    for i in 1..pulse.len() {
+        if pulse[i - 1] < level && pulse[i] >= level {
+            let f = crossing(pulse, i, level);
+            times.push(time_s[i - 1] + f * (time_s[i] - time_s[i - 1]));
+        }
+    }
+    if times.len() < 3 {
+        return Err(Error::invalid(
+            "keyphasor",
+            format!("{} pulse(s)", times.len()),
+            "at least 3 pulses (2 revolutions) are needed",
+        ));
+    }
+    let two_pi = std::f64::consts::TAU;
+    // slopes dφ/dt at the pulses: the parabola through the pulse and its neighbours
+    let n = times.len();
+    let slope = |p: usize| -> f64 {
+        let (a, b, c) = if p == 0 {
+            (0, 1, 2)
+        } else if p == n - 1 {
+            (n - 3, n - 2, n - 1)
+        } else {
+            (p - 1, p, p + 1)
+        };
+        let (ta, tb, tc) = (times[a], times[b], times[c]);
+        let (ya, yb, yc) = (two_pi * a as f64, two_pi * b as f64, two_pi * c as f64);
+        let t = times[p];
+        // derivative of the Lagrange parabola at t
+        ya * ((t - tb) + (t - tc)) / ((ta - tb) * (ta - tc))
+            + yb * ((t - ta) + (t - tc)) / ((tb - ta) * (tb - tc))
+            + yc * ((t - ta) + (t - tb)) / ((tc - ta) * (tc - tb))
+    };
+    let slopes: Vec<f64> = (0..n).map(slope).collect();
+    let mut out = Vec::with_capacity(time_s.len());
+    let mut p = 0;
+    for &t in time_s {
+        if t < times[0] || t > times[n - 1] {
+            out.push(f64::NAN);
+            continue;
+        }
+        while p + 2 < n && t > times[p + 1] {
+            p += 1;
+        }
+        let h = times[p + 1] - times[p];
+        let s = (t - times[p]) / h;
+        let (h00, h10, h01, h11) = (
+            2.0 * s * s * s - 3.0 * s * s + 1.0,
+            s * s * s - 2.0 * s * s + s,
+            -2.0 * s * s * s + 3.0 * s * s,
+            s * s * s - s * s,
+        );
+        out.push(
+            h00 * two_pi * p as f64
+                + h10 * h * slopes[p]
+                + h01 * two_pi * (p + 1) as f64
+                + h11 * h * slopes[p + 1],
+        );
+    }
+    Ok(out)
+}
+
+/// Where between samples i − 1 and i (as a fraction in [0, 1]) `signal` crosses `level`
+/// upwards: on the cubic through samples i − 2 … i + 1 where they exist (found by bisection;
+/// it crosses inside since sample i − 1 is below and sample i at or above), else on the line.
+fn crossing(signal: &[f64], i: usize, level: f64) -> f64 {
+    let (a, b) = (signal[i - 1] - level, signal[i] - level);
+    if i < 2 || i + 1 >= signal.len() {
+        return -a / (b - a);
+    }
+    let (ym, yp) = (signal[i - 2] - level, signal[i + 1] - level);
+    // Lagrange cubic through s = −1, 0, 1, 2
+    let p = |s: f64| {
+        -ym * s * (s - 1.0) * (s - 2.0) / 6.0 + a * (s + 1.0) * (s - 1.0) * (s - 2.0) / 2.0
+            - b * (s + 1.0) * s * (s - 2.0) / 2.0
+            + yp * (s + 1.0) * s * (s - 1.0) / 6.0
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if p(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Order tracks of `channels` sampled at `time_s` with shaft angle `angle_rad` (unwrapped,
+/// increasing; NaN where unknown), as the module docs say.
+pub fn track(
+    time_s: &[f64],
+    angle_rad: &[f64],
+    channels: &[Channel],
+    options: &TrackingOptions,
+    sensors: Vec<Sensor>,
+    source: &str,
+) -> Result<OrderTracks> {
+    let n = time_s.len();
+    if angle_rad.len() != n || channels.iter().any(|c| c.samples_m.len() != n) {
+        return Err(Error::invalid(
+            "signals",
+            "columns of different lengths",
+            "time, angle and every channel need one value per sample",
+        ));
+    }
+    if channels.is_empty() {
+        return Err(Error::invalid(
+            "signals",
+            "no sensor channel",
+            "need at least one displacement column <sensor>_v_m or <sensor>_w_m",
+        ));
+    }
+    if options.revolutions == 0 {
+        return Err(Error::invalid("revolutions", 0, "must be at least 1"));
+    }
+    if !(1..=64).contains(&options.max_order) {
+        return Err(Error::invalid(
+            "max_order",
+            options.max_order,
+            "must be in 1..=64",
+        ));
+    }
+    let known: Vec<usize> = (0..n).filter(|&i| angle_rad[i].is_finite()).collect();
+    if known.len() < 2 {
+        return Err(Error::invalid(
+            "shaft angle",
+            "unknown",
+            "no sample has an angle",
+        ));
+    }
+    if known.windows(2).any(|w| angle_rad[w[1]] < angle_rad[w[0]]) {
+        return Err(Error::invalid(
+            "shaft angle",
+            "decreasing",
+            "the angle must not decrease (unwrap it; a shaft turning backwards is not tracked)",
+        ));
+    }
+    let two_pi = std::f64::consts::TAU;
+    let window_rad = two_pi * options.revolutions as f64;
+    let first = angle_rad[known[0]];
+    let last = angle_rad[*known.last().expect("two or more")];
+    let start = (first / two_pi).ceil() * two_pi;
+    let windows = ((last - start) / window_rad).floor().max(0.0) as usize;
+    if windows == 0 {
+        return Err(Error::invalid(
+            "signals",
+            format!("{:.2} revolutions", (last - first) / two_pi),
+            format!(
+                "the record holds no window of {} whole revolution(s)",
+                options.revolutions
+            ),
+        ));
+    }
+    let k_max = options.max_order as usize;
+    let p = 2 * k_max + 1;
+    let mut points = Vec::new();
+    let mut cursor = 0usize;
+    for w in 0..windows {
+        let (a0, a1) = (
+            start + w as f64 * window_rad,
+            start + (w + 1) as f64 * window_rad,
+        );
+        while cursor < known.len() && angle_rad[known[cursor]] < a0 {
+            cursor += 1;
+        }
+        let mut end = cursor;
+        while end < known.len() && angle_rad[known[end]] < a1 {
+            end += 1;
+        }
+        let idx = &known[cursor..end];
+        let samples_per_rev = idx.len() as f64 / options.revolutions as f64;
+        if idx.len() < p + 2 || samples_per_rev < 2.0 * k_max as f64 + 2.0 {
+            return Err(Error::invalid(
+                "signals",
+                format!("{samples_per_rev:.1} samples per revolution"),
+                format!(
+                    "tracking up to {k_max}X needs more than {} samples per revolution (the sample \
+                     rate is too low for the speed; lower --orders)",
+                    2 * k_max + 2
+                ),
+            ));
+        }
+        let (i0, i1) = (idx[0], idx[idx.len() - 1]);
+        let speed_rad_s = (angle_rad[i1] - angle_rad[i0]) / (time_s[i1] - time_s[i0]);
+        // normal equations of the harmonic fit
+        let mut ata = vec![0.0; p * p];
+        let mut rows = Vec::with_capacity(idx.len() * p);
+        for &i in idx {
+            let a = angle_rad[i];
+            let mut row = vec![1.0; p];
+            for k in 1..=k_max {
+                let (s, c) = (k as f64 * a).sin_cos();
+                row[2 * k - 1] = c;
+                row[2 * k] = s;
+            }
+            for r in 0..p {
+                for c in 0..p {
+                    ata[r * p + c] += row[r] * row[c];
+                }
+            }
+            rows.extend(row);
+        }
+        invert_in_place(&mut ata, p)?;
+        let inverse = ata;
+        for ch in channels {
+            let mut atb = vec![0.0; p];
+            for (j, &i) in idx.iter().enumerate() {
+                for r in 0..p {
+                    atb[r] += rows[j * p + r] * ch.samples_m[i];
+                }
+            }
+            let coef: Vec<f64> = (0..p)
+                .map(|r| (0..p).map(|c| inverse[r * p + c] * atb[c]).sum())
+                .collect();
+            let rss: f64 = idx
+                .iter()
+                .enumerate()
+                .map(|(j, &i)| {
+                    let fit: f64 = (0..p).map(|r| rows[j * p + r] * coef[r]).sum();
+                    (ch.samples_m[i] - fit).powi(2)
+                })
+                .sum();
+            let variance = rss / (idx.len() - p) as f64;
+            for k in 1..=k_max {
+                let x = faer::c64::new(coef[2 * k - 1], -coef[2 * k]);
+                let var_part = 0.5
+                    * (inverse[(2 * k - 1) * p + 2 * k - 1] + inverse[2 * k * p + 2 * k])
+                    * variance;
+                let ph = Phasor::of(x);
+                points.push(TrackPoint {
+                    speed_rpm: rpm_of_rad_s(speed_rad_s),
+                    sensor: ch.sensor.clone(),
+                    direction: ch.direction,
+                    order: k as u32,
+                    amplitude_m: ph.amplitude,
+                    phase_deg: ph.phase_deg,
+                    std_m: var_part.max(0.0).sqrt(),
+                });
+            }
+        }
+        cursor = end;
+    }
+    let mut sensors = sensors;
+    for ch in channels {
+        if !sensors.iter().any(|s| s.name == ch.sensor) {
+            sensors.push(Sensor {
+                name: ch.sensor.clone(),
+                position_m: None,
+            });
+        }
+    }
+    sensors.retain(|s| channels.iter().any(|c| c.sensor == s.name));
+    Ok(OrderTracks::new(source, sensors, points))
+}
+
+/// The channel a column name stands for: `<sensor>_v_m` or `<sensor>_w_m` (the displacement
+/// columns of `simulate --csv`).
+pub fn channel_of_column(name: &str) -> Option<(String, Direction)> {
+    let n = name.trim();
+    for (suffix, d) in [("_v_m", Direction::V), ("_w_m", Direction::W)] {
+        if let Some(sensor) = n.strip_suffix(suffix)
+            && !sensor.is_empty()
+        {
+            return Some((sensor.to_string(), d));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Signals made of known orders on a run-up (angle from a constant acceleration), sampled
+    /// at 2 kHz: every vector is recovered to 1e-9 of the largest from the recorded or integrated angle,
+    /// and to 1e-6 from keyphasor pulses (the Hermite curve between them).
+    #[test]
+    fn known_orders_are_recovered() {
+        let dt = 5e-4;
+        let (w0, alpha) = (100.0, 40.0);
+        let t: Vec<f64> = (0..8000).map(|i| i as f64 * dt).collect();
+        let angle: Vec<f64> = t.iter().map(|t| w0 * t + 0.5 * alpha * t * t).collect();
+        let speed: Vec<f64> = t.iter().map(|t| w0 + alpha * t).collect();
+        let truth = [(1usize, 2e-6, 0.4), (2, 5e-7, -2.0), (3, 1e-7, 2.9)];
+        let samples: Vec<f64> = angle
+            .iter()
+            .map(|a| {
+                3e-5 + truth
+                    .iter()
+                    .map(|(k, amp, ph)| amp * (*k as f64 * a + ph).cos())
+                    .sum::<f64>()
+            })
+            .collect();
+        // a keyphasor whose rising crossing of its mid level is the mark (a smooth once-per-turn
+        // signal, so that the crossing's linear interpolation between samples is nearly exact)
+        let pulse: Vec<f64> = angle.iter().map(|a| a.sin()).collect();
+        let channels = vec![Channel {
+            sensor: "disk1".into(),
+            direction: Direction::V,
+            samples_m: samples,
+        }];
+        let options = TrackingOptions {
+            revolutions: 2,
+            max_order: 4,
+        };
+        let from_pulses = angle_from_keyphasor(&t, &pulse).unwrap();
+        for (how, a, tol) in [
+            ("angle", angle.clone(), 1e-9),
+            ("speed", angle_from_speed(&t, &speed), 1e-9),
+            ("keyphasor", from_pulses, 1e-6),
+        ] {
+            let tracks = track(&t, &a, &channels, &options, Vec::new(), how).unwrap();
+            assert!(tracks.points.len() > 40);
+            for p in &tracks.points {
+                let expect = truth.iter().find(|(k, _, _)| *k as u32 == p.order);
+                let (amp, ph) = expect.map_or((0.0, 0.0), |(_, a, p)| (*a, *p));
+                let x = p.vector();
+                let e = faer::c64::new(amp * ph.cos(), amp * ph.sin());
+                assert!(
+                    (x - e).norm() <= tol * 2e-6,
+                    "{how}: order {} at {} rpm: {x} vs {e}",
+                    p.order,
+                    p.speed_rpm
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn noise_estimate_matches_the_true_spread() {
+        // white noise of σ on a 1X signal at constant speed; the spread of the fitted vector
+        // parts over many windows against the reported std (within 20 %)
+        let dt = 1e-3;
+        let n = 200_000;
+        let t: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+        let angle: Vec<f64> = t.iter().map(|t| 60.0 * t).collect();
+        let sigma = 1e-7;
+        // a reproducible Gaussian stream (Box–Muller on a linear congruential generator)
+        let mut state: u64 = 12345;
+        let mut uniform = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let samples: Vec<f64> = angle
+            .iter()
+            .map(|a| {
+                let g = (-2.0 * uniform().ln()).sqrt() * (std::f64::consts::TAU * uniform()).cos();
+                1e-6 * a.cos() + sigma * g
+            })
+            .collect();
+        let channels = vec![Channel {
+            sensor: "s".into(),
+            direction: Direction::W,
+            samples_m: samples,
+        }];
+        let options = TrackingOptions {
+            revolutions: 4,
+            max_order: 3,
+        };
+        let tracks = track(&t, &angle, &channels, &options, Vec::new(), "noise").unwrap();
+        let ones: Vec<_> = tracks.points.iter().filter(|p| p.order == 1).collect();
+        let mean_re = ones.iter().map(|p| p.vector().re).sum::<f64>() / ones.len() as f64;
+        let spread = (ones
+            .iter()
+            .map(|p| (p.vector().re - mean_re).powi(2))
+            .sum::<f64>()
+            / (ones.len() - 1) as f64)
+            .sqrt();
+        let reported = ones.iter().map(|p| p.std_m).sum::<f64>() / ones.len() as f64;
+        assert!(ones.len() > 400);
+        assert!(
+            (reported / spread - 1.0).abs() < 0.2,
+            "reported {reported:e}, spread {spread:e}"
+        );
+    }
+
+    #[test]
+    fn bad_records_are_refused() {
+        let t: Vec<f64> = (0..100).map(|i| i as f64 * 1e-3).collect();
+        let ch = vec![Channel {
+            sensor: "s".into(),
+            direction: Direction::V,
+            samples_m: vec![0.0; 100],
+        }];
+        let slow: Vec<f64> = t.iter().map(|t| 10.0 * t).collect();
+        // under one revolution
+        assert!(track(&t, &slow, &ch, &TrackingOptions::default(), vec![], "x").is_err());
+        // too few samples per revolution for 5X
+        let fast: Vec<f64> = t.iter().map(|t| 3000.0 * t).collect();
+        let e = track(&t, &fast, &ch, &TrackingOptions::default(), vec![], "x").unwrap_err();
+        assert!(e.to_string().contains("samples per revolution"), "{e}");
+        let back: Vec<f64> = t.iter().map(|t| -100.0 * t).collect();
+        assert!(track(&t, &back, &ch, &TrackingOptions::default(), vec![], "x").is_err());
+        assert!(angle_from_keyphasor(&t, &[1.0; 100]).is_err());
+        assert_eq!(
+            channel_of_column("bearing2_w_m"),
+            Some(("bearing2".into(), Direction::W))
+        );
+        assert_eq!(channel_of_column("disk1_vdot_m_s"), None);
+    }
+}
