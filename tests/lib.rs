@@ -18,6 +18,7 @@ mod identify_cracks;
 mod identify_damage_map;
 mod identify_lm_errors;
 mod identify_one_crack;
+mod identify_orders;
 mod modal_beam_closed_form;
 mod modal_rotating_analytic;
 mod modal_solvers_agree;

@@ -186,7 +186,7 @@ pub struct Problem<'r> {
     rotor: &'r Rotor,
     harmonics: usize,
     unbalance: Vec<Unbalance>,
-    gravity: Option<Vec<f64>>,
+    gravity: bool,
     structural: Option<Banded>,
     /// M, C + C_s, K when no bearing depends on the speed (the speed's ΩG is added per LU)
     fixed: Option<QuadraticBand>,
@@ -270,12 +270,25 @@ impl<'r> Problem<'r> {
             rotor,
             harmonics: h,
             unbalance: options.unbalance.clone(),
-            gravity: options.gravity.then(|| gravity_load(rotor)),
+            gravity: options.gravity,
             structural,
             fixed,
             basis: breathing.basis(rotor.dof_count()),
             forces,
         })
+    }
+
+    /// $\Lambda_k$ at `speed_rad_s`, factorised (of the rotor as built, its cracks at rest).
+    pub fn factor_harmonic(&self, speed_rad_s: f64, k: usize) -> Result<ComplexBandLu> {
+        let local = match self.fixed {
+            Some(_) => None,
+            None => Some(quadratic(
+                self.rotor,
+                self.structural.as_ref(),
+                speed_rad_s,
+            )?),
+        };
+        self.factor(speed_rad_s, k, local.as_ref())
     }
 
     /// $\Lambda_k$ at `speed_rad_s`, factorised.
@@ -305,8 +318,24 @@ impl<'r> Problem<'r> {
         })
     }
 
-    /// The periodic steady state at `speed_rad_s`.
+    /// The periodic steady state at `speed_rad_s` under the options' loads.
     pub fn solve(&self, speed_rad_s: f64) -> Result<PeriodicSolution> {
+        let case = LoadCase {
+            gravity: self.gravity,
+            unbalance: self.unbalance.clone(),
+        };
+        let mut out = self.solve_cases(speed_rad_s, std::slice::from_ref(&case))?;
+        Ok(out.remove(0))
+    }
+
+    /// The periodic steady states at `speed_rad_s` under several load cases, sharing the
+    /// factorisations and the condensed Jacobian (the response is linear in the loads: this is
+    /// how an identification separates the unbalance's part from the weight's).
+    pub fn solve_cases(
+        &self,
+        speed_rad_s: f64,
+        cases: &[LoadCase],
+    ) -> Result<Vec<PeriodicSolution>> {
         if !(speed_rad_s.is_finite() && speed_rad_s >= 0.0) {
             return Err(Error::invalid(
                 "speeds_rad_s",
@@ -321,23 +350,33 @@ impl<'r> Problem<'r> {
             None => Some(quadratic(rotor, self.structural.as_ref(), speed_rad_s)?),
         };
         let zero = c64::new(0.0, 0.0);
-        // loads: F_0 = F_g, F_1 = F̂_u / 2 (F_u = F̂ e^{iφ} + conj, halved)
-        let mut loads: Vec<Option<Vec<c64>>> = vec![None; h + 1];
-        if let Some(g) = &self.gravity {
-            loads[0] = Some(g.iter().map(|v| c64::new(*v, 0.0)).collect());
+        let gravity: Vec<c64> = gravity_load(rotor)
+            .into_iter()
+            .map(|v| c64::new(v, 0.0))
+            .collect();
+        // per case: F_0 = F_g, F_1 = F̂_u / 2 (F_u = (F̂ e^{iφ} + conj) / 2)
+        let mut loads: Vec<[Option<Vec<c64>>; 2]> = Vec::with_capacity(cases.len());
+        for case in cases {
+            let f1 = if case.unbalance.is_empty() {
+                None
+            } else {
+                let f = unbalance_load(rotor, &case.unbalance, speed_rad_s)?;
+                Some(f.into_iter().map(|v| v * 0.5).collect())
+            };
+            loads.push([case.gravity.then(|| gravity.clone()), f1]);
         }
-        if !self.unbalance.is_empty() {
-            let f = unbalance_load(rotor, &self.unbalance, speed_rad_s)?;
-            loads[1] = Some(f.into_iter().map(|v| v * 0.5).collect());
-        }
-        // per harmonic: Y_k = Λ_k⁻¹F_k, W_k = Λ_k⁻¹U
-        let mut y = vec![vec![zero; n]; h + 1];
+        // per harmonic: Y_k = Λ_k⁻¹F_k (per case), W_k = Λ_k⁻¹U
+        let mut y = vec![vec![vec![zero; n]; h + 1]; cases.len()];
         let mut w: Vec<Vec<Vec<c64>>> = Vec::with_capacity(h + 1);
         for k in 0..=h {
             let lu = self.factor(speed_rad_s, k, local.as_ref())?;
-            if let Some(f) = &loads[k] {
-                y[k].copy_from_slice(f);
-                lu.solve_in_place(&mut y[k]);
+            if k <= 1 {
+                for (c, l) in loads.iter().enumerate() {
+                    if let Some(f) = &l[k] {
+                        y[c][k].copy_from_slice(f);
+                        lu.solve_in_place(&mut y[c][k]);
+                    }
+                }
             }
             let mut cols = Vec::with_capacity(m);
             for u in &self.basis {
@@ -348,12 +387,15 @@ impl<'r> Problem<'r> {
             w.push(cols);
         }
         if m == 0 {
-            return Ok(PeriodicSolution {
-                speed_rad_s,
-                harmonics: y,
-                newton_iterations: 0,
-                residual: 0.0,
-            });
+            return Ok(y
+                .into_iter()
+                .map(|harmonics| PeriodicSolution {
+                    speed_rad_s,
+                    harmonics,
+                    newton_iterations: 0,
+                    residual: 0.0,
+                })
+                .collect());
         }
         let project = |x: &[c64]| -> Vec<c64> {
             self.basis
@@ -361,7 +403,7 @@ impl<'r> Problem<'r> {
                 .map(|u| u.iter().zip(x).map(|(a, b)| b * *a).sum())
                 .collect()
         };
-        // condensed: R_k = UᵀW_k, Z_k^lin = UᵀY_k, for k = 0..=H; k < 0 by conjugation
+        // condensed: R_k = UᵀW_k for k = 0..=H; k < 0 by conjugation
         let r_pos: Vec<DMatrix<c64>> = w
             .iter()
             .map(|cols| {
@@ -384,19 +426,12 @@ impl<'r> Problem<'r> {
                 r_pos[(-k) as usize].map(|v| v.conj())
             }
         };
-        let mut z_lin = vec![zero; size];
-        for k in 0..=hi {
-            let zl = project(&y[k as usize]);
-            for a in 0..m {
-                z_lin[block(k) + a] = zl[a];
-                z_lin[block(-k) + a] = zl[a].conj();
-            }
-        }
+        let r_all: Vec<DMatrix<c64>> = (-hi..=hi).map(r_of).collect();
         // J = I + R_k D̃_{k−l}: D̃ is block diagonal by element
         let mut jac = DMatrix::<c64>::identity(size, size);
         let elements = self.forces.elements();
         for k in -hi..=hi {
-            let rk = r_of(k);
+            let rk = &r_all[(k + hi) as usize];
             for l in -hi..=hi {
                 for e in 0..elements {
                     let d = self.forces.coefficient(k - l, e);
@@ -413,77 +448,98 @@ impl<'r> Problem<'r> {
             }
         }
         let lu = jac.lu();
-        let residual_of = |z: &[c64]| -> Vec<c64> {
-            let g = self.forces.force_harmonics(z);
-            let mut r = vec![zero; size];
-            for k in -hi..=hi {
-                let rk = r_of(k);
-                for a in 0..m {
-                    let mut s = z[block(k) + a] - z_lin[block(k) + a];
-                    for b in 0..m {
-                        s += rk[(a, b)] * g[block(k) + b];
-                    }
-                    r[block(k) + a] = s;
-                }
-            }
-            r
-        };
         let norm = |v: &[c64]| v.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
-        let mut z = z_lin.clone();
-        let mut iterations = 0;
-        let mut relative;
-        loop {
-            let r = residual_of(&z);
-            let scale = norm(&z).max(norm(&z_lin));
-            relative = if scale > 0.0 { norm(&r) / scale } else { 0.0 };
-            if !relative.is_finite() {
-                return Err(Error::numerical(
-                    "harmonic balance",
-                    format!("the residual is not finite at {speed_rad_s} rad/s"),
-                ));
-            }
-            if relative <= NEWTON_TOLERANCE {
-                break;
-            }
-            if iterations == MAX_NEWTON_ITERATIONS {
-                return Err(Error::numerical(
-                    "harmonic balance",
-                    format!(
-                        "Newton did not converge in {MAX_NEWTON_ITERATIONS} iterations at \
-                         {speed_rad_s} rad/s (relative residual {relative:.3e})"
-                    ),
-                ));
-            }
-            let step = lu
-                .solve(&nalgebra::DVector::from_column_slice(&r))
-                .ok_or_else(|| {
-                    Error::unsolvable(format!(
-                        "the harmonic-balance Jacobian is singular at {speed_rad_s} rad/s"
-                    ))
-                })?;
-            for (zi, s) in z.iter_mut().zip(step.iter()) {
-                *zi -= s;
-            }
-            iterations += 1;
-        }
-        // Q_k = Y_k − W_k G_k
-        let g = self.forces.force_harmonics(&z);
-        let mut q = y;
-        for k in 0..=h {
-            let gk = &g[block(k as isize)..block(k as isize) + m];
-            for (col, gb) in w[k].iter().zip(gk) {
-                for (qi, wi) in q[k].iter_mut().zip(col) {
-                    *qi -= wi * gb;
+        let mut out = Vec::with_capacity(cases.len());
+        for yc in y {
+            let mut z_lin = vec![zero; size];
+            for k in 0..=hi {
+                let zl = project(&yc[k as usize]);
+                for a in 0..m {
+                    z_lin[block(k) + a] = zl[a];
+                    z_lin[block(-k) + a] = zl[a].conj();
                 }
             }
+            let residual_of = |z: &[c64]| -> Vec<c64> {
+                let g = self.forces.force_harmonics(z);
+                let mut r = vec![zero; size];
+                for k in -hi..=hi {
+                    let rk = &r_all[(k + hi) as usize];
+                    for a in 0..m {
+                        let mut s = z[block(k) + a] - z_lin[block(k) + a];
+                        for b in 0..m {
+                            s += rk[(a, b)] * g[block(k) + b];
+                        }
+                        r[block(k) + a] = s;
+                    }
+                }
+                r
+            };
+            let mut z = z_lin.clone();
+            let mut iterations = 0;
+            let mut relative;
+            loop {
+                let r = residual_of(&z);
+                let scale = norm(&z).max(norm(&z_lin));
+                relative = if scale > 0.0 { norm(&r) / scale } else { 0.0 };
+                if !relative.is_finite() {
+                    return Err(Error::numerical(
+                        "harmonic balance",
+                        format!("the residual is not finite at {speed_rad_s} rad/s"),
+                    ));
+                }
+                if relative <= NEWTON_TOLERANCE {
+                    break;
+                }
+                if iterations == MAX_NEWTON_ITERATIONS {
+                    return Err(Error::numerical(
+                        "harmonic balance",
+                        format!(
+                            "Newton did not converge in {MAX_NEWTON_ITERATIONS} iterations at \
+                             {speed_rad_s} rad/s (relative residual {relative:.3e})"
+                        ),
+                    ));
+                }
+                let step = lu
+                    .solve(&nalgebra::DVector::from_column_slice(&r))
+                    .ok_or_else(|| {
+                        Error::unsolvable(format!(
+                            "the harmonic-balance Jacobian is singular at {speed_rad_s} rad/s"
+                        ))
+                    })?;
+                for (zi, s) in z.iter_mut().zip(step.iter()) {
+                    *zi -= s;
+                }
+                iterations += 1;
+            }
+            // Q_k = Y_k − W_k G_k
+            let g = self.forces.force_harmonics(&z);
+            let mut q = yc;
+            for k in 0..=h {
+                let gk = &g[block(k as isize)..block(k as isize) + m];
+                for (col, gb) in w[k].iter().zip(gk) {
+                    for (qi, wi) in q[k].iter_mut().zip(col) {
+                        *qi -= wi * gb;
+                    }
+                }
+            }
+            out.push(PeriodicSolution {
+                speed_rad_s,
+                harmonics: q,
+                newton_iterations: iterations,
+                residual: relative,
+            });
         }
-        Ok(PeriodicSolution {
-            speed_rad_s,
-            harmonics: q,
-            newton_iterations: iterations,
-            residual: relative,
-        })
+        Ok(out)
     }
+}
+
+/// The loads of one harmonic-balance solve.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LoadCase {
+    /// The weight along −Y.
+    pub gravity: bool,
+    /// Unbalances.
+    pub unbalance: Vec<Unbalance>,
 }
 
 /// Order vectors of `rotor` at the named stations over `options.speeds_rad_s`.

@@ -29,6 +29,7 @@ pub mod damage_map;
 pub mod forward;
 pub mod lm;
 pub mod measurement;
+pub mod orders;
 
 use argmin::core::{Executor, State};
 use nalgebra::DMatrix;
@@ -216,7 +217,7 @@ const SECOND_CRACK_START_DEPTHS: [f64; 2] = [0.25, 0.5];
 const MAP_PLACES_TRIED: usize = 4;
 
 /// 95 % quantiles of χ² with 1…8 degrees of freedom.
-const CHI2_95: [f64; 8] = [3.84, 5.99, 7.81, 9.49, 11.07, 12.59, 14.07, 15.51];
+pub(crate) const CHI2_95: [f64; 8] = [3.84, 5.99, 7.81, 9.49, 11.07, 12.59, 14.07, 15.51];
 
 /// A local solution.
 #[derive(Debug, Clone)]
@@ -249,7 +250,7 @@ fn local_fit(forward: &Forward, start: Vec<f64>) -> Result<Fit> {
 }
 
 /// Standard deviations from $(J^TJ)^{-1}$ over the parameters with information (others ∞).
-fn standard_deviations(jacobian: &[Vec<f64>], m: usize) -> Vec<f64> {
+pub(crate) fn standard_deviations(jacobian: &[Vec<f64>], m: usize) -> Vec<f64> {
     let jm = DMatrix::from_fn(jacobian.len(), m, |i, k| jacobian[i][k]);
     let jtj = jm.transpose() * &jm;
     let scale = (0..m).map(|k| jtj[(k, k)]).fold(0.0, f64::max);

@@ -1,0 +1,141 @@
+//! Crack identification from order tracks (`rotorcrack::analysis::identify::orders`): seeded
+//! cracks recovered from noisy run-up tracks with an unknown unbalance, and healthy rotors
+//! reported healthy.
+
+use std::time::Instant;
+
+use rotorcrack::analysis::harmonic_balance::{self, HarmonicBalanceOptions};
+use rotorcrack::analysis::identify::CrackCount;
+use rotorcrack::analysis::identify::orders::{OrderFitOptions, run};
+use rotorcrack::analysis::order_tracks::OrderTracks;
+use rotorcrack::analysis::stations;
+use rotorcrack::analysis::unbalance::Unbalance;
+use rotorcrack::model::definition::{CrackDefinition, RotorDefinition};
+use rotorcrack::model::file::ModelFile;
+use rotorcrack::model::rotor::Rotor;
+use rotorcrack::units::rad_s_of_rpm;
+
+/// A reproducible Gaussian stream (Box–Muller on a 64-bit linear congruential generator).
+struct Gauss(u64);
+
+impl Gauss {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn next(&mut self) -> f64 {
+        (-2.0 * self.uniform().ln()).sqrt() * (std::f64::consts::TAU * self.uniform()).cos()
+    }
+}
+
+/// Tracks of `def` with `crack` (x/L, α/R, θ deg), 1e-4 kg m at `unbalance_deg` on the disk,
+/// 2 % damping, 1000 → 3500 rpm at 50 speeds, orders 1..3 at every station, with white noise of
+/// σ = `sigma_m` on each vector part (and that σ stated).
+fn noisy_tracks(
+    def: &RotorDefinition,
+    crack: Option<(f64, f64, f64)>,
+    unbalance_deg: f64,
+    sigma_m: f64,
+    seed: u64,
+) -> OrderTracks {
+    let mut def = def.clone();
+    if let Some((x, d, theta)) = crack {
+        def.cracks.push(CrackDefinition {
+            position_m: x * def.length_m,
+            depth_ratio: d,
+            orientation_rad: theta.to_radians(),
+        });
+    }
+    let rotor = Rotor::new(def).unwrap();
+    let speeds_rpm: Vec<f64> = (0..50).map(|i| 1000.0 + 2500.0 * i as f64 / 49.0).collect();
+    let mut o =
+        HarmonicBalanceOptions::new(speeds_rpm.iter().map(|r| rad_s_of_rpm(*r)).collect(), 0.02);
+    o.harmonics = 5;
+    o.unbalance = vec![Unbalance {
+        node: stations::reference_node(&rotor),
+        amount_kg_m: 1e-4,
+        phase_rad: unbalance_deg.to_radians(),
+    }];
+    let mut tracks = harmonic_balance::run(&rotor, &o)
+        .unwrap()
+        .tracks(&rotor, &speeds_rpm);
+    tracks.points.retain(|p| p.order <= 3);
+    let mut g = Gauss(seed);
+    for p in &mut tracks.points {
+        let x = p.vector() + faer::c64::new(sigma_m * g.next(), sigma_m * g.next());
+        p.amplitude_m = x.norm();
+        p.phase_deg = x.arg().to_degrees();
+        p.std_m = sigma_m;
+    }
+    tracks
+}
+
+fn options() -> OrderFitOptions {
+    OrderFitOptions {
+        damping_ratio: 0.02,
+        cracks: CrackCount::Auto,
+        ..OrderFitOptions::default()
+    }
+}
+
+/// A small crack (α/R 0.2) at three positions and orientations, unknown unbalance, 1 nm of noise
+/// on each vector part (60 dB below the 1X peak): located within 2 % of L and sized within 0.03,
+/// the truth inside 3σ.
+#[test]
+fn small_cracks_are_recovered_from_run_up_tracks() {
+    let def = ModelFile::default_model().definition().unwrap();
+    for (i, &(x, d, theta, ub)) in [
+        (0.3, 0.2, 40.0, 70.0),
+        (0.62, 0.2, 200.0, -30.0),
+        (0.8, 0.25, 110.0, 150.0),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let tracks = noisy_tracks(&def, Some((x, d, theta)), ub, 1e-9, 11 + i as u64);
+        let start = Instant::now();
+        let id = run(&def, &tracks, &options()).unwrap();
+        let secs = start.elapsed().as_secs_f64();
+        assert_eq!(id.cracks.len(), 1, "{x}: {id:?}");
+        let c = &id.cracks[0];
+        println!(
+            "x {x} α/R {d} θ {theta}: fitted x {:.4} ± {:.1e}, α/R {:.4} ± {:.1e}, θ {:?} ± {:?}, \
+             χ²/n {:.2}, {} solves, {secs:.2} s",
+            c.position,
+            c.position_std,
+            c.depth_ratio,
+            c.depth_ratio_std,
+            c.orientation_deg,
+            c.orientation_deg_std,
+            id.residual_rms.powi(2),
+            id.forward_solves
+        );
+        assert!((c.position - x).abs() < 0.02, "position {c:?}");
+        assert!((c.depth_ratio - d).abs() < 0.03, "depth {c:?}");
+        assert!(
+            (c.position - x).abs() < 3.0 * c.position_std + 1e-6,
+            "{c:?}"
+        );
+        assert!(
+            (c.depth_ratio - d).abs() < 3.0 * c.depth_ratio_std + 1e-6,
+            "{c:?}"
+        );
+        let u = &id.unbalance[0];
+        assert!((u.amount_kg_m / 1e-4 - 1.0).abs() < 0.05, "{u:?}");
+    }
+}
+
+/// Healthy rotors at three unbalance phases: no crack reported.
+#[test]
+fn healthy_rotors_are_reported_healthy() {
+    let def = ModelFile::default_model().definition().unwrap();
+    for (i, ub) in [0.0, 120.0, 250.0].iter().enumerate() {
+        let tracks = noisy_tracks(&def, None, *ub, 1e-9, 100 + i as u64);
+        let id = run(&def, &tracks, &options()).unwrap();
+        println!("healthy, unbalance at {ub}°: {:?}", id.model_selection);
+        assert!(id.cracks.is_empty(), "{id:?}");
+    }
+}
