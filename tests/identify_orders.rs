@@ -139,3 +139,115 @@ fn healthy_rotors_are_reported_healthy() {
         assert!(id.cracks.is_empty(), "{id:?}");
     }
 }
+
+/// The whole chain on data the identification model did not make: a run-up simulated by the
+/// time core (1200 → 3000 rpm in 12 s, 2 kHz) on a mesh twice as fine (50 elements) with both
+/// bearings 5 % stiffer than the model says, tracked by `order_tracking`, then fitted with one
+/// stiffness scale per bearing on the 25-element model. α/R 0.2 at 0.4 L, mouth at 60°.
+/// Without the bearing scales the same data give a crack at 0.11 L (docs/orders.md lists how
+/// far each model error moves the estimate).
+#[test]
+fn time_domain_run_up_on_another_mesh_with_stiffer_bearings() {
+    use rotorcrack::analysis::order_tracks::Direction;
+    use rotorcrack::analysis::transient::{
+        self, InitialState, SimulationOptions, TransientOptions,
+    };
+    use rotorcrack::order_tracking::{Channel, TrackingOptions, track};
+    let model = ModelFile::default_model().definition().unwrap();
+    let mut truth = model.clone();
+    truth.elements = 50;
+    for (_, b) in truth.bearings.iter_mut() {
+        for c in b.coefficients.iter_mut() {
+            c.stiffness_n_m *= 1.05;
+        }
+    }
+    truth.cracks.push(CrackDefinition {
+        position_m: 0.4 * truth.length_m,
+        depth_ratio: 0.2,
+        orientation_rad: 60f64.to_radians(),
+    });
+    let rotor = Rotor::new(truth).unwrap();
+    assert!(rotor.element_count() >= 50);
+    let options = TransientOptions {
+        simulation: SimulationOptions {
+            gravity: true,
+            unbalance: vec![Unbalance {
+                node: stations::reference_node(&rotor),
+                amount_kg_m: 1e-4,
+                phase_rad: 0.0,
+            }],
+            damping_ratio: 0.02,
+            initial: InitialState::Static,
+            initial_speed_rad_s: rad_s_of_rpm(1200.0),
+            reduced_modes: 0,
+            kept_nodes: Vec::new(),
+        },
+        final_speed_rad_s: rad_s_of_rpm(3000.0),
+        duration_s: 12.0,
+        step_s: 1e-4,
+        sample_every: 5,
+        impulse: None,
+    };
+    let record = transient::run(&rotor, &options).unwrap();
+    let time: Vec<f64> = record.samples.iter().map(|o| o.time_s).collect();
+    let angle: Vec<f64> = record.samples.iter().map(|o| o.angle_rad).collect();
+    let mut channels = Vec::new();
+    for d in [Direction::V, Direction::W] {
+        channels.push(Channel {
+            sensor: "disk1".into(),
+            direction: d,
+            samples_m: record
+                .samples
+                .iter()
+                .map(|o| o.probe_displacement_m[d.index()])
+                .collect(),
+        });
+        for b in 0..2 {
+            channels.push(Channel {
+                sensor: format!("bearing{}", b + 1),
+                direction: d,
+                samples_m: record
+                    .samples
+                    .iter()
+                    .map(|o| o.bearing_displacement_m[b][d.index()])
+                    .collect(),
+            });
+        }
+    }
+    let tracks = track(
+        &time,
+        &angle,
+        &channels,
+        &TrackingOptions::default(),
+        Vec::new(),
+        "run-up",
+    )
+    .unwrap();
+    let fit = OrderFitOptions {
+        fit_bearings: true,
+        ..options_auto()
+    };
+    let start = Instant::now();
+    let id = run(&model, &tracks, &fit).unwrap();
+    let c = &id.cracks[0];
+    println!(
+        "finer mesh, bearings +5 %: x {:.4}, α/R {:.4}, θ {:?}, bearings {:?}, χ²/n {:.1}, {:.1} s",
+        c.position,
+        c.depth_ratio,
+        c.orientation_deg,
+        id.bearing_scales,
+        id.residual_rms.powi(2),
+        start.elapsed().as_secs_f64()
+    );
+    assert!((c.position - 0.4).abs() < 0.02, "{c:?}");
+    assert!((c.depth_ratio - 0.2).abs() < 0.03, "{c:?}");
+    let theta = c.orientation_deg.expect("orientation identified");
+    assert!((theta - 60.0).abs() < 5.0, "{theta}");
+    for (s, _) in &id.bearing_scales {
+        assert!((s - 1.05).abs() < 0.02, "{:?}", id.bearing_scales);
+    }
+}
+
+fn options_auto() -> OrderFitOptions {
+    options()
+}

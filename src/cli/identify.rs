@@ -21,8 +21,33 @@ pub struct IdentifyArgs {
     /// Measurement file (JSON): the minimal form (relative_std, cracked_hz, optional healthy_hz
     /// and speed_rpm), the full form (peaks[] with std_hz, plane or whirl, speed_rpm) or the
     /// output of `rotorcrack spectrum --json`.
-    #[arg(long, required_unless_present = "batch", conflicts_with = "batch")]
+    #[arg(long, required_unless_present_any = ["batch", "orders"], conflicts_with = "batch")]
     measured: Option<PathBuf>,
+    /// Fit the crack (position, depth, orientation) and the unbalance to a run-up's or
+    /// coast-down's order tracks instead (the file `rotorcrack track` writes, .json or .csv;
+    /// MODEL is then the healthy rotor).
+    #[arg(long, conflicts_with_all = ["measured", "batch", "map", "plot", "html", "fit_temperature"])]
+    orders: Option<PathBuf>,
+    /// With --orders: the highest order fitted (1X … this).
+    #[arg(long, default_value_t = 3)]
+    max_order: u32,
+    /// With --orders: a lower bound of every vector's σ [m] (needed when the file's std_m are 0,
+    /// e.g. tracks predicted by `rotorcrack orders`).
+    #[arg(long, default_value_t = 0.0)]
+    orders_std_m: f64,
+    /// With --orders: the model's Rayleigh damping ratio at the first two bending frequencies
+    /// (the start value with --fit-damping).
+    #[arg(long, default_value_t = 0.0)]
+    damping_ratio: f64,
+    /// With --orders: fit one stiffness scale per bearing as well (bearings known to ~10 %).
+    #[arg(long, requires = "orders")]
+    fit_bearings: bool,
+    /// With --orders: fit the damping ratio as well.
+    #[arg(long, requires = "orders")]
+    fit_damping: bool,
+    /// With --orders: use at most this many speeds, evenly picked (0: all).
+    #[arg(long, default_value_t = 64)]
+    max_speeds: usize,
     /// Identify every measurement file (*.json) in this folder, one result line each (with
     /// --json: one JSON document per line, JSON Lines); a file that fails is reported and the
     /// others are still done (the exit status is then 1).
@@ -324,9 +349,137 @@ fn run_batch(
     Ok(())
 }
 
+/// `identify --orders TRACKS`.
+fn run_orders(
+    a: &IdentifyArgs,
+    path: &std::path::Path,
+    label: &str,
+    cracks: CrackCount,
+) -> RcResult<()> {
+    use rotorcrack::analysis::identify::orders::{self, OrderFitOptions};
+    use rotorcrack::analysis::order_tracks::OrderTracks;
+    let (file, _) = load(&a.model)?;
+    let def = file.definition()?;
+    let tracks = OrderTracks::read(path)?;
+    let options = OrderFitOptions {
+        max_order: a.max_order,
+        damping_ratio: a.damping_ratio,
+        cracks,
+        std_floor_m: a.orders_std_m,
+        fit_bearings: a.fit_bearings,
+        fit_damping: a.fit_damping,
+        max_speeds: a.max_speeds,
+        ..OrderFitOptions::default()
+    };
+    let start = Instant::now();
+    let id = orders::run(&def, &tracks, &options).map_err(|e| match e {
+        Error::InvalidParameter {
+            field,
+            value,
+            reason,
+        } if ["max_order", "std_floor_m", "cracks"].contains(&field.as_str()) => {
+            Error::InvalidParameter {
+                field: match field.as_str() {
+                    "max_order" => "--max-order".into(),
+                    "std_floor_m" => "--orders-std-m".into(),
+                    _ => "--cracks".into(),
+                },
+                value,
+                reason,
+            }
+        }
+        other => other,
+    })?;
+    let wall = start.elapsed().as_secs_f64();
+    if a.json {
+        print_with_model(&id, label, wall);
+        return Ok(());
+    }
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(
+        out,
+        "model: {label}\nfit to {} order vectors (orders 1..{}) at {} speeds from {} in {wall:.2} s \
+         ({} model solves); χ² {:.1}, residual RMS {:.3}",
+        id.residuals / 2,
+        a.max_order,
+        id.speeds,
+        path.display(),
+        id.forward_solves,
+        id.chi2,
+        id.residual_rms
+    );
+    if id.cracks.is_empty() {
+        let _ = writeln!(
+            out,
+            "no crack: the healthy rotor with its unbalance explains the data"
+        );
+    }
+    for c in &id.cracks {
+        let fine = |known: bool, v: f64, std: f64| {
+            if known {
+                format!("{v:.4} ± {std:.1e}")
+            } else {
+                "not identifiable".to_string()
+            }
+        };
+        let _ = writeln!(
+            out,
+            "crack: x/L {}, α/R {}, orientation {} (from the keyphasor mark at zero shaft angle)",
+            fine(c.identifiable.position, c.position, c.position_std),
+            fine(c.identifiable.depth_ratio, c.depth_ratio, c.depth_ratio_std),
+            match (c.orientation_deg, c.orientation_deg_std) {
+                (Some(t), Some(s)) => format!("{t:.2} ± {s:.1e} deg"),
+                _ => "not identifiable".into(),
+            }
+        );
+    }
+    for u in &id.unbalance {
+        let _ = writeln!(
+            out,
+            "unbalance at {}: {:.4e} kg·m at {:.1}° from the keyphasor mark",
+            u.station, u.amount_kg_m, u.phase_deg
+        );
+    }
+    for (b, (scale, std)) in id.bearing_scales.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "bearing{} stiffness × {scale:.4} ± {std:.1e} (against the model file)",
+            b + 1
+        );
+    }
+    if let Some((zeta, std)) = id.damping_ratio {
+        let _ = writeln!(out, "damping ratio {zeta:.5} ± {std:.1e}");
+    }
+    for alt in &id.alternatives {
+        let _ = writeln!(
+            out,
+            "alternative within the 95 % χ² quantile: x/L {:.4}, α/R {:.4} (χ² {:.1})",
+            alt.crack.position, alt.crack.depth_ratio, alt.chi2
+        );
+    }
+    for m in &id.model_selection {
+        let _ = writeln!(
+            out,
+            "{} crack(s): χ² {:.1}, BIC {:.1}",
+            m.cracks, m.chi2, m.bic
+        );
+    }
+    let _ = writeln!(
+        out,
+        "standard deviations: the Cramér–Rao bound of these data at their stated noise"
+    );
+    for w in &id.warnings {
+        let _ = writeln!(out, "warning: {w}");
+    }
+    Ok(())
+}
+
 pub fn run(a: IdentifyArgs) -> RcResult<()> {
     let (file, label) = load(&a.model)?;
     let cracks = crack_count(&a.cracks)?;
+    if let Some(path) = a.orders.clone() {
+        return run_orders(&a, &path, &label, cracks);
+    }
     let options = IdentifyOptions {
         cracks,
         fit_temperature: a.fit_temperature,

@@ -74,6 +74,64 @@ impl OrientationTable {
         Self::for_tube(material, radius_m, 0.0, depth_ratio, options, resolution)
     }
 
+    /// [`OrientationTable::for_tube`] with a memo of the tables made so far (keyed by every
+    /// input's bits, at most 256 kept): an identification builds the same crack's table again
+    /// for every position and orientation it tries at one depth.
+    pub fn for_tube_cached(
+        material: &ShaftMaterial,
+        radius_m: f64,
+        bore_ratio: f64,
+        depth_ratio: f64,
+        options: &FlexibilityOptions,
+        resolution: (usize, usize),
+    ) -> Result<Self> {
+        use std::collections::HashMap;
+        use std::sync::{Mutex, OnceLock};
+        type Key = [u64; 16];
+        static MEMO: OnceLock<Mutex<HashMap<Key, OrientationTable>>> = OnceLock::new();
+        let m = material.profile().key_bits();
+        let plane = match options.plane {
+            crate::crack::flexibility::PlaneCondition::Stress => 0u64,
+            crate::crack::flexibility::PlaneCondition::Strain => 1,
+        };
+        let key: Key = [
+            m[0],
+            m[1],
+            m[2],
+            m[3],
+            m[4],
+            m[5],
+            m[6],
+            m[7],
+            radius_m.to_bits(),
+            bore_ratio.to_bits(),
+            depth_ratio.to_bits(),
+            plane,
+            options.shear_factor.to_bits(),
+            options.compliance_scale.to_bits(),
+            options.quadrature_points as u64,
+            ((resolution.0 as u64) << 32) | resolution.1 as u64,
+        ];
+        let memo = MEMO.get_or_init(|| Mutex::new(HashMap::new()));
+        if let Some(t) = memo.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+            return Ok(t.clone());
+        }
+        let table = Self::for_tube(
+            material,
+            radius_m,
+            bore_ratio,
+            depth_ratio,
+            options,
+            resolution,
+        )?;
+        let mut map = memo.lock().unwrap_or_else(|e| e.into_inner());
+        if map.len() >= 256 {
+            map.clear();
+        }
+        map.insert(key, table.clone());
+        Ok(table)
+    }
+
     /// As [`OrientationTable::new`] for a crack in a tube of bore ratio `bore_ratio` = r_i/R
     /// (the crack face, and so the kinks of the opening, are those of the solid section).
     pub fn for_tube(

@@ -16,7 +16,7 @@
 //!
 //! **Search.** A global stage first locates candidate places by equivalent loads on the healthy
 //! rotor (`equivalent_load_scan`: the 2X, 3X data fitted by a free self-equilibrated load on
-//! each element in turn), then tries depths × orientations at the two best places over a subset
+//! each element in turn), then tries depths × orientations at the three best places (its local minima first) over a subset
 //! of the speeds (all cores); the best of each starts a bounded Levenberg–Marquardt fit
 //! ([`super::lm`]) on all the data, with central-difference Jacobians of the projected
 //! residuals. **Uncertainty**: $(J^TJ)^{-1}$ of the projected residuals at the
@@ -25,8 +25,12 @@
 //! **Healthy rotors**: with [`CrackCount::Auto`] the fit without a crack (unbalance only) and
 //! with one are compared by the Bayesian information criterion.
 //!
-//! What this does not yet do: two cracks, bearing-stiffness or damping unknowns, and Jacobians
-//! by the implicit function theorem on the balance (central differences are used).
+//! **Model error.** Bearings and damping are rarely known well: `fit_bearings` adds one
+//! stiffness scale per bearing and `fit_damping` the damping ratio as unknowns, fitted first on
+//! the healthy model (the 1X resonance fixes them) and then with the crack.
+//!
+//! What this does not yet do: two cracks, frequencies and orders in one fit, and Jacobians by the
+//! implicit function theorem on the balance (central differences are used).
 
 use argmin::core::{Executor, State};
 use faer::c64;
@@ -70,6 +74,14 @@ pub struct OrderFitOptions {
     pub global_speeds: usize,
     /// Lower bound of every point's σ \[m\] (0: the file's σ, which must then be positive).
     pub std_floor_m: f64,
+    /// Fit one stiffness scale per bearing (all its stiffness coefficients times s, s in
+    /// [0.5, 2]) as further unknowns: bearings are rarely known to better than 10 %.
+    pub fit_bearings: bool,
+    /// Fit the Rayleigh damping ratio (in [0.002, 0.2]) as a further unknown, starting from
+    /// `damping_ratio`.
+    pub fit_damping: bool,
+    /// Speeds used, evenly picked from the data's (0: all): the fit's cost grows with them.
+    pub max_speeds: usize,
 }
 
 impl Default for OrderFitOptions {
@@ -85,6 +97,9 @@ impl Default for OrderFitOptions {
             max_depth_ratio: 0.8,
             global_speeds: 24,
             std_floor_m: 0.0,
+            fit_bearings: false,
+            fit_damping: false,
+            max_speeds: 64,
         }
     }
 }
@@ -116,6 +131,10 @@ pub struct OrderIdentification {
     pub cracks: Vec<CrackEstimate>,
     /// The fitted unbalance per disk.
     pub unbalance: Vec<UnbalanceEstimate>,
+    /// Fitted stiffness scale of each bearing with its σ (with `fit_bearings`).
+    pub bearing_scales: Vec<(f64, f64)>,
+    /// Fitted damping ratio with its σ (with `fit_damping`).
+    pub damping_ratio: Option<(f64, f64)>,
     /// Other solutions within the 95 % χ² quantile.
     pub alternatives: Vec<OrderAlternative>,
     /// χ² of the best fit.
@@ -358,12 +377,32 @@ impl Data {
     }
 }
 
-/// The model side of the fit.
+/// The model side of the fit. Its parameter vector is the crack's (x/L, α/R, θ), when fitted,
+/// then the model unknowns: one stiffness scale per bearing (`fit_bearings`), the damping
+/// ratio (`fit_damping`).
 struct Forward<'a> {
     base: &'a RotorDefinition,
     data: Data,
     options: &'a OrderFitOptions,
     solves: std::sync::atomic::AtomicUsize,
+}
+
+/// The model unknowns' count, start, bounds and σ of the finite-difference step.
+fn extras(base: &RotorDefinition, options: &OrderFitOptions) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let (mut start, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new());
+    if options.fit_bearings {
+        for _ in &base.bearings {
+            start.push(1.0);
+            lo.push(0.5);
+            hi.push(2.0);
+        }
+    }
+    if options.fit_damping {
+        start.push(options.damping_ratio.clamp(0.002, 0.2));
+        lo.push(0.002);
+        hi.push(0.2);
+    }
+    (start, lo, hi)
 }
 
 /// The model's parts at the data points for one crack: the weight's part and the unbalance
@@ -376,8 +415,28 @@ struct Parts {
 }
 
 impl Forward<'_> {
-    fn rotor(&self, crack: Option<(f64, f64, f64)>) -> Result<Rotor> {
+    /// The damping ratio and the definition with the model unknowns `extra` applied.
+    fn model(&self, extra: &[f64]) -> (RotorDefinition, f64) {
         let mut def = self.base.clone();
+        let mut k = 0;
+        if self.options.fit_bearings {
+            for (_, b) in def.bearings.iter_mut() {
+                for c in b.coefficients.iter_mut() {
+                    c.stiffness_n_m *= extra[k];
+                }
+                k += 1;
+            }
+        }
+        let damping = if self.options.fit_damping {
+            extra[k]
+        } else {
+            self.options.damping_ratio
+        };
+        (def, damping)
+    }
+
+    fn rotor(&self, crack: Option<(f64, f64, f64)>, extra: &[f64]) -> Result<(Rotor, f64)> {
+        let (mut def, damping) = self.model(extra);
         if let Some((x, d, theta)) = crack {
             def.cracks.push(CrackDefinition {
                 position_m: x * def.length_m,
@@ -385,11 +444,11 @@ impl Forward<'_> {
                 orientation_rad: theta,
             });
         }
-        Rotor::new(def)
+        Ok((Rotor::new(def)?, damping))
     }
 
-    fn parts(&self, crack: Option<(f64, f64, f64)>) -> Result<Parts> {
-        let rotor = self.rotor(crack)?;
+    fn parts(&self, crack: Option<(f64, f64, f64)>, extra: &[f64]) -> Result<Parts> {
+        let (rotor, damping) = self.rotor(crack, extra)?;
         let named = stations::named(&rotor);
         let readings = readings(&rotor, &self.data.sensors)?;
         let disks: Vec<(String, usize)> = named
@@ -397,7 +456,7 @@ impl Forward<'_> {
             .filter(|s| s.bearing.is_none())
             .map(|s| (s.name.clone(), s.node))
             .collect();
-        let mut hb = HarmonicBalanceOptions::new(Vec::new(), self.options.damping_ratio);
+        let mut hb = HarmonicBalanceOptions::new(Vec::new(), damping);
         hb.harmonics = self.options.harmonics.max(self.options.max_order as usize);
         let problem = Problem::new(&rotor, &hb)?;
         let mut cases = vec![LoadCase {
@@ -446,8 +505,12 @@ impl Forward<'_> {
 
     /// Weighted residuals with the unbalance projected out, and the fitted unbalance
     /// coefficients (two per disk: at 0° and at 90°).
-    fn projected(&self, crack: Option<(f64, f64, f64)>) -> Result<(Vec<f64>, Vec<f64>, Parts)> {
-        let parts = self.parts(crack)?;
+    fn projected(
+        &self,
+        crack: Option<(f64, f64, f64)>,
+        extra: &[f64],
+    ) -> Result<(Vec<f64>, Vec<f64>, Parts)> {
+        let parts = self.parts(crack, extra)?;
         let n = self.data.points.len();
         let m = parts.unbalance.len();
         // real rows: (re, im) of each point, weighted
@@ -478,22 +541,35 @@ impl Forward<'_> {
         ))
     }
 
-    fn residuals(&self, p: &[f64]) -> Result<Vec<f64>> {
-        Ok(self.projected(Some((p[0], p[1], p[2])))?.0)
+    /// Projected residuals at `p`: the crack's three parameters first when `cracked`, then the
+    /// model unknowns.
+    fn residuals_of(&self, p: &[f64], cracked: bool) -> Result<Vec<f64>> {
+        if cracked {
+            Ok(self.projected(Some((p[0], p[1], p[2])), &p[3..])?.0)
+        } else {
+            Ok(self.projected(None, p)?.0)
+        }
     }
 
-    /// Central differences of the projected residuals.
-    fn jacobian(&self, p: &[f64]) -> Result<Vec<Vec<f64>>> {
-        let steps = [1e-3, 1e-3, 1e-3];
-        let (lo, hi) = bounds(self.options);
-        let columns: Vec<Vec<f64>> = (0..3)
+    fn residuals(&self, p: &[f64]) -> Result<Vec<f64>> {
+        self.residuals_of(p, true)
+    }
+
+    /// Central differences of the projected residuals (1e-3 in every parameter's unit).
+    fn jacobian_of(&self, p: &[f64], cracked: bool) -> Result<Vec<Vec<f64>>> {
+        let (lo, hi) = bounds_of(self.base, self.options, cracked);
+        let columns: Vec<Vec<f64>> = (0..p.len())
             .into_par_iter()
             .map(|k| {
+                let steps = vec![if k >= 3 || !cracked { 1e-4 } else { 1e-3 }; p.len()];
                 let mut plus = p.to_vec();
                 let mut minus = p.to_vec();
                 plus[k] = (p[k] + steps[k]).min(hi[k]);
                 minus[k] = (p[k] - steps[k]).max(lo[k]);
-                let (rp, rm) = (self.residuals(&plus)?, self.residuals(&minus)?);
+                let (rp, rm) = (
+                    self.residuals_of(&plus, cracked)?,
+                    self.residuals_of(&minus, cracked)?,
+                );
                 let h = plus[k] - minus[k];
                 Ok(rp.iter().zip(&rm).map(|(a, b)| (a - b) / h).collect())
             })
@@ -505,21 +581,35 @@ impl Forward<'_> {
     }
 }
 
-fn bounds(options: &OrderFitOptions) -> (Vec<f64>, Vec<f64>) {
-    // the orientation is periodic: a box of two turns keeps the fit off its ends
-    (
-        vec![0.01, 0.01, -std::f64::consts::TAU],
-        vec![0.99, options.max_depth_ratio, 2.0 * std::f64::consts::TAU],
-    )
+/// Box bounds of the parameter vector (crack first when `cracked`, then the model unknowns).
+fn bounds_of(
+    base: &RotorDefinition,
+    options: &OrderFitOptions,
+    cracked: bool,
+) -> (Vec<f64>, Vec<f64>) {
+    let (_, xlo, xhi) = extras(base, options);
+    let (mut lo, mut hi) = if cracked {
+        // the orientation is periodic: a box of two turns keeps the fit off its ends
+        (
+            vec![0.01, 0.01, -std::f64::consts::TAU],
+            vec![0.99, options.max_depth_ratio, 2.0 * std::f64::consts::TAU],
+        )
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    lo.extend(xlo);
+    hi.extend(xhi);
+    (lo, hi)
 }
 
-struct ArgminForward<'a, 'b>(&'b Forward<'a>);
+/// The fit as argmin sees it (`cracked`: the crack's parameters lead the vector).
+struct ArgminForward<'a, 'b>(&'b Forward<'a>, bool);
 
 impl argmin::core::Operator for ArgminForward<'_, '_> {
     type Param = Vec<f64>;
     type Output = Vec<f64>;
     fn apply(&self, p: &Vec<f64>) -> std::result::Result<Vec<f64>, argmin::core::Error> {
-        Ok(self.0.residuals(p)?)
+        Ok(self.0.residuals_of(p, self.1)?)
     }
 }
 
@@ -527,9 +617,31 @@ impl argmin::core::Jacobian for ArgminForward<'_, '_> {
     type Param = Vec<f64>;
     type Jacobian = Vec<Vec<f64>>;
     fn jacobian(&self, p: &Vec<f64>) -> std::result::Result<Vec<Vec<f64>>, argmin::core::Error> {
-        Ok(self.0.jacobian(p)?)
+        Ok(self.0.jacobian_of(p, self.1)?)
     }
 }
+
+/// Bounded LM of `forward` from `start` (`cracked` as in [`ArgminForward`]): (p, χ²).
+fn local_fit(forward: &Forward, start: Vec<f64>, cracked: bool) -> Result<(Vec<f64>, f64)> {
+    let (lo, hi) = bounds_of(forward.base, forward.options, cracked);
+    let solver = lm::BoundedLevenbergMarquardt::new(lo, hi);
+    let result = Executor::new(ArgminForward(forward, cracked), solver)
+        .configure(|st| st.param(start).max_iters(40))
+        .run()
+        .map_err(|e| match e.downcast::<Error>() {
+            Ok(ours) => ours,
+            Err(other) => Error::numerical("Levenberg-Marquardt", other.to_string()),
+        })?;
+    let state = result.state();
+    let p = state
+        .get_best_param()
+        .cloned()
+        .ok_or_else(|| Error::numerical("Levenberg-Marquardt", "no solution"))?;
+    Ok((p, state.get_best_cost()))
+}
+
+/// Places of the equivalent-load scan tried by the crack fit.
+const CANDIDATE_PLACES: usize = 3;
 
 fn chi2(r: &[f64]) -> f64 {
     r.iter().map(|v| v * v).sum()
@@ -580,7 +692,7 @@ pub fn run(
             "at least 2 positions, 1 depth and 1 orientation",
         ));
     }
-    let data = Data::new(tracks, options)?;
+    let data = Data::new(tracks, options)?.thinned(options.max_speeds);
     let residual_count = 2 * data.points.len();
     let speeds = data.speeds_rad_s.len();
     let full = Forward {
@@ -595,12 +707,24 @@ pub fn run(
         options,
         solves: Default::default(),
     };
-    // healthy: the unbalance alone
-    let (r0, u0, parts0) = full.projected(None)?;
+    // healthy: the unbalance alone (and the model unknowns, fitted on it)
+    let (extra0, _, _) = extras(base, options);
+    let n_extra = extra0.len();
+    let extra0 = if n_extra > 0 {
+        local_fit(&full, extra0, false)?.0
+    } else {
+        extra0
+    };
+    let (r0, u0, parts0) = full.projected(None, &extra0)?;
     let chi2_0 = chi2(&r0);
-    // global stage: where (equivalent loads on the healthy rotor), then depth × orientation
-    // there on a subset of the speeds
-    let scan = equivalent_load_scan(base, &full.data, options)?;
+    // global stage: where (equivalent loads on the healthy rotor with the model unknowns as
+    // fitted), then depth × orientation there on a subset of the speeds
+    let (scan_def, scan_damping) = full.model(&extra0);
+    let scan_options = OrderFitOptions {
+        damping_ratio: scan_damping,
+        ..options.clone()
+    };
+    let scan = equivalent_load_scan(&scan_def, &full.data, &scan_options)?;
     let mut places: Vec<(f64, f64)> = (0..scan.len())
         .filter(|&i| {
             let c = scan[i].1;
@@ -609,13 +733,16 @@ pub fn run(
         .map(|i| scan[i])
         .collect();
     places.sort_by(|a, b| a.1.total_cmp(&b.1));
+    // the best local minima, then the best elements, each at least 0.1 L from those taken
+    let mut by_cost = scan.clone();
+    by_cost.sort_by(|a, b| a.1.total_cmp(&b.1));
     let mut candidates: Vec<f64> = Vec::new();
-    for (x, _) in &places {
+    for (x, _) in places.iter().chain(&by_cost) {
+        if candidates.len() == CANDIDATE_PLACES {
+            break;
+        }
         if candidates.iter().all(|c| (c - x).abs() >= 0.1) {
             candidates.push(*x);
-        }
-        if candidates.len() == 2 {
-            break;
         }
     }
     if candidates.is_empty() {
@@ -630,21 +757,23 @@ pub fn run(
             let d = options.max_depth_ratio * (j + 1) as f64 / (options.grid_depths + 1) as f64;
             for k in 0..options.grid_orientations {
                 let theta = std::f64::consts::TAU * k as f64 / options.grid_orientations as f64;
-                grid.push([x, d, theta]);
+                let mut p = vec![x, d, theta];
+                p.extend_from_slice(&extra0);
+                grid.push(p);
             }
         }
     }
-    let costs: Vec<(f64, [f64; 3])> = grid
+    let costs: Vec<(f64, Vec<f64>)> = grid
         .par_iter()
         .map(|p| {
             coarse
                 .residuals(p)
-                .map(|r| (chi2(&r), *p))
-                .unwrap_or((f64::INFINITY, *p))
+                .map(|r| (chi2(&r), p.clone()))
+                .unwrap_or((f64::INFINITY, p.clone()))
         })
         .collect();
     // the best (depth, orientation) at each candidate place
-    let mut starts: Vec<[f64; 3]> = Vec::new();
+    let mut starts: Vec<Vec<f64>> = Vec::new();
     for &x in &candidates {
         if let Some((c, p)) = costs
             .iter()
@@ -652,7 +781,7 @@ pub fn run(
             .min_by(|a, b| a.0.total_cmp(&b.0))
             && c.is_finite()
         {
-            starts.push(*p);
+            starts.push(p.clone());
         }
     }
     if starts.is_empty() {
@@ -661,34 +790,17 @@ pub fn run(
              model's critical speeds and the damping)",
         ));
     }
-    let (lo, hi) = bounds(options);
-    let fits: Vec<Result<(Vec<f64>, f64)>> = starts
-        .iter()
-        .map(|s| {
-            let solver = lm::BoundedLevenbergMarquardt::new(lo.clone(), hi.clone());
-            let result = Executor::new(ArgminForward(&full), solver)
-                .configure(|st| st.param(s.to_vec()).max_iters(40))
-                .run()
-                .map_err(|e| match e.downcast::<Error>() {
-                    Ok(ours) => ours,
-                    Err(other) => Error::numerical("Levenberg-Marquardt", other.to_string()),
-                })?;
-            let state = result.state();
-            let p = state
-                .get_best_param()
-                .cloned()
-                .ok_or_else(|| Error::numerical("Levenberg-Marquardt", "no solution"))?;
-            Ok((p, state.get_best_cost()))
-        })
+    let mut solutions: Vec<(Vec<f64>, f64)> = starts
+        .into_iter()
+        .filter_map(|s| local_fit(&full, s, true).ok())
         .collect();
-    let mut solutions: Vec<(Vec<f64>, f64)> = fits.into_iter().filter_map(|f| f.ok()).collect();
     if solutions.is_empty() {
         return Err(Error::numerical("order fit", "every local fit failed"));
     }
     solutions.sort_by(|a, b| a.1.total_cmp(&b.1));
     let estimate = |p: &[f64]| -> Result<(CrackEstimate, Vec<f64>)> {
-        let jac = full.jacobian(p)?;
-        let std = super::standard_deviations(&jac, 3);
+        let jac = full.jacobian_of(p, true)?;
+        let std = super::standard_deviations(&jac, p.len());
         let st = std[2].to_degrees();
         let orientation_known = st.is_finite() && st < 45.0;
         Ok((
@@ -709,7 +821,7 @@ pub fn run(
         ))
     };
     let (best_p, best_chi2) = solutions[0].clone();
-    let (best, _) = estimate(&best_p)?;
+    let (best, best_std) = estimate(&best_p)?;
     let threshold = best_chi2 + CHI2_95[2];
     let mut alternatives = Vec::new();
     for (p, c) in solutions.iter().skip(1) {
@@ -722,14 +834,37 @@ pub fn run(
     }
     let n = residual_count as f64;
     let k_unbalance = parts0.unbalance.len() as f64;
-    let bic_0 = chi2_0 + k_unbalance * n.ln();
-    let bic_1 = best_chi2 + (3.0 + k_unbalance) * n.ln();
+    let bic_0 = chi2_0 + (k_unbalance + n_extra as f64) * n.ln();
+    let bic_1 = best_chi2 + (3.0 + k_unbalance + n_extra as f64) * n.ln();
     let healthy = options.cracks == CrackCount::Auto && bic_0 <= bic_1;
     let (_, u, parts) = if healthy {
         (r0.clone(), u0.clone(), parts0)
     } else {
-        full.projected(Some((best_p[0], best_p[1], best_p[2])))?
+        full.projected(Some((best_p[0], best_p[1], best_p[2])), &best_p[3..])?
     };
+    // the model unknowns as fitted, with their σ (of the cracked fit; of the healthy one when
+    // no crack is reported)
+    let (extra, extra_std): (Vec<f64>, Vec<f64>) = if healthy {
+        let std = if n_extra > 0 {
+            super::standard_deviations(&full.jacobian_of(&extra0, false)?, n_extra)
+        } else {
+            Vec::new()
+        };
+        (extra0.clone(), std)
+    } else {
+        (best_p[3..].to_vec(), best_std[3..].to_vec())
+    };
+    let mut e = 0;
+    let bearing_scales: Vec<(f64, f64)> = if options.fit_bearings {
+        let v = (0..base.bearings.len())
+            .map(|b| (extra[b], extra_std[b]))
+            .collect();
+        e = base.bearings.len();
+        v
+    } else {
+        Vec::new()
+    };
+    let damping_ratio = options.fit_damping.then(|| (extra[e], extra_std[e]));
     let unbalance = parts
         .stations
         .iter()
@@ -745,7 +880,7 @@ pub fn run(
         .collect();
     let final_chi2 = if healthy { chi2_0 } else { best_chi2 };
     let mut warnings = Vec::new();
-    let dof = (residual_count as f64 - 3.0 - k_unbalance).max(1.0);
+    let dof = (residual_count as f64 - 3.0 - k_unbalance - n_extra as f64).max(1.0);
     if final_chi2 / dof > 4.0 {
         warnings.push(format!(
             "the residuals are {:.1} times the stated noise: the model does not explain the data \
@@ -757,6 +892,8 @@ pub fn run(
     Ok(OrderIdentification {
         cracks: if healthy { Vec::new() } else { vec![best] },
         unbalance,
+        bearing_scales,
+        damping_ratio,
         alternatives: if healthy { Vec::new() } else { alternatives },
         chi2: final_chi2,
         residual_rms: (final_chi2 / n).sqrt(),

@@ -99,7 +99,7 @@ impl Breathing {
                 .map(|(index, c)| {
                     let depth = c.definition.depth_ratio;
                     let table = if law == BreathingLaw::Partial {
-                        Some(OrientationTable::for_tube(
+                        Some(OrientationTable::for_tube_cached(
                             &rotor.shaft[c.segment].body.material,
                             c.radius_m,
                             c.bore_ratio,
