@@ -65,6 +65,7 @@ fn crack(x_m: f64, depth: f64, theta_deg: f64) -> CrackDefinition {
 
 fn ss_shaft(length_m: f64, elements: usize, material: ShaftMaterial) -> RotorDefinition {
     RotorDefinition {
+        damping: None,
         length_m,
         diameter_m: 2.0 * RADIUS_M,
         elements,

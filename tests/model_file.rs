@@ -292,3 +292,58 @@ fn huge_meshes_are_refused_with_the_memory_they_need() {
     let (wf, wc) = (w(&fine), w(&coarse));
     assert!((wf / wc - 1.0).abs() < 1e-3, "{wf} vs {wc}");
 }
+
+/// `[damping]`: `ratio = ζ` gives the same response as `damping_ratio = ζ` given to the
+/// analysis; `alpha_per_s`/`beta_s` equal to the coefficients that ratio fits give it too; an
+/// analysis's own ratio overrides the section; bad sections are refused with the field named.
+#[test]
+fn damping_section_is_the_models_damping() {
+    use rotorcrack::analysis::damping::RayleighDamping;
+    use rotorcrack::analysis::unbalance::{UnbalanceOptions, run};
+    let speeds = vec![300.0, 516.0, 900.0];
+    let plain = ModelFile::from_toml(DEFAULT_MODEL_TOML)
+        .unwrap()
+        .build()
+        .unwrap();
+    let response = |rotor: &rotorcrack::model::rotor::Rotor, ratio: f64| {
+        let o = UnbalanceOptions::at_reference_node(rotor, speeds.clone(), 1e-4, ratio);
+        let r = run(rotor, &o).unwrap();
+        r.response
+            .iter()
+            .map(|row| row[0].v.amplitude)
+            .collect::<Vec<f64>>()
+    };
+    let given = response(&plain, 0.02);
+    let with_ratio =
+        ModelFile::from_toml(&format!("{DEFAULT_MODEL_TOML}\n[damping]\nratio = 0.02\n"))
+            .unwrap()
+            .build()
+            .unwrap();
+    assert_eq!(response(&with_ratio, 0.0), given);
+    let fit = RayleighDamping::fit(&plain, 0.02).unwrap();
+    let with_coefficients = ModelFile::from_toml(&format!(
+        "{DEFAULT_MODEL_TOML}\n[damping]\nalpha_per_s = {:e}\nbeta_s = {:e}\n",
+        fit.mass_coefficient_1_s, fit.stiffness_coefficient_s
+    ))
+    .unwrap()
+    .build()
+    .unwrap();
+    for (a, b) in response(&with_coefficients, 0.0).iter().zip(&given) {
+        assert!((a / b - 1.0).abs() < 1e-12, "{a} {b}");
+    }
+    // the analysis's ratio wins over the section
+    assert_eq!(response(&with_ratio, 0.05), response(&plain, 0.05));
+    // and without either the response is the undamped one, not the damped
+    assert_ne!(response(&plain, 0.0), given);
+    for (section, field) in [
+        ("ratio = -0.1", "damping.ratio"),
+        ("ratio = 1.5", "damping.ratio"),
+        ("alpha_per_s = 1.0", "damping"),
+        ("ratio = 0.02\nbeta_s = 1e-5", "damping"),
+        ("alpha_per_s = 1.0\nbeta_s = -1e-5", "damping.beta_s"),
+    ] {
+        let e = err_of(&format!("{DEFAULT_MODEL_TOML}\n[damping]\n{section}\n"));
+        assert!(e.contains(field), "{section}: {e}");
+    }
+    assert!(err_of(&format!("{DEFAULT_MODEL_TOML}\n[damping]\nzeta = 0.02\n")).contains("zeta"));
+}

@@ -286,7 +286,7 @@ pub const VARIABLES: &[Variable] = &[
         Some("1"),
         Some(0.0),
         (Some(0.0), Some(1.0)),
-        "Rayleigh damping ratio at the first two bending frequencies (0: the bearings' damping only)",
+        "Rayleigh damping ratio at the first two bending frequencies (0: the model file's [damping] section, else the bearings' damping only)",
     ),
     real(
         "max_internal_step_s",

@@ -8,9 +8,14 @@
 //! $b = 2\zeta/(\omega_a+\omega_b)$. Between the two the ratio dips slightly below ζ; above
 //! $\omega_b$ it grows linearly, which also damps the mesh's high modes.
 
+//! Where it comes from: a damping ratio given to an analysis (`--damping-ratio`, the FMU's and
+//! the Python package's `damping_ratio`) when positive, else the model file's `[damping]`
+//! section ([`crate::model::definition::ModelDamping`]), else none ([`structural_matrix`]).
+
 use crate::analysis::modal::{self, Solver};
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
+use crate::model::definition::ModelDamping;
 use crate::model::rotor::Rotor;
 
 /// Rayleigh damping fitted to one damping ratio.
@@ -67,4 +72,52 @@ impl RayleighDamping {
             (self.stiffness_coefficient_s, &k),
         ])
     }
+}
+
+/// The structural damping matrix of an analysis given `damping_ratio` (module docs): a positive
+/// ratio is fitted and overrides the model's section; 0 takes the section (None without one).
+/// A negative or non-finite ratio is an error.
+pub fn structural_matrix(rotor: &Rotor, damping_ratio: f64) -> Result<Option<Banded>> {
+    if !(damping_ratio.is_finite() && damping_ratio >= 0.0) {
+        return Err(Error::invalid(
+            "damping_ratio",
+            damping_ratio,
+            "must lie in [0, 1] (0: the model file's [damping] section, if any)",
+        ));
+    }
+    if damping_ratio > 0.0 {
+        return Ok(Some(
+            RayleighDamping::fit(rotor, damping_ratio)?.matrix(rotor)?,
+        ));
+    }
+    match rotor.definition.damping {
+        None => Ok(None),
+        Some(ModelDamping::Ratio { ratio }) if ratio == 0.0 => Ok(None),
+        Some(ModelDamping::Ratio { ratio }) => {
+            Ok(Some(RayleighDamping::fit(rotor, ratio)?.matrix(rotor)?))
+        }
+        Some(ModelDamping::Coefficients {
+            alpha_per_s,
+            beta_s,
+        }) => {
+            let (k, _) = rotor.stiffness_damping_band(0.0)?;
+            Ok(Some(Banded::combination(&[
+                (alpha_per_s, rotor.mass_band()),
+                (beta_s, &k),
+            ])?))
+        }
+    }
+}
+
+/// Whether an analysis given `damping_ratio` has any damping besides the bearings'.
+pub fn has_structural(rotor: &Rotor, damping_ratio: f64) -> bool {
+    damping_ratio > 0.0
+        || match rotor.definition.damping {
+            None => false,
+            Some(ModelDamping::Ratio { ratio }) => ratio > 0.0,
+            Some(ModelDamping::Coefficients {
+                alpha_per_s,
+                beta_s,
+            }) => alpha_per_s > 0.0 || beta_s > 0.0,
+        }
 }

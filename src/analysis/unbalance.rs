@@ -15,7 +15,6 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::columns::Column;
-use crate::analysis::damping::RayleighDamping;
 use crate::analysis::stations::{self, Station};
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
@@ -179,7 +178,8 @@ pub struct UnbalanceOptions {
     pub speeds_rad_s: Vec<f64>,
     /// The unbalances (empty: none, a zero response).
     pub unbalance: Vec<Unbalance>,
-    /// Structural Rayleigh damping ratio fitted at the first two bending modes (0: none).
+    /// Structural Rayleigh damping ratio fitted at the first two bending modes (0: the model
+    /// file's `[damping]` section, none without one; [`crate::analysis::damping`]).
     pub damping_ratio: f64,
     /// Mesh nodes to report besides the disks and bearings (stations `node<N>`).
     pub extra_nodes: Vec<usize>,
@@ -277,11 +277,7 @@ pub fn run(rotor: &Rotor, options: &UnbalanceOptions) -> Result<UnbalanceRespons
     if !ratio.is_finite() {
         return Err(Error::invalid("damping_ratio", ratio, "must be finite"));
     }
-    let structural = if ratio != 0.0 {
-        Some(RayleighDamping::fit(rotor, ratio)?.matrix(rotor)?)
-    } else {
-        None
-    };
+    let structural = crate::analysis::damping::structural_matrix(rotor, ratio)?;
     let mut stations = stations::named(rotor);
     for &node in &options.extra_nodes {
         if node >= rotor.node_count() {
@@ -383,7 +379,7 @@ pub fn run(rotor: &Rotor, options: &UnbalanceOptions) -> Result<UnbalanceRespons
             .iter()
             .all(|c| c.damping_ns_m.iter().all(|v| *v == 0.0))
     });
-    if ratio == 0.0 && undamped_bearings {
+    if !crate::analysis::damping::has_structural(rotor, ratio) && undamped_bearings {
         warnings.push(
             "the model has no damping: amplitudes near critical speeds are unbounded \
              (use --damping-ratio)"

@@ -42,7 +42,8 @@ pub struct OrdersArgs {
     /// Harmonics kept by the balance (the tracks hold 1X … HX).
     #[arg(long, default_value_t = DEFAULT_HARMONICS)]
     harmonics: usize,
-    /// Rayleigh damping ratio fitted at the first two bending frequencies (0: bearings only).
+    /// Rayleigh damping ratio fitted at the first two bending frequencies; overrides the model
+    /// file's [damping] section (0: that section, else the bearings' damping only).
     #[arg(long, default_value_t = 0.0)]
     damping_ratio: f64,
     /// Switch gravity (along −Y) off; without it a breathing crack has no 2X.

@@ -44,7 +44,8 @@ pub struct SimulateArgs {
     /// --tap 0].
     #[arg(long)]
     unbalance_kg_m: Option<f64>,
-    /// Rayleigh damping ratio fitted at the first two bending frequencies (0: bearings only).
+    /// Rayleigh damping ratio fitted at the first two bending frequencies; overrides the model
+    /// file's [damping] section (0: that section, else the bearings' damping only).
     #[arg(long, default_value_t = 0.0)]
     damping_ratio: f64,
     /// Switch gravity (along −Y) off; without it a breathing crack does not breathe.

@@ -30,7 +30,8 @@ pub struct UnbalanceArgs {
     /// Also report the response at this mesh node (0 = the left end; repeat for several).
     #[arg(long)]
     at_node: Vec<usize>,
-    /// Rayleigh damping ratio fitted at the first two bending frequencies (0: bearings only).
+    /// Rayleigh damping ratio fitted at the first two bending frequencies; overrides the model
+    /// file's [damping] section (0: that section, else the bearings' damping only).
     #[arg(long, default_value_t = 0.0)]
     damping_ratio: f64,
 }

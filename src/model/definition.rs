@@ -30,6 +30,9 @@ pub enum EndCondition {
 /// Everything needed to build a rotor, in SI units with positions in metres.
 #[derive(Debug, Clone)]
 pub struct RotorDefinition {
+    /// Structural damping of the model file's `[damping]` section (None: only the bearings'),
+    /// used by every forced and time analysis unless a damping ratio is given to it.
+    pub damping: Option<ModelDamping>,
     /// Shaft length \[m\].
     pub length_m: f64,
     /// Shaft outer diameter \[m\].
@@ -56,6 +59,23 @@ pub struct RotorDefinition {
     /// largest outer diameter (used for the crack-interaction distance), and `material` and
     /// `elements` are not used.
     pub segments: Vec<Segment>,
+}
+
+/// Structural (Rayleigh) damping $C_s = \alpha M + \beta K$ as a model file states it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ModelDamping {
+    /// `ratio = ζ`: fitted at the first two bending frequencies at rest (as `--damping-ratio`).
+    Ratio {
+        /// Damping ratio ζ in [0, 1].
+        ratio: f64,
+    },
+    /// `alpha_per_s = α`, `beta_s = β`: the coefficients themselves.
+    Coefficients {
+        /// Mass-proportional coefficient α \[1/s\] (≥ 0).
+        alpha_per_s: f64,
+        /// Stiffness-proportional coefficient β \[s\] (≥ 0).
+        beta_s: f64,
+    },
 }
 
 impl RotorDefinition {

@@ -335,6 +335,7 @@ pub fn from_value(doc: &Value) -> Result<ModelFile> {
         .cloned()
         .expect("the first segment's material was registered");
     Ok(ModelFile {
+        damping: None,
         shaft: ShaftSpec {
             length_m: None,
             diameter_m: None,

@@ -24,6 +24,7 @@ pub fn beam(
     ends: [EndCondition; 2],
 ) -> RotorDefinition {
     RotorDefinition {
+        damping: None,
         length_m,
         diameter_m,
         elements,

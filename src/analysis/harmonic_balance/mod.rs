@@ -35,7 +35,6 @@ use faer::c64;
 use nalgebra::DMatrix;
 use rayon::prelude::*;
 
-use crate::analysis::damping::RayleighDamping;
 use crate::analysis::order_tracks::{Direction, OrderTracks, Sensor, TrackPoint};
 use crate::analysis::stations::{self, Station};
 use crate::analysis::transient::breathing_update::Breathing;
@@ -65,7 +64,8 @@ pub struct HarmonicBalanceOptions {
     pub speeds_rad_s: Vec<f64>,
     /// The unbalances.
     pub unbalance: Vec<Unbalance>,
-    /// Structural Rayleigh damping ratio fitted at the first two bending modes (0: none).
+    /// Structural Rayleigh damping ratio fitted at the first two bending modes (0: the model
+    /// file's `[damping]` section, none without one; [`crate::analysis::damping`]).
     pub damping_ratio: f64,
     /// Gravity along −Y (it holds the crack in its weight-driven breathing).
     pub gravity: bool,
@@ -244,11 +244,7 @@ impl<'r> Problem<'r> {
             }
             n => n,
         };
-        let structural = if ratio > 0.0 {
-            Some(RayleighDamping::fit(rotor, ratio)?.matrix(rotor)?)
-        } else {
-            None
-        };
+        let structural = crate::analysis::damping::structural_matrix(rotor, ratio)?;
         let speed_independent = rotor
             .definition
             .bearings
@@ -594,7 +590,8 @@ pub fn run(rotor: &Rotor, options: &HarmonicBalanceOptions) -> Result<HarmonicBa
             .iter()
             .all(|c| c.damping_ns_m.iter().all(|v| *v == 0.0))
     });
-    if options.damping_ratio == 0.0 && undamped_bearings {
+    if !crate::analysis::damping::has_structural(rotor, options.damping_ratio) && undamped_bearings
+    {
         warnings.push(
             "the model has no damping: order amplitudes near kX = a critical speed are unbounded \
              (use --damping-ratio)"

@@ -116,7 +116,8 @@ pub struct SimulationOptions {
     pub gravity: bool,
     /// Unbalances.
     pub unbalance: Vec<Unbalance>,
-    /// Rayleigh damping ratio (0: only the bearings' damping).
+    /// Rayleigh damping ratio fitted at the first two bending modes (0: the model file's
+    /// `[damping]` section, else only the bearings' damping; [`crate::analysis::damping`]).
     pub damping_ratio: f64,
     /// Initial state.
     pub initial: InitialState,

@@ -4,7 +4,6 @@
 use nalgebra::Matrix4;
 
 use super::*;
-use crate::analysis::damping::RayleighDamping;
 use crate::element::DOF_PER_NODE;
 use crate::error::{Error, Result};
 use crate::linalg::banded::{Banded, BandedLu};
@@ -72,11 +71,7 @@ impl Simulator {
             finite(&format!("unbalance[{i}].phase_rad"), u.phase_rad)?;
         }
         let n = rotor.dof_count();
-        let structural = if options.damping_ratio != 0.0 || !options.damping_ratio.is_finite() {
-            Some(RayleighDamping::fit(rotor, options.damping_ratio)?.matrix(rotor)?)
-        } else {
-            None
-        };
+        let structural = crate::analysis::damping::structural_matrix(rotor, options.damping_ratio)?;
         if rotor.has_speed_dependent_mass() {
             return Err(Error::invalid(
                 "bearing added mass",

@@ -42,6 +42,7 @@ pub fn plain_shaft(elements: usize, on_bearings: bool) -> RotorDefinition {
         )
     };
     RotorDefinition {
+        damping: None,
         length_m: 1.0,
         diameter_m: 0.05,
         elements,

@@ -49,6 +49,25 @@ pub struct ModelFile {
     /// Crack flexibility and breathing options.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub crack_model: Option<CrackModelSpec>,
+    /// `[damping]`: structural Rayleigh damping, `ratio = ζ` (fitted at the first two bending
+    /// frequencies at rest) or `alpha_per_s` and `beta_s` (C_s = α M + β K).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<DampingSpec>,
+}
+
+/// `[damping]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DampingSpec {
+    /// Damping ratio ζ in [0, 1] at the first two bending frequencies.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ratio: Option<f64>,
+    /// Mass-proportional coefficient α \[1/s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha_per_s: Option<f64>,
+    /// Stiffness-proportional coefficient β \[s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta_s: Option<f64>,
 }
 
 /// `[[crack]]`.

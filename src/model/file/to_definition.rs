@@ -150,7 +150,9 @@ impl ModelFile {
             .map(|m| m.build())
             .transpose()?
             .unwrap_or_default();
+        let damping = self.damping.map(|d| d.build()).transpose()?;
         Ok(RotorDefinition {
+            damping,
             length_m: length,
             diameter_m: diameter,
             elements,
@@ -270,5 +272,42 @@ impl CrackModelSpec {
             flexibility,
             breathing: self.breathing.unwrap_or_default(),
         })
+    }
+}
+
+impl super::DampingSpec {
+    /// The section as the model's damping: exactly one of `ratio` or (`alpha_per_s`, `beta_s`),
+    /// finite and non-negative, the ratio at most 1.
+    pub fn build(&self) -> Result<crate::model::definition::ModelDamping> {
+        use crate::model::definition::ModelDamping;
+        let check = |field: &str, v: f64| -> Result<f64> {
+            if v.is_finite() && v >= 0.0 {
+                Ok(v)
+            } else {
+                Err(Error::invalid(
+                    format!("damping.{field}"),
+                    v,
+                    "must be finite and >= 0",
+                ))
+            }
+        };
+        match (self.ratio, self.alpha_per_s, self.beta_s) {
+            (Some(z), None, None) => {
+                let z = check("ratio", z)?;
+                if z > 1.0 {
+                    return Err(Error::invalid("damping.ratio", z, "must lie in [0, 1]"));
+                }
+                Ok(ModelDamping::Ratio { ratio: z })
+            }
+            (None, Some(a), Some(b)) => Ok(ModelDamping::Coefficients {
+                alpha_per_s: check("alpha_per_s", a)?,
+                beta_s: check("beta_s", b)?,
+            }),
+            _ => Err(Error::invalid(
+                "damping",
+                format!("{self:?}"),
+                "give either `ratio` alone or both `alpha_per_s` and `beta_s`",
+            )),
+        }
     }
 }
