@@ -92,7 +92,7 @@ pub fn structural_matrix(rotor: &Rotor, damping_ratio: f64) -> Result<Option<Ban
     }
     match rotor.definition.damping {
         None => Ok(None),
-        Some(ModelDamping::Ratio { ratio }) if ratio == 0.0 => Ok(None),
+        Some(ModelDamping::Ratio { ratio: 0.0 }) => Ok(None),
         Some(ModelDamping::Ratio { ratio }) => {
             Ok(Some(RayleighDamping::fit(rotor, ratio)?.matrix(rotor)?))
         }
