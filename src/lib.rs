@@ -30,7 +30,8 @@
 //!
 //! **Analyses** ([`analysis`], each `run(&Rotor, &Options) -> Result<Output>`)
 //! * [`analysis::modal`], [`analysis::campbell`], [`analysis::unbalance`],
-//!   [`analysis::transient`], [`analysis::sweep`], [`analysis::identify`], with
+//!   [`analysis::harmonic_balance`], [`analysis::transient`], [`analysis::sweep`],
+//!   [`analysis::identify`], with [`analysis::order_tracks`],
 //!   [`analysis::damping`] and [`analysis::stations`] shared by them.
 //!
 //! **Around the analyses**

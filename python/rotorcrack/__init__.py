@@ -10,6 +10,9 @@ interpreter released during every analysis::
     c = rotor.campbell(speeds_rpm=np.linspace(0, 10000, 50))
     ratios = rc.sweep(rotor, positions=np.linspace(0.05, 0.95, 19),
                       depth_ratios=np.linspace(0.1, 0.8, 8), modes=4)
+    o = cracked.orders(np.linspace(1000, 3500, 50), damping_ratio=0.02)  # 1X, 2X, 3X … tracks
+    run = cracked.simulate(duration_s=2.0, speed_rpm=2470.0, damping_ratio=0.02)
+    t = rc.track(run["time_s"], run["angle_rad"], run)        # order tracking of signals
 
 SI units, except speeds in rpm where an argument says ``_rpm``; positions are fractions of the
 shaft length unless they say ``_m``. Bad input raises ``ValueError`` (or ``TypeError`` for a
@@ -17,6 +20,6 @@ wrong type) naming the argument; a file that cannot be read raises ``OSError``; 
 failure ``RuntimeError``. ``rotorcrack.distributed`` runs studies on a Dask cluster.
 """
 
-from ._native import MAX_DEPTH_RATIO, Rotor, __version__, identify, sweep
+from ._native import MAX_DEPTH_RATIO, Rotor, __version__, identify, sweep, track
 
-__all__ = ["MAX_DEPTH_RATIO", "Rotor", "identify", "sweep", "__version__"]
+__all__ = ["MAX_DEPTH_RATIO", "Rotor", "identify", "sweep", "track", "__version__"]

@@ -27,7 +27,7 @@ use crate::convert::*;
 #[pyclass(frozen, module = "rotorcrack", name = "Rotor")]
 pub struct Rotor {
     model: ModelFile,
-    built: rotorcrack::model::rotor::Rotor,
+    pub(crate) built: rotorcrack::model::rotor::Rotor,
     label: String,
 }
 
@@ -369,6 +369,37 @@ impl Rotor {
         out.set_item("unstable_at_start", res.unstable_at_start)?;
         out.set_item("warnings", string_list(py, &res.warnings)?)?;
         Ok(out)
+    }
+
+    /// Order tracks of the periodic steady state over `speeds_rpm` by harmonic balance of the
+    /// rotor's breathing cracks (`rotorcrack orders`): `unbalance_kg_m` at the first disk at
+    /// `unbalance_phase_deg` from the keyphasor mark, `harmonics` kept, Rayleigh damping
+    /// `damping_ratio` (0: the model file's [damping]), gravity on or off. A dict of the tracks
+    /// file's columns (speed_rpm, sensor, direction, order, amplitude_m, phase_deg, std_m: 1X …
+    /// HX at every disk and bearing, v and w; kX = amplitude_m · cos(k·φ + phase_deg)), plus
+    /// sensors (name → position_m), warnings and newton_iterations.
+    #[pyo3(signature = (speeds_rpm, unbalance_kg_m=1e-4, unbalance_phase_deg=0.0, harmonics=5, damping_ratio=0.0, gravity=true))]
+    #[allow(clippy::too_many_arguments)]
+    fn orders<'py>(
+        &self,
+        py: Python<'py>,
+        speeds_rpm: Vec<f64>,
+        unbalance_kg_m: f64,
+        unbalance_phase_deg: f64,
+        harmonics: i64,
+        damping_ratio: f64,
+        gravity: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        crate::running::orders(
+            self,
+            py,
+            speeds_rpm,
+            unbalance_kg_m,
+            unbalance_phase_deg,
+            harmonics,
+            damping_ratio,
+            gravity,
+        )
     }
 
     /// Steady unbalance response over `speeds_rpm` (default 500 to 15 000 rpm, 146 speeds):

@@ -179,3 +179,40 @@ def test_long_calls_release_the_interpreter():
     # Holding the interpreter would leave this loop one or two ticks, however long the call
     # takes; the call's own length depends on the machine, so only the ticks are asserted.
     assert len(ticks) >= 5, (elapsed, len(ticks))
+
+
+def test_orders_equal_the_cli_csv(cli, tmp_path):
+    path = tmp_path / "o.csv"
+    cli("orders", "--crack", "0.35:0.5:30", "--speeds-rpm", "1000:3000:9", "--damping-ratio", 0.02,
+        "--csv", path)
+    rows = list(csv.DictReader(io.StringIO(path.read_text())))
+    got = rc.Rotor.default().with_crack(position=0.35, depth_ratio=0.5, orientation_deg=30.0) \
+        .orders(np.linspace(1000, 3000, 9), damping_ratio=0.02)
+    assert len(rows) == len(got["order"])
+    for i, r in enumerate(rows):
+        assert (r["sensor"], r["direction"], int(r["order"])) == \
+            (got["sensor"][i], got["direction"][i], got["order"][i])
+        for key in ("speed_rpm", "amplitude_m", "phase_deg"):
+            assert float(r[key]) == got[key][i], (i, key)
+    assert got["sensors"]["disk1"] == 0.625
+    assert set(got["newton_iterations"]) == {1}
+
+
+def test_track_recovers_the_orders_of_a_steady_run():
+    rotor = rc.Rotor.default().with_crack(position=0.35, depth_ratio=0.5, orientation_deg=30.0)
+    run = rotor.simulate(duration_s=1.5, speed_rpm=2000.0, damping_ratio=0.05, step_s=5e-5,
+                         sample_every=10)
+    t = rc.track(run["time_s"], run["angle_rad"], run, revolutions=4, max_order=4)
+    o = rotor.orders([2000.0], damping_ratio=0.05)
+    last = len(t["order"]) - 3 * 2 * 4          # the last window: 3 sensors, v and w, 4 orders
+    for i in range(last, len(t["order"])):
+        if t["order"][i] > 3:
+            continue
+        j = next(j for j in range(len(o["order"]))
+                 if (o["sensor"][j], o["direction"][j], o["order"][j])
+                 == (t["sensor"][i], t["direction"][i], t["order"][i]))
+        x = t["amplitude_m"][i] * np.exp(1j * np.radians(t["phase_deg"][i]))
+        y = o["amplitude_m"][j] * np.exp(1j * np.radians(o["phase_deg"][j]))
+        assert abs(x - y) < 2e-3 * abs(y), (t["sensor"][i], t["direction"][i], t["order"][i])
+    with pytest.raises(ValueError, match="revolutions"):
+        rc.track(run["time_s"], run["angle_rad"], run, revolutions=0)

@@ -10,16 +10,19 @@
 //! | [`harmonic_balance`] | periodic steady state with breathing cracks: 1X, 2X, 3X order vectors over a speed grid | [`harmonic_balance::run`] |
 //! | [`transient`] | time response: breathing cracks, gravity, unbalance, speed ramps; ring-down | [`transient::run`] |
 //! | [`sweep`] | crack maps: frequency ratios over crack position × depth × orientation × temperature | [`sweep::run`] |
-//! | [`identify`] | cracks (and a temperature rise) fitted to measured frequencies | [`identify::run`] |
+//! | [`identify`] | cracks (and a temperature rise) fitted to measured frequencies; a crack and the unbalance fitted to order tracks | [`identify::run`], [`identify::orders::run`] |
 //!
 //! Shared here: [`Progress`] (the one progress callback of the long analyses), [`stations`]
 //! (which node stands for "the disk" when an analysis needs a default), [`grid`] (evenly spaced
 //! grids and the default speed grids), [`columns`] (results as
-//! named columns: the CSV files and the Python package's arrays), and [`damping`]
-//! (structural Rayleigh damping fitted with [`modal`], used by the forced analyses).
+//! named columns: the CSV files and the Python package's arrays), [`damping`]
+//! (structural Rayleigh damping fitted with [`modal`], or the model file's, used by the forced
+//! analyses) and [`order_tracks`] (the order-tracks file of `orders`, `track` and
+//! `identify --orders`).
 //!
 //! Layering: `modal` and `damping` use only the model below them; `campbell`, `unbalance`,
-//! `transient` use `modal`/`damping`; `sweep` and `identify` use `modal` (and `identify` the
+//! `transient` use `modal`/`damping`; `harmonic_balance` uses `unbalance`'s loads and the
+//! time core's breathing update (one crack model for both); `sweep` and `identify` use `modal` (and `identify` the
 //! sweep's temperature helper). No module here is used by the model.
 
 pub mod campbell;

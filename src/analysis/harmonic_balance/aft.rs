@@ -15,7 +15,7 @@
 //! off slowly: N is kept well above 4H ([`default_samples`]).
 
 use faer::c64;
-use nalgebra::{Matrix4, Vector4};
+use nalgebra::Matrix4;
 
 use crate::analysis::transient::breathing_update::Breathing;
 use crate::error::{Error, Result};
@@ -104,32 +104,50 @@ impl CrackForces {
 
     /// $G_k$, k = −H..=H (block k + H of the result, each of [`CrackForces::size`]) from the
     /// harmonics $Z_k$ in the same layout, through the time domain: synthesise z at every
-    /// sample, apply ΔX there, analyse.
+    /// sample, apply ΔX there, analyse. z is a real signal, so its harmonics are conjugate
+    /// symmetric ($Z_{-k} = \bar Z_k$, as every Newton iterate's are to rounding): z is
+    /// synthesised from $Z_0, \dots, Z_H$ as $\mathrm{Re}\,Z_0 + 2\,\mathrm{Re}\sum_{k\ge1}Z_k e^{ik\varphi}$,
+    /// the force is real, and $G_{-k} = \bar G_k$.
     pub fn force_harmonics(&self, z: &[c64]) -> Vec<c64> {
-        let (h, m, n) = (self.harmonics as isize, self.size(), self.samples);
+        let (h, m, n) = (self.harmonics, self.size(), self.samples);
+        let hi = h as isize;
+        let at = |k: usize| (k + h) * m;
         let mut g = vec![c64::new(0.0, 0.0); z.len()];
-        let mut zj = vec![c64::new(0.0, 0.0); m];
+        let mut zj = vec![0.0; m];
+        let mut gj = vec![0.0; m];
         let scale = 1.0 / n as f64;
         for j in 0..n {
-            zj.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
-            for k in -h..=h {
-                let w = self.roots[index(k * j as isize, n)];
-                let block = &z[((k + h) as usize) * m..((k + h) as usize + 1) * m];
+            for (a, v) in zj.iter_mut().enumerate() {
+                *v = z[at(0) + a].re;
+            }
+            for k in 1..=h {
+                let w = self.roots[index(k as isize * j as isize, n)];
+                let block = &z[at(k)..at(k) + m];
                 for (a, b) in zj.iter_mut().zip(block) {
-                    *a += w * b;
+                    *a += 2.0 * (w.re * b.re - w.im * b.im);
                 }
             }
             for e in 0..self.elements {
                 let x = &self.kernels[j * self.elements + e];
-                let local = Vector4::from_fn(|r, _| zj[4 * e + r]);
-                let gj = x.map(|v| c64::new(v, 0.0)) * local;
-                for k in -h..=h {
-                    let w = self.roots[index(-k * j as isize, n)] * scale;
-                    let base = ((k + h) as usize) * m + 4 * e;
-                    for r in 0..4 {
-                        g[base + r] += w * gj[r];
+                for r in 0..4 {
+                    let mut s = 0.0;
+                    for c in 0..4 {
+                        s += x[(r, c)] * zj[4 * e + c];
                     }
+                    gj[4 * e + r] = s;
                 }
+            }
+            for k in 0..=h {
+                let w = self.roots[index(-(k as isize) * j as isize, n)] * scale;
+                let base = at(k);
+                for (a, v) in gj.iter().enumerate() {
+                    g[base + a] += w * *v;
+                }
+            }
+        }
+        for k in 1..=hi {
+            for a in 0..m {
+                g[((hi - k) as usize) * m + a] = g[at(k as usize) + a].conj();
             }
         }
         g
@@ -160,9 +178,11 @@ mod tests {
     use crate::model::definition::CrackDefinition;
     use crate::model::file::ModelFile;
     use crate::model::rotor::Rotor;
+    use nalgebra::Vector4;
 
     /// The time-domain route (synthesis, ΔX at each angle, analysis) and the convolution with
-    /// the coefficients it differentiates to are one linear map: $G_k = \sum_l \tilde D_{k-l} Z_l$.
+    /// the coefficients it differentiates to are one linear map on the harmonics of real
+    /// signals: $G_k = \sum_l \tilde D_{k-l} Z_l$.
     #[test]
     fn time_domain_forces_are_the_jacobians_convolution() {
         let mut def = ModelFile::default_model().build().unwrap().definition;
@@ -176,11 +196,19 @@ mod tests {
         let h = 3usize;
         let aft = CrackForces::new(&breathing, h, 40).unwrap();
         let m = aft.size();
-        let z: Vec<c64> = (0..(2 * h + 1) * m)
-            .map(|i| c64::new((0.3 * i as f64).sin(), (0.7 * i as f64).cos()) * 1e-5)
-            .collect();
-        let g = aft.force_harmonics(&z);
+        // the harmonics of a real signal: Z_{−k} = conj(Z_k), Z_0 real
         let hi = h as isize;
+        let mut z = vec![c64::new(0.0, 0.0); (2 * h + 1) * m];
+        for k in 0..=hi {
+            for a in 0..m {
+                let i = (k as usize * m + a) as f64;
+                let v =
+                    c64::new((0.3 * i).sin(), if k == 0 { 0.0 } else { (0.7 * i).cos() }) * 1e-5;
+                z[((k + hi) as usize) * m + a] = v;
+                z[((hi - k) as usize) * m + a] = v.conj();
+            }
+        }
+        let g = aft.force_harmonics(&z);
         let mut worst: f64 = 0.0;
         let mut scale: f64 = 0.0;
         for k in -hi..=hi {

@@ -424,7 +424,7 @@ impl<'r> Problem<'r> {
         };
         let r_all: Vec<DMatrix<c64>> = (-hi..=hi).map(r_of).collect();
         // J = I + R_k D̃_{k−l}: D̃ is block diagonal by element
-        let mut jac = DMatrix::<c64>::identity(size, size);
+        let mut jac = faer::Mat::<c64>::identity(size, size);
         let elements = self.forces.elements();
         for k in -hi..=hi {
             let rk = &r_all[(k + hi) as usize];
@@ -443,7 +443,7 @@ impl<'r> Problem<'r> {
                 }
             }
         }
-        let lu = jac.lu();
+        let lu = jac.partial_piv_lu();
         let norm = |v: &[c64]| v.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
         let mut out = Vec::with_capacity(cases.len());
         for yc in y {
@@ -455,7 +455,7 @@ impl<'r> Problem<'r> {
                     z_lin[block(-k) + a] = zl[a].conj();
                 }
             }
-            let residual_of = |z: &[c64]| -> Vec<c64> {
+            let residual_of = |z: &[c64]| -> (Vec<c64>, Vec<c64>) {
                 let g = self.forces.force_harmonics(z);
                 let mut r = vec![zero; size];
                 for k in -hi..=hi {
@@ -468,13 +468,13 @@ impl<'r> Problem<'r> {
                         r[block(k) + a] = s;
                     }
                 }
-                r
+                (r, g)
             };
             let mut z = z_lin.clone();
             let mut iterations = 0;
             let mut relative;
-            loop {
-                let r = residual_of(&z);
+            let g = loop {
+                let (r, g) = residual_of(&z);
                 let scale = norm(&z).max(norm(&z_lin));
                 relative = if scale > 0.0 { norm(&r) / scale } else { 0.0 };
                 if !relative.is_finite() {
@@ -484,7 +484,7 @@ impl<'r> Problem<'r> {
                     ));
                 }
                 if relative <= NEWTON_TOLERANCE {
-                    break;
+                    break g;
                 }
                 if iterations == MAX_NEWTON_ITERATIONS {
                     return Err(Error::numerical(
@@ -495,20 +495,22 @@ impl<'r> Problem<'r> {
                         ),
                     ));
                 }
-                let step = lu
-                    .solve(&nalgebra::DVector::from_column_slice(&r))
-                    .ok_or_else(|| {
-                        Error::unsolvable(format!(
-                            "the harmonic-balance Jacobian is singular at {speed_rad_s} rad/s"
-                        ))
-                    })?;
-                for (zi, s) in z.iter_mut().zip(step.iter()) {
-                    *zi -= s;
+                let step = {
+                    use faer::linalg::solvers::Solve;
+                    lu.solve(faer::Mat::<c64>::from_fn(size, 1, |i, _| r[i]))
+                };
+                if (0..size).any(|i| !(step[(i, 0)].re.is_finite() && step[(i, 0)].im.is_finite()))
+                {
+                    return Err(Error::unsolvable(format!(
+                        "the harmonic-balance Jacobian is singular at {speed_rad_s} rad/s"
+                    )));
+                }
+                for (i, zi) in z.iter_mut().enumerate() {
+                    *zi -= step[(i, 0)];
                 }
                 iterations += 1;
-            }
-            // Q_k = Y_k − W_k G_k
-            let g = self.forces.force_harmonics(&z);
+            };
+            // Q_k = Y_k − W_k G_k, G at the converged Z
             let mut q = yc;
             for k in 0..=h {
                 let gk = &g[block(k as isize)..block(k as isize) + m];

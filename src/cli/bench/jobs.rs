@@ -546,3 +546,105 @@ pub fn sweep(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
         .repeat_at_most(5),
     ])
 }
+
+/// A running machine: harmonic balance of one speed and of a run-up, the time core's cost of
+/// the same steady state, and the identification from one run-up's order tracks.
+pub fn running_machine(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
+    use rotorcrack::analysis::harmonic_balance::{self, HarmonicBalanceOptions, Problem};
+    use rotorcrack::analysis::identify::orders::{self as from_orders, OrderFitOptions};
+    let mut def = rotor.definition.clone();
+    def.cracks.push(crack_at(rotor, 0.35, 0.5, 0.0));
+    let cracked = Rotor::new(def.clone())?;
+    let unbalance = vec![Unbalance {
+        node: stations::reference_node(&cracked),
+        amount_kg_m: 1e-4,
+        phase_rad: 0.0,
+    }];
+    let speed = 2470.0 * RAD_S_PER_RPM;
+    let mut one = HarmonicBalanceOptions::new(vec![speed], 0.02);
+    one.unbalance = unbalance.clone();
+    let run_up_rpm: Vec<f64> = (0..400)
+        .map(|i| 500.0 + 5500.0 * i as f64 / 399.0)
+        .collect();
+    let mut run_up =
+        HarmonicBalanceOptions::new(run_up_rpm.iter().map(|r| r * RAD_S_PER_RPM).collect(), 0.02);
+    run_up.unbalance = unbalance.clone();
+    // one run-up's tracks (64 speeds, 1X–3X at every station, 1 nm of noise stated) for the fit
+    let track_rpm: Vec<f64> = (0..64).map(|i| 1000.0 + 2500.0 * i as f64 / 63.0).collect();
+    let mut seeded_def = rotor.definition.clone();
+    seeded_def.cracks.push(crack_at(rotor, 0.3, 0.2, 0.7));
+    let seeded = Rotor::new(seeded_def)?;
+    let mut o =
+        HarmonicBalanceOptions::new(track_rpm.iter().map(|r| r * RAD_S_PER_RPM).collect(), 0.02);
+    o.unbalance = vec![Unbalance {
+        node: stations::reference_node(&seeded),
+        amount_kg_m: 1e-4,
+        phase_rad: 1.0,
+    }];
+    let mut tracks = harmonic_balance::run(&seeded, &o)?.tracks(&seeded, &track_rpm);
+    tracks.points.retain(|p| p.order <= 3);
+    for p in &mut tracks.points {
+        p.std_m = 1e-9;
+    }
+    let healthy = rotor.definition.clone();
+    let fit = OrderFitOptions {
+        damping_ratio: 0.02,
+        ..OrderFitOptions::default()
+    };
+    let sim = Simulator::new(
+        &cracked,
+        SimulationOptions {
+            gravity: true,
+            unbalance,
+            damping_ratio: 0.02,
+            initial: InitialState::Static,
+            initial_speed_rad_s: speed,
+            ..Default::default()
+        },
+    )?;
+    let (cracked2, one2) = (cracked.clone(), one.clone());
+    Ok(vec![
+        Job::new(
+            "harmonic balance, one speed, H = 5, breathing crack+gravity+unbalance",
+            Some(100.0 * MICROSECOND),
+            {
+                // the problem borrows its rotor for the job's life: the bench process is short
+                // and builds this once
+                let leaked: &'static Rotor = Box::leak(Box::new(cracked.clone()));
+                let problem = Problem::new(leaked, &one)?;
+                move || problem.solve(speed).map(|_| ())
+            },
+        ),
+        Job::new(
+            "harmonic balance, its set-up (breathing tables, damping fit)",
+            None,
+            move || Problem::new(&cracked2, &one2).map(|_| ()),
+        ),
+        Job::new(
+            "harmonic balance, 400-speed run-up, model built (orders at every station)",
+            Some(50.0 * MILLISECOND),
+            move || {
+                let r = Rotor::new(def.clone())?;
+                harmonic_balance::run(&r, &run_up).map(|_| ())
+            },
+        )
+        .repeat_at_most(10),
+        // the same steady state from the time core: ~2 s simulated from the static state until
+        // the 2 % damped transient has decayed below 1e-4
+        Job::new(
+            "time core, one steady state (2 s simulated at 10 kHz), for comparison",
+            None,
+            move || {
+                let mut s = sim.clone();
+                s.run_held(1e-4, 20_000, speed, [0.0, 0.0], 0, |_| Ok(()))
+            },
+        )
+        .repeat_at_most(3),
+        Job::new(
+            "identification from one run-up's order tracks (64 speeds, 1X-3X, 3 stations)",
+            Some(5.0),
+            move || from_orders::run(&healthy, &tracks, &fit).map(|_| ()),
+        )
+        .repeat_at_most(2),
+    ])
+}

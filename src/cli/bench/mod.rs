@@ -135,7 +135,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         "job", "median", "min", "target"
     );
     let mut missed = Vec::new();
-    let topics: [Topic; 7] = [
+    let topics: [Topic; 8] = [
         jobs::crack,
         jobs::modal,
         jobs::campbell,
@@ -143,6 +143,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         jobs::identification,
         jobs::sweep,
         jobs::real_rotors,
+        jobs::running_machine,
     ];
     for topic in topics {
         for mut job in topic(&rotor)? {

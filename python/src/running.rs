@@ -1,0 +1,167 @@
+//! A running machine: order tracks predicted by harmonic balance (`Rotor.orders`) and measured
+//! from signals (`track`), both as the dict of the tracks file's columns.
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use rotorcrack::analysis::harmonic_balance::{self, HarmonicBalanceOptions};
+use rotorcrack::analysis::order_tracks::OrderTracks;
+use rotorcrack::analysis::stations;
+use rotorcrack::analysis::unbalance::Unbalance;
+use rotorcrack::order_tracking::{Channel, TrackingOptions, channel_of_column};
+use rotorcrack::units::RAD_S_PER_RPM;
+
+use crate::convert::*;
+use crate::rotor::{Rotor, count};
+
+/// The tracks as a dict of the tracks file's columns (speed_rpm, sensor, direction, order,
+/// amplitude_m, phase_deg, std_m), plus sensors (name → position_m or None), source and
+/// phase_convention.
+fn tracks_dict<'py>(py: Python<'py>, t: &OrderTracks) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let col = |f: &dyn Fn(&rotorcrack::analysis::order_tracks::TrackPoint) -> f64| {
+        array1(py, t.points.iter().map(f).collect())
+    };
+    out.set_item("speed_rpm", col(&|p| p.speed_rpm))?;
+    out.set_item(
+        "sensor",
+        t.points
+            .iter()
+            .map(|p| p.sensor.clone())
+            .collect::<Vec<_>>(),
+    )?;
+    out.set_item(
+        "direction",
+        t.points
+            .iter()
+            .map(|p| p.direction.name())
+            .collect::<Vec<_>>(),
+    )?;
+    out.set_item(
+        "order",
+        t.points.iter().map(|p| p.order).collect::<Vec<_>>(),
+    )?;
+    out.set_item("amplitude_m", col(&|p| p.amplitude_m))?;
+    out.set_item("phase_deg", col(&|p| p.phase_deg))?;
+    out.set_item("std_m", col(&|p| p.std_m))?;
+    let sensors = PyDict::new(py);
+    for s in &t.sensors {
+        sensors.set_item(&s.name, s.position_m)?;
+    }
+    out.set_item("sensors", sensors)?;
+    out.set_item("source", &t.source)?;
+    out.set_item("phase_convention", &t.phase_convention)?;
+    Ok(out)
+}
+
+/// `Rotor.orders` (its documentation is the method's, in `rotor.rs`).
+#[allow(clippy::too_many_arguments)]
+pub fn orders<'py>(
+    rotor: &Rotor,
+    py: Python<'py>,
+    speeds_rpm: Vec<f64>,
+    unbalance_kg_m: f64,
+    unbalance_phase_deg: f64,
+    harmonics: i64,
+    damping_ratio: f64,
+    gravity: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let built = &rotor.built;
+    orders_of(
+        built,
+        py,
+        speeds_rpm,
+        unbalance_kg_m,
+        unbalance_phase_deg,
+        harmonics,
+        damping_ratio,
+        gravity,
+    )
+}
+
+/// Order tracks of the periodic steady state over `speeds_rpm` by harmonic balance of the
+/// rotor's breathing cracks (`rotorcrack orders`): `unbalance_kg_m` at the first disk at
+/// `unbalance_phase_deg` from the keyphasor mark, `harmonics` kept, Rayleigh damping
+/// `damping_ratio` (0: the model file's [damping]), gravity on or off. A dict of the tracks
+/// file's columns (1X … HX at every disk and bearing, v and w; kX = amplitude_m ·
+/// cos(k·φ + phase_deg)), plus sensors, warnings and newton_iterations.
+#[allow(clippy::too_many_arguments)]
+fn orders_of<'py>(
+    rotor: &rotorcrack::model::rotor::Rotor,
+    py: Python<'py>,
+    speeds_rpm: Vec<f64>,
+    unbalance_kg_m: f64,
+    unbalance_phase_deg: f64,
+    harmonics: i64,
+    damping_ratio: f64,
+    gravity: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let speeds_rpm = finite_list("speeds_rpm", speeds_rpm)?;
+    let mut options = HarmonicBalanceOptions::new(
+        speeds_rpm.iter().map(|s| s * RAD_S_PER_RPM).collect(),
+        finite("damping_ratio", damping_ratio)?,
+    );
+    options.harmonics = count("harmonics", harmonics)?;
+    options.gravity = gravity;
+    let amount = finite("unbalance_kg_m", unbalance_kg_m)?;
+    if amount != 0.0 {
+        options.unbalance = vec![Unbalance {
+            node: stations::reference_node(rotor),
+            amount_kg_m: amount,
+            phase_rad: finite("unbalance_phase_deg", unbalance_phase_deg)?.to_radians(),
+        }];
+    }
+    let res = py
+        .detach(|| harmonic_balance::run(rotor, &options))
+        .or_raise()?;
+    let out = tracks_dict(py, &res.tracks(rotor, &speeds_rpm))?;
+    out.set_item("warnings", string_list(py, &res.warnings)?)?;
+    out.set_item("newton_iterations", res.newton_iterations.clone())?;
+    Ok(out)
+}
+
+/// Order tracking of signals (`rotorcrack track`): `time_s` and the shaft angle `angle_rad`
+/// (unwrapped, 0 at the keyphasor mark) per sample, and `channels`, a dict of displacement
+/// signals named `<sensor>_v_m` / `<sensor>_w_m` (the columns of `Rotor.simulate`; other keys
+/// are ignored). Windows of `revolutions` whole revolutions, orders 1 … `max_order`. A dict of
+/// the tracks file's columns, with a noise estimate std_m per vector.
+#[pyfunction]
+#[pyo3(signature = (time_s, angle_rad, channels, revolutions=4, max_order=5))]
+pub fn track<'py>(
+    py: Python<'py>,
+    time_s: Vec<f64>,
+    angle_rad: Vec<f64>,
+    channels: std::collections::BTreeMap<String, Vec<f64>>,
+    revolutions: i64,
+    max_order: i64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let time_s = finite_list("time_s", time_s)?;
+    let chans: Vec<Channel> = channels
+        .into_iter()
+        .filter_map(|(name, samples)| {
+            channel_of_column(&name).map(|(sensor, direction)| Channel {
+                sensor,
+                direction,
+                samples_m: samples,
+            })
+        })
+        .collect();
+    let options = TrackingOptions {
+        revolutions: count("revolutions", revolutions)?,
+        max_order: u32::try_from(max_order)
+            .map_err(|_| bad_argument("max_order", max_order, "a whole number in 1..=64"))?,
+    };
+    let tracks = py
+        .detach(|| {
+            rotorcrack::order_tracking::track(
+                &time_s,
+                &angle_rad,
+                &chans,
+                &options,
+                Vec::new(),
+                "order tracking (Python)",
+            )
+        })
+        .or_raise()?;
+    tracks_dict(py, &tracks)
+}
