@@ -122,8 +122,8 @@ fn orders_of<'py>(
 
 /// Order tracking of signals (`rotorcrack track`): `time_s` and the shaft angle `angle_rad`
 /// (unwrapped, 0 at the keyphasor mark) per sample, and `channels`, a dict of displacement
-/// signals named `<sensor>_v_m` / `<sensor>_w_m` (the columns of `Rotor.simulate`; other keys
-/// are ignored). Windows of `revolutions` whole revolutions, orders 1 … `max_order`. A dict of
+/// signals named `<sensor>_v_m` / `<sensor>_w_m` (the columns of `Rotor.simulate`; other keys,
+/// whatever their values, are ignored). Windows of `revolutions` whole revolutions, orders 1 … `max_order`. A dict of
 /// the tracks file's columns, with a noise estimate std_m per vector.
 #[pyfunction]
 #[pyo3(signature = (time_s, angle_rad, channels, revolutions=4, max_order=5))]
@@ -131,21 +131,31 @@ pub fn track<'py>(
     py: Python<'py>,
     time_s: Vec<f64>,
     angle_rad: Vec<f64>,
-    channels: std::collections::BTreeMap<String, Vec<f64>>,
+    channels: Bound<'py, PyDict>,
     revolutions: i64,
     max_order: i64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let time_s = finite_list("time_s", time_s)?;
-    let chans: Vec<Channel> = channels
-        .into_iter()
-        .filter_map(|(name, samples)| {
-            channel_of_column(&name).map(|(sensor, direction)| Channel {
+    let mut chans: Vec<Channel> = Vec::new();
+    for (key, value) in channels.iter() {
+        let Ok(name) = key.extract::<String>() else {
+            continue;
+        };
+        if let Some((sensor, direction)) = channel_of_column(&name) {
+            let samples_m: Vec<f64> = value.extract().map_err(|_| {
+                bad_argument(
+                    &name,
+                    "not numbers",
+                    "a displacement channel is an array of floats",
+                )
+            })?;
+            chans.push(Channel {
                 sensor,
                 direction,
-                samples_m: samples,
-            })
-        })
-        .collect();
+                samples_m,
+            });
+        }
+    }
     let options = TrackingOptions {
         revolutions: count("revolutions", revolutions)?,
         max_order: u32::try_from(max_order)
