@@ -347,6 +347,113 @@ pub fn track(
     Ok(OrderTracks::new(source, sensors, points))
 }
 
+/// A cascade (waterfall): the amplitude spectra of one channel over consecutive windows of
+/// whole revolutions, against each window's speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cascade {
+    /// Each window's speed \[rpm\].
+    pub speeds_rpm: Vec<f64>,
+    /// The common frequency grid \[Hz\], from 0 to the largest asked.
+    pub frequencies_hz: Vec<f64>,
+    /// `amplitudes[window][frequency]`, zero to peak (unit of the channel).
+    pub amplitudes: Vec<Vec<f64>>,
+}
+
+/// The cascade of `samples_m` (sampled uniformly in `time_s`, shaft angle `angle_rad`): windows
+/// of `revolutions` whole revolutions, each window's Hann amplitude spectrum
+/// ([`crate::signal::amplitude_spectrum`]) interpolated onto `points` frequencies from 0 to
+/// `max_frequency_hz`.
+pub fn cascade(
+    time_s: &[f64],
+    angle_rad: &[f64],
+    samples_m: &[f64],
+    revolutions: usize,
+    points: usize,
+    max_frequency_hz: f64,
+) -> Result<Cascade> {
+    if revolutions == 0 || points < 2 || !(max_frequency_hz.is_finite() && max_frequency_hz > 0.0) {
+        return Err(Error::invalid(
+            "cascade",
+            format!("{revolutions} revolutions, {points} points, {max_frequency_hz} Hz"),
+            "needs at least 1 revolution per window, 2 frequencies and a positive top frequency",
+        ));
+    }
+    let n = time_s.len();
+    if angle_rad.len() != n || samples_m.len() != n || n < 16 {
+        return Err(Error::invalid(
+            "cascade",
+            n,
+            "time, angle and channel need one value per sample, 16 or more",
+        ));
+    }
+    let dt = (time_s[n - 1] - time_s[0]) / (n - 1) as f64;
+    let two_pi = std::f64::consts::TAU;
+    let window = two_pi * revolutions as f64;
+    let known: Vec<usize> = (0..n).filter(|&i| angle_rad[i].is_finite()).collect();
+    let (first, last) = match (known.first(), known.last()) {
+        (Some(&a), Some(&b)) => (angle_rad[a], angle_rad[b]),
+        _ => {
+            return Err(Error::invalid(
+                "shaft angle",
+                "unknown",
+                "no sample has an angle",
+            ));
+        }
+    };
+    let start = (first / two_pi).ceil() * two_pi;
+    let windows = ((last - start) / window).floor().max(0.0) as usize;
+    let frequencies_hz: Vec<f64> = (0..points)
+        .map(|i| max_frequency_hz * i as f64 / (points - 1) as f64)
+        .collect();
+    let mut speeds_rpm = Vec::new();
+    let mut amplitudes = Vec::new();
+    for w in 0..windows {
+        let (a0, a1) = (start + w as f64 * window, start + (w + 1) as f64 * window);
+        let idx: Vec<usize> = known
+            .iter()
+            .copied()
+            .filter(|&i| angle_rad[i] >= a0 && angle_rad[i] < a1)
+            .collect();
+        if idx.len() < 8 {
+            continue;
+        }
+        let (i0, i1) = (idx[0], idx[idx.len() - 1]);
+        let slice: Vec<f64> = idx.iter().map(|&i| samples_m[i]).collect();
+        let spectrum = crate::signal::amplitude_spectrum(&slice, dt)?;
+        let f = &spectrum.frequencies_hz;
+        let row = frequencies_hz
+            .iter()
+            .map(|&x| {
+                let k = f.partition_point(|v| *v < x);
+                if k == 0 {
+                    spectrum.amplitudes[0]
+                } else if k >= f.len() {
+                    0.0
+                } else {
+                    let t = (x - f[k - 1]) / (f[k] - f[k - 1]);
+                    spectrum.amplitudes[k - 1] * (1.0 - t) + spectrum.amplitudes[k] * t
+                }
+            })
+            .collect();
+        speeds_rpm.push(rpm_of_rad_s(
+            (angle_rad[i1] - angle_rad[i0]) / (time_s[i1] - time_s[i0]),
+        ));
+        amplitudes.push(row);
+    }
+    if amplitudes.is_empty() {
+        return Err(Error::invalid(
+            "cascade",
+            format!("{revolutions} revolutions per window"),
+            "the record holds no such window",
+        ));
+    }
+    Ok(Cascade {
+        speeds_rpm,
+        frequencies_hz,
+        amplitudes,
+    })
+}
+
 /// The channel a column name stands for: `<sensor>_v_m` or `<sensor>_w_m` (the displacement
 /// columns of `simulate --csv`).
 pub fn channel_of_column(name: &str) -> Option<(String, Direction)> {
@@ -468,6 +575,32 @@ mod tests {
             (reported / spread - 1.0).abs() < 0.2,
             "reported {reported:e}, spread {spread:e}"
         );
+    }
+
+    /// A 2X tone on a run-up shows in the cascade at twice each window's speed.
+    #[test]
+    fn cascade_puts_an_order_at_its_frequency() {
+        let dt = 5e-4;
+        let t: Vec<f64> = (0..40000).map(|i| i as f64 * dt).collect();
+        let angle: Vec<f64> = t.iter().map(|t| 100.0 * t + 10.0 * t * t).collect();
+        let x: Vec<f64> = angle.iter().map(|a| (2.0 * a).cos()).collect();
+        let c = cascade(&t, &angle, &x, 16, 401, 200.0).unwrap();
+        assert!(c.speeds_rpm.len() > 10);
+        for (rpm, row) in c.speeds_rpm.iter().zip(&c.amplitudes) {
+            let (k, _) = row
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .unwrap();
+            let expect = 2.0 * rpm / 60.0;
+            // the speed changes within a window: the peak is within the band it sweeps
+            assert!(
+                (c.frequencies_hz[k] - expect).abs() < 4.0,
+                "{rpm}: {} vs {expect}",
+                c.frequencies_hz[k]
+            );
+        }
+        assert!(cascade(&t, &angle, &x, 0, 401, 200.0).is_err());
     }
 
     #[test]

@@ -668,11 +668,22 @@ fn track_of_a_simulated_run_equals_orders() {
         tracks.to_str().unwrap(),
         "--orders",
         "4",
+        "--cascade",
+        dir.join("cascade.png").to_str().unwrap(),
+        "--plot",
+        dir.join("bode.svg").to_str().unwrap(),
     ]);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
+    );
+    let png = std::fs::read(dir.join("cascade.png")).unwrap();
+    assert_eq!(&png[..4], b"\x89PNG");
+    assert!(
+        std::fs::read_to_string(dir.join("bode.svg"))
+            .unwrap()
+            .contains("<svg")
     );
     let mut orders = vec![
         "orders",

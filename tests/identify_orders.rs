@@ -144,7 +144,7 @@ fn healthy_rotors_are_reported_healthy() {
 /// time core (1200 → 3000 rpm in 12 s, 2 kHz) on a mesh twice as fine (50 elements) with both
 /// bearings 5 % stiffer than the model says, tracked by `order_tracking`, then fitted with one
 /// stiffness scale per bearing on the 25-element model. α/R 0.2 at 0.4 L, mouth at 60°.
-/// Without the bearing scales the same data give a crack at 0.11 L (docs/orders.md lists how
+/// Without the bearing scales such data put the crack 3.5 % of L off (docs/orders.md lists how
 /// far each model error moves the estimate).
 #[test]
 fn time_domain_run_up_on_another_mesh_with_stiffer_bearings() {

@@ -62,6 +62,14 @@ pub struct TrackArgs {
     /// Orders drawn in --plot and --html.
     #[arg(long, default_value_t = 3)]
     plot_orders: u32,
+    /// Draw the cascade (waterfall) of one channel to this .png or .svg file: the spectra of
+    /// windows of 16 revolutions against speed, log10 amplitude as colour, up to 4× the top
+    /// speed (the orders run along f = k·n/60).
+    #[arg(long)]
+    cascade: Option<PathBuf>,
+    /// The channel drawn by --cascade (a column name, default the first displacement column).
+    #[arg(long)]
+    cascade_column: Option<String>,
     /// Write an interactive page (Bode plots of every sensor, polar plot) to this .html file.
     #[arg(long)]
     html: Option<PathBuf>,
@@ -222,6 +230,67 @@ pub fn run(a: TrackArgs) -> Result<()> {
             &first,
             a.plot_orders,
             &format!("Order tracks at {first}"),
+            path,
+        )?;
+    }
+    if let Some(path) = &a.cascade {
+        let (name, samples) = match &a.cascade_column {
+            Some(c) => (
+                c.clone(),
+                column(c).ok_or_else(|| {
+                    Error::invalid(
+                        "--cascade-column",
+                        c,
+                        format!("{} has no such column", a.signals.display()),
+                    )
+                })?,
+            ),
+            None => signals
+                .names
+                .iter()
+                .zip(&signals.columns)
+                .find(|(n, _)| channel_of_column(n).is_some())
+                .map(|(n, c)| (n.clone(), c))
+                .ok_or_else(|| {
+                    Error::invalid("--cascade", "no displacement column", "nothing to draw")
+                })?,
+        };
+        let top_rpm = tracks
+            .points
+            .iter()
+            .map(|p| p.speed_rpm)
+            .fold(0.0, f64::max);
+        let c = rotorcrack::order_tracking::cascade(
+            &time,
+            &angle,
+            samples,
+            16,
+            400,
+            4.0 * top_rpm / 60.0,
+        )?;
+        let peak = c
+            .amplitudes
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, v| m.max(*v))
+            .max(1e-300);
+        let values: Vec<Vec<f64>> = c
+            .amplitudes
+            .iter()
+            .map(|row| row.iter().map(|v| v.max(peak * 1e-4).log10()).collect())
+            .collect();
+        rotorcrack::plot::heatmaps(
+            vec![rotorcrack::plot::HeatPanel {
+                title: format!("Cascade of {name}: spectra of 16-revolution windows"),
+                x_label: "frequency [Hz]".into(),
+                y_label: "speed [rpm]".into(),
+                xs: c.frequencies_hz,
+                ys: c.speeds_rpm,
+                values,
+                value_label: "log10 amplitude [m] (0-pk)".into(),
+                marks: Vec::new(),
+                contours: 0,
+            }],
             path,
         )?;
     }
