@@ -125,6 +125,30 @@ fn solve(
     })
 }
 
+/// M, C + C_s and K once for every speed when no bearing or mass is tabulated against speed
+/// (the speed's iΩ·ΩG is then added while each LU is filled), else None: the unbalance response
+/// and harmonic balance share it.
+pub(crate) fn speed_independent_band(
+    rotor: &Rotor,
+    structural: Option<&Banded>,
+) -> Result<Option<QuadraticBand>> {
+    let speed_independent = !rotor.has_speed_dependent_mass()
+        && rotor
+            .definition
+            .bearings
+            .iter()
+            .all(|(_, b)| b.speeds_rad_s.is_empty());
+    if !speed_independent {
+        return Ok(None);
+    }
+    let (k, c) = rotor.stiffness_damping_band(0.0)?;
+    let c = match structural {
+        Some(s) => Banded::combination(&[(1.0, &c), (1.0, s)])?,
+        None => c,
+    };
+    Ok(Some(QuadraticBand::new(rotor.mass_band().clone(), c, k)?))
+}
+
 /// The complex amplitude $\hat F$ of the unbalance force on the free DOFs at `speed_rad_s`
 /// (module docs: $F = \mathrm{Re}(\hat F e^{i\Omega t})$, $\hat F_v = u\Omega^2e^{i\varphi_u}$,
 /// $\hat F_w = -iu\Omega^2e^{i\varphi_u}$).
@@ -295,24 +319,7 @@ pub fn run(rotor: &Rotor, options: &UnbalanceOptions) -> Result<UnbalanceRespons
     }
     let mut warnings = rotor.warnings.clone();
     warnings.extend(rotor.speed_warnings(&options.speeds_rad_s));
-    // without bearings or masses tabulated against speed, M, C + C_s and K are the same at every
-    // speed: assembled once, the speed's iΩ·ΩG added while the LU is filled
-    let speed_independent = !rotor.has_speed_dependent_mass()
-        && rotor
-            .definition
-            .bearings
-            .iter()
-            .all(|(_, b)| b.speeds_rad_s.is_empty());
-    let fixed = if speed_independent {
-        let (k, c) = rotor.stiffness_damping_band(0.0)?;
-        let c = match &structural {
-            Some(s) => Banded::combination(&[(1.0, &c), (1.0, s)])?,
-            None => c,
-        };
-        Some(QuadraticBand::new(rotor.mass_band().clone(), c, k)?)
-    } else {
-        None
-    };
+    let fixed = speed_independent_band(rotor, structural.as_ref())?;
     let gyroscopic = rotor.gyroscopic_band();
     // every speed is its own problem: solved in parallel, collected in speed order
     // (the first error in speed order is the one reported, whichever thread met it first)

@@ -39,7 +39,9 @@ use crate::analysis::order_tracks::{Direction, OrderTracks, Sensor, TrackPoint};
 use crate::analysis::stations::{self, Station};
 use crate::analysis::transient::breathing_update::Breathing;
 use crate::analysis::transient::gravity_load;
-use crate::analysis::unbalance::{Phasor, Unbalance, quadratic, unbalance_load};
+use crate::analysis::unbalance::{
+    Phasor, Unbalance, quadratic, speed_independent_band, unbalance_load,
+};
 use crate::error::{Error, Result};
 use crate::linalg::banded::Banded;
 use crate::linalg::complex_band::{ComplexBandLu, QuadraticBand};
@@ -245,21 +247,7 @@ impl<'r> Problem<'r> {
             n => n,
         };
         let structural = crate::analysis::damping::structural_matrix(rotor, ratio)?;
-        let speed_independent = rotor
-            .definition
-            .bearings
-            .iter()
-            .all(|(_, b)| b.speeds_rad_s.is_empty());
-        let fixed = if speed_independent {
-            let (k, c) = rotor.stiffness_damping_band(0.0)?;
-            let c = match &structural {
-                Some(s) => Banded::combination(&[(1.0, &c), (1.0, s)])?,
-                None => c,
-            };
-            Some(QuadraticBand::new(rotor.mass_band().clone(), c, k)?)
-        } else {
-            None
-        };
+        let fixed = speed_independent_band(rotor, structural.as_ref())?;
         let breathing = Breathing::new(rotor)?;
         let forces = CrackForces::new(&breathing, h, samples)?;
         Ok(Self {
