@@ -123,3 +123,13 @@ pub fn columns_dict<'py>(
 pub fn string_list<'py>(py: Python<'py>, items: &[String]) -> PyResult<Bound<'py, PyList>> {
     PyList::new(py, items)
 }
+
+/// A count argument: a whole number ≥ 1 (a negative Python int is a ValueError, not an
+/// OverflowError).
+pub fn count(name: &str, value: i64) -> PyResult<usize> {
+    if value >= 1 {
+        Ok(value as usize)
+    } else {
+        Err(bad_argument(name, value, "must be at least 1"))
+    }
+}

@@ -27,7 +27,7 @@ use crate::convert::*;
 #[pyclass(frozen, module = "rotorcrack", name = "Rotor")]
 pub struct Rotor {
     model: ModelFile,
-    pub(crate) built: rotorcrack::model::rotor::Rotor,
+    built: rotorcrack::model::rotor::Rotor,
     label: String,
 }
 
@@ -77,16 +77,6 @@ fn solver(name: &str) -> PyResult<Solver> {
             other,
             "expected \"krylov\" or \"dense\"",
         )),
-    }
-}
-
-/// A count argument: a whole number ≥ 1 (a negative Python int is a ValueError, not an
-/// OverflowError).
-pub fn count(name: &str, value: i64) -> PyResult<usize> {
-    if value >= 1 {
-        Ok(value as usize)
-    } else {
-        Err(bad_argument(name, value, "must be at least 1"))
     }
 }
 
@@ -391,7 +381,7 @@ impl Rotor {
         gravity: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         crate::running::orders(
-            self,
+            &self.built,
             py,
             speeds_rpm,
             unbalance_kg_m,

@@ -12,7 +12,6 @@ use rotorcrack::order_tracking::{Channel, TrackingOptions, channel_of_column};
 use rotorcrack::units::RAD_S_PER_RPM;
 
 use crate::convert::*;
-use crate::rotor::{Rotor, count};
 
 /// The tracks as a dict of the tracks file's columns (speed_rpm, sensor, direction, order,
 /// amplitude_m, phase_deg, std_m), plus sensors (name → position_m or None), source and
@@ -54,31 +53,6 @@ fn tracks_dict<'py>(py: Python<'py>, t: &OrderTracks) -> PyResult<Bound<'py, PyD
     Ok(out)
 }
 
-/// `Rotor.orders` (its documentation is the method's, in `rotor.rs`).
-#[allow(clippy::too_many_arguments)]
-pub fn orders<'py>(
-    rotor: &Rotor,
-    py: Python<'py>,
-    speeds_rpm: Vec<f64>,
-    unbalance_kg_m: f64,
-    unbalance_phase_deg: f64,
-    harmonics: i64,
-    damping_ratio: f64,
-    gravity: bool,
-) -> PyResult<Bound<'py, PyDict>> {
-    let built = &rotor.built;
-    orders_of(
-        built,
-        py,
-        speeds_rpm,
-        unbalance_kg_m,
-        unbalance_phase_deg,
-        harmonics,
-        damping_ratio,
-        gravity,
-    )
-}
-
 /// Order tracks of the periodic steady state over `speeds_rpm` by harmonic balance of the
 /// rotor's breathing cracks (`rotorcrack orders`): `unbalance_kg_m` at the first disk at
 /// `unbalance_phase_deg` from the keyphasor mark, `harmonics` kept, Rayleigh damping
@@ -86,7 +60,7 @@ pub fn orders<'py>(
 /// file's columns (1X … HX at every disk and bearing, v and w; kX = amplitude_m ·
 /// cos(k·φ + phase_deg)), plus sensors, warnings and newton_iterations.
 #[allow(clippy::too_many_arguments)]
-fn orders_of<'py>(
+pub fn orders<'py>(
     rotor: &rotorcrack::model::rotor::Rotor,
     py: Python<'py>,
     speeds_rpm: Vec<f64>,

@@ -11,7 +11,7 @@ use rotorcrack::analysis::modal::{self, ModalOptions, Solver};
 use rotorcrack::analysis::sweep::SweepGrid;
 
 use crate::convert::*;
-use crate::rotor::{Rotor, count};
+use crate::rotor::Rotor;
 
 /// Frequency ratios (cracked over uncracked, the rotor's own cracks in both) of the lowest
 /// `modes` modes at rest, for one added crack at every `positions` (fractions of L) ×
