@@ -25,8 +25,8 @@ pub struct IdentifyArgs {
     measured: Option<PathBuf>,
     /// Fit the crack (position, depth, orientation) and the unbalance to a run-up's or
     /// coast-down's order tracks instead (the file `rotorcrack track` writes, .json or .csv;
-    /// MODEL is then the healthy rotor).
-    #[arg(long, conflicts_with_all = ["measured", "batch", "map", "plot", "html", "fit_temperature"])]
+    /// MODEL is then the healthy rotor; the orientation is always fitted).
+    #[arg(long, conflicts_with_all = ["measured", "batch", "map", "plot", "html", "fit_temperature", "fit_orientation"])]
     orders: Option<PathBuf>,
     /// With --orders: the highest order fitted (1X … this).
     #[arg(long, default_value_t = 3)]
