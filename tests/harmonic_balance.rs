@@ -17,26 +17,12 @@ use rotorcrack::analysis::transient::{
 };
 use rotorcrack::analysis::unbalance::{UnbalanceOptions, run as unbalance_run};
 use rotorcrack::crack::breathing::BreathingLaw;
-use rotorcrack::model::definition::CrackDefinition;
-use rotorcrack::model::file::ModelFile;
 use rotorcrack::model::rotor::Rotor;
+
+use crate::common::paper_rotor;
 
 /// First bending frequency of the embedded rotor at rest [rad/s] (`rotorcrack modal`: 516.98).
 const FIRST_BENDING_RAD_S: f64 = 516.98;
-
-fn paper_rotor(cracks: &[(f64, f64, f64)], law: BreathingLaw) -> Rotor {
-    let mut def = ModelFile::default_model().definition().unwrap();
-    def.cracks = cracks
-        .iter()
-        .map(|&(x, depth, theta_deg)| CrackDefinition {
-            position_m: x * def.length_m,
-            depth_ratio: depth,
-            orientation_rad: theta_deg.to_radians(),
-        })
-        .collect();
-    def.crack_model.breathing = law;
-    Rotor::new(def).unwrap()
-}
 
 fn disk_unbalance(rotor: &Rotor, amount_kg_m: f64, phase_deg: f64) -> Vec<Unbalance> {
     vec![Unbalance {

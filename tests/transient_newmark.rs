@@ -19,23 +19,9 @@ use rotorcrack::analysis::transient::{
 };
 use rotorcrack::analysis::unbalance::steady_state;
 use rotorcrack::crack::breathing::BreathingLaw;
-use rotorcrack::model::definition::CrackDefinition;
-use rotorcrack::model::file::ModelFile;
 use rotorcrack::model::rotor::Rotor;
 
-fn paper_rotor(cracks: &[(f64, f64, f64)], law: BreathingLaw) -> Rotor {
-    let mut def = ModelFile::default_model().definition().unwrap();
-    def.cracks = cracks
-        .iter()
-        .map(|&(x, depth, theta_deg)| CrackDefinition {
-            position_m: x * def.length_m,
-            depth_ratio: depth,
-            orientation_rad: theta_deg.to_radians(),
-        })
-        .collect();
-    def.crack_model.breathing = law;
-    Rotor::new(def).unwrap()
-}
+use crate::common::paper_rotor;
 
 /// Least-squares fit of `a cos(Ωt) + b sin(Ωt) + c` to samples.
 fn fit_harmonic(t: &[f64], y: &[f64], omega: f64) -> (f64, f64) {

@@ -107,6 +107,19 @@ impl FromStr for Grid {
     }
 }
 
+/// Every speed of a grid finite and ≥ 0, or the error naming the first that is not (the
+/// frequency-domain analyses' check of `speeds_rad_s`).
+pub(crate) fn check_speeds_rad_s(speeds_rad_s: &[f64]) -> crate::error::Result<()> {
+    match speeds_rad_s.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+        Some(s) => Err(crate::error::Error::invalid(
+            "speeds_rad_s",
+            s,
+            "speeds must be finite and >= 0",
+        )),
+        None => Ok(()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -286,17 +286,7 @@ impl UnbalanceResponse {
 /// Steady unbalance response of `rotor` over `options.speeds_rad_s` at the named stations, with
 /// the bearing forces $\hat f = (K_b + i\Omega C_b)\hat q$ at the bearing stations.
 pub fn run(rotor: &Rotor, options: &UnbalanceOptions) -> Result<UnbalanceResponse> {
-    if let Some(s) = options
-        .speeds_rad_s
-        .iter()
-        .find(|s| !(s.is_finite() && **s >= 0.0))
-    {
-        return Err(Error::invalid(
-            "speeds_rad_s",
-            s,
-            "speeds must be finite and >= 0",
-        ));
-    }
+    crate::analysis::grid::check_speeds_rad_s(&options.speeds_rad_s)?;
     let ratio = options.damping_ratio;
     if !ratio.is_finite() {
         return Err(Error::invalid("damping_ratio", ratio, "must be finite"));

@@ -1,9 +1,11 @@
 //! Helpers shared by the integration tests: homogeneous beams and rotors built in code.
 
+use rotorcrack::crack::breathing::BreathingLaw;
 use rotorcrack::element::bearing::{Bearing, BearingCoefficients};
 use rotorcrack::element::disk::Disk;
 use rotorcrack::material::IsotropicProperties;
-use rotorcrack::model::definition::{EndCondition, RotorDefinition};
+use rotorcrack::model::definition::{CrackDefinition, EndCondition, RotorDefinition};
+use rotorcrack::model::file::ModelFile;
 use rotorcrack::model::rotor::Rotor;
 use rotorcrack::section::{ShaftMaterial, ShearCoefficient};
 
@@ -167,4 +169,19 @@ pub fn gauss(seed: &mut u64) -> f64 {
     };
     let (u, v) = (uniform(), uniform());
     (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+}
+
+/// The embedded paper rotor with `cracks` (x/L, α/R, θ \[deg\]) breathing by `law`.
+pub fn paper_rotor(cracks: &[(f64, f64, f64)], law: BreathingLaw) -> Rotor {
+    let mut def = ModelFile::default_model().definition().unwrap();
+    def.cracks = cracks
+        .iter()
+        .map(|&(x, depth, theta_deg)| CrackDefinition {
+            position_m: x * def.length_m,
+            depth_ratio: depth,
+            orientation_rad: theta_deg.to_radians(),
+        })
+        .collect();
+    def.crack_model.breathing = law;
+    Rotor::new(def).unwrap()
 }

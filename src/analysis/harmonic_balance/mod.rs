@@ -189,6 +189,8 @@ pub struct Problem<'r> {
     harmonics: usize,
     unbalance: Vec<Unbalance>,
     gravity: bool,
+    /// the weight on the free DOFs, complex (the same at every speed)
+    gravity_load: Vec<c64>,
     structural: Option<Banded>,
     /// M, C + C_s, K when no bearing depends on the speed (the speed's ΩG is added per LU)
     fixed: Option<QuadraticBand>,
@@ -255,6 +257,10 @@ impl<'r> Problem<'r> {
             harmonics: h,
             unbalance: options.unbalance.clone(),
             gravity: options.gravity,
+            gravity_load: gravity_load(rotor)
+                .into_iter()
+                .map(|v| c64::new(v, 0.0))
+                .collect(),
             structural,
             fixed,
             basis: breathing.basis(rotor.dof_count()),
@@ -334,10 +340,7 @@ impl<'r> Problem<'r> {
             None => Some(quadratic(rotor, self.structural.as_ref(), speed_rad_s)?),
         };
         let zero = c64::new(0.0, 0.0);
-        let gravity: Vec<c64> = gravity_load(rotor)
-            .into_iter()
-            .map(|v| c64::new(v, 0.0))
-            .collect();
+        let gravity = &self.gravity_load;
         // per case: F_0 = F_g, F_1 = F̂_u / 2 (F_u = (F̂ e^{iφ} + conj) / 2)
         let mut loads: Vec<[Option<Vec<c64>>; 2]> = Vec::with_capacity(cases.len());
         for case in cases {
@@ -530,17 +533,7 @@ pub struct LoadCase {
 
 /// Order vectors of `rotor` at the named stations over `options.speeds_rad_s`.
 pub fn run(rotor: &Rotor, options: &HarmonicBalanceOptions) -> Result<HarmonicBalanceResponse> {
-    if let Some(s) = options
-        .speeds_rad_s
-        .iter()
-        .find(|s| !(s.is_finite() && **s >= 0.0))
-    {
-        return Err(Error::invalid(
-            "speeds_rad_s",
-            s,
-            "speeds must be finite and >= 0",
-        ));
-    }
+    crate::analysis::grid::check_speeds_rad_s(&options.speeds_rad_s)?;
     let problem = Problem::new(rotor, options)?;
     let stations = stations::named(rotor);
     let h = options.harmonics;

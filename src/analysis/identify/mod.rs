@@ -272,38 +272,46 @@ pub(crate) fn standard_deviations(jacobian: &[Vec<f64>], m: usize) -> Vec<f64> {
     out
 }
 
+/// One crack's estimate at (x/L, α/R, θ \[rad\]) with the standard deviations of the three
+/// (`std_theta_rad` infinite when the orientation is not fitted), each part judged
+/// identifiable by the thresholds above. Shared by the frequency and the order fits.
+pub(crate) fn crack_estimate(
+    (x, depth, theta): (f64, f64, f64),
+    (sx, sd, std_theta_rad): (f64, f64, f64),
+) -> CrackEstimate {
+    let st = std_theta_rad.to_degrees();
+    let orientation_known = st.is_finite() && st < ORIENTATION_STD_UNINFORMATIVE_DEG;
+    CrackEstimate {
+        position: x,
+        position_std: sx,
+        depth_ratio: depth,
+        depth_ratio_std: sd,
+        orientation_deg: orientation_known.then(|| theta.to_degrees().rem_euclid(360.0)),
+        orientation_deg_std: orientation_known.then_some(st),
+        identifiable: Identifiable {
+            // a position is meaningless without a crack, and a std beyond the shaft tells
+            // nothing
+            position: sx.is_finite()
+                && sx < POSITION_STD_UNINFORMATIVE
+                && depth > DEPTH_SIGMAS_FOR_A_POSITION * sd,
+            depth_ratio: sd.is_finite() && sd < DEPTH_STD_UNINFORMATIVE,
+            orientation: orientation_known,
+        },
+    }
+}
+
 /// The crack estimates of a fit (sorted by position).
 fn estimates(param: &Parameterisation, fit: &Fit) -> Vec<CrackEstimate> {
     let std = standard_deviations(&fit.jacobian, fit.p.len());
     let mut out: Vec<CrackEstimate> = (0..param.cracks)
         .map(|c| {
-            let (x, depth, theta) = param.crack(&fit.p, c);
             let k = c * param.per_crack();
-            let (sx, sd) = (std[k], std[k + 1]);
             let st = if param.orientation {
-                std[k + 2].to_degrees()
+                std[k + 2]
             } else {
                 f64::INFINITY
             };
-            let orientation_known =
-                param.orientation && st.is_finite() && st < ORIENTATION_STD_UNINFORMATIVE_DEG;
-            CrackEstimate {
-                position: x,
-                position_std: sx,
-                depth_ratio: depth,
-                depth_ratio_std: sd,
-                orientation_deg: orientation_known.then(|| theta.to_degrees().rem_euclid(360.0)),
-                orientation_deg_std: orientation_known.then_some(st),
-                identifiable: Identifiable {
-                    // a position is meaningless without a crack, and a std beyond the shaft
-                    // tells nothing
-                    position: sx.is_finite()
-                        && sx < POSITION_STD_UNINFORMATIVE
-                        && depth > DEPTH_SIGMAS_FOR_A_POSITION * sd,
-                    depth_ratio: sd.is_finite() && sd < DEPTH_STD_UNINFORMATIVE,
-                    orientation: orientation_known,
-                },
-            }
+            crack_estimate(param.crack(&fit.p, c), (std[k], std[k + 1], st))
         })
         .collect();
     out.sort_by(|a, b| a.position.total_cmp(&b.position));

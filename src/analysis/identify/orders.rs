@@ -38,7 +38,7 @@ use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::{CHI2_95, CrackCount, CrackEstimate, Identifiable, lm};
+use super::{CHI2_95, CrackCount, CrackEstimate, lm};
 use crate::analysis::harmonic_balance::{
     DEFAULT_HARMONICS, HarmonicBalanceOptions, LoadCase, Problem,
 };
@@ -801,22 +801,8 @@ pub fn run(
     let estimate = |p: &[f64]| -> Result<(CrackEstimate, Vec<f64>)> {
         let jac = full.jacobian_of(p, true)?;
         let std = super::standard_deviations(&jac, p.len());
-        let st = std[2].to_degrees();
-        let orientation_known = st.is_finite() && st < 45.0;
         Ok((
-            CrackEstimate {
-                position: p[0],
-                position_std: std[0],
-                depth_ratio: p[1],
-                depth_ratio_std: std[1],
-                orientation_deg: orientation_known.then(|| p[2].to_degrees().rem_euclid(360.0)),
-                orientation_deg_std: orientation_known.then_some(st),
-                identifiable: Identifiable {
-                    position: std[0].is_finite() && std[0] < 0.25 && p[1] > 2.0 * std[1],
-                    depth_ratio: std[1].is_finite() && std[1] < 0.5,
-                    orientation: orientation_known,
-                },
-            },
+            super::crack_estimate((p[0], p[1], p[2]), (std[0], std[1], std[2])),
             std,
         ))
     };
