@@ -753,3 +753,61 @@ fn track_of_a_simulated_run_equals_orders() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `orders --stability` judges every speed by Hill's method: the deep breathing crack's
+/// parametric instability near the first critical speed shows as an unstable range, in the JSON
+/// (one flag per speed) and in the text; a bad Hill option names its flag.
+#[test]
+fn orders_flags_the_unstable_speeds() {
+    let args = [
+        "orders",
+        "--crack",
+        "0.35:0.8:0",
+        "--damping-ratio",
+        "0.005",
+        "--speeds-rpm",
+        "4700:5000:31",
+        "--stability",
+    ];
+    let mut json = args.to_vec();
+    json.push("--json");
+    let out = rotorcrack(&json);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let flags = doc["stability"].as_array().unwrap();
+    assert_eq!(flags.len(), 31);
+    let unstable: Vec<f64> = flags
+        .iter()
+        .filter(|f| !f["stable"].as_bool().unwrap())
+        .map(|f| f["speed_rpm"].as_f64().unwrap())
+        .collect();
+    assert!(!unstable.is_empty(), "no unstable speed");
+    assert!(unstable.len() < 10, "{unstable:?}");
+    // the unstable speeds lie next to the first critical speed (516.98 rad/s = 4936.7 rpm)
+    assert!(
+        unstable.iter().all(|s| (s - 4936.7).abs() < 150.0),
+        "{unstable:?}"
+    );
+    for f in flags {
+        let rate = f["max_floquet_real_1_s"].as_f64().unwrap();
+        assert_eq!(f["stable"].as_bool().unwrap(), rate <= 1e-6, "{f}");
+    }
+    let text = rotorcrack(&args);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(text.contains("UNSTABLE (Hill's method) from"), "{text}");
+    for (extra, flag) in [
+        ("--stability-modes=1", "--stability-modes"),
+        ("--stability-harmonics=0", "--stability-harmonics"),
+    ] {
+        let mut bad = args.to_vec();
+        bad.push(extra);
+        let out = rotorcrack(&bad);
+        assert!(!out.status.success(), "{extra}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(flag), "{extra}: {err}");
+    }
+}

@@ -14,6 +14,7 @@ mod cli;
 mod crack_position_smoothness;
 mod crack_properties;
 mod harmonic_balance;
+mod hill_stability;
 mod identify_cracks;
 mod identify_damage_map;
 mod identify_lm_errors;

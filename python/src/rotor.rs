@@ -367,8 +367,10 @@ impl Rotor {
     /// `damping_ratio` (0: the model file's [damping]), gravity on or off. A dict of the tracks
     /// file's columns (speed_rpm, sensor, direction, order, amplitude_m, phase_deg, std_m: 1X …
     /// HX at every disk and bearing, v and w; kX = amplitude_m · cos(k·φ + phase_deg)), plus
-    /// sensors (name → position_m), warnings and newton_iterations.
-    #[pyo3(signature = (speeds_rpm, unbalance_kg_m=1e-4, unbalance_phase_deg=0.0, harmonics=5, damping_ratio=0.0, gravity=true))]
+    /// sensors (name → position_m), warnings and newton_iterations. With `stability=True` the
+    /// stability of the periodic solution is judged at every speed by Hill's method: a list
+    /// `stability` of {speed_rpm, max_floquet_real_1_s, stable}.
+    #[pyo3(signature = (speeds_rpm, unbalance_kg_m=1e-4, unbalance_phase_deg=0.0, harmonics=5, damping_ratio=0.0, gravity=true, stability=false))]
     #[allow(clippy::too_many_arguments)]
     fn orders<'py>(
         &self,
@@ -379,6 +381,7 @@ impl Rotor {
         harmonics: i64,
         damping_ratio: f64,
         gravity: bool,
+        stability: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         crate::running::orders(
             &self.built,
@@ -389,6 +392,7 @@ impl Rotor {
             harmonics,
             damping_ratio,
             gravity,
+            stability,
         )
     }
 

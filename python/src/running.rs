@@ -58,7 +58,8 @@ fn tracks_dict<'py>(py: Python<'py>, t: &OrderTracks) -> PyResult<Bound<'py, PyD
 /// `unbalance_phase_deg` from the keyphasor mark, `harmonics` kept, Rayleigh damping
 /// `damping_ratio` (0: the model file's [damping]), gravity on or off. A dict of the tracks
 /// file's columns (1X … HX at every disk and bearing, v and w; kX = amplitude_m ·
-/// cos(k·φ + phase_deg)), plus sensors, warnings and newton_iterations.
+/// cos(k·φ + phase_deg)), plus sensors, warnings and newton_iterations; with `stability`,
+/// also stability: per speed, speed_rpm, max_floquet_real_1_s and stable (Hill's method).
 #[allow(clippy::too_many_arguments)]
 pub fn orders<'py>(
     rotor: &rotorcrack::model::rotor::Rotor,
@@ -69,6 +70,7 @@ pub fn orders<'py>(
     harmonics: i64,
     damping_ratio: f64,
     gravity: bool,
+    stability: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let speeds_rpm = finite_list("speeds_rpm", speeds_rpm)?;
     let mut options = HarmonicBalanceOptions::new(
@@ -77,6 +79,13 @@ pub fn orders<'py>(
     );
     options.harmonics = count("harmonics", harmonics)?;
     options.gravity = gravity;
+    if stability {
+        let defaults = rotorcrack::analysis::harmonic_balance::hill::HillOptions::default();
+        options.stability = Some(rotorcrack::analysis::harmonic_balance::hill::HillOptions {
+            harmonics: defaults.harmonics.min(options.harmonics),
+            ..defaults
+        });
+    }
     let amount = finite("unbalance_kg_m", unbalance_kg_m)?;
     if amount != 0.0 {
         options.unbalance = vec![Unbalance {
@@ -88,7 +97,19 @@ pub fn orders<'py>(
     let res = py
         .detach(|| harmonic_balance::run(rotor, &options))
         .or_raise()?;
-    let out = tracks_dict(py, &res.tracks(rotor, &speeds_rpm))?;
+    let tracks = res.tracks(rotor, &speeds_rpm);
+    let out = tracks_dict(py, &tracks)?;
+    if stability {
+        let list = pyo3::types::PyList::empty(py);
+        for f in &tracks.stability {
+            let d = PyDict::new(py);
+            d.set_item("speed_rpm", f.speed_rpm)?;
+            d.set_item("max_floquet_real_1_s", f.max_floquet_real_1_s)?;
+            d.set_item("stable", f.stable)?;
+            list.append(d)?;
+        }
+        out.set_item("stability", list)?;
+    }
     out.set_item("warnings", string_list(py, &res.warnings)?)?;
     out.set_item("newton_iterations", res.newton_iterations.clone())?;
     Ok(out)

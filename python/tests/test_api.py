@@ -216,3 +216,18 @@ def test_track_recovers_the_orders_of_a_steady_run():
         assert abs(x - y) < 2e-3 * abs(y), (t["sensor"][i], t["direction"][i], t["order"][i])
     with pytest.raises(ValueError, match="revolutions"):
         rc.track(run["time_s"], run["angle_rad"], run, revolutions=0)
+
+
+def test_orders_stability_equals_the_cli(cli):
+    args = ("orders", "--crack", "0.35:0.8:0", "--damping-ratio", 0.005,
+            "--speeds-rpm", "4800:4950:7", "--stability", "--json")
+    doc = cli(*args, json_out=True)
+    got = rc.Rotor.default().with_crack(position=0.35, depth_ratio=0.8, orientation_deg=0.0) \
+        .orders(np.linspace(4800, 4950, 7), damping_ratio=0.005, stability=True)
+    assert len(got["stability"]) == 7
+    for a, b in zip(doc["stability"], got["stability"]):
+        assert a["speed_rpm"] == b["speed_rpm"]
+        assert a["stable"] == b["stable"]
+        assert abs(a["max_floquet_real_1_s"] - b["max_floquet_real_1_s"]) <= \
+            1e-9 * max(1.0, abs(a["max_floquet_real_1_s"]))
+    assert not all(s["stable"] for s in got["stability"])

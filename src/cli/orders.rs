@@ -6,7 +6,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use rotorcrack::analysis::harmonic_balance::{self, DEFAULT_HARMONICS, HarmonicBalanceOptions};
+use rotorcrack::analysis::harmonic_balance::{
+    self, DEFAULT_HARMONICS, HarmonicBalanceOptions, hill,
+};
 use rotorcrack::analysis::order_tracks::Direction;
 use rotorcrack::analysis::stations;
 use rotorcrack::analysis::unbalance::{Phasor, Unbalance};
@@ -49,6 +51,17 @@ pub struct OrdersArgs {
     /// Switch gravity (along −Y) off; without it a breathing crack has no 2X.
     #[arg(long)]
     no_gravity: bool,
+    /// Judge the stability of the periodic solution at every speed by Hill's method (Floquet
+    /// exponents; a speed with an exponent of positive real part is unstable: a perturbation
+    /// grows there).
+    #[arg(long)]
+    stability: bool,
+    /// Undamped modes in the Ritz basis of Hill's method (the cracks' static responses are added).
+    #[arg(long, default_value_t = hill::DEFAULT_HILL_MODES, requires = "stability")]
+    stability_modes: usize,
+    /// Harmonics of the Hill matrix (at most --harmonics).
+    #[arg(long, default_value_t = hill::DEFAULT_HILL_HARMONICS, requires = "stability")]
+    stability_harmonics: usize,
     /// Orders drawn in --plot and --html.
     #[arg(long, default_value_t = 3)]
     plot_orders: u32,
@@ -83,6 +96,12 @@ pub fn run(a: OrdersArgs) -> Result<()> {
     );
     options.harmonics = a.harmonics;
     options.gravity = !a.no_gravity;
+    if a.stability {
+        options.stability = Some(hill::HillOptions {
+            modes: a.stability_modes,
+            harmonics: a.stability_harmonics.min(a.harmonics),
+        });
+    }
     if a.unbalance_kg_m != 0.0 {
         options.unbalance = vec![Unbalance {
             node,
@@ -98,6 +117,15 @@ pub fn run(a: OrdersArgs) -> Result<()> {
             reason,
         } if field == "harmonics" || field == "damping_ratio" => Error::InvalidParameter {
             field: format!("--{}", field.replace('_', "-")),
+            value,
+            reason,
+        },
+        Error::InvalidParameter {
+            field,
+            value,
+            reason,
+        } if field.starts_with("hill") => Error::InvalidParameter {
+            field: format!("--stability-{}", field.trim_start_matches("hill ")),
             value,
             reason,
         },
@@ -181,8 +209,51 @@ pub fn run(a: OrdersArgs) -> Result<()> {
             "(every {step}th speed shown; -o FILE or --csv FILE for all speeds, sensors and orders)"
         );
     }
+    if a.stability {
+        let ranges = unstable_ranges(&speeds_rpm, &result.stability);
+        if ranges.is_empty() {
+            let _ = writeln!(
+                out,
+                "stability (Hill's method): stable at every speed; largest Floquet real part \
+                 {:.4e} 1/s",
+                result
+                    .stability
+                    .iter()
+                    .map(|s| s.max_real_1_s)
+                    .fold(f64::NEG_INFINITY, f64::max)
+            );
+        }
+        for (from, to, rate) in ranges {
+            let _ = writeln!(
+                out,
+                "UNSTABLE (Hill's method) from {from:.1} to {to:.1} rpm: a perturbation grows \
+                 at up to {rate:.4} 1/s (parametric instability of the breathing crack)"
+            );
+        }
+    }
     for w in &result.warnings {
         let _ = writeln!(out, "warning: {w}");
     }
     Ok(())
+}
+
+/// The speed ranges [rpm] whose grid speeds are all unstable, with the largest growth rate
+/// in each.
+fn unstable_ranges(speeds_rpm: &[f64], stability: &[hill::Stability]) -> Vec<(f64, f64, f64)> {
+    let mut ranges: Vec<(f64, f64, f64)> = Vec::new();
+    let mut open = false;
+    for (rpm, s) in speeds_rpm.iter().zip(stability) {
+        match (s.stable, open, ranges.last_mut()) {
+            (false, true, Some(last)) => {
+                last.1 = *rpm;
+                last.2 = last.2.max(s.max_real_1_s);
+            }
+            (false, _, _) => {
+                ranges.push((*rpm, *rpm, s.max_real_1_s));
+                open = true;
+            }
+            (true, _, _) => open = false,
+        }
+    }
+    ranges
 }

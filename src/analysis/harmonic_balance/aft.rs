@@ -161,6 +161,11 @@ impl CrackForces {
         &self.coefficients[((p + h2) as usize) * self.elements + element]
     }
 
+    /// ΔX of cracked element `element` at sample `sample` (shaft angle 2π·sample/N).
+    pub fn kernel(&self, sample: usize, element: usize) -> &Matrix4<f64> {
+        &self.kernels[sample * self.elements + element]
+    }
+
     /// Number of cracked elements.
     pub fn elements(&self) -> usize {
         self.elements

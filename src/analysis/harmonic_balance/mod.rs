@@ -30,12 +30,13 @@
 //! $-\arg X_k$.
 
 pub mod aft;
+pub mod hill;
 
 use faer::c64;
 use nalgebra::DMatrix;
 use rayon::prelude::*;
 
-use crate::analysis::order_tracks::{Direction, OrderTracks, Sensor, TrackPoint};
+use crate::analysis::order_tracks::{Direction, OrderTracks, Sensor, StabilityFlag, TrackPoint};
 use crate::analysis::stations::{self, Station};
 use crate::analysis::transient::breathing_update::Breathing;
 use crate::analysis::transient::gravity_load;
@@ -76,6 +77,8 @@ pub struct HarmonicBalanceOptions {
     /// Shaft angles per revolution of the alternating frequency–time step (0:
     /// [`aft::default_samples`]; else ≥ 4H + 1).
     pub samples_per_revolution: usize,
+    /// Judge each periodic solution's stability by Hill's method ([`hill`]); None: not judged.
+    pub stability: Option<hill::HillOptions>,
 }
 
 impl HarmonicBalanceOptions {
@@ -88,6 +91,7 @@ impl HarmonicBalanceOptions {
             gravity: true,
             harmonics: DEFAULT_HARMONICS,
             samples_per_revolution: 0,
+            stability: None,
         }
     }
 }
@@ -140,6 +144,8 @@ pub struct HarmonicBalanceResponse {
     pub orders: Vec<Vec<StationOrders>>,
     /// Newton iterations per speed.
     pub newton_iterations: Vec<usize>,
+    /// Stability per speed (Hill's method), when asked for; empty otherwise.
+    pub stability: Vec<hill::Stability>,
     /// Remarks: the rotor's, an undamped model.
     pub warnings: Vec<String>,
 }
@@ -175,11 +181,21 @@ impl HarmonicBalanceResponse {
                 }
             }
         }
-        OrderTracks::new(
+        let mut tracks = OrderTracks::new(
             format!("harmonic balance, H = {}", self.harmonics),
             sensors,
             points,
-        )
+        );
+        tracks.stability = speeds_rpm
+            .iter()
+            .zip(&self.stability)
+            .map(|(rpm, s)| StabilityFlag {
+                speed_rpm: *rpm,
+                max_floquet_real_1_s: s.max_real_1_s,
+                stable: s.stable,
+            })
+            .collect();
+        tracks
     }
 }
 
@@ -531,17 +547,35 @@ pub struct LoadCase {
     pub unbalance: Vec<Unbalance>,
 }
 
+/// One speed's station orders, Newton iterations and stability.
+type SpeedRow = (Vec<StationOrders>, usize, Option<hill::Stability>);
+
 /// Order vectors of `rotor` at the named stations over `options.speeds_rad_s`.
 pub fn run(rotor: &Rotor, options: &HarmonicBalanceOptions) -> Result<HarmonicBalanceResponse> {
     crate::analysis::grid::check_speeds_rad_s(&options.speeds_rad_s)?;
+    if options.stability.is_some() && options.speeds_rad_s.contains(&0.0) {
+        return Err(Error::invalid(
+            "speeds_rad_s",
+            "0",
+            "stability (Hill's method) is judged at spin speeds > 0 only",
+        ));
+    }
     let problem = Problem::new(rotor, options)?;
+    let hill = match &options.stability {
+        Some(o) => Some(hill::HillModel::new(&problem, o)?),
+        None => None,
+    };
     let stations = stations::named(rotor);
     let h = options.harmonics;
-    let rows: Vec<Result<(Vec<StationOrders>, usize)>> = options
+    let rows: Vec<Result<SpeedRow>> = options
         .speeds_rad_s
         .par_iter()
         .map(|&speed| {
             let sol = problem.solve(speed)?;
+            let stability = match &hill {
+                Some(model) => Some(model.stability(&problem, speed)?),
+                None => None,
+            };
             let row = stations
                 .iter()
                 .map(|st| {
@@ -556,16 +590,19 @@ pub fn run(rotor: &Rotor, options: &HarmonicBalanceOptions) -> Result<HarmonicBa
                     })
                 })
                 .collect();
-            Ok((row, sol.newton_iterations))
+            Ok((row, sol.newton_iterations, stability))
         })
         .collect();
     let mut orders = Vec::with_capacity(rows.len());
     let mut newton_iterations = Vec::with_capacity(rows.len());
+    let mut stability = Vec::new();
     for r in rows {
-        let (row, it) = r?;
+        let (row, it, st) = r?;
         orders.push(row);
         newton_iterations.push(it);
+        stability.extend(st);
     }
+
     let mut warnings = rotor.warnings.clone();
     warnings.extend(rotor.speed_warnings(&options.speeds_rad_s));
     let undamped_bearings = rotor.definition.bearings.iter().all(|(_, b)| {
@@ -587,6 +624,7 @@ pub fn run(rotor: &Rotor, options: &HarmonicBalanceOptions) -> Result<HarmonicBa
         stations,
         orders,
         newton_iterations,
+        stability,
         warnings,
     })
 }
