@@ -6,7 +6,9 @@
 //! each window every channel is fitted by least squares with
 //! $x(t_j) = c_0 + \sum_{k=1}^{K} (a_k\cos k\varphi_j + b_k\sin k\varphi_j)$ at its own samples:
 //! with samples uniform in angle this is the DFT over whole revolutions of resampled data, and
-//! it needs no resampling (no interpolation error) when they are not. The kX vector is
+//! it needs no resampling (no interpolation error) when they are not (with the default linear
+//! envelope every coefficient also has a slope across the window, see **Ramp rate**). The kX
+//! vector is
 //! $X_k = a_k - ib_k$, so the component is $|X_k|\cos(k\varphi + \arg X_k)$, the phase convention
 //! of [`crate::analysis::order_tracks::PHASE_CONVENTION`]; $c_0$ (the probe gap) is not reported.
 //! A window's speed is its angle span over its time span.
@@ -16,10 +18,17 @@
 //! samples (the reported `std_m`). It counts the broadband noise and whatever the K orders do not
 //! explain (orders above K, resonances not locked to the speed).
 //!
-//! **Ramp rate.** The fit takes the vectors as constant over a window. On a run-up a vector
-//! changes by about $|dX/d\Omega|\,\dot\Omega\,T_w$ over the window's duration $T_w$; the
-//! tracks follow a resonance of half-power width $2\zeta\omega$ when that width is crossed in
-//! many windows. The documentation (docs/orders.md) gives the numbers for the embedded rotor.
+//! **Ramp rate.** On a run-up a vector changes by about $|dX/d\Omega|\,\dot\Omega\,T_w$ over
+//! the window's duration $T_w$. A fit that takes the vectors as constant over the window
+//! ([`Envelope::Constant`]) then leaks: over whole revolutions
+//! $\int_0^{2\pi R}\varphi\cos\varphi\,\sin k\varphi\,d\varphi = -\pi R\,(\tfrac1{k+1}+\tfrac1{k-1}) \ne 0$
+//! for every k ≠ 1, so a changing 1X puts a false part into 0X, 2X, 3X … of the order of its
+//! change over the window (a small crack's 2X is of that size on a run-up). The default
+//! ([`Envelope::Linear`]) fits every coefficient as $c + c'u$, u the angle from the window's
+//! centre in windows, and reports $c$: the leak of a linear change is gone, what is left is of
+//! the order of its curvature. The tracks follow a resonance of half-power width $2\zeta\omega$
+//! when that width is crossed in many windows. The documentation (docs/orders.md) gives the
+//! numbers for the embedded rotor.
 
 use crate::analysis::order_tracks::{Direction, OrderTracks, Sensor, TrackPoint};
 use crate::analysis::unbalance::Phasor;
@@ -38,6 +47,18 @@ pub struct Channel {
     pub samples_m: Vec<f64>,
 }
 
+/// How a vector may change inside one window.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Envelope {
+    /// Constant over the window.
+    Constant,
+    /// Linear in the shaft angle over the window (the value at the window's centre is
+    /// reported). Default: on a run-up a constant fit leaks a changing 1X into the quadrature
+    /// part of its neighbours 0X and 2X; the linear term takes that change up.
+    #[default]
+    Linear,
+}
+
 /// Options of the tracking.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackingOptions {
@@ -45,6 +66,8 @@ pub struct TrackingOptions {
     pub revolutions: usize,
     /// Highest order fitted and reported (≥ 1).
     pub max_order: u32,
+    /// The vectors' model inside a window.
+    pub envelope: Envelope,
 }
 
 impl Default for TrackingOptions {
@@ -52,6 +75,7 @@ impl Default for TrackingOptions {
         Self {
             revolutions: 4,
             max_order: 5,
+            envelope: Envelope::Linear,
         }
     }
 }
@@ -246,7 +270,12 @@ pub fn track(
         ));
     }
     let k_max = options.max_order as usize;
-    let p = 2 * k_max + 1;
+    // unknowns: c_0, a_k, b_k; with the linear envelope also their slopes in u
+    let base = 2 * k_max + 1;
+    let p = match options.envelope {
+        Envelope::Constant => base,
+        Envelope::Linear => 2 * base,
+    };
     let mut points = Vec::new();
     let mut cursor = 0usize;
     for w in 0..windows {
@@ -279,6 +308,7 @@ pub fn track(
         // normal equations of the harmonic fit
         let mut ata = vec![0.0; p * p];
         let mut rows = Vec::with_capacity(idx.len() * p);
+        let centre = 0.5 * (a0 + a1);
         for &i in idx {
             let a = angle_rad[i];
             let mut row = vec![1.0; p];
@@ -286,6 +316,13 @@ pub fn track(
                 let (s, c) = (k as f64 * a).sin_cos();
                 row[2 * k - 1] = c;
                 row[2 * k] = s;
+            }
+            if p > base {
+                // u in [−1/2, 1/2] across the window
+                let u = (a - centre) / window_rad;
+                for r in 0..base {
+                    row[base + r] = u * row[r];
+                }
             }
             for r in 0..p {
                 for c in 0..p {
@@ -320,6 +357,16 @@ pub fn track(
                 let var_part = 0.5
                     * (inverse[(2 * k - 1) * p + 2 * k - 1] + inverse[2 * k * p + 2 * k])
                     * variance;
+                // the slope's magnitude less what the noise alone gives it (its two parts each
+                // have the variance of the slope's diagonal of (AᵀA)⁻¹ times σ̂²)
+                let change_m = if p > base {
+                    let (ia, ib) = (base + 2 * k - 1, base + 2 * k);
+                    let slope = faer::c64::new(coef[ia], -coef[ib]).norm_sqr();
+                    let noise = (inverse[ia * p + ia] + inverse[ib * p + ib]) * variance;
+                    (slope - noise).max(0.0).sqrt()
+                } else {
+                    0.0
+                };
                 let ph = Phasor::of(x);
                 points.push(TrackPoint {
                     speed_rpm: rpm_of_rad_s(speed_rad_s),
@@ -329,6 +376,7 @@ pub fn track(
                     amplitude_m: ph.amplitude,
                     phase_deg: ph.phase_deg,
                     std_m: var_part.max(0.0).sqrt(),
+                    change_m,
                 });
             }
         }
@@ -472,6 +520,59 @@ pub fn channel_of_column(name: &str) -> Option<(String, Direction)> {
 mod tests {
     use super::*;
 
+    /// A 1X whose amplitude grows linearly with the shaft angle (a run-up's vector, nothing
+    /// else): the constant envelope leaks it into 2X and 3X by a fraction of its change per
+    /// window, as the integral in the module docs says; the linear envelope reports 2X and 3X
+    /// zero (to rounding), the 1X at each window's centre exactly, and its change across the
+    /// window as `change_m`. (The constant fit's 1X is off too, by the same kind of integral.)
+    #[test]
+    fn a_changing_1x_leaks_only_without_the_linear_envelope() {
+        let dt = 2e-4;
+        let w = 200.0;
+        let t: Vec<f64> = (0..20000).map(|i| i as f64 * dt).collect();
+        let angle: Vec<f64> = t.iter().map(|t| w * t).collect();
+        let growth = 1e-7; // m per radian of shaft angle
+        let amplitude = |a: f64| 1e-5 + growth * a;
+        let samples: Vec<f64> = angle
+            .iter()
+            .map(|a| amplitude(*a) * (a + 0.3).cos())
+            .collect();
+        let channels = vec![Channel {
+            sensor: "disk1".into(),
+            direction: Direction::V,
+            samples_m: samples,
+        }];
+        let window = 4.0 * std::f64::consts::TAU;
+        for (envelope, leaks) in [(Envelope::Constant, true), (Envelope::Linear, false)] {
+            let options = TrackingOptions {
+                revolutions: 4,
+                max_order: 3,
+                envelope,
+            };
+            let tracks = track(&t, &angle, &channels, &options, Vec::new(), "ramp").unwrap();
+            let change = growth * window;
+            for (i, p) in tracks.points.iter().enumerate() {
+                let centre = (i / 3) as f64 * window + 0.5 * window;
+                match p.order {
+                    1 if envelope == Envelope::Linear => {
+                        let e = (p.amplitude_m - amplitude(centre)).abs();
+                        assert!(e < 1e-9 * amplitude(centre), "1X: {e:e}");
+                        assert!((p.change_m - change).abs() < 1e-9 * change, "{p:?}");
+                    }
+                    1 => {}
+                    _ => {
+                        // ∫φ cos φ sin kφ over 4 turns against the fit's normalisation
+                        if leaks {
+                            assert!(p.amplitude_m > 0.02 * change, "{p:?}");
+                        } else {
+                            assert!(p.amplitude_m < 1e-9 * change, "{p:?}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// Signals made of known orders on a run-up (angle from a constant acceleration), sampled
     /// at 2 kHz: every vector is recovered to 1e-9 of the largest from the recorded or integrated angle,
     /// and to 1e-6 from keyphasor pulses (the Hermite curve between them).
@@ -503,6 +604,7 @@ mod tests {
         let options = TrackingOptions {
             revolutions: 2,
             max_order: 4,
+            ..TrackingOptions::default()
         };
         let from_pulses = angle_from_keyphasor(&t, &pulse).unwrap();
         for (how, a, tol) in [
@@ -559,6 +661,7 @@ mod tests {
         let options = TrackingOptions {
             revolutions: 4,
             max_order: 3,
+            ..TrackingOptions::default()
         };
         let tracks = track(&t, &angle, &channels, &options, Vec::new(), "noise").unwrap();
         let ones: Vec<_> = tracks.points.iter().filter(|p| p.order == 1).collect();

@@ -140,20 +140,22 @@ fn healthy_rotors_are_reported_healthy() {
     }
 }
 
-/// The whole chain on data the identification model did not make: a run-up simulated by the
-/// time core (1200 → 3000 rpm in 12 s, 2 kHz) on a mesh twice as fine (50 elements) with both
-/// bearings 5 % stiffer than the model says, tracked by `order_tracking`, then fitted with one
-/// stiffness scale per bearing on the 25-element model. α/R 0.2 at 0.4 L, mouth at 60°.
-/// Without the bearing scales such data put the crack 3.5 % of L off (docs/orders.md lists how
-/// far each model error moves the estimate).
-#[test]
-fn time_domain_run_up_on_another_mesh_with_stiffer_bearings() {
+/// Tracks of a run-up the identification model did not make: simulated by the time core
+/// (1200 → 3000 rpm in 12 s, 2 kHz) on a mesh twice as fine (50 elements) with both bearings 5 %
+/// stiffer than the model says, `unbalance_deg` for the disk's 1e-4 kg m, white noise 60 dB
+/// below the largest swing on every channel (seeded), tracked by `order_tracking` with its
+/// default linear envelope.
+fn time_domain_run_up(
+    model: &RotorDefinition,
+    crack: Option<(f64, f64, f64)>,
+    unbalance_deg: f64,
+    seed: u64,
+) -> OrderTracks {
     use rotorcrack::analysis::order_tracks::Direction;
     use rotorcrack::analysis::transient::{
         self, InitialState, SimulationOptions, TransientOptions,
     };
     use rotorcrack::order_tracking::{Channel, TrackingOptions, track};
-    let model = ModelFile::default_model().definition().unwrap();
     let mut truth = model.clone();
     truth.elements = 50;
     for (_, b) in truth.bearings.iter_mut() {
@@ -161,11 +163,13 @@ fn time_domain_run_up_on_another_mesh_with_stiffer_bearings() {
             c.stiffness_n_m *= 1.05;
         }
     }
-    truth.cracks.push(CrackDefinition {
-        position_m: 0.4 * truth.length_m,
-        depth_ratio: 0.2,
-        orientation_rad: 60f64.to_radians(),
-    });
+    if let Some((x, depth, theta_deg)) = crack {
+        truth.cracks.push(CrackDefinition {
+            position_m: x * truth.length_m,
+            depth_ratio: depth,
+            orientation_rad: theta_deg.to_radians(),
+        });
+    }
     let rotor = Rotor::new(truth).unwrap();
     assert!(rotor.element_count() >= 50);
     let options = TransientOptions {
@@ -174,7 +178,7 @@ fn time_domain_run_up_on_another_mesh_with_stiffer_bearings() {
             unbalance: vec![Unbalance {
                 node: stations::reference_node(&rotor),
                 amount_kg_m: 1e-4,
-                phase_rad: 0.0,
+                phase_rad: unbalance_deg.to_radians(),
             }],
             damping_ratio: 0.02,
             initial: InitialState::Static,
@@ -214,7 +218,23 @@ fn time_domain_run_up_on_another_mesh_with_stiffer_bearings() {
             });
         }
     }
-    let tracks = track(
+    let swing = channels
+        .iter()
+        .map(|c| {
+            let mean = c.samples_m.iter().sum::<f64>() / c.samples_m.len() as f64;
+            c.samples_m
+                .iter()
+                .map(|v| (v - mean).abs())
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max);
+    let mut gauss = Gauss(seed);
+    for c in channels.iter_mut() {
+        for v in c.samples_m.iter_mut() {
+            *v += 1e-3 * swing * gauss.next();
+        }
+    }
+    track(
         &time,
         &angle,
         &channels,
@@ -222,7 +242,19 @@ fn time_domain_run_up_on_another_mesh_with_stiffer_bearings() {
         Vec::new(),
         "run-up",
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// The whole chain on data the identification model did not make ([`time_domain_run_up`]),
+/// fitted with one stiffness scale per bearing on the 25-element model: α/R 0.2 at 0.4 L, mouth
+/// at 60°. Measured: x 0.4002, α/R 0.2000, θ 59.94°, bearing scales 1.0507 and 1.0506, χ²/n
+/// 0.15. Without the bearing scales such data put the crack 3.5 % of L off; without the run-up's
+/// lag in σ (`change_weight` 0, Python on a seed of its own) 3.1 % off with χ²/n 840
+/// (docs/orders.md lists how far each model error moves the estimate).
+#[test]
+fn time_domain_run_up_on_another_mesh_with_stiffer_bearings() {
+    let model = ModelFile::default_model().definition().unwrap();
+    let tracks = time_domain_run_up(&model, Some((0.4, 0.2, 60.0)), 0.0, 11);
     let fit = OrderFitOptions {
         fit_bearings: true,
         ..options_auto()
@@ -231,7 +263,8 @@ fn time_domain_run_up_on_another_mesh_with_stiffer_bearings() {
     let id = run(&model, &tracks, &fit).unwrap();
     let c = &id.cracks[0];
     println!(
-        "finer mesh, bearings +5 %: x {:.4}, α/R {:.4}, θ {:?}, bearings {:?}, χ²/n {:.1}, {:.1} s",
+        "finer mesh, bearings +5 %, 60 dB noise: x {:.4}, α/R {:.4}, θ {:?}, bearings {:?}, \
+         χ²/n {:.2}, {:.1} s",
         c.position,
         c.depth_ratio,
         c.orientation_deg,
@@ -245,6 +278,32 @@ fn time_domain_run_up_on_another_mesh_with_stiffer_bearings() {
     assert!((theta - 60.0).abs() < 5.0, "{theta}");
     for (s, _) in &id.bearing_scales {
         assert!((s - 1.05).abs() < 0.02, "{:?}", id.bearing_scales);
+    }
+}
+
+/// Healthy rotors on the same kind of data (finer mesh, bearings +5 %, 60 dB noise, two
+/// unbalance phases) are reported healthy by BIC. With the constant-envelope tracking of before,
+/// a run-up's changing 1X leaked into 2X and 3X and a small crack near a bearing "explained" it
+/// (3 of 3 healthy runs reported a crack).
+#[test]
+fn healthy_time_domain_run_ups_are_reported_healthy() {
+    let model = ModelFile::default_model().definition().unwrap();
+    for (phase, seed) in [(0.0, 21), (135.0, 22)] {
+        let tracks = time_domain_run_up(&model, None, phase, seed);
+        let fit = OrderFitOptions {
+            fit_bearings: true,
+            ..options_auto()
+        };
+        let id = run(&model, &tracks, &fit).unwrap();
+        println!(
+            "healthy, unbalance at {phase}°: {} crack(s), χ² {:?}",
+            id.cracks.len(),
+            id.model_selection
+                .iter()
+                .map(|m| (m.cracks, m.chi2, m.bic))
+                .collect::<Vec<_>>()
+        );
+        assert!(id.cracks.is_empty(), "{:?}", id.cracks);
     }
 }
 

@@ -72,6 +72,7 @@ fn run_up_errors(
     let tracking = TrackingOptions {
         revolutions: 4,
         max_order: 5,
+        ..TrackingOptions::default()
     };
     let tracks = track(&time, &angle, &channels, &tracking, Vec::new(), "run-up").unwrap();
     let speeds: Vec<f64> = tracks

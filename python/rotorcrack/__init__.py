@@ -13,6 +13,7 @@ interpreter released during every analysis::
     o = cracked.orders(np.linspace(1000, 3500, 50), damping_ratio=0.02)  # 1X, 2X, 3X … tracks
     run = cracked.simulate(duration_s=2.0, speed_rpm=2470.0, damping_ratio=0.02)
     t = rc.track(run["time_s"], run["angle_rad"], run)        # order tracking of signals
+    found = rc.identify_orders(rotor, o, orders_std_m=1e-9, damping_ratio=0.02)  # the crack back
 
 SI units, except speeds in rpm where an argument says ``_rpm``; positions are fractions of the
 shaft length unless they say ``_m``. Bad input raises ``ValueError`` (or ``TypeError`` for a
@@ -20,6 +21,14 @@ wrong type) naming the argument; a file that cannot be read raises ``OSError``; 
 failure ``RuntimeError``. ``rotorcrack.distributed`` runs studies on a Dask cluster.
 """
 
-from ._native import MAX_DEPTH_RATIO, Rotor, __version__, identify, sweep, track
+from ._native import (
+    MAX_DEPTH_RATIO,
+    Rotor,
+    __version__,
+    identify,
+    identify_orders,
+    sweep,
+    track,
+)
 
-__all__ = ["MAX_DEPTH_RATIO", "Rotor", "identify", "sweep", "track", "__version__"]
+__all__ = ["MAX_DEPTH_RATIO", "Rotor", "identify", "identify_orders", "sweep", "track", "__version__"]

@@ -8,10 +8,11 @@ use rotorcrack::analysis::harmonic_balance::{self, HarmonicBalanceOptions};
 use rotorcrack::analysis::order_tracks::OrderTracks;
 use rotorcrack::analysis::stations;
 use rotorcrack::analysis::unbalance::Unbalance;
-use rotorcrack::order_tracking::{Channel, TrackingOptions, channel_of_column};
+use rotorcrack::order_tracking::{Channel, Envelope, TrackingOptions, channel_of_column};
 use rotorcrack::units::RAD_S_PER_RPM;
 
 use crate::convert::*;
+use rotorcrack::analysis::identify::orders::{self, OrderFitOptions};
 
 /// The tracks as a dict of the tracks file's columns (speed_rpm, sensor, direction, order,
 /// amplitude_m, phase_deg, std_m), plus sensors (name → position_m or None), source and
@@ -43,6 +44,7 @@ fn tracks_dict<'py>(py: Python<'py>, t: &OrderTracks) -> PyResult<Bound<'py, PyD
     out.set_item("amplitude_m", col(&|p| p.amplitude_m))?;
     out.set_item("phase_deg", col(&|p| p.phase_deg))?;
     out.set_item("std_m", col(&|p| p.std_m))?;
+    out.set_item("change_m", col(&|p| p.change_m))?;
     let sensors = PyDict::new(py);
     for s in &t.sensors {
         sensors.set_item(&s.name, s.position_m)?;
@@ -118,10 +120,12 @@ pub fn orders<'py>(
 /// Order tracking of signals (`rotorcrack track`): `time_s` and the shaft angle `angle_rad`
 /// (unwrapped, 0 at the keyphasor mark) per sample, and `channels`, a dict of displacement
 /// signals named `<sensor>_v_m` / `<sensor>_w_m` (the columns of `Rotor.simulate`; other keys,
-/// whatever their values, are ignored). Windows of `revolutions` whole revolutions, orders 1 … `max_order`. A dict of
+/// whatever their values, are ignored). Windows of `revolutions` whole revolutions, orders 1 … `max_order`,
+/// each vector linear across its window (`envelope="linear"`, reported at the window's centre)
+/// or constant (`"constant"`: the plain DFT over whole revolutions). A dict of
 /// the tracks file's columns, with a noise estimate std_m per vector.
 #[pyfunction]
-#[pyo3(signature = (time_s, angle_rad, channels, revolutions=4, max_order=5))]
+#[pyo3(signature = (time_s, angle_rad, channels, revolutions=4, max_order=5, envelope="linear"))]
 pub fn track<'py>(
     py: Python<'py>,
     time_s: Vec<f64>,
@@ -129,6 +133,7 @@ pub fn track<'py>(
     channels: Bound<'py, PyDict>,
     revolutions: i64,
     max_order: i64,
+    envelope: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let time_s = finite_list("time_s", time_s)?;
     let mut chans: Vec<Channel> = Vec::new();
@@ -155,6 +160,17 @@ pub fn track<'py>(
         revolutions: count("revolutions", revolutions)?,
         max_order: u32::try_from(max_order)
             .map_err(|_| bad_argument("max_order", max_order, "a whole number in 1..=64"))?,
+        envelope: match envelope {
+            "linear" => Envelope::Linear,
+            "constant" => Envelope::Constant,
+            other => {
+                return Err(bad_argument(
+                    "envelope",
+                    other,
+                    "expected \"linear\" or \"constant\"",
+                ));
+            }
+        },
     };
     let tracks = py
         .detach(|| {
@@ -169,4 +185,168 @@ pub fn track<'py>(
         })
         .or_raise()?;
     tracks_dict(py, &tracks)
+}
+
+/// Order tracks from Python: a dict of the tracks file's columns (as `track` and
+/// `Rotor.orders` return; std_m and sensors optional) or a path to a tracks file (.json, .csv).
+fn tracks_of(tracks: &Bound<'_, PyAny>) -> PyResult<OrderTracks> {
+    use rotorcrack::analysis::order_tracks::{Direction, Sensor, TrackPoint};
+    if let Ok(d) = tracks.cast::<PyDict>() {
+        let column = |key: &str| -> PyResult<Bound<'_, PyAny>> {
+            d.get_item(key)?.ok_or_else(|| {
+                bad_argument("tracks", "a dict", &format!("the column {key} is missing"))
+            })
+        };
+        let floats = |key: &str| -> PyResult<Vec<f64>> {
+            column(key)?
+                .extract::<Vec<f64>>()
+                .map_err(|_| bad_argument("tracks", key, "must be a sequence of numbers"))
+        };
+        let speed_rpm = floats("speed_rpm")?;
+        let n = speed_rpm.len();
+        let sensor: Vec<String> = column("sensor")?
+            .extract()
+            .map_err(|_| bad_argument("tracks", "sensor", "must be a sequence of names"))?;
+        let direction: Vec<String> = column("direction")?
+            .extract()
+            .map_err(|_| bad_argument("tracks", "direction", "must be a sequence of v or w"))?;
+        let order: Vec<i64> = column("order")?
+            .extract()
+            .map_err(|_| bad_argument("tracks", "order", "must be a sequence of whole numbers"))?;
+        let amplitude_m = floats("amplitude_m")?;
+        let phase_deg = floats("phase_deg")?;
+        let std_m = match d.get_item("std_m")? {
+            Some(_) => floats("std_m")?,
+            None => vec![0.0; n],
+        };
+        let change_m = match d.get_item("change_m")? {
+            Some(_) => floats("change_m")?,
+            None => vec![0.0; n],
+        };
+        let lengths = [
+            sensor.len(),
+            direction.len(),
+            order.len(),
+            amplitude_m.len(),
+            phase_deg.len(),
+            std_m.len(),
+            change_m.len(),
+        ];
+        if lengths.iter().any(|&l| l != n) {
+            return Err(bad_argument(
+                "tracks",
+                format!("{lengths:?}"),
+                &format!("every column must have {n} entries, as speed_rpm has"),
+            ));
+        }
+        let mut points = Vec::with_capacity(n);
+        for i in 0..n {
+            let dir = match direction[i].as_str() {
+                "v" | "V" => Direction::V,
+                "w" | "W" => Direction::W,
+                other => {
+                    return Err(bad_argument(
+                        "tracks",
+                        format!("direction[{i}] = {other}"),
+                        "must be v or w",
+                    ));
+                }
+            };
+            let k = u32::try_from(order[i]).map_err(|_| {
+                bad_argument(
+                    "tracks",
+                    format!("order[{i}] = {}", order[i]),
+                    "must be ≥ 1",
+                )
+            })?;
+            points.push(TrackPoint {
+                speed_rpm: speed_rpm[i],
+                sensor: sensor[i].clone(),
+                direction: dir,
+                order: k,
+                amplitude_m: amplitude_m[i],
+                phase_deg: phase_deg[i],
+                std_m: std_m[i],
+                change_m: change_m[i],
+            });
+        }
+        let mut sensors = Vec::new();
+        if let Some(s) = d.get_item("sensors")? {
+            let s = s.cast::<PyDict>().map_err(|_| {
+                bad_argument("tracks", "sensors", "must be a dict name → position_m")
+            })?;
+            for (name, position) in s.iter() {
+                sensors.push(Sensor {
+                    name: name.extract()?,
+                    position_m: position.extract()?,
+                });
+            }
+        }
+        return OrderTracks::new("Python tracks", sensors, points)
+            .validated("tracks")
+            .or_raise();
+    }
+    if let Ok(path) = tracks.extract::<std::path::PathBuf>() {
+        return OrderTracks::read(&path).or_raise();
+    }
+    Err(pyo3::exceptions::PyTypeError::new_err(format!(
+        "tracks must be a dict of the tracks file's columns or a path, not {}",
+        tracks.get_type().name()?
+    )))
+}
+
+/// Identify a crack from order tracks (`rotorcrack identify MODEL --orders TRACKS`): `rotor` is
+/// the healthy model, `tracks` a dict of the tracks file's columns (as `track` returns) or a
+/// tracks file's path. `cracks` = 1 or "auto" (none or one, by the Bayesian information
+/// criterion); orders 1 … `max_order`; `orders_std_m` a lower bound of every vector's σ \[m\]
+/// (needed when the tracks carry σ = 0); `damping_ratio` of the model (0: its [damping]);
+/// `fit_bearings`, `fit_damping` add a stiffness scale per bearing and the damping ratio as
+/// unknowns; at most `max_speeds` speeds are used (0: all); `change_weight` weighs each
+/// vector's change across its window (`change_m`) into its σ, the steady-state model's error
+/// on a run-up. The result is the document
+/// `identify --orders --json` prints, as a dict.
+#[pyfunction]
+#[pyo3(signature = (rotor, tracks, cracks=None, max_order=3, orders_std_m=0.0, damping_ratio=0.0, fit_bearings=false, fit_damping=false, max_speeds=64, change_weight=orders::DEFAULT_CHANGE_WEIGHT))]
+#[allow(clippy::too_many_arguments)]
+pub fn identify_orders<'py>(
+    py: Python<'py>,
+    rotor: &crate::rotor::Rotor,
+    tracks: &Bound<'py, PyAny>,
+    cracks: Option<&Bound<'py, PyAny>>,
+    max_order: i64,
+    orders_std_m: f64,
+    damping_ratio: f64,
+    fit_bearings: bool,
+    fit_damping: bool,
+    max_speeds: i64,
+    change_weight: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    use rotorcrack::analysis::identify::CrackCount;
+    let tracks = tracks_of(tracks)?;
+    let cracks = match cracks {
+        Some(c) => crate::studies::crack_count(c)?,
+        None => CrackCount::One,
+    };
+    let options = OrderFitOptions {
+        max_order: u32::try_from(count("max_order", max_order)?).unwrap_or(u32::MAX),
+        std_floor_m: finite("orders_std_m", orders_std_m)?,
+        damping_ratio: finite("damping_ratio", damping_ratio)?,
+        cracks,
+        change_weight: finite("change_weight", change_weight)?,
+        fit_bearings,
+        fit_damping,
+        max_speeds: usize::try_from(max_speeds)
+            .map_err(|_| bad_argument("max_speeds", max_speeds, "must be ≥ 0 (0: all)"))?,
+        ..OrderFitOptions::default()
+    };
+    let def = rotor.built().definition.clone();
+    let start = std::time::Instant::now();
+    let id = py
+        .detach(|| orders::run(&def, &tracks, &options))
+        .or_raise()?;
+    let mut doc = serde_json::to_value(&id)
+        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+    doc["model"] = rotor.label().into();
+    doc["wall_s"] = start.elapsed().as_secs_f64().into();
+    json_to_python(py, &doc)
 }

@@ -83,7 +83,7 @@ fn measurements(measured: &Bound<'_, PyAny>) -> PyResult<Measurements> {
     )))
 }
 
-fn crack_count(cracks: &Bound<'_, PyAny>) -> PyResult<CrackCount> {
+pub(crate) fn crack_count(cracks: &Bound<'_, PyAny>) -> PyResult<CrackCount> {
     if let Ok(n) = cracks.extract::<i64>() {
         return match n {
             1 => Ok(CrackCount::One),

@@ -134,6 +134,9 @@ def test_identify_equals_the_cli(cli, tmp_path):
     got = rc.identify(healthy, measured, cracks=1)
     for result in (doc, got):
         del result["wall_s"]
+        # a cost figure, not a result: two threads that miss the memo at the same moment both
+        # solve, so it may differ by one between runs
+        del result["forward_solves"]
     assert got == doc
     crack = got["cracks"][0]
     assert abs(crack["position"] - 0.35) < 1e-6 and abs(crack["depth_ratio"] - 0.4) < 1e-6
@@ -231,3 +234,29 @@ def test_orders_stability_equals_the_cli(cli):
         assert abs(a["max_floquet_real_1_s"] - b["max_floquet_real_1_s"]) <= \
             1e-9 * max(1.0, abs(a["max_floquet_real_1_s"]))
     assert not all(s["stable"] for s in got["stability"])
+
+
+def test_identify_orders_equals_the_cli(cli, tmp_path):
+    path = tmp_path / "tracks.json"
+    cli("orders", "--crack", "0.35:0.3:40", "--speeds-rpm", "1000:3500:40", "--damping-ratio", 0.02,
+        "-o", path)
+    doc = cli("identify", "--orders", path, "--orders-std-m", 1e-9, "--damping-ratio", 0.02,
+              "--json", json_out=True)
+    rotor = rc.Rotor.default()
+    tracks = rotor.with_crack(position=0.35, depth_ratio=0.3, orientation_deg=40.0) \
+        .orders(np.linspace(1000, 3500, 40), damping_ratio=0.02)
+    got = rc.identify_orders(rotor, tracks, orders_std_m=1e-9, damping_ratio=0.02)
+    from_file = rc.identify_orders(rotor, str(path), orders_std_m=1e-9, damping_ratio=0.02)
+    for found in (got, from_file):
+        assert len(found["cracks"]) == 1
+        a, b = found["cracks"][0], doc["cracks"][0]
+        for key in ("position", "depth_ratio"):
+            assert abs(a[key] - b[key]) <= 1e-9, key
+    c = got["cracks"][0]
+    assert abs(c["position"] - 0.35) < 0.005 and abs(c["depth_ratio"] - 0.3) < 0.01
+    with pytest.raises(ValueError, match="amplitude_m"):
+        rc.identify_orders(rotor, {k: v for k, v in tracks.items() if k != "amplitude_m"})
+    with pytest.raises(ValueError, match="max_order"):
+        rc.identify_orders(rotor, tracks, max_order=0, orders_std_m=1e-9)
+    with pytest.raises(TypeError, match="tracks"):
+        rc.identify_orders(rotor, 3.0)

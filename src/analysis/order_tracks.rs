@@ -9,14 +9,15 @@
 //! `w` along +Z, the model's axes (gravity along −Y).
 //!
 //! **CSV** (`*.csv`): a header, then one row per speed, sensor, direction and order:
-//! `speed_rpm,sensor,direction,order,amplitude_m,phase_deg,std_m,position_m`. `std_m` is the
-//! standard deviation of each of the vector's two Cartesian parts (0: exact, a model's
-//! prediction); `position_m` is the sensor's axial position from the shaft's left end and may
-//! be left out (or empty) in files written by other tools. Lines starting with `#` are skipped.
+//! `speed_rpm,sensor,direction,order,amplitude_m,phase_deg,std_m,position_m,change_m`. `std_m`
+//! is the standard deviation of each of the vector's two Cartesian parts (0: exact, a model's
+//! prediction); `position_m` is the sensor's axial position from the shaft's left end;
+//! `change_m` how much the vector changes across its tracking window. The last two may be left
+//! out (or empty) in files written by other tools. Lines starting with `#` are skipped.
 //!
 //! **JSON** (`*.json`): `{"phase_convention", "source", "sensors": [{"name", "position_m"}],
 //! "points": [{"speed_rpm", "sensor", "direction", "order", "amplitude_m", "phase_deg",
-//! "std_m"}]}` (and `stability` from `orders`).
+//! "std_m", "change_m"}]}` (`change_m` optional; and `stability` from `orders`).
 
 use std::path::Path;
 
@@ -95,6 +96,15 @@ pub struct TrackPoint {
     /// Standard deviation of each Cartesian part of the vector \[m\] (0: exact).
     #[serde(default)]
     pub std_m: f64,
+    /// How much the vector changes across its tracking window \[m\] (`track`'s linear
+    /// envelope, less the part the noise alone gives the slope; 0: constant or not known). A run-up's vector lags its steady state by about
+    /// this much near a resonance, which is what a steady-state model cannot explain.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub change_m: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl TrackPoint {
@@ -137,7 +147,7 @@ pub struct OrderTracks {
 
 /// The CSV header.
 pub const CSV_HEADER: &str =
-    "speed_rpm,sensor,direction,order,amplitude_m,phase_deg,std_m,position_m";
+    "speed_rpm,sensor,direction,order,amplitude_m,phase_deg,std_m,position_m,change_m";
 
 impl OrderTracks {
     /// Tracks with the convention stated.
@@ -187,6 +197,13 @@ impl OrderTracks {
             }
             if !(p.std_m.is_finite() && p.std_m >= 0.0) {
                 return Err(bad("std_m", p.std_m.to_string(), "must be finite and >= 0"));
+            }
+            if !(p.change_m.is_finite() && p.change_m >= 0.0) {
+                return Err(bad(
+                    "change_m",
+                    p.change_m.to_string(),
+                    "must be finite and >= 0",
+                ));
             }
         }
         for s in &self.sensors {
@@ -246,7 +263,7 @@ impl OrderTracks {
                 .and_then(|s| s.position_m)
                 .map_or(String::new(), |x| x.to_string());
             out.push_str(&format!(
-                "{},{},{},{},{},{},{},{}\n",
+                "{},{},{},{},{},{},{},{},{}\n",
                 p.speed_rpm,
                 p.sensor,
                 p.direction.name(),
@@ -254,7 +271,8 @@ impl OrderTracks {
                 p.amplitude_m,
                 p.phase_deg,
                 p.std_m,
-                position
+                position,
+                p.change_m
             ));
         }
         out
@@ -293,6 +311,7 @@ impl OrderTracks {
         }
         let std_col = column("std_m");
         let position_col = column("position_m");
+        let change_col = column("change_m");
         let mut points = Vec::new();
         let mut sensors: Vec<Sensor> = Vec::new();
         for (line_no, line) in lines {
@@ -356,6 +375,12 @@ impl OrderTracks {
                 phase_deg: number(index[5], "phase_deg")?,
                 std_m: match std_col {
                     Some(c) if fields.get(c).is_some_and(|f| !f.is_empty()) => number(c, "std_m")?,
+                    _ => 0.0,
+                },
+                change_m: match change_col {
+                    Some(c) if fields.get(c).is_some_and(|f| !f.is_empty()) => {
+                        number(c, "change_m")?
+                    }
                     _ => 0.0,
                 },
             });
@@ -422,6 +447,7 @@ mod tests {
             amplitude_m: a,
             phase_deg: p,
             std_m: 1e-9,
+            change_m: if k == 2 { 4e-9 } else { 0.0 },
         };
         OrderTracks::new(
             "test",

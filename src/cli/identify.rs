@@ -45,6 +45,10 @@ pub struct IdentifyArgs {
     /// With --orders: fit the damping ratio as well.
     #[arg(long, requires = "orders")]
     fit_damping: bool,
+    /// With --orders: weight of each vector's change across its tracking window (the tracks'
+    /// change_m) in its σ: a run-up lags the steady-state model by about that much (0: noise only).
+    #[arg(long, default_value_t = rotorcrack::analysis::identify::orders::DEFAULT_CHANGE_WEIGHT, requires = "orders")]
+    change_weight: f64,
     /// With --orders: use at most this many speeds, evenly picked (0: all).
     #[arg(long, default_value_t = 64)]
     max_speeds: usize,
@@ -366,6 +370,7 @@ fn run_orders(
         damping_ratio: a.damping_ratio,
         cracks,
         std_floor_m: a.orders_std_m,
+        change_weight: a.change_weight,
         fit_bearings: a.fit_bearings,
         fit_damping: a.fit_damping,
         max_speeds: a.max_speeds,
@@ -377,11 +382,12 @@ fn run_orders(
             field,
             value,
             reason,
-        } if ["max_order", "std_floor_m", "cracks"].contains(&field.as_str()) => {
+        } if ["max_order", "std_floor_m", "cracks", "change_weight"].contains(&field.as_str()) => {
             Error::InvalidParameter {
                 field: match field.as_str() {
                     "max_order" => "--max-order".into(),
                     "std_floor_m" => "--orders-std-m".into(),
+                    "change_weight" => "--change-weight".into(),
                     _ => "--cracks".into(),
                 },
                 value,

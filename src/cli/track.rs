@@ -9,7 +9,8 @@ use clap::{Args, ValueEnum};
 use rotorcrack::analysis::order_tracks::{Direction, Sensor};
 use rotorcrack::analysis::stations;
 use rotorcrack::order_tracking::{
-    Channel, TrackingOptions, angle_from_keyphasor, angle_from_speed, channel_of_column, track,
+    Channel, Envelope, TrackingOptions, angle_from_keyphasor, angle_from_speed, channel_of_column,
+    track,
 };
 use rotorcrack::{Error, Result};
 
@@ -43,6 +44,10 @@ pub struct TrackArgs {
     /// Whole revolutions per window (more: less noise, coarser in speed).
     #[arg(long, default_value_t = 4)]
     revolutions: usize,
+    /// How a vector may change inside a window: linear (default; a run-up's changing 1X does not
+    /// leak into the other orders) or constant (the plain DFT over whole revolutions).
+    #[arg(long, value_enum, default_value = "linear")]
+    envelope: EnvelopeArg,
     /// Where the shaft angle comes from.
     #[arg(long, value_enum, default_value_t = AngleFrom::Auto)]
     angle_from: AngleFrom,
@@ -76,6 +81,12 @@ pub struct TrackArgs {
     /// Print the tracks file as JSON instead of a table.
     #[arg(long)]
     json: bool,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum EnvelopeArg {
+    Linear,
+    Constant,
 }
 
 pub fn run(a: TrackArgs) -> Result<()> {
@@ -172,6 +183,10 @@ pub fn run(a: TrackArgs) -> Result<()> {
     let options = TrackingOptions {
         revolutions: a.revolutions,
         max_order: a.orders,
+        envelope: match a.envelope {
+            EnvelopeArg::Linear => Envelope::Linear,
+            EnvelopeArg::Constant => Envelope::Constant,
+        },
     };
     let tracks = track(
         &time,

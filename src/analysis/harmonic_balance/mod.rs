@@ -176,6 +176,7 @@ impl HarmonicBalanceResponse {
                             amplitude_m: p.amplitude,
                             phase_deg: p.phase_deg,
                             std_m: 0.0,
+                            change_m: 0.0,
                         });
                     }
                 }

@@ -12,7 +12,13 @@
 //! alone. Probe gaps (0X) are not used.
 //!
 //! **Residuals.** Every tracks point (order 1…`max_order`) gives the real and imaginary part of
-//! $(X_{measured} - X_{model})/\sigma$, σ the point's `std_m` (or a floor the caller sets).
+//! $(X_{measured} - X_{model})/\sigma$. σ combines the point's noise `std_m` (or a floor the
+//! caller sets) with the model's own error on a run-up: the model is the steady state, and a
+//! vector measured while the speed ramps lags it near a resonance by about its change over
+//! the tracking window (`change_m`, from `track`'s linear envelope), so
+//! $\sigma^2 = \max(\sigma_{noise},\sigma_{floor})^2 + (w\,\Delta X)^2$ with
+//! w = [`DEFAULT_CHANGE_WEIGHT`]. Without that term the fit weights the fast-changing points
+//! near a resonance by their (small) noise and is pulled by the lag.
 //!
 //! **Search.** A global stage first locates candidate places by equivalent loads on the healthy
 //! rotor (`equivalent_load_scan`: the 2X, 3X data fitted by a free self-equilibrated load on
@@ -74,6 +80,9 @@ pub struct OrderFitOptions {
     pub global_speeds: usize,
     /// Lower bound of every point's σ \[m\] (0: the file's σ, which must then be positive).
     pub std_floor_m: f64,
+    /// Weight of each point's `change_m` (its change across the tracking window) in its σ:
+    /// $\sigma^2 = \max(\sigma_{noise}, \sigma_{floor})^2 + (w\,\Delta X)^2$ (module docs).
+    pub change_weight: f64,
     /// Fit one stiffness scale per bearing (all its stiffness coefficients times s, s in
     /// [0.5, 2]) as further unknowns: bearings are rarely known to better than 10 %.
     pub fit_bearings: bool,
@@ -97,12 +106,18 @@ impl Default for OrderFitOptions {
             max_depth_ratio: 0.8,
             global_speeds: 24,
             std_floor_m: 0.0,
+            change_weight: DEFAULT_CHANGE_WEIGHT,
             fit_bearings: false,
             fit_damping: false,
             max_speeds: 64,
         }
     }
 }
+
+/// Weight of a vector's change across its window in its σ (module docs): a resonance of
+/// damping ratio ζ at ω responds with the time constant 1/(ζω), and on the embedded rotor at
+/// ζ = 0.02 that is about the duration of a 4-revolution window at ω/2, where 2X resonates.
+pub const DEFAULT_CHANGE_WEIGHT: f64 = 1.0;
 
 /// The fitted unbalance at one disk.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -323,7 +338,12 @@ impl Data {
             .iter()
             .filter(|p| p.order <= options.max_order)
         {
-            let sigma = p.std_m.max(options.std_floor_m);
+            // the noise, and the steady-state model's error on a run-up: the vector lags its
+            // steady state by about its change over one window (module docs)
+            let sigma = p
+                .std_m
+                .max(options.std_floor_m)
+                .hypot(options.change_weight * p.change_m);
             if sigma.is_nan() || sigma <= 0.0 {
                 return Err(Error::MeasurementFile(format!(
                     "{} {} {}X at {} rpm has std_m = 0: give every point a noise estimate (or a \
@@ -666,6 +686,13 @@ pub fn run(
             "model cracks",
             base.cracks.len(),
             "the identification model must be the healthy rotor (no cracks in the model file)",
+        ));
+    }
+    if !(options.change_weight.is_finite() && options.change_weight >= 0.0) {
+        return Err(Error::invalid(
+            "change_weight",
+            options.change_weight,
+            "must be finite and >= 0",
         ));
     }
     if !(options.std_floor_m.is_finite() && options.std_floor_m >= 0.0) {
