@@ -287,25 +287,24 @@ fn time_domain_run_up_on_another_mesh_with_stiffer_bearings() {
 /// a crack). The run-up PoD study (docs/python.md) repeats this on 20 healthy machines: none
 /// reported cracked.
 #[test]
-fn healthy_time_domain_run_ups_are_reported_healthy() {
+fn a_healthy_time_domain_run_up_is_reported_healthy() {
     let model = ModelFile::default_model().definition().unwrap();
-    for (phase, seed) in [(135.0, 22)] {
-        let tracks = time_domain_run_up(&model, None, phase, seed);
-        let fit = OrderFitOptions {
-            fit_bearings: true,
-            ..options_auto()
-        };
-        let id = run(&model, &tracks, &fit).unwrap();
-        println!(
-            "healthy, unbalance at {phase}°: {} crack(s), χ² {:?}",
-            id.cracks.len(),
-            id.model_selection
-                .iter()
-                .map(|m| (m.cracks, m.chi2, m.bic))
-                .collect::<Vec<_>>()
-        );
-        assert!(id.cracks.is_empty(), "{:?}", id.cracks);
-    }
+    let phase = 135.0;
+    let tracks = time_domain_run_up(&model, None, phase, 22);
+    let fit = OrderFitOptions {
+        fit_bearings: true,
+        ..options_auto()
+    };
+    let id = run(&model, &tracks, &fit).unwrap();
+    println!(
+        "healthy, unbalance at {phase}°: {} crack(s), χ² {:?}",
+        id.cracks.len(),
+        id.model_selection
+            .iter()
+            .map(|m| (m.cracks, m.chi2, m.bic))
+            .collect::<Vec<_>>()
+    );
+    assert!(id.cracks.is_empty(), "{:?}", id.cracks);
 }
 
 fn options_auto() -> OrderFitOptions {
