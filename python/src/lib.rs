@@ -24,7 +24,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(studies::identify, m)?)?;
     m.add_function(wrap_pyfunction!(running::track, m)?)?;
-    m.add_function(wrap_pyfunction!(running::identify_orders, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::identify_orders, m)?)?;
     m.add_function(wrap_pyfunction!(studies::time_modal_in_rust, m)?)?;
     m.add("MAX_DEPTH_RATIO", rotorcrack::crack::MAX_DEPTH_RATIO)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

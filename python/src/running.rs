@@ -12,7 +12,6 @@ use rotorcrack::order_tracking::{Channel, Envelope, TrackingOptions, channel_of_
 use rotorcrack::units::RAD_S_PER_RPM;
 
 use crate::convert::*;
-use rotorcrack::analysis::identify::orders::{self, OrderFitOptions};
 
 /// The tracks as a dict of the tracks file's columns (speed_rpm, sensor, direction, order,
 /// amplitude_m, phase_deg, std_m), plus sensors (name → position_m or None), source and
@@ -189,7 +188,7 @@ pub fn track<'py>(
 
 /// Order tracks from Python: a dict of the tracks file's columns (as `track` and
 /// `Rotor.orders` return; std_m and sensors optional) or a path to a tracks file (.json, .csv).
-fn tracks_of(tracks: &Bound<'_, PyAny>) -> PyResult<OrderTracks> {
+pub fn tracks_of(tracks: &Bound<'_, PyAny>) -> PyResult<OrderTracks> {
     use rotorcrack::analysis::order_tracks::{Direction, Sensor, TrackPoint};
     if let Ok(d) = tracks.cast::<PyDict>() {
         let column = |key: &str| -> PyResult<Bound<'_, PyAny>> {
@@ -293,60 +292,4 @@ fn tracks_of(tracks: &Bound<'_, PyAny>) -> PyResult<OrderTracks> {
         "tracks must be a dict of the tracks file's columns or a path, not {}",
         tracks.get_type().name()?
     )))
-}
-
-/// Identify a crack from order tracks (`rotorcrack identify MODEL --orders TRACKS`): `rotor` is
-/// the healthy model, `tracks` a dict of the tracks file's columns (as `track` returns) or a
-/// tracks file's path. `cracks` = 1 or "auto" (none or one, by the Bayesian information
-/// criterion); orders 1 … `max_order`; `orders_std_m` a lower bound of every vector's σ \[m\]
-/// (needed when the tracks carry σ = 0); `damping_ratio` of the model (0: its [damping]);
-/// `fit_bearings`, `fit_damping` add a stiffness scale per bearing and the damping ratio as
-/// unknowns; at most `max_speeds` speeds are used (0: all); `change_weight` weighs each
-/// vector's change across its window (`change_m`) into its σ, the steady-state model's error
-/// on a run-up. The result is the document
-/// `identify --orders --json` prints, as a dict.
-#[pyfunction]
-#[pyo3(signature = (rotor, tracks, cracks=None, max_order=3, orders_std_m=0.0, damping_ratio=0.0, fit_bearings=false, fit_damping=false, max_speeds=64, change_weight=orders::DEFAULT_CHANGE_WEIGHT))]
-#[allow(clippy::too_many_arguments)]
-pub fn identify_orders<'py>(
-    py: Python<'py>,
-    rotor: &crate::rotor::Rotor,
-    tracks: &Bound<'py, PyAny>,
-    cracks: Option<&Bound<'py, PyAny>>,
-    max_order: i64,
-    orders_std_m: f64,
-    damping_ratio: f64,
-    fit_bearings: bool,
-    fit_damping: bool,
-    max_speeds: i64,
-    change_weight: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    use rotorcrack::analysis::identify::CrackCount;
-    let tracks = tracks_of(tracks)?;
-    let cracks = match cracks {
-        Some(c) => crate::studies::crack_count(c)?,
-        None => CrackCount::One,
-    };
-    let options = OrderFitOptions {
-        max_order: u32::try_from(count("max_order", max_order)?).unwrap_or(u32::MAX),
-        std_floor_m: finite("orders_std_m", orders_std_m)?,
-        damping_ratio: finite("damping_ratio", damping_ratio)?,
-        cracks,
-        change_weight: finite("change_weight", change_weight)?,
-        fit_bearings,
-        fit_damping,
-        max_speeds: usize::try_from(max_speeds)
-            .map_err(|_| bad_argument("max_speeds", max_speeds, "must be ≥ 0 (0: all)"))?,
-        ..OrderFitOptions::default()
-    };
-    let def = rotor.built().definition.clone();
-    let start = std::time::Instant::now();
-    let id = py
-        .detach(|| orders::run(&def, &tracks, &options))
-        .or_raise()?;
-    let mut doc = serde_json::to_value(&id)
-        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
-    doc["model"] = rotor.label().into();
-    doc["wall_s"] = start.elapsed().as_secs_f64().into();
-    json_to_python(py, &doc)
 }
