@@ -28,37 +28,17 @@ Needs the rotorcrack Python package with its ``distributed`` extra and matplotli
 
 import argparse
 import json
-import math
 import sys
 import time
 
 import numpy as np
 
 import rotorcrack as rc
+# the standstill study's interval and crossing, beside this file
+from probability_of_detection import first_crossing, wilson
 
 LOCATED_WITHIN = 0.02  # of L
 SIZED_WITHIN = 0.03  # in α/R
-
-
-def wilson(hits, n, z=1.959964):
-    """95 % Wilson score interval of a binomial proportion."""
-    if n == 0:
-        return (0.0, 1.0)
-    p = hits / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return (max(0.0, centre - half), min(1.0, centre + half))
-
-
-def first_crossing(depths, values, level=0.9):
-    """The depth where `values` (linear between grid depths) first reaches `level`, or None."""
-    for i, v in enumerate(values):
-        if v >= level:
-            if i == 0:
-                return depths[0]
-            d0, d1, v0 = depths[i - 1], depths[i], values[i - 1]
-            return d0 + (d1 - d0) * (level - v0) / (v - v0)
-    return None
 
 
 def trial(model_json, position, depth, seed, noise_db):
