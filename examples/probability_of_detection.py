@@ -74,6 +74,20 @@ def located(result, x):
                for c in result.get("cracks", []))
 
 
+def dask_client(scheduler, workers):
+    """A client of the scheduler at `scheduler`, or of a LocalCluster of `workers` processes."""
+    import distributed
+
+    if scheduler:
+        return distributed.Client(scheduler)
+    # one identification per worker thread; its own parallel loop kept to one thread too,
+    # so that the workers share the cores instead of oversubscribing them
+    cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
+                                       processes=True, dashboard_address=None,
+                                       env={"RAYON_NUM_THREADS": "1"})
+    return distributed.Client(cluster)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--depths", default="0.05,0.1,0.15,0.2,0.25,0.3,0.35,0.4,0.5,0.6",
@@ -94,17 +108,7 @@ def main():
     if a.trials < 1:
         parser.error("--trials must be at least 1")
 
-    import distributed
-
-    if a.scheduler:
-        client = distributed.Client(a.scheduler)
-    else:
-        # one identification per worker thread; its own parallel loop kept to one thread too,
-        # so that the workers share the cores instead of oversubscribing them
-        cluster = distributed.LocalCluster(n_workers=a.workers, threads_per_worker=1,
-                                           processes=True, dashboard_address=None,
-                                           env={"RAYON_NUM_THREADS": "1"})
-        client = distributed.Client(cluster)
+    client = dask_client(a.scheduler, a.workers)
     rotor = rc.Rotor.default()
     seeded = measurements(rotor, depths, positions, a.trials, a.noise, a.seed)
     start = time.perf_counter()

@@ -35,7 +35,7 @@ import numpy as np
 
 import rotorcrack as rc
 # the standstill study's interval and crossing, beside this file
-from probability_of_detection import first_crossing, wilson
+from probability_of_detection import dask_client, first_crossing, wilson
 
 LOCATED_WITHIN = 0.02  # of L
 SIZED_WITHIN = 0.03  # in α/R
@@ -94,15 +94,7 @@ def main():
     if a.trials < 1 or a.healthy < 0:
         parser.error("--trials must be at least 1 and --healthy at least 0")
 
-    import distributed
-
-    if a.scheduler:
-        client = distributed.Client(a.scheduler)
-    else:
-        cluster = distributed.LocalCluster(n_workers=a.workers, threads_per_worker=1,
-                                           processes=True, dashboard_address=None,
-                                           env={"RAYON_NUM_THREADS": "1"})
-        client = distributed.Client(cluster)
+    client = dask_client(a.scheduler, a.workers)
     model_json = rc.Rotor.default().to_json()
     tasks = [(x, d) for d in depths for x in positions for _ in range(a.trials)]
     tasks += [(0.0, 0.0)] * a.healthy

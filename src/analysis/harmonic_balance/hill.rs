@@ -199,6 +199,13 @@ impl HillModel {
     }
 
     fn reduced(&self, problem: &Problem, speed_rad_s: f64) -> Result<Reduced> {
+        if !(speed_rad_s.is_finite() && speed_rad_s > 0.0) {
+            return Err(Error::invalid(
+                "speed",
+                speed_rad_s,
+                "Hill's method and the monodromy need a spin speed > 0 (a periodic motion)",
+            ));
+        }
         let rotor = problem.rotor;
         let local;
         let t: &QuadraticBand = match &problem.fixed {
@@ -291,13 +298,6 @@ impl HillModel {
 
     /// The Floquet exponents at `speed_rad_s` by Hill's method (module docs).
     pub fn stability(&self, problem: &Problem, speed_rad_s: f64) -> Result<Stability> {
-        if !(speed_rad_s.is_finite() && speed_rad_s > 0.0) {
-            return Err(Error::invalid(
-                "speed",
-                speed_rad_s,
-                "Hill's method needs a spin speed > 0 (a periodic motion)",
-            ));
-        }
         let size = self.hill_size();
         let reduced = self.reduced(problem, speed_rad_s)?;
         let r = self.basis.len();
@@ -352,13 +352,6 @@ impl HillModel {
     /// `problem`'s AFT samples over the step centred on it (midpoint rule, second order in
     /// the step). Exponents are $\ln\rho / T$ of its eigenvalues ρ.
     pub fn monodromy_exponents(&self, problem: &Problem, speed_rad_s: f64) -> Result<Stability> {
-        if !(speed_rad_s.is_finite() && speed_rad_s > 0.0) {
-            return Err(Error::invalid(
-                "speed",
-                speed_rad_s,
-                "the monodromy needs a spin speed > 0",
-            ));
-        }
         let reduced = self.reduced(problem, speed_rad_s)?;
         let r = self.basis.len();
         let forces = &problem.forces;
