@@ -811,3 +811,81 @@ fn orders_flags_the_unstable_speeds() {
         assert!(err.contains(flag), "{extra}: {err}");
     }
 }
+
+/// A tap test at rest and a run-up's orders of the same crack, fitted together:
+/// `identify --orders T --measured F --standstill-angle-deg 0` counts the standstill frequencies
+/// in its fit and finds the crack; the angle without --measured is refused by name.
+#[test]
+fn identify_fits_orders_and_a_tap_test_together() {
+    let dir = std::env::temp_dir().join(format!("rotorcrack-joint-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (tap, peaks, tracks) = (
+        dir.join("tap.csv"),
+        dir.join("peaks.json"),
+        dir.join("tracks.json"),
+    );
+    let ok = |args: &[&str]| {
+        let out = rotorcrack(args);
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        out
+    };
+    ok(&[
+        "simulate",
+        "--tap",
+        "--crack",
+        "0.4:0.3:60",
+        "--quiet",
+        "--csv",
+        tap.to_str().unwrap(),
+    ]);
+    let spectrum = ok(&["spectrum", tap.to_str().unwrap(), "--json"]);
+    std::fs::write(&peaks, &spectrum.stdout).unwrap();
+    ok(&[
+        "orders",
+        "--crack",
+        "0.4:0.3:60",
+        "--damping-ratio",
+        "0.02",
+        "--speeds-rpm",
+        "1000:3500:41",
+        "-o",
+        tracks.to_str().unwrap(),
+    ]);
+    let out = ok(&[
+        "identify",
+        "--orders",
+        tracks.to_str().unwrap(),
+        "--orders-std-m",
+        "1e-9",
+        "--damping-ratio",
+        "0.02",
+        "--measured",
+        peaks.to_str().unwrap(),
+        "--standstill-angle-deg",
+        "0",
+        "--json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let frequencies = doc["frequencies"].as_u64().unwrap();
+    assert!(frequencies >= 2, "{doc}");
+    let crack = &doc["cracks"][0];
+    let x = crack["position"].as_f64().unwrap();
+    let d = crack["depth_ratio"].as_f64().unwrap();
+    println!("joint fit: x {x}, α/R {d}, {frequencies} frequencies");
+    assert!((x - 0.4).abs() < 0.02, "{doc}");
+    assert!((d - 0.3).abs() < 0.03, "{doc}");
+    let out = rotorcrack(&[
+        "identify",
+        "--orders",
+        tracks.to_str().unwrap(),
+        "--standstill-angle-deg",
+        "0",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--measured"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -31,18 +31,18 @@ impl Gauss {
     }
 }
 
-/// Tracks of `def` with `crack` (x/L, α/R, θ deg), 1e-4 kg m at `unbalance_deg` on the disk,
+/// Tracks of `def` with `cracks` (x/L, α/R, θ deg each), 1e-4 kg m at `unbalance_deg` on the disk,
 /// 2 % damping, 1000 → 3500 rpm at 50 speeds, orders 1..3 at every station, with white noise of
 /// σ = `sigma_m` on each vector part (and that σ stated).
 fn noisy_tracks(
     def: &RotorDefinition,
-    crack: Option<(f64, f64, f64)>,
+    cracks: &[(f64, f64, f64)],
     unbalance_deg: f64,
     sigma_m: f64,
     seed: u64,
 ) -> OrderTracks {
     let mut def = def.clone();
-    if let Some((x, d, theta)) = crack {
+    for &(x, d, theta) in cracks {
         def.cracks.push(CrackDefinition {
             position_m: x * def.length_m,
             depth_ratio: d,
@@ -95,7 +95,7 @@ fn small_cracks_are_recovered_from_run_up_tracks() {
     .iter()
     .enumerate()
     {
-        let tracks = noisy_tracks(&def, Some((x, d, theta)), ub, 1e-9, 11 + i as u64);
+        let tracks = noisy_tracks(&def, &[(x, d, theta)], ub, 1e-9, 11 + i as u64);
         let start = Instant::now();
         let id = run(&def, &tracks, &options()).unwrap();
         let secs = start.elapsed().as_secs_f64();
@@ -133,7 +133,7 @@ fn small_cracks_are_recovered_from_run_up_tracks() {
 fn healthy_rotors_are_reported_healthy() {
     let def = ModelFile::default_model().definition().unwrap();
     for (i, ub) in [0.0, 120.0, 250.0].iter().enumerate() {
-        let tracks = noisy_tracks(&def, None, *ub, 1e-9, 100 + i as u64);
+        let tracks = noisy_tracks(&def, &[], *ub, 1e-9, 100 + i as u64);
         let id = run(&def, &tracks, &options()).unwrap();
         println!("healthy, unbalance at {ub}°: {:?}", id.model_selection);
         assert!(id.cracks.is_empty(), "{id:?}");
@@ -307,6 +307,159 @@ fn a_healthy_time_domain_run_up_is_reported_healthy() {
     assert!(id.cracks.is_empty(), "{:?}", id.cracks);
 }
 
+/// Two cracks (α/R 0.3 at 0.25 L and 0.72 L, mouths at 30° and 200°) in noisy tracks of the
+/// model's own kind: `Auto` finds that one crack leaves a misfit far beyond the noise, fits a
+/// second, and BIC keeps both, each within 2 % of L and 0.03 in depth.
+#[test]
+fn two_cracks_are_recovered_from_run_up_tracks() {
+    let def = ModelFile::default_model().definition().unwrap();
+    let truth = [(0.25, 0.3, 30.0), (0.72, 0.3, 200.0)];
+    let tracks = noisy_tracks(&def, &truth, 45.0, 1e-9, 7);
+    let start = Instant::now();
+    let id = run(&def, &tracks, &options()).unwrap();
+    println!(
+        "two cracks: {:?}, selection {:?}, {:.1} s",
+        id.cracks
+            .iter()
+            .map(|c| (c.position, c.depth_ratio, c.orientation_deg))
+            .collect::<Vec<_>>(),
+        id.model_selection
+            .iter()
+            .map(|m| (m.cracks, m.chi2, m.bic))
+            .collect::<Vec<_>>(),
+        start.elapsed().as_secs_f64()
+    );
+    assert_eq!(id.cracks.len(), 2, "{id:?}");
+    for (c, (x, d, _)) in id.cracks.iter().zip(truth) {
+        assert!((c.position - x).abs() < 0.02, "{c:?}");
+        assert!((c.depth_ratio - d).abs() < 0.03, "{c:?}");
+    }
+}
+
+/// One crack in tracks made on a mesh twice as fine with both bearings 5 % stiffer (the model's
+/// error; 1 nm of noise): one crack leaves a misfit far beyond the noise, so `Auto` tries a
+/// second; it explains too little of that misfit to be kept, and one crack is reported, near its
+/// place (measured: 1.5 % of the misfit, and x/L 0.622). (A finer mesh alone leaves χ²/n ≈ 1: no second crack is tried.)
+#[test]
+fn model_error_is_not_taken_for_a_second_crack() {
+    let def = ModelFile::default_model().definition().unwrap();
+    let mut fine = def.clone();
+    fine.elements = 50;
+    for (_, b) in fine.bearings.iter_mut() {
+        for c in b.coefficients.iter_mut() {
+            c.stiffness_n_m *= 1.05;
+        }
+    }
+    let tracks = noisy_tracks(&fine, &[(0.6, 0.3, 120.0)], -60.0, 1e-9, 5);
+    let start = Instant::now();
+    let id = run(&def, &tracks, &options()).unwrap();
+    println!(
+        "one crack, finer mesh, bearings +5 %: {:?}, selection {:?}, warnings {:?}, {:.1} s",
+        id.cracks
+            .iter()
+            .map(|c| (c.position, c.depth_ratio))
+            .collect::<Vec<_>>(),
+        id.model_selection
+            .iter()
+            .map(|m| (m.cracks, m.chi2, m.bic))
+            .collect::<Vec<_>>(),
+        id.warnings,
+        start.elapsed().as_secs_f64()
+    );
+    assert_eq!(id.cracks.len(), 1, "{:?}", id.cracks);
+    // measured 0.622: the stiffer bearings move it (`fit_bearings` takes that out, see
+    // time_domain_run_up_on_another_mesh_with_stiffer_bearings)
+    assert!(
+        (id.cracks[0].position - 0.6).abs() < 0.05,
+        "{:?}",
+        id.cracks
+    );
+    assert!(
+        id.warnings.iter().any(|w| w.contains("second crack")),
+        "{:?}",
+        id.warnings
+    );
+}
+
 fn options_auto() -> OrderFitOptions {
     options()
+}
+
+/// Standstill frequencies of `def` with the crack (x/L, α/R, θ deg; or none), `n` modes.
+fn standstill_hz(def: &RotorDefinition, crack: Option<(f64, f64, f64)>, n: usize) -> Vec<f64> {
+    let mut def = def.clone();
+    if let Some((x, d, theta)) = crack {
+        def.cracks.push(CrackDefinition {
+            position_m: x * def.length_m,
+            depth_ratio: d,
+            orientation_rad: theta.to_radians(),
+        });
+    }
+    rotorcrack::analysis::modal::analyse(
+        &Rotor::new(def).unwrap(),
+        0.0,
+        n,
+        rotorcrack::analysis::modal::Solver::Krylov,
+    )
+    .unwrap()
+    .modes
+    .iter()
+    .map(|m| m.frequency_hz)
+    .collect()
+}
+
+/// Orders and a tap test in one fit: a run-up's tracks (10 nm of noise, so the orders alone
+/// leave a visible σ) and six standstill frequencies (1e-4 relative noise) of the same crack,
+/// the machine standing at the keyphasor mark for the tap test. Both fits find the crack; the
+/// joint fit's Cramér–Rao σ is smaller in position and in depth than that of the orders alone,
+/// and every frequency is counted in the residuals.
+#[test]
+fn orders_and_standstill_frequencies_in_one_fit() {
+    use rotorcrack::analysis::identify::Measurements;
+    use rotorcrack::analysis::identify::orders::StandstillFrequencies;
+    let def = ModelFile::default_model().definition().unwrap();
+    let truth = (0.35, 0.3, 100.0);
+    let tracks = noisy_tracks(&def, &[truth], 20.0, 1e-8, 3);
+    let mut g = Gauss(9);
+    let measurements = Measurements {
+        speed_rpm: 0.0,
+        relative_std: 1e-4,
+        healthy_hz: Some(standstill_hz(&def, None, 6)),
+        cracked_hz: standstill_hz(&def, Some(truth), 6)
+            .into_iter()
+            .map(|f| f * (1.0 + 1e-4 * g.next()))
+            .collect(),
+        ..Default::default()
+    };
+    let alone = run(&def, &tracks, &options()).unwrap();
+    let joint_options = OrderFitOptions {
+        frequencies: Some(StandstillFrequencies {
+            measurements,
+            shaft_angle_rad: Some(0.0),
+        }),
+        ..options()
+    };
+    let joint = run(&def, &tracks, &joint_options).unwrap();
+    let (a, j) = (&alone.cracks[0], &joint.cracks[0]);
+    println!(
+        "orders alone: x {:.4} ± {:.1e}, α/R {:.4} ± {:.1e}; with 6 frequencies: x {:.4} ± {:.1e}, \
+         α/R {:.4} ± {:.1e}, χ²/n {:.2}",
+        a.position,
+        a.position_std,
+        a.depth_ratio,
+        a.depth_ratio_std,
+        j.position,
+        j.position_std,
+        j.depth_ratio,
+        j.depth_ratio_std,
+        joint.residual_rms.powi(2)
+    );
+    assert_eq!(joint.frequencies, 6);
+    assert_eq!(joint.residuals, alone.residuals + 6);
+    for c in [a, j] {
+        assert!((c.position - truth.0).abs() < 0.02, "{c:?}");
+        assert!((c.depth_ratio - truth.1).abs() < 0.03, "{c:?}");
+    }
+    assert!(j.position_std < a.position_std, "{j:?} {a:?}");
+    assert!(j.depth_ratio_std < a.depth_ratio_std, "{j:?} {a:?}");
 }

@@ -187,16 +187,19 @@ pub fn time_modal_in_rust(
 
 /// Identify a crack from order tracks (`rotorcrack identify MODEL --orders TRACKS`): `rotor` is
 /// the healthy model, `tracks` a dict of the tracks file's columns (as `track` returns) or a
-/// tracks file's path. `cracks` = 1 or "auto" (none or one, by the Bayesian information
-/// criterion); orders 1 … `max_order`; `orders_std_m` a lower bound of every vector's σ \[m\]
+/// tracks file's path. `cracks` = 1, 2 or "auto" (none, one or two, by the Bayesian information
+/// criterion; a second crack only when one leaves a misfit beyond the noise that it explains);
+/// orders 1 … `max_order`; `orders_std_m` a lower bound of every vector's σ \[m\]
 /// (needed when the tracks carry σ = 0); `damping_ratio` of the model (0: its [damping]);
 /// `fit_bearings`, `fit_damping` add a stiffness scale per bearing and the damping ratio as
 /// unknowns; at most `max_speeds` speeds are used (0: all); `change_weight` weighs each
 /// vector's change across its window (`change_m`) into its σ, the steady-state model's error
-/// on a run-up. The result is the document
-/// `identify --orders --json` prints, as a dict.
+/// on a run-up. `measured` (a measurement dict or file path, as `identify` takes) adds standstill
+/// frequencies to the same fit; `standstill_angle_deg` is the shaft angle the machine stood at for
+/// them (from the keyphasor mark; None: the crack taken fully open there). The result is the
+/// document `identify --orders --json` prints, as a dict.
 #[pyfunction]
-#[pyo3(signature = (rotor, tracks, cracks=None, max_order=3, orders_std_m=0.0, damping_ratio=0.0, fit_bearings=false, fit_damping=false, max_speeds=64, change_weight=orders::DEFAULT_CHANGE_WEIGHT))]
+#[pyo3(signature = (rotor, tracks, cracks=None, max_order=3, orders_std_m=0.0, damping_ratio=0.0, fit_bearings=false, fit_damping=false, max_speeds=64, change_weight=orders::DEFAULT_CHANGE_WEIGHT, measured=None, standstill_angle_deg=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn identify_orders<'py>(
     py: Python<'py>,
@@ -210,8 +213,27 @@ pub fn identify_orders<'py>(
     fit_damping: bool,
     max_speeds: i64,
     change_weight: f64,
+    measured: Option<&Bound<'py, PyAny>>,
+    standstill_angle_deg: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let tracks = crate::running::tracks_of(tracks)?;
+    let frequencies = match measured {
+        Some(m) => Some(orders::StandstillFrequencies {
+            measurements: measurements(m)?,
+            shaft_angle_rad: match standstill_angle_deg {
+                Some(deg) => Some(finite("standstill_angle_deg", deg)?.to_radians()),
+                None => None,
+            },
+        }),
+        None if standstill_angle_deg.is_some() => {
+            return Err(bad_argument(
+                "standstill_angle_deg",
+                standstill_angle_deg.unwrap_or_default(),
+                "needs measured (the standstill frequencies it belongs to)",
+            ));
+        }
+        None => None,
+    };
     let cracks = match cracks {
         Some(c) => crack_count(c)?,
         None => CrackCount::One,
@@ -226,6 +248,7 @@ pub fn identify_orders<'py>(
         fit_damping,
         max_speeds: usize::try_from(max_speeds)
             .map_err(|_| bad_argument("max_speeds", max_speeds, "must be ≥ 0 (0: all)"))?,
+        frequencies,
         ..OrderFitOptions::default()
     };
     let def = rotor.built().definition.clone();

@@ -260,3 +260,22 @@ def test_identify_orders_equals_the_cli(cli, tmp_path):
         rc.identify_orders(rotor, tracks, max_order=0, orders_std_m=1e-9)
     with pytest.raises(TypeError, match="tracks"):
         rc.identify_orders(rotor, 3.0)
+
+
+def test_identify_orders_with_standstill_frequencies_equals_the_cli(cli, tmp_path):
+    path, peaks = tmp_path / "tracks.json", tmp_path / "peaks.json"
+    cracked = rc.Rotor.default().with_crack(position=0.35, depth_ratio=0.3, orientation_deg=40.0)
+    measured = {"relative_std": 1e-3, "cracked_hz": list(cracked.modal(modes=6)["frequency_hz"])}
+    peaks.write_text(json.dumps(measured))
+    cli("orders", "--crack", "0.35:0.3:40", "--speeds-rpm", "1000:3500:40", "--damping-ratio", 0.02,
+        "-o", path)
+    doc = cli("identify", "--orders", path, "--orders-std-m", 1e-9, "--damping-ratio", 0.02,
+              "--measured", peaks, "--standstill-angle-deg", 0, "--json", json_out=True)
+    got = rc.identify_orders(rc.Rotor.default(), str(path), orders_std_m=1e-9, damping_ratio=0.02,
+                             measured=measured, standstill_angle_deg=0.0)
+    assert got["frequencies"] == doc["frequencies"] == 6
+    for key in ("position", "depth_ratio"):
+        assert abs(got["cracks"][0][key] - doc["cracks"][0][key]) <= 1e-9, key
+    with pytest.raises(ValueError, match="standstill_angle_deg"):
+        rc.identify_orders(rc.Rotor.default(), str(path), orders_std_m=1e-9,
+                           standstill_angle_deg=0.0)

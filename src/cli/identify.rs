@@ -25,9 +25,15 @@ pub struct IdentifyArgs {
     measured: Option<PathBuf>,
     /// Fit the crack (position, depth, orientation) and the unbalance to a run-up's or
     /// coast-down's order tracks instead (the file `rotorcrack track` writes, .json or .csv;
-    /// MODEL is then the healthy rotor; the orientation is always fitted).
-    #[arg(long, conflicts_with_all = ["measured", "batch", "map", "plot", "html", "fit_temperature", "fit_orientation"])]
+    /// MODEL is then the healthy rotor; the orientation is always fitted). With --measured as
+    /// well, the standstill frequencies are fitted together with the orders (one crack for both).
+    #[arg(long, conflicts_with_all = ["batch", "map", "plot", "html", "fit_temperature", "fit_orientation"])]
     orders: Option<PathBuf>,
+    /// With --orders and --measured: the shaft angle at which the machine stood for the tap test
+    /// [deg from the keyphasor mark], so that the crack's orientation there is known; without it
+    /// the crack is taken fully open at standstill, as --measured alone takes it.
+    #[arg(long, requires_all = ["measured", "orders"])]
+    standstill_angle_deg: Option<f64>,
     /// With --orders: the highest order fitted (1X … this).
     #[arg(long, default_value_t = 3)]
     max_order: u32,
@@ -374,6 +380,22 @@ fn run_orders(
         fit_bearings: a.fit_bearings,
         fit_damping: a.fit_damping,
         max_speeds: a.max_speeds,
+        frequencies: match &a.measured {
+            Some(path) => Some(orders::StandstillFrequencies {
+                measurements: Measurements::from_path(path)?,
+                shaft_angle_rad: match a.standstill_angle_deg {
+                    Some(deg) if !deg.is_finite() => {
+                        return Err(Error::invalid(
+                            "--standstill-angle-deg",
+                            deg,
+                            "must be finite",
+                        ));
+                    }
+                    deg => deg.map(f64::to_radians),
+                },
+            }),
+            None => None,
+        },
         ..OrderFitOptions::default()
     };
     let start = Instant::now();
@@ -404,12 +426,20 @@ fn run_orders(
     let mut out = std::io::stdout().lock();
     let _ = writeln!(
         out,
-        "model: {label}\nfit to {} order vectors (orders 1..{}) at {} speeds from {} in {wall:.2} s \
+        "model: {label}\nfit to {} order vectors (orders 1..{}) at {} speeds from {}{} in {wall:.2} s \
          ({} model solves); χ² {:.1}, residual RMS {:.3}",
-        id.residuals / 2,
+        (id.residuals - id.frequencies) / 2,
         a.max_order,
         id.speeds,
         path.display(),
+        match &a.measured {
+            Some(m) => format!(
+                " and {} standstill frequencies from {}",
+                id.frequencies,
+                m.display()
+            ),
+            None => String::new(),
+        },
         id.forward_solves,
         id.chi2,
         id.residual_rms
@@ -420,7 +450,12 @@ fn run_orders(
             "no crack: the healthy rotor with its unbalance explains the data"
         );
     }
-    for c in &id.cracks {
+    for (i, c) in id.cracks.iter().enumerate() {
+        let label = if id.cracks.len() > 1 {
+            format!("crack {}", i + 1)
+        } else {
+            "crack".to_string()
+        };
         let fine = |known: bool, v: f64, std: f64| {
             if known {
                 format!("{v:.4} ± {std:.1e}")
@@ -430,7 +465,7 @@ fn run_orders(
         };
         let _ = writeln!(
             out,
-            "crack: x/L {}, α/R {}, orientation {} (from the keyphasor mark at zero shaft angle)",
+            "{label}: x/L {}, α/R {}, orientation {} (from the keyphasor mark at zero shaft angle)",
             fine(c.identifiable.position, c.position, c.position_std),
             fine(c.identifiable.depth_ratio, c.depth_ratio, c.depth_ratio_std),
             match (c.orientation_deg, c.orientation_deg_std) {
@@ -457,10 +492,16 @@ fn run_orders(
         let _ = writeln!(out, "damping ratio {zeta:.5} ± {std:.1e}");
     }
     for alt in &id.alternatives {
+        let cracks: Vec<String> = alt
+            .cracks
+            .iter()
+            .map(|c| format!("x/L {:.4}, α/R {:.4}", c.position, c.depth_ratio))
+            .collect();
         let _ = writeln!(
             out,
-            "alternative within the 95 % χ² quantile: x/L {:.4}, α/R {:.4} (χ² {:.1})",
-            alt.crack.position, alt.crack.depth_ratio, alt.chi2
+            "alternative within the 95 % χ² quantile: {} (χ² {:.1})",
+            cracks.join("; "),
+            alt.chi2
         );
     }
     for m in &id.model_selection {

@@ -363,7 +363,18 @@ impl<'a> Forward<'a> {
         measured: &Measurements,
         param: Parameterisation,
     ) -> Result<(Self, Vec<String>)> {
-        let warnings = measured.validate(param.len().max(1))?;
+        Self::with_others(rotor, measured, param, param.len().max(1))
+    }
+
+    /// [`Forward::new`] for frequencies fitted beside other data (order tracks): `needed` is
+    /// how many peaks the file must hold, as the unknowns need not all come from them.
+    pub(super) fn with_others(
+        rotor: &'a Rotor,
+        measured: &Measurements,
+        param: Parameterisation,
+        needed: usize,
+    ) -> Result<(Self, Vec<String>)> {
+        let warnings = measured.validate(needed)?;
         if param.temperature && !matches!(rotor.definition.material, ShaftMaterial::Graded(_)) {
             return Err(Error::invalid(
                 "--fit-temperature",

@@ -35,8 +35,18 @@
 //! stiffness scale per bearing and `fit_damping` the damping ratio as unknowns, fitted first on
 //! the healthy model (the 1X resonance fixes them) and then with the crack.
 //!
-//! What this does not yet do: two cracks, frequencies and orders in one fit, and Jacobians by the
-//! implicit function theorem on the balance (central differences are used).
+//! **Two cracks** (`CrackCount::Two`, or `Auto` when one crack leaves a misfit beyond the noise):
+//! the second crack's places are the scan's other candidates (0.1 L from the first), each crack
+//! kept on its side of the midpoint between the starts. With `Auto` it is kept only if it pays
+//! its BIC penalty with χ² scaled by the two-crack misfit (quasi-likelihood) and removes at least
+//! half of what one crack leaves above the noise: a model error (bearings, mesh) leaves a
+//! misfit that a second crack only nibbles at.
+//!
+//! **Standstill frequencies** ([`StandstillFrequencies`]) join the same least-squares problem:
+//! their weighted residuals ([`super::forward`]) are appended to the orders', the crack shared.
+//!
+//! Not done: Jacobians by the implicit function theorem on the balance (central differences of
+//! the projected residuals are used).
 
 use argmin::core::{Executor, State};
 use faer::c64;
@@ -44,6 +54,8 @@ use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use super::forward::{Forward as FrequencyModel, Parameterisation};
+use super::measurement::Measurements;
 use super::{CHI2_95, CrackCount, CrackEstimate, lm};
 use crate::analysis::harmonic_balance::{
     DEFAULT_HARMONICS, HarmonicBalanceOptions, LoadCase, Problem,
@@ -65,7 +77,7 @@ pub struct OrderFitOptions {
     pub harmonics: usize,
     /// Structural damping ratio of the model.
     pub damping_ratio: f64,
-    /// One crack, or `Auto` (none or one, by BIC). Two cracks are not fitted from orders yet.
+    /// One crack, two, or `Auto` (none, one or two, by BIC; module docs).
     pub cracks: CrackCount,
     /// Positions of the global grid when the data hold no order above 1X (else the places come
     /// from the equivalent-load scan).
@@ -91,6 +103,23 @@ pub struct OrderFitOptions {
     pub fit_damping: bool,
     /// Speeds used, evenly picked from the data's (0: all): the fit's cost grows with them.
     pub max_speeds: usize,
+    /// Standstill frequencies (a tap test) fitted together with the orders, if any.
+    pub frequencies: Option<StandstillFrequencies>,
+}
+
+/// Standstill frequencies fitted in one least-squares problem with the order tracks: the same
+/// crack (position, depth) must explain both. Their residuals are those of
+/// [`super::forward`] (frequency ratios over their σ), appended to the orders'. The frequency
+/// model takes the bearings as the model file gives them (a fitted bearing scale largely cancels
+/// in the ratios to the healthy frequencies).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StandstillFrequencies {
+    /// The measured frequencies.
+    pub measurements: Measurements,
+    /// Shaft angle at which the machine stood for the tap test, from the keyphasor mark \[rad\]:
+    /// the crack's mouth then sits at θ + this angle. None: unknown, and the crack is taken fully
+    /// open there (180°), as `identify --measured` takes it without `--fit-orientation`.
+    pub shaft_angle_rad: Option<f64>,
 }
 
 impl Default for OrderFitOptions {
@@ -110,6 +139,7 @@ impl Default for OrderFitOptions {
             fit_bearings: false,
             fit_damping: false,
             max_speeds: 64,
+            frequencies: None,
         }
     }
 }
@@ -133,8 +163,10 @@ pub struct UnbalanceEstimate {
 /// Another local solution the data cannot rule out.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OrderAlternative {
-    /// Its crack.
+    /// Its (first) crack.
     pub crack: CrackEstimate,
+    /// All its cracks (one, or two with a two-crack fit), `crack` first.
+    pub cracks: Vec<CrackEstimate>,
     /// Its χ².
     pub chi2: f64,
 }
@@ -156,8 +188,10 @@ pub struct OrderIdentification {
     pub chi2: f64,
     /// RMS of the weighted residuals (≈ 1 when the noise is as stated).
     pub residual_rms: f64,
-    /// Residuals (two per vector).
+    /// Residuals (two per order vector, one per standstill frequency).
     pub residuals: usize,
+    /// Standstill frequencies fitted with the orders.
+    pub frequencies: usize,
     /// Distinct speeds of the data.
     pub speeds: usize,
     /// Model solves (one rotor, every speed, three load cases each).
@@ -397,7 +431,7 @@ impl Data {
     }
 }
 
-/// The model side of the fit. Its parameter vector is the crack's (x/L, α/R, θ), when fitted,
+/// The model side of the fit. Its parameter vector is each crack's (x/L, α/R, θ) in turn,
 /// then the model unknowns: one stiffness scale per bearing (`fit_bearings`), the damping
 /// ratio (`fit_damping`).
 struct Forward<'a> {
@@ -405,6 +439,67 @@ struct Forward<'a> {
     data: Data,
     options: &'a OrderFitOptions,
     solves: std::sync::atomic::AtomicUsize,
+    standstill: Option<&'a Standstill<'a>>,
+}
+
+/// The standstill frequencies' models, by crack count (0, 1, 2).
+struct Standstill<'a> {
+    models: Vec<FrequencyModel<'a>>,
+    shaft_angle_rad: Option<f64>,
+}
+
+impl<'a> Standstill<'a> {
+    fn new(
+        healthy: &'a Rotor,
+        given: &StandstillFrequencies,
+        options: &OrderFitOptions,
+    ) -> Result<(Self, Vec<String>)> {
+        let mut models = Vec::new();
+        let mut warnings = Vec::new();
+        let mut table = None;
+        for cracks in 0..=2 {
+            let param = Parameterisation {
+                cracks,
+                orientation: given.shaft_angle_rad.is_some(),
+                temperature: false,
+                max_depth: options.max_depth_ratio,
+            };
+            let (mut model, w) =
+                FrequencyModel::with_others(healthy, &given.measurements, param, 1)?;
+            if cracks == 1 {
+                warnings = w;
+                table = model.orientation_table()?.map(std::sync::Arc::new);
+            }
+            // (the healthy model needs none; the one- and two-crack models share it)
+            if let Some(t) = &table {
+                model.use_table(t.clone());
+            }
+            models.push(model);
+        }
+        Ok((
+            Self {
+                models,
+                shaft_angle_rad: given.shaft_angle_rad,
+            },
+            warnings,
+        ))
+    }
+
+    /// Weighted frequency residuals with `cracks` (the orientation shifted by the shaft angle).
+    fn residuals(&self, cracks: &[Crack]) -> Result<Vec<f64>> {
+        let mut p = Vec::with_capacity(3 * cracks.len());
+        for &(x, d, theta) in cracks {
+            p.extend([x, d]);
+            if let Some(angle) = self.shaft_angle_rad {
+                p.push(theta + angle);
+            }
+        }
+        self.models[cracks.len()].residuals(&p)
+    }
+
+    fn count(&self) -> usize {
+        self.models[0].targets.peaks.len()
+    }
 }
 
 /// The model unknowns' count, start, bounds and σ of the finite-difference step.
@@ -455,9 +550,9 @@ impl Forward<'_> {
         (def, damping)
     }
 
-    fn rotor(&self, crack: Option<(f64, f64, f64)>, extra: &[f64]) -> Result<(Rotor, f64)> {
+    fn rotor(&self, cracks: &[Crack], extra: &[f64]) -> Result<(Rotor, f64)> {
         let (mut def, damping) = self.model(extra);
-        if let Some((x, d, theta)) = crack {
+        for &(x, d, theta) in cracks {
             def.cracks.push(CrackDefinition {
                 position_m: x * def.length_m,
                 depth_ratio: d,
@@ -467,8 +562,8 @@ impl Forward<'_> {
         Ok((Rotor::new(def)?, damping))
     }
 
-    fn parts(&self, crack: Option<(f64, f64, f64)>, extra: &[f64]) -> Result<Parts> {
-        let (rotor, damping) = self.rotor(crack, extra)?;
+    fn parts(&self, cracks: &[Crack], extra: &[f64]) -> Result<Parts> {
+        let (rotor, damping) = self.rotor(cracks, extra)?;
         let named = stations::named(&rotor);
         let readings = readings(&rotor, &self.data.sensors)?;
         let disks: Vec<(String, usize)> = named
@@ -525,12 +620,8 @@ impl Forward<'_> {
 
     /// Weighted residuals with the unbalance projected out, and the fitted unbalance
     /// coefficients (two per disk: at 0° and at 90°).
-    fn projected(
-        &self,
-        crack: Option<(f64, f64, f64)>,
-        extra: &[f64],
-    ) -> Result<(Vec<f64>, Vec<f64>, Parts)> {
-        let parts = self.parts(crack, extra)?;
+    fn projected(&self, cracks: &[Crack], extra: &[f64]) -> Result<(Vec<f64>, Vec<f64>, Parts)> {
+        let parts = self.parts(cracks, extra)?;
         let n = self.data.points.len();
         let m = parts.unbalance.len();
         // real rows: (re, im) of each point, weighted
@@ -554,41 +645,39 @@ impl Forward<'_> {
             DVector::zeros(0)
         };
         let r = &b - &a * &u;
-        Ok((
-            r.iter().copied().collect(),
-            u.iter().copied().collect(),
-            parts,
-        ))
-    }
-
-    /// Projected residuals at `p`: the crack's three parameters first when `cracked`, then the
-    /// model unknowns.
-    fn residuals_of(&self, p: &[f64], cracked: bool) -> Result<Vec<f64>> {
-        if cracked {
-            Ok(self.projected(Some((p[0], p[1], p[2])), &p[3..])?.0)
-        } else {
-            Ok(self.projected(None, p)?.0)
+        let mut r: Vec<f64> = r.iter().copied().collect();
+        if let Some(standstill) = self.standstill {
+            r.extend(standstill.residuals(cracks)?);
         }
+        Ok((r, u.iter().copied().collect(), parts))
     }
 
-    fn residuals(&self, p: &[f64]) -> Result<Vec<f64>> {
-        self.residuals_of(p, true)
+    /// Projected residuals at `p`: `cracks` cracks' three parameters each, then the model
+    /// unknowns.
+    fn residuals_of(&self, p: &[f64], cracks: usize) -> Result<Vec<f64>> {
+        Ok(self.projected(&cracks_of(p, cracks), &p[3 * cracks..])?.0)
     }
 
-    /// Central differences of the projected residuals (1e-3 in every parameter's unit).
-    fn jacobian_of(&self, p: &[f64], cracked: bool) -> Result<Vec<Vec<f64>>> {
-        let (lo, hi) = bounds_of(self.base, self.options, cracked);
+    /// Central differences of the projected residuals (1e-3 in the cracks' parameters, 1e-4 in
+    /// the model unknowns), kept inside `lo`..`hi`.
+    fn jacobian_of(
+        &self,
+        p: &[f64],
+        cracks: usize,
+        lo: &[f64],
+        hi: &[f64],
+    ) -> Result<Vec<Vec<f64>>> {
         let columns: Vec<Vec<f64>> = (0..p.len())
             .into_par_iter()
             .map(|k| {
-                let steps = vec![if k >= 3 || !cracked { 1e-4 } else { 1e-3 }; p.len()];
+                let step = if k < 3 * cracks { 1e-3 } else { 1e-4 };
                 let mut plus = p.to_vec();
                 let mut minus = p.to_vec();
-                plus[k] = (p[k] + steps[k]).min(hi[k]);
-                minus[k] = (p[k] - steps[k]).max(lo[k]);
+                plus[k] = (p[k] + step).min(hi[k]);
+                minus[k] = (p[k] - step).max(lo[k]);
                 let (rp, rm) = (
-                    self.residuals_of(&plus, cracked)?,
-                    self.residuals_of(&minus, cracked)?,
+                    self.residuals_of(&plus, cracks)?,
+                    self.residuals_of(&minus, cracks)?,
                 );
                 let h = plus[k] - minus[k];
                 Ok(rp.iter().zip(&rm).map(|(a, b)| (a - b) / h).collect())
@@ -601,67 +690,118 @@ impl Forward<'_> {
     }
 }
 
-/// Box bounds of the parameter vector (crack first when `cracked`, then the model unknowns).
+/// One crack's (x/L, α/R, θ \[rad\]).
+type Crack = (f64, f64, f64);
+/// A local fit's parameters and χ².
+type Solution = (Vec<f64>, f64);
+/// The x/L interval a crack is kept in.
+type Span = (f64, f64);
+
+/// The `count` cracks at the head of a parameter vector.
+fn cracks_of(p: &[f64], count: usize) -> Vec<Crack> {
+    (0..count)
+        .map(|c| (p[3 * c], p[3 * c + 1], p[3 * c + 2]))
+        .collect()
+}
+
+/// Box bounds of the parameter vector: one crack per interval of `spans` (x/L from, to), then
+/// the model unknowns.
 fn bounds_of(
     base: &RotorDefinition,
     options: &OrderFitOptions,
-    cracked: bool,
+    spans: &[(f64, f64)],
 ) -> (Vec<f64>, Vec<f64>) {
     let (_, xlo, xhi) = extras(base, options);
-    let (mut lo, mut hi) = if cracked {
+    let (mut lo, mut hi) = (Vec::new(), Vec::new());
+    for &(from, to) in spans {
         // the orientation is periodic: a box of two turns keeps the fit off its ends
-        (
-            vec![0.01, 0.01, -std::f64::consts::TAU],
-            vec![0.99, options.max_depth_ratio, 2.0 * std::f64::consts::TAU],
-        )
-    } else {
-        (Vec::new(), Vec::new())
-    };
+        lo.extend([from, 0.01, -std::f64::consts::TAU]);
+        hi.extend([to, options.max_depth_ratio, 2.0 * std::f64::consts::TAU]);
+    }
     lo.extend(xlo);
     hi.extend(xhi);
     (lo, hi)
 }
 
-/// The fit as argmin sees it (`cracked`: the crack's parameters lead the vector).
-struct ArgminForward<'a, 'b>(&'b Forward<'a>, bool);
+/// The whole shaft for one crack.
+const ONE_SPAN: [(f64, f64); 1] = [(0.01, 0.99)];
 
-impl argmin::core::Operator for ArgminForward<'_, '_> {
+/// Two cracks apart: each keeps to its side of the midpoint between their starts (so that the
+/// mesh can give each its own element and the two do not swap).
+fn two_spans(a: f64, b: f64) -> [(f64, f64); 2] {
+    let mid = 0.5 * (a + b);
+    [(0.01, mid - 0.01), (mid + 0.01, 0.99)]
+}
+
+/// A fit as argmin sees it: `cracks` cracks lead the parameter vector, kept in `lo`..`hi`.
+struct Fit<'a, 'b> {
+    forward: &'b Forward<'a>,
+    cracks: usize,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl argmin::core::Operator for Fit<'_, '_> {
     type Param = Vec<f64>;
     type Output = Vec<f64>;
     fn apply(&self, p: &Vec<f64>) -> std::result::Result<Vec<f64>, argmin::core::Error> {
-        Ok(self.0.residuals_of(p, self.1)?)
+        Ok(self.forward.residuals_of(p, self.cracks)?)
     }
 }
 
-impl argmin::core::Jacobian for ArgminForward<'_, '_> {
+impl argmin::core::Jacobian for Fit<'_, '_> {
     type Param = Vec<f64>;
     type Jacobian = Vec<Vec<f64>>;
     fn jacobian(&self, p: &Vec<f64>) -> std::result::Result<Vec<Vec<f64>>, argmin::core::Error> {
-        Ok(self.0.jacobian_of(p, self.1)?)
+        Ok(self
+            .forward
+            .jacobian_of(p, self.cracks, &self.lo, &self.hi)?)
     }
 }
 
-/// Bounded LM of `forward` from `start` (`cracked` as in [`ArgminForward`]): (p, χ²).
-fn local_fit(forward: &Forward, start: Vec<f64>, cracked: bool) -> Result<(Vec<f64>, f64)> {
-    let (lo, hi) = bounds_of(forward.base, forward.options, cracked);
-    let solver = lm::BoundedLevenbergMarquardt::new(lo, hi);
-    let result = Executor::new(ArgminForward(forward, cracked), solver)
-        .configure(|st| st.param(start).max_iters(40))
-        .run()
-        .map_err(|e| match e.downcast::<Error>() {
-            Ok(ours) => ours,
-            Err(other) => Error::numerical("Levenberg-Marquardt", other.to_string()),
-        })?;
-    let state = result.state();
-    let p = state
-        .get_best_param()
-        .cloned()
-        .ok_or_else(|| Error::numerical("Levenberg-Marquardt", "no solution"))?;
-    Ok((p, state.get_best_cost()))
+impl Fit<'_, '_> {
+    /// Bounded LM from `start`: (p, χ²).
+    fn run(self, start: Vec<f64>) -> Result<(Vec<f64>, f64)> {
+        let solver = lm::BoundedLevenbergMarquardt::new(self.lo.clone(), self.hi.clone());
+        let result = Executor::new(self, solver)
+            .configure(|st| st.param(start).max_iters(40))
+            .run()
+            .map_err(|e| match e.downcast::<Error>() {
+                Ok(ours) => ours,
+                Err(other) => Error::numerical("Levenberg-Marquardt", other.to_string()),
+            })?;
+        let state = result.state();
+        let p = state
+            .get_best_param()
+            .cloned()
+            .ok_or_else(|| Error::numerical("Levenberg-Marquardt", "no solution"))?;
+        Ok((p, state.get_best_cost()))
+    }
+}
+
+/// Bounded LM of `forward` with one crack per span of `spans` from `start`: (p, χ²).
+fn local_fit(forward: &Forward, start: Vec<f64>, spans: &[(f64, f64)]) -> Result<(Vec<f64>, f64)> {
+    let (lo, hi) = bounds_of(forward.base, forward.options, spans);
+    Fit {
+        forward,
+        cracks: spans.len(),
+        lo,
+        hi,
+    }
+    .run(start)
+}
+
+/// σ of every parameter at `p` (one crack per span of `spans`): the Cramér–Rao bound.
+fn deviations(forward: &Forward, p: &[f64], spans: &[(f64, f64)]) -> Result<Vec<f64>> {
+    let (lo, hi) = bounds_of(forward.base, forward.options, spans);
+    let jac = forward.jacobian_of(p, spans.len(), &lo, &hi)?;
+    Ok(super::standard_deviations(&jac, p.len()))
 }
 
 /// Places of the equivalent-load scan tried by the crack fit.
 const CANDIDATE_PLACES: usize = 3;
+/// Of the second crack's candidate places, those whose best grid point starts a two-crack fit.
+const TWO_CRACK_STARTS: usize = 2;
 
 fn chi2(r: &[f64]) -> f64 {
     r.iter().map(|v| v * v).sum()
@@ -673,14 +813,6 @@ pub fn run(
     tracks: &OrderTracks,
     options: &OrderFitOptions,
 ) -> Result<OrderIdentification> {
-    if options.cracks == CrackCount::Two {
-        return Err(Error::invalid(
-            "cracks",
-            2,
-            "order tracks fit one crack (or none, with auto); two cracks are not fitted from \
-             orders yet",
-        ));
-    }
     if !base.cracks.is_empty() {
         return Err(Error::invalid(
             "model cracks",
@@ -720,29 +852,42 @@ pub fn run(
         ));
     }
     let data = Data::new(tracks, options)?.thinned(options.max_speeds);
-    let residual_count = 2 * data.points.len();
+    let healthy_rotor = Rotor::new(base.clone())?;
+    let mut warnings = Vec::new();
+    let standstill = match &options.frequencies {
+        Some(given) => {
+            let (s, w) = Standstill::new(&healthy_rotor, given, options)?;
+            warnings.extend(w);
+            Some(s)
+        }
+        None => None,
+    };
+    let frequencies = standstill.as_ref().map_or(0, Standstill::count);
+    let residual_count = 2 * data.points.len() + frequencies;
     let speeds = data.speeds_rad_s.len();
     let full = Forward {
         base,
         data,
         options,
         solves: Default::default(),
+        standstill: standstill.as_ref(),
     };
     let coarse = Forward {
         base,
         data: full.data.thinned(options.global_speeds),
         options,
         solves: Default::default(),
+        standstill: standstill.as_ref(),
     };
     // healthy: the unbalance alone (and the model unknowns, fitted on it)
     let (extra0, _, _) = extras(base, options);
     let n_extra = extra0.len();
     let extra0 = if n_extra > 0 {
-        local_fit(&full, extra0, false)?.0
+        local_fit(&full, extra0, &[])?.0
     } else {
         extra0
     };
-    let (r0, u0, parts0) = full.projected(None, &extra0)?;
+    let (r0, u0, parts0) = full.projected(&[], &extra0)?;
     let chi2_0 = chi2(&r0);
     // global stage: where (equivalent loads on the healthy rotor with the model unknowns as
     // fitted), then depth × orientation there on a subset of the speeds
@@ -752,120 +897,122 @@ pub fn run(
         ..options.clone()
     };
     let scan = equivalent_load_scan(&scan_def, &full.data, &scan_options)?;
-    let mut places: Vec<(f64, f64)> = (0..scan.len())
-        .filter(|&i| {
-            let c = scan[i].1;
-            (i == 0 || scan[i - 1].1 >= c) && (i + 1 == scan.len() || scan[i + 1].1 >= c)
-        })
-        .map(|i| scan[i])
-        .collect();
-    places.sort_by(|a, b| a.1.total_cmp(&b.1));
-    // the best local minima, then the best elements, each at least 0.1 L from those taken
-    let mut by_cost = scan.clone();
-    by_cost.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let mut candidates: Vec<f64> = Vec::new();
-    for (x, _) in places.iter().chain(&by_cost) {
-        if candidates.len() == CANDIDATE_PLACES {
-            break;
-        }
-        if candidates.iter().all(|c| (c - x).abs() >= 0.1) {
-            candidates.push(*x);
-        }
-    }
-    if candidates.is_empty() {
-        // orders above 1X missing: a plain grid of positions
-        candidates = (0..options.grid_positions)
-            .map(|i| 0.04 + 0.92 * i as f64 / (options.grid_positions - 1) as f64)
-            .collect();
-    }
-    let mut grid = Vec::new();
-    for &x in &candidates {
-        for j in 0..options.grid_depths {
-            let d = options.max_depth_ratio * (j + 1) as f64 / (options.grid_depths + 1) as f64;
-            for k in 0..options.grid_orientations {
-                let theta = std::f64::consts::TAU * k as f64 / options.grid_orientations as f64;
-                let mut p = vec![x, d, theta];
-                p.extend_from_slice(&extra0);
-                grid.push(p);
-            }
-        }
-    }
-    let costs: Vec<(f64, Vec<f64>)> = grid
-        .par_iter()
-        .map(|p| {
-            coarse
-                .residuals(p)
-                .map(|r| (chi2(&r), p.clone()))
-                .unwrap_or((f64::INFINITY, p.clone()))
-        })
-        .collect();
-    // the best (depth, orientation) at each candidate place
-    let mut starts: Vec<Vec<f64>> = Vec::new();
-    for &x in &candidates {
-        if let Some((c, p)) = costs
-            .iter()
-            .filter(|(_, p)| p[0] == x)
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            && c.is_finite()
-        {
-            starts.push(p.clone());
-        }
-    }
-    if starts.is_empty() {
-        return Err(Error::unsolvable(
-            "no crack of the global grid gives a model solution (check the speeds against the \
-             model's critical speeds and the damping)",
-        ));
-    }
-    let mut solutions: Vec<(Vec<f64>, f64)> = starts
+    let starts = global_starts(&coarse, &scan, &[], &extra0)?;
+    let mut solutions: Vec<Solution> = starts
         .into_iter()
-        .filter_map(|s| local_fit(&full, s, true).ok())
+        .filter_map(|s| local_fit(&full, s, &ONE_SPAN).ok())
         .collect();
     if solutions.is_empty() {
         return Err(Error::numerical("order fit", "every local fit failed"));
     }
     solutions.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let estimate = |p: &[f64]| -> Result<(CrackEstimate, Vec<f64>)> {
-        let jac = full.jacobian_of(p, true)?;
-        let std = super::standard_deviations(&jac, p.len());
-        Ok((
-            super::crack_estimate((p[0], p[1], p[2]), (std[0], std[1], std[2])),
-            std,
-        ))
+    let n = residual_count as f64;
+    let k_unbalance = parts0.unbalance.len() as f64;
+    let k_model = k_unbalance + n_extra as f64;
+    let bic_0 = chi2_0 + k_model * n.ln();
+    let chi2_1 = solutions[0].1;
+    let bic_1 = chi2_1 + (3.0 + k_model) * n.ln();
+    let healthy = options.cracks == CrackCount::Auto && bic_0 <= bic_1;
+    // a second crack: always with `Two`; with `Auto` when one crack leaves a misfit beyond
+    // the noise (χ² more than 3σ above its expectation, σ = √(2·dof))
+    let dof_1 = (n - 3.0 - k_model).max(1.0);
+    let misfit_left = chi2_1 > dof_1 + 3.0 * (2.0 * dof_1).sqrt();
+    let mut two: Option<(Vec<Solution>, [Span; 2])> = None;
+    if options.cracks == CrackCount::Two
+        || (options.cracks == CrackCount::Auto && !healthy && misfit_left)
+    {
+        let first = &solutions[0].0[..3];
+        let starts = global_starts(&coarse, &scan, first, &extra0)?;
+        let mut fits: Vec<(Vec<f64>, f64, [Span; 2])> = starts
+            .into_iter()
+            .take(TWO_CRACK_STARTS)
+            .filter_map(|s| {
+                let spans = two_spans(s[0], s[3]);
+                local_fit(&full, s, &spans).ok().map(|(p, c)| (p, c, spans))
+            })
+            .collect();
+        fits.sort_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((_, chi2_2, spans)) = fits.first().cloned() {
+            // with model error a second crack absorbs misfit: it must pay its BIC penalty with
+            // χ² scaled by the two-crack fit's χ²/dof (quasi-likelihood), not only raw,
+            let dof_2 = (n - 6.0 - k_model).max(1.0);
+            let scale = (chi2_2 / dof_2).max(1.0);
+            let gain = (chi2_1 - chi2_2) / scale;
+            // and it must explain at least half of what one crack leaves above the noise: a
+            // model error (bearings, mesh) leaves a misfit that a second crack only nibbles at
+            let explains = chi2_1 - chi2_2 >= 0.5 * (chi2_1 - dof_1);
+            if options.cracks == CrackCount::Two || (gain > 3.0 * n.ln() && explains) {
+                // only solutions of the best fit's arrangement are alternatives of it
+                let same: Vec<Solution> = fits
+                    .into_iter()
+                    .filter(|f| f.2 == spans)
+                    .map(|f| (f.0, f.1))
+                    .collect();
+                two = Some((same, spans));
+            } else if options.cracks == CrackCount::Auto {
+                warnings.push(format!(
+                    "a second crack lowers χ² only from {chi2_1:.1} to {chi2_2:.1} ({gain:.1} \
+                     after scaling by the misfit, χ²/dof {scale:.2}; BIC penalty {:.1}): it \
+                     would absorb model error rather than explain the data, so one crack is \
+                     reported",
+                    3.0 * n.ln()
+                ));
+            }
+        }
+        if options.cracks == CrackCount::Two && two.is_none() {
+            return Err(Error::numerical("order fit", "every two-crack fit failed"));
+        }
+    }
+    let (fits, spans): (Vec<Solution>, Vec<Span>) = match &two {
+        Some((f, spans)) => (f.clone(), spans.to_vec()),
+        None => (solutions.clone(), ONE_SPAN.to_vec()),
     };
-    let (best_p, best_chi2) = solutions[0].clone();
-    let (best, best_std) = estimate(&best_p)?;
-    let threshold = best_chi2 + CHI2_95[2];
+    let cracks = spans.len();
+    let (best_p, best_chi2) = fits[0].clone();
+    let estimates = |p: &[f64], std: &[f64]| -> Vec<CrackEstimate> {
+        (0..cracks)
+            .map(|c| {
+                super::crack_estimate(
+                    (p[3 * c], p[3 * c + 1], p[3 * c + 2]),
+                    (std[3 * c], std[3 * c + 1], std[3 * c + 2]),
+                )
+            })
+            .collect()
+    };
+    let best_std = deviations(&full, &best_p, &spans)?;
+    let best = estimates(&best_p, &best_std);
+    let threshold = best_chi2 + CHI2_95[3 * cracks - 1];
     let mut alternatives = Vec::new();
-    for (p, c) in solutions.iter().skip(1) {
-        if *c <= threshold && (p[0] - best_p[0]).abs() > 0.02 {
+    for (p, c) in fits.iter().skip(1) {
+        let apart = (0..cracks).any(|k| (p[3 * k] - best_p[3 * k]).abs() > 0.02);
+        if *c <= threshold && apart {
+            let found = estimates(p, &deviations(&full, p, &spans)?);
             alternatives.push(OrderAlternative {
-                crack: estimate(p)?.0,
+                crack: found[0].clone(),
+                cracks: found,
                 chi2: *c,
             });
         }
     }
-    let n = residual_count as f64;
-    let k_unbalance = parts0.unbalance.len() as f64;
-    let bic_0 = chi2_0 + (k_unbalance + n_extra as f64) * n.ln();
-    let bic_1 = best_chi2 + (3.0 + k_unbalance + n_extra as f64) * n.ln();
-    let healthy = options.cracks == CrackCount::Auto && bic_0 <= bic_1;
     let (_, u, parts) = if healthy {
         (r0.clone(), u0.clone(), parts0)
     } else {
-        full.projected(Some((best_p[0], best_p[1], best_p[2])), &best_p[3..])?
+        full.projected(&cracks_of(&best_p, cracks), &best_p[3 * cracks..])?
     };
     // the model unknowns as fitted, with their σ (of the cracked fit; of the healthy one when
     // no crack is reported)
     let (extra, extra_std): (Vec<f64>, Vec<f64>) = if healthy {
         let std = if n_extra > 0 {
-            super::standard_deviations(&full.jacobian_of(&extra0, false)?, n_extra)
+            deviations(&full, &extra0, &[])?
         } else {
             Vec::new()
         };
         (extra0.clone(), std)
     } else {
-        (best_p[3..].to_vec(), best_std[3..].to_vec())
+        (
+            best_p[3 * cracks..].to_vec(),
+            best_std[3 * cracks..].to_vec(),
+        )
     };
     let mut e = 0;
     let bearing_scales: Vec<(f64, f64)> = if options.fit_bearings {
@@ -892,8 +1039,8 @@ pub fn run(
         })
         .collect();
     let final_chi2 = if healthy { chi2_0 } else { best_chi2 };
-    let mut warnings = Vec::new();
-    let dof = (residual_count as f64 - 3.0 - k_unbalance - n_extra as f64).max(1.0);
+    let parameters = if healthy { 0.0 } else { 3.0 * cracks as f64 } + k_model;
+    let dof = (n - parameters).max(1.0);
     if final_chi2 / dof > 4.0 {
         warnings.push(format!(
             "the residuals are {:.1} times the stated noise: the model does not explain the data \
@@ -902,8 +1049,28 @@ pub fn run(
             (final_chi2 / dof).sqrt()
         ));
     }
+    let mut model_selection = Vec::new();
+    if options.cracks == CrackCount::Auto {
+        model_selection.push(super::ModelChoice {
+            cracks: 0,
+            chi2: chi2_0,
+            bic: bic_0,
+        });
+        model_selection.push(super::ModelChoice {
+            cracks: 1,
+            chi2: chi2_1,
+            bic: bic_1,
+        });
+        if let Some((f, _)) = &two {
+            model_selection.push(super::ModelChoice {
+                cracks: 2,
+                chi2: f[0].1,
+                bic: f[0].1 + (6.0 + k_model) * n.ln(),
+            });
+        }
+    }
     Ok(OrderIdentification {
-        cracks: if healthy { Vec::new() } else { vec![best] },
+        cracks: if healthy { Vec::new() } else { best },
         unbalance,
         bearing_scales,
         damping_ratio,
@@ -911,25 +1078,100 @@ pub fn run(
         chi2: final_chi2,
         residual_rms: (final_chi2 / n).sqrt(),
         residuals: residual_count,
+        frequencies,
         speeds,
         forward_solves: full.solves.load(std::sync::atomic::Ordering::Relaxed)
             + coarse.solves.load(std::sync::atomic::Ordering::Relaxed),
-        model_selection: if options.cracks == CrackCount::Auto {
-            vec![
-                super::ModelChoice {
-                    cracks: 0,
-                    chi2: chi2_0,
-                    bic: bic_0,
-                },
-                super::ModelChoice {
-                    cracks: 1,
-                    chi2: best_chi2,
-                    bic: bic_1,
-                },
-            ]
-        } else {
-            Vec::new()
-        },
+        model_selection,
         warnings,
     })
+}
+
+/// Starts of the local fits of one more crack beside the `fixed` ones (their parameters, three
+/// each): the candidate places of the equivalent-load `scan` (its local minima first, then its
+/// best elements, each at least 0.1 L from the others and from the fixed cracks; a grid of
+/// positions when the data hold no order above 1X), and at each the best depth × orientation of
+/// the global grid on `coarse`'s speeds. Each start holds the cracks in axial order, then the
+/// model unknowns `extra`; the starts come best first.
+fn global_starts(
+    coarse: &Forward,
+    scan: &[(f64, f64)],
+    fixed: &[f64],
+    extra: &[f64],
+) -> Result<Vec<Vec<f64>>> {
+    let options = coarse.options;
+    let taken: Vec<f64> = fixed.chunks(3).map(|c| c[0]).collect();
+    let mut places: Vec<(f64, f64)> = (0..scan.len())
+        .filter(|&i| {
+            let c = scan[i].1;
+            (i == 0 || scan[i - 1].1 >= c) && (i + 1 == scan.len() || scan[i + 1].1 >= c)
+        })
+        .map(|i| scan[i])
+        .collect();
+    places.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mut by_cost = scan.to_vec();
+    by_cost.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let far = |x: f64, from: &[f64]| from.iter().all(|c| (c - x).abs() >= 0.1);
+    let mut candidates: Vec<f64> = Vec::new();
+    for (x, _) in places.iter().chain(&by_cost) {
+        if candidates.len() == CANDIDATE_PLACES {
+            break;
+        }
+        if far(*x, &candidates) && far(*x, &taken) {
+            candidates.push(*x);
+        }
+    }
+    if candidates.is_empty() {
+        // orders above 1X missing: a plain grid of positions
+        candidates = (0..options.grid_positions)
+            .map(|i| 0.04 + 0.92 * i as f64 / (options.grid_positions - 1) as f64)
+            .filter(|x| far(*x, &taken))
+            .collect();
+    }
+    let cracks = taken.len() + 1;
+    let mut grid = Vec::new();
+    for &x in &candidates {
+        for j in 0..options.grid_depths {
+            let d = options.max_depth_ratio * (j + 1) as f64 / (options.grid_depths + 1) as f64;
+            for k in 0..options.grid_orientations {
+                let theta = std::f64::consts::TAU * k as f64 / options.grid_orientations as f64;
+                let mut all: Vec<[f64; 3]> = fixed.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+                all.push([x, d, theta]);
+                all.sort_by(|a, b| a[0].total_cmp(&b[0]));
+                let mut p: Vec<f64> = all.concat();
+                p.extend_from_slice(extra);
+                grid.push((x, p));
+            }
+        }
+    }
+    let costs: Vec<(f64, f64, Vec<f64>)> = grid
+        .into_par_iter()
+        .map(|(x, p)| {
+            let c = coarse
+                .residuals_of(&p, cracks)
+                .map(|r| chi2(&r))
+                .unwrap_or(f64::INFINITY);
+            (x, c, p)
+        })
+        .collect();
+    // the best (depth, orientation) at each candidate place
+    let mut starts: Vec<(f64, Vec<f64>)> = Vec::new();
+    for &x in &candidates {
+        if let Some((_, c, p)) = costs
+            .iter()
+            .filter(|(at, _, _)| *at == x)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            && c.is_finite()
+        {
+            starts.push((*c, p.clone()));
+        }
+    }
+    if starts.is_empty() {
+        return Err(Error::unsolvable(
+            "no crack of the global grid gives a model solution (check the speeds against the \
+             model's critical speeds and the damping)",
+        ));
+    }
+    starts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(starts.into_iter().map(|(_, p)| p).collect())
 }
