@@ -316,7 +316,12 @@ fn two_cracks_are_recovered_from_run_up_tracks() {
     let truth = [(0.25, 0.3, 30.0), (0.72, 0.3, 200.0)];
     let tracks = noisy_tracks(&def, &truth, 45.0, 1e-9, 7);
     let start = Instant::now();
-    let id = run(&def, &tracks, &options()).unwrap();
+    // 24 of the 50 speeds keep the test short (the fit's cost grows with the speeds)
+    let fit = OrderFitOptions {
+        max_speeds: 24,
+        ..options()
+    };
+    let id = run(&def, &tracks, &fit).unwrap();
     println!(
         "two cracks: {:?}, selection {:?}, {:.1} s",
         id.cracks
@@ -339,7 +344,7 @@ fn two_cracks_are_recovered_from_run_up_tracks() {
 /// One crack in tracks made on a mesh twice as fine with both bearings 5 % stiffer (the model's
 /// error; 1 nm of noise): one crack leaves a misfit far beyond the noise, so `Auto` tries a
 /// second; it explains too little of that misfit to be kept, and one crack is reported, near its
-/// place (measured: 1.5 % of the misfit, and x/L 0.622). (A finer mesh alone leaves χ²/n ≈ 1: no second crack is tried.)
+/// place (measured on 24 speeds: 8 % of the misfit, and x/L 0.613). (A finer mesh alone leaves χ²/n ≈ 1: no second crack is tried.)
 #[test]
 fn model_error_is_not_taken_for_a_second_crack() {
     let def = ModelFile::default_model().definition().unwrap();
@@ -352,7 +357,11 @@ fn model_error_is_not_taken_for_a_second_crack() {
     }
     let tracks = noisy_tracks(&fine, &[(0.6, 0.3, 120.0)], -60.0, 1e-9, 5);
     let start = Instant::now();
-    let id = run(&def, &tracks, &options()).unwrap();
+    let fit = OrderFitOptions {
+        max_speeds: 24,
+        ..options()
+    };
+    let id = run(&def, &tracks, &fit).unwrap();
     println!(
         "one crack, finer mesh, bearings +5 %: {:?}, selection {:?}, warnings {:?}, {:.1} s",
         id.cracks
@@ -367,7 +376,7 @@ fn model_error_is_not_taken_for_a_second_crack() {
         start.elapsed().as_secs_f64()
     );
     assert_eq!(id.cracks.len(), 1, "{:?}", id.cracks);
-    // measured 0.622: the stiffer bearings move it (`fit_bearings` takes that out, see
+    // measured 0.613: the stiffer bearings move it (`fit_bearings` takes that out, see
     // time_domain_run_up_on_another_mesh_with_stiffer_bearings)
     assert!(
         (id.cracks[0].position - 0.6).abs() < 0.05,

@@ -14,6 +14,7 @@ mod cli;
 mod crack_position_smoothness;
 mod crack_properties;
 mod harmonic_balance;
+mod harmonic_balance_sensitivity;
 mod hill_stability;
 mod identify_cracks;
 mod identify_damage_map;

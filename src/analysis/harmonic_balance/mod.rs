@@ -31,6 +31,7 @@
 
 pub mod aft;
 pub mod hill;
+pub mod sensitivity;
 
 use faer::c64;
 use nalgebra::DMatrix;
@@ -343,6 +344,35 @@ impl<'r> Problem<'r> {
         speed_rad_s: f64,
         cases: &[LoadCase],
     ) -> Result<Vec<PeriodicSolution>> {
+        let operator = self.operator(speed_rad_s)?;
+        let loads = cases
+            .iter()
+            .map(|c| self.harmonic_loads(speed_rad_s, c))
+            .collect::<Result<Vec<_>>>()?;
+        self.solve_loads(&operator, &loads)
+    }
+
+    /// The load harmonics $F_k$, k = 0..=H, of `case` (None: zero): $F_0 = F_g$ and
+    /// $F_1 = \hat F_u/2$ ($F_u = (\hat F e^{i\varphi} + \text{conj})/2$).
+    pub(crate) fn harmonic_loads(
+        &self,
+        speed_rad_s: f64,
+        case: &LoadCase,
+    ) -> Result<Vec<Option<Vec<c64>>>> {
+        let mut loads = vec![None; self.harmonics + 1];
+        if case.gravity {
+            loads[0] = Some(self.gravity_load.clone());
+        }
+        if !case.unbalance.is_empty() {
+            let f = unbalance_load(self.rotor, &case.unbalance, speed_rad_s)?;
+            loads[1] = Some(f.into_iter().map(|v| v * 0.5).collect());
+        }
+        Ok(loads)
+    }
+
+    /// The balance's linear operator at `speed_rad_s`, factorised: $\Lambda_k$ for k = 0..=H,
+    /// $W_k = \Lambda_k^{-1}U$, the condensed $R_k$ and the LU of the condensed Jacobian.
+    pub(crate) fn operator(&self, speed_rad_s: f64) -> Result<Operator> {
         if !(speed_rad_s.is_finite() && speed_rad_s >= 0.0) {
             return Err(Error::invalid(
                 "speeds_rad_s",
@@ -350,38 +380,20 @@ impl<'r> Problem<'r> {
                 "speeds must be finite and >= 0",
             ));
         }
-        let rotor = self.rotor;
-        let (n, h, m) = (rotor.dof_count(), self.harmonics, self.forces.size());
+        let (h, m) = (self.harmonics, self.forces.size());
         let local = match self.fixed {
             Some(_) => None,
-            None => Some(quadratic(rotor, self.structural.as_ref(), speed_rad_s)?),
+            None => Some(quadratic(
+                self.rotor,
+                self.structural.as_ref(),
+                speed_rad_s,
+            )?),
         };
         let zero = c64::new(0.0, 0.0);
-        let gravity = &self.gravity_load;
-        // per case: F_0 = F_g, F_1 = F̂_u / 2 (F_u = (F̂ e^{iφ} + conj) / 2)
-        let mut loads: Vec<[Option<Vec<c64>>; 2]> = Vec::with_capacity(cases.len());
-        for case in cases {
-            let f1 = if case.unbalance.is_empty() {
-                None
-            } else {
-                let f = unbalance_load(rotor, &case.unbalance, speed_rad_s)?;
-                Some(f.into_iter().map(|v| v * 0.5).collect())
-            };
-            loads.push([case.gravity.then(|| gravity.clone()), f1]);
-        }
-        // per harmonic: Y_k = Λ_k⁻¹F_k (per case), W_k = Λ_k⁻¹U
-        let mut y = vec![vec![vec![zero; n]; h + 1]; cases.len()];
+        let mut lus = Vec::with_capacity(h + 1);
         let mut w: Vec<Vec<Vec<c64>>> = Vec::with_capacity(h + 1);
         for k in 0..=h {
             let lu = self.factor(speed_rad_s, k, local.as_ref())?;
-            if k <= 1 {
-                for (c, l) in loads.iter().enumerate() {
-                    if let Some(f) = &l[k] {
-                        y[c][k].copy_from_slice(f);
-                        lu.solve_in_place(&mut y[c][k]);
-                    }
-                }
-            }
             let mut cols = Vec::with_capacity(m);
             for u in &self.basis {
                 let mut col: Vec<c64> = u.iter().map(|v| c64::new(*v, 0.0)).collect();
@@ -389,31 +401,24 @@ impl<'r> Problem<'r> {
                 cols.push(col);
             }
             w.push(cols);
+            lus.push(lu);
         }
         if m == 0 {
-            return Ok(y
-                .into_iter()
-                .map(|harmonics| PeriodicSolution {
-                    speed_rad_s,
-                    harmonics,
-                    newton_iterations: 0,
-                    residual: 0.0,
-                })
-                .collect());
+            return Ok(Operator {
+                speed_rad_s,
+                lus,
+                w,
+                r_all: Vec::new(),
+                jacobian: None,
+            });
         }
-        let project = |x: &[c64]| -> Vec<c64> {
-            self.basis
-                .iter()
-                .map(|u| u.iter().zip(x).map(|(a, b)| b * *a).sum())
-                .collect()
-        };
         // condensed: R_k = UᵀW_k for k = 0..=H; k < 0 by conjugation
         let r_pos: Vec<DMatrix<c64>> = w
             .iter()
             .map(|cols| {
                 let mut r = DMatrix::<c64>::zeros(m, m);
                 for (b, col) in cols.iter().enumerate() {
-                    for (a, v) in project(col).into_iter().enumerate() {
+                    for (a, v) in self.project(col).into_iter().enumerate() {
                         r[(a, b)] = v;
                     }
                 }
@@ -451,13 +456,70 @@ impl<'r> Problem<'r> {
                 }
             }
         }
-        let lu = jac.partial_piv_lu();
+        Ok(Operator {
+            speed_rad_s,
+            lus,
+            w,
+            r_all,
+            jacobian: Some(jac.partial_piv_lu()),
+        })
+    }
+
+    /// $U^Tx$.
+    fn project(&self, x: &[c64]) -> Vec<c64> {
+        self.basis
+            .iter()
+            .map(|u| u.iter().zip(x).map(|(a, b)| b * *a).sum())
+            .collect()
+    }
+
+    /// The periodic solutions under the load harmonics `loads` (per case: $F_k$, k = 0..=H, None
+    /// for zero) with the factorised `operator`.
+    pub(crate) fn solve_loads(
+        &self,
+        operator: &Operator,
+        loads: &[Vec<Option<Vec<c64>>>],
+    ) -> Result<Vec<PeriodicSolution>> {
+        let speed_rad_s = operator.speed_rad_s;
+        let (n, h, m) = (self.rotor.dof_count(), self.harmonics, self.forces.size());
+        let zero = c64::new(0.0, 0.0);
+        // per case and harmonic: Y_k = Λ_k⁻¹F_k
+        let y: Vec<Vec<Vec<c64>>> = loads
+            .iter()
+            .map(|case| {
+                (0..=h)
+                    .map(|k| match case.get(k).and_then(|f| f.as_ref()) {
+                        Some(f) => {
+                            let mut v = f.clone();
+                            operator.lus[k].solve_in_place(&mut v);
+                            v
+                        }
+                        None => vec![zero; n],
+                    })
+                    .collect()
+            })
+            .collect();
+        let Some(lu) = &operator.jacobian else {
+            return Ok(y
+                .into_iter()
+                .map(|harmonics| PeriodicSolution {
+                    speed_rad_s,
+                    harmonics,
+                    newton_iterations: 0,
+                    residual: 0.0,
+                })
+                .collect());
+        };
+        let r_all = &operator.r_all;
+        let hi = h as isize;
+        let size = (2 * h + 1) * m;
+        let block = |k: isize| ((k + hi) as usize) * m;
         let norm = |v: &[c64]| v.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
-        let mut out = Vec::with_capacity(cases.len());
+        let mut out = Vec::with_capacity(loads.len());
         for yc in y {
             let mut z_lin = vec![zero; size];
             for k in 0..=hi {
-                let zl = project(&yc[k as usize]);
+                let zl = self.project(&yc[k as usize]);
                 for a in 0..m {
                     z_lin[block(k) + a] = zl[a];
                     z_lin[block(-k) + a] = zl[a].conj();
@@ -522,7 +584,7 @@ impl<'r> Problem<'r> {
             let mut q = yc;
             for k in 0..=h {
                 let gk = &g[block(k as isize)..block(k as isize) + m];
-                for (col, gb) in w[k].iter().zip(gk) {
+                for (col, gb) in operator.w[k].iter().zip(gk) {
                     for (qi, wi) in q[k].iter_mut().zip(col) {
                         *qi -= wi * gb;
                     }
@@ -537,6 +599,20 @@ impl<'r> Problem<'r> {
         }
         Ok(out)
     }
+}
+
+/// One speed's balance operator, factorised ([`Problem::operator`]): it solves the balance for
+/// any loads ([`Problem::solve_loads`]).
+pub(crate) struct Operator {
+    speed_rad_s: f64,
+    /// LU of $\Lambda_k$, k = 0..=H
+    lus: Vec<ComplexBandLu>,
+    /// $W_k = \Lambda_k^{-1}U$ as columns
+    w: Vec<Vec<Vec<c64>>>,
+    /// $R_k = U^TW_k$, k = −H..=H
+    r_all: Vec<DMatrix<c64>>,
+    /// LU of the condensed Jacobian (None without cracks)
+    jacobian: Option<faer::linalg::solvers::PartialPivLu<c64>>,
 }
 
 /// The loads of one harmonic-balance solve.

@@ -24,8 +24,9 @@
 //! rotor (`equivalent_load_scan`: the 2X, 3X data fitted by a free self-equilibrated load on
 //! each element in turn), then tries depths × orientations at the three best places (its local minima first) over a subset
 //! of the speeds (all cores); the best of each starts a bounded Levenberg–Marquardt fit
-//! ([`super::lm`]) on all the data, with central-difference Jacobians of the projected
-//! residuals. **Uncertainty**: $(J^TJ)^{-1}$ of the projected residuals at the
+//! ([`super::lm`]) on all the data, with Jacobians of the projected residuals from the
+//! balance's sensitivities (implicit function theorem,
+//! [`crate::analysis::harmonic_balance::sensitivity`]). **Uncertainty**: $(J^TJ)^{-1}$ of the projected residuals at the
 //! solution, the Cramér–Rao bound of the data at the stated noise (the unbalance's uncertainty
 //! is in it, eliminated); other local solutions within the 95 % χ² quantile are listed.
 //! **Healthy rotors**: with [`CrackCount::Auto`] the fit without a crack (unbalance only) and
@@ -44,9 +45,8 @@
 //!
 //! **Standstill frequencies** ([`StandstillFrequencies`]) join the same least-squares problem:
 //! their weighted residuals ([`super::forward`]) are appended to the orders', the crack shared.
-//!
-//! Not done: Jacobians by the implicit function theorem on the balance (central differences of
-//! the projected residuals are used).
+
+mod jacobian;
 
 use argmin::core::{Executor, State};
 use faer::c64;
@@ -520,6 +520,36 @@ fn extras(base: &RotorDefinition, options: &OrderFitOptions) -> (Vec<f64>, Vec<f
     (start, lo, hi)
 }
 
+/// One periodic solution, borrowed.
+type PeriodicSolutionRef<'s> = &'s crate::analysis::harmonic_balance::PeriodicSolution;
+
+/// The load cases of a fit on `rotor`: the weight, then a unit unbalance at 0° and at 90° on
+/// each disk (midspan without disks); and those stations' names.
+fn load_cases(rotor: &Rotor) -> (Vec<LoadCase>, Vec<String>) {
+    let disks: Vec<(String, usize)> = stations::named(rotor)
+        .into_iter()
+        .filter(|s| s.bearing.is_none())
+        .map(|s| (s.name, s.node))
+        .collect();
+    let mut cases = vec![LoadCase {
+        gravity: true,
+        unbalance: Vec::new(),
+    }];
+    for &(_, node) in &disks {
+        for phase in [0.0, std::f64::consts::FRAC_PI_2] {
+            cases.push(LoadCase {
+                gravity: false,
+                unbalance: vec![Unbalance {
+                    node,
+                    amount_kg_m: 1.0,
+                    phase_rad: phase,
+                }],
+            });
+        }
+    }
+    (cases, disks.into_iter().map(|(n, _)| n).collect())
+}
+
 /// The model's parts at the data points for one crack: the weight's part and the unbalance
 /// basis (two columns per disk), each one complex value per point.
 struct Parts {
@@ -562,34 +592,41 @@ impl Forward<'_> {
         Ok((Rotor::new(def)?, damping))
     }
 
-    fn parts(&self, cracks: &[Crack], extra: &[f64]) -> Result<Parts> {
-        let (rotor, damping) = self.rotor(cracks, extra)?;
-        let named = stations::named(&rotor);
-        let readings = readings(&rotor, &self.data.sensors)?;
-        let disks: Vec<(String, usize)> = named
-            .iter()
-            .filter(|s| s.bearing.is_none())
-            .map(|s| (s.name.clone(), s.node))
-            .collect();
+    /// The harmonic-balance options of the model with `damping`.
+    fn balance_options(&self, damping: f64) -> HarmonicBalanceOptions {
         let mut hb = HarmonicBalanceOptions::new(Vec::new(), damping);
         hb.harmonics = self.options.harmonics.max(self.options.max_order as usize);
-        let problem = Problem::new(&rotor, &hb)?;
-        let mut cases = vec![LoadCase {
-            gravity: true,
-            unbalance: Vec::new(),
-        }];
-        for &(_, node) in &disks {
-            for phase in [0.0, std::f64::consts::FRAC_PI_2] {
-                cases.push(LoadCase {
-                    gravity: false,
-                    unbalance: vec![Unbalance {
-                        node,
-                        amount_kg_m: 1.0,
-                        phase_rad: phase,
-                    }],
-                });
-            }
-        }
+        hb
+    }
+
+    /// The model's value at every data point of each of `solutions` (`[speed][case]`, or any
+    /// per-speed pick): one column per case.
+    fn columns<'s>(
+        &self,
+        rotor: &Rotor,
+        readings: &[Reading],
+        cases: usize,
+        solution: impl Fn(usize, usize) -> PeriodicSolutionRef<'s>,
+    ) -> Vec<Vec<c64>> {
+        (0..cases)
+            .map(|case| {
+                self.data
+                    .points
+                    .iter()
+                    .map(|&(s, sensor, d, k, _, _)| {
+                        let sol = solution(s, case);
+                        read_at(rotor, &readings[sensor], d, |dof| sol.order(dof, k))
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn parts(&self, cracks: &[Crack], extra: &[f64]) -> Result<Parts> {
+        let (rotor, damping) = self.rotor(cracks, extra)?;
+        let readings = readings(&rotor, &self.data.sensors)?;
+        let (cases, stations) = load_cases(&rotor);
+        let problem = Problem::new(&rotor, &self.balance_options(damping))?;
         let solutions: Vec<Vec<_>> = self
             .data
             .speeds_rad_s
@@ -598,23 +635,13 @@ impl Forward<'_> {
             .collect::<Result<_>>()?;
         self.solves
             .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let read =
-            |sol: &crate::analysis::harmonic_balance::PeriodicSolution,
-             sensor: usize,
-             d: Direction,
-             k: usize|
-             -> c64 { read_at(&rotor, &readings[sensor], d, |dof| sol.order(dof, k)) };
-        let column = |case: usize| -> Vec<c64> {
-            self.data
-                .points
-                .iter()
-                .map(|&(s, sensor, d, k, _, _)| read(&solutions[s][case], sensor, d, k))
-                .collect()
-        };
+        let mut columns = self
+            .columns(&rotor, &readings, cases.len(), |s, c| &solutions[s][c])
+            .into_iter();
         Ok(Parts {
-            gravity: column(0),
-            unbalance: (1..cases.len()).map(column).collect(),
-            stations: disks.into_iter().map(|(n, _)| n).collect(),
+            gravity: columns.next().unwrap_or_default(),
+            unbalance: columns.collect(),
+            stations,
         })
     }
 
@@ -659,17 +686,17 @@ impl Forward<'_> {
     }
 
     /// Central differences of the projected residuals (1e-3 in the cracks' parameters, 1e-4 in
-    /// the model unknowns), kept inside `lo`..`hi`.
-    fn jacobian_of(
+    /// the model unknowns), kept inside `lo`..`hi`: the columns of the parameters `which`.
+    fn difference_columns(
         &self,
         p: &[f64],
         cracks: usize,
-        lo: &[f64],
-        hi: &[f64],
+        (lo, hi): (&[f64], &[f64]),
+        which: &[usize],
     ) -> Result<Vec<Vec<f64>>> {
-        let columns: Vec<Vec<f64>> = (0..p.len())
-            .into_par_iter()
-            .map(|k| {
+        which
+            .par_iter()
+            .map(|&k| {
                 let step = if k < 3 * cracks { 1e-3 } else { 1e-4 };
                 let mut plus = p.to_vec();
                 let mut minus = p.to_vec();
@@ -682,11 +709,7 @@ impl Forward<'_> {
                 let h = plus[k] - minus[k];
                 Ok(rp.iter().zip(&rm).map(|(a, b)| (a - b) / h).collect())
             })
-            .collect::<Result<_>>()?;
-        let rows = columns[0].len();
-        Ok((0..rows)
-            .map(|i| columns.iter().map(|c| c[i]).collect())
-            .collect())
+            .collect()
     }
 }
 
