@@ -344,12 +344,12 @@ impl<'r> Problem<'r> {
         speed_rad_s: f64,
         cases: &[LoadCase],
     ) -> Result<Vec<PeriodicSolution>> {
-        let operator = self.operator(speed_rad_s)?;
         let loads = cases
             .iter()
             .map(|c| self.harmonic_loads(speed_rad_s, c))
             .collect::<Result<Vec<_>>>()?;
-        self.solve_loads(&operator, &loads)
+        let (operator, y) = self.operator_with(speed_rad_s, &loads)?;
+        self.solve_responses(&operator, y)
     }
 
     /// The load harmonics $F_k$, k = 0..=H, of `case` (None: zero): $F_0 = F_g$ and
@@ -373,6 +373,16 @@ impl<'r> Problem<'r> {
     /// The balance's linear operator at `speed_rad_s`, factorised: $\Lambda_k$ for k = 0..=H,
     /// $W_k = \Lambda_k^{-1}U$, the condensed $R_k$ and the LU of the condensed Jacobian.
     pub(crate) fn operator(&self, speed_rad_s: f64) -> Result<Operator> {
+        Ok(self.operator_with(speed_rad_s, &[])?.0)
+    }
+
+    /// [`Problem::operator`], and $Y_k = \Lambda_k^{-1}F_k$ of each of `loads` (per case: $F_k$,
+    /// k = 0..=H, None for zero) solved while each factorisation is fresh in the cache.
+    fn operator_with(
+        &self,
+        speed_rad_s: f64,
+        loads: &[Vec<Option<Vec<c64>>>],
+    ) -> Result<(Operator, Vec<Vec<Vec<c64>>>)> {
         if !(speed_rad_s.is_finite() && speed_rad_s >= 0.0) {
             return Err(Error::invalid(
                 "speeds_rad_s",
@@ -390,10 +400,22 @@ impl<'r> Problem<'r> {
             )?),
         };
         let zero = c64::new(0.0, 0.0);
+        let n = self.rotor.dof_count();
         let mut lus = Vec::with_capacity(h + 1);
         let mut w: Vec<Vec<Vec<c64>>> = Vec::with_capacity(h + 1);
+        let mut y = vec![Vec::with_capacity(h + 1); loads.len()];
         for k in 0..=h {
             let lu = self.factor(speed_rad_s, k, local.as_ref())?;
+            for (yc, case) in y.iter_mut().zip(loads) {
+                yc.push(match case.get(k).and_then(|f| f.as_ref()) {
+                    Some(f) => {
+                        let mut v = f.clone();
+                        lu.solve_in_place(&mut v);
+                        v
+                    }
+                    None => vec![zero; n],
+                });
+            }
             let mut cols = Vec::with_capacity(m);
             for u in &self.basis {
                 let mut col: Vec<c64> = u.iter().map(|v| c64::new(*v, 0.0)).collect();
@@ -404,13 +426,14 @@ impl<'r> Problem<'r> {
             lus.push(lu);
         }
         if m == 0 {
-            return Ok(Operator {
+            let operator = Operator {
                 speed_rad_s,
                 lus,
                 w,
                 r_all: Vec::new(),
                 jacobian: None,
-            });
+            };
+            return Ok((operator, y));
         }
         // condensed: R_k = UᵀW_k for k = 0..=H; k < 0 by conjugation
         let r_pos: Vec<DMatrix<c64>> = w
@@ -456,13 +479,14 @@ impl<'r> Problem<'r> {
                 }
             }
         }
-        Ok(Operator {
+        let operator = Operator {
             speed_rad_s,
             lus,
             w,
             r_all,
             jacobian: Some(jac.partial_piv_lu()),
-        })
+        };
+        Ok((operator, y))
     }
 
     /// $U^Tx$.
@@ -480,8 +504,7 @@ impl<'r> Problem<'r> {
         operator: &Operator,
         loads: &[Vec<Option<Vec<c64>>>],
     ) -> Result<Vec<PeriodicSolution>> {
-        let speed_rad_s = operator.speed_rad_s;
-        let (n, h, m) = (self.rotor.dof_count(), self.harmonics, self.forces.size());
+        let (n, h) = (self.rotor.dof_count(), self.harmonics);
         let zero = c64::new(0.0, 0.0);
         // per case and harmonic: Y_k = Λ_k⁻¹F_k
         let y: Vec<Vec<Vec<c64>>> = loads
@@ -499,6 +522,18 @@ impl<'r> Problem<'r> {
                     .collect()
             })
             .collect();
+        self.solve_responses(operator, y)
+    }
+
+    /// The periodic solutions from the linear responses `y` (per case: $Y_k$, k = 0..=H).
+    fn solve_responses(
+        &self,
+        operator: &Operator,
+        y: Vec<Vec<Vec<c64>>>,
+    ) -> Result<Vec<PeriodicSolution>> {
+        let speed_rad_s = operator.speed_rad_s;
+        let (h, m) = (self.harmonics, self.forces.size());
+        let zero = c64::new(0.0, 0.0);
         let Some(lu) = &operator.jacobian else {
             return Ok(y
                 .into_iter()
@@ -515,7 +550,7 @@ impl<'r> Problem<'r> {
         let size = (2 * h + 1) * m;
         let block = |k: isize| ((k + hi) as usize) * m;
         let norm = |v: &[c64]| v.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
-        let mut out = Vec::with_capacity(loads.len());
+        let mut out = Vec::with_capacity(y.len());
         for yc in y {
             let mut z_lin = vec![zero; size];
             for k in 0..=hi {
