@@ -61,6 +61,7 @@
 pub mod error;
 pub mod linalg;
 pub mod memory;
+pub mod physical_ranges;
 pub mod quadrature;
 pub mod units;
 

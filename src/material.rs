@@ -92,13 +92,12 @@ impl IsotropicProperties {
     /// Check that the properties are physical; `field` names the source in the error.
     pub fn validate(&self, field: &str) -> Result<()> {
         let e = self.youngs_modulus_pa;
-        if !(e.is_finite() && e > 0.0) {
-            return Err(Error::invalid(
-                format!("{field}.youngs_modulus_pa"),
-                e,
-                "must be positive and finite",
-            ));
-        }
+        crate::physical_ranges::within(
+            format!("{field}.youngs_modulus_pa"),
+            e,
+            crate::physical_ranges::MODULUS_PA,
+            "Pa",
+        )?;
         let nu = self.poisson_ratio;
         if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
             return Err(Error::invalid(
@@ -107,15 +106,12 @@ impl IsotropicProperties {
                 "must lie in (-1, 0.5)",
             ));
         }
-        let rho = self.density_kg_m3;
-        if !(rho.is_finite() && rho > 0.0) {
-            return Err(Error::invalid(
-                format!("{field}.density_kg_m3"),
-                rho,
-                "must be positive and finite",
-            ));
-        }
-        Ok(())
+        crate::physical_ranges::within(
+            format!("{field}.density_kg_m3"),
+            self.density_kg_m3,
+            crate::physical_ranges::DENSITY_KG_M3,
+            "kg/m³",
+        )
     }
 
     /// The properties of E and G given separately (ROSS files): `poisson_ratio` = E/(2G) − 1
@@ -135,7 +131,12 @@ impl IsotropicProperties {
                 "must be positive and finite",
             ));
         }
-        Ok(())
+        crate::physical_ranges::within(
+            format!("{field}.shear_modulus_pa"),
+            self.shear_modulus_pa(),
+            crate::physical_ranges::MODULUS_PA,
+            "Pa",
+        )
     }
 }
 

@@ -19,3 +19,23 @@ pub fn rad_s_of_rpm(rpm: f64) -> f64 {
 pub fn rpm_of_rad_s(speed_rad_s: f64) -> f64 {
     speed_rad_s * 30.0 / std::f64::consts::PI
 }
+
+/// A number as people read it: as is between 1e-3 and 1e6 in magnitude (and 0), in exponent
+/// form outside, so a value of 1e308 never prints as 309 digits.
+pub fn readable(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-3..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// `v` with `decimals` decimals, or in exponent form (the same decimals) outside 1e-3–1e6 in
+/// magnitude: a table cell that never runs to hundreds of digits.
+pub fn readable_fixed(v: f64, decimals: usize) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-3..1e6).contains(&v.abs()) {
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.decimals$e}")
+    }
+}

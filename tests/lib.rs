@@ -28,6 +28,7 @@ mod model_file;
 mod order_tracking;
 mod paper_gayen_cracks;
 mod paper_gayen_tables;
+mod physical_ranges;
 mod probes_anywhere;
 mod random_rotors;
 mod report_in_browser;

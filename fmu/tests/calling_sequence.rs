@@ -431,3 +431,38 @@ fn a_relative_model_file_cannot_leave_resources_and_huge_numbers_read_well() {
         fmi2FreeInstance(c);
     }
 }
+
+/// A model file with an absurd modulus (E = 1e308 on one of the stepped compressor's
+/// materials, which once kept `modal` busy for a minute) is refused at initialisation with the
+/// field and the bound, not with a message about the shaft's supports.
+#[test]
+fn a_model_file_out_of_physical_range_is_refused_by_name() {
+    let callbacks = callbacks();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let text = std::fs::read_to_string(root.join("examples/models/stepped_compressor.toml"))
+        .unwrap()
+        .replacen("youngs_modulus_pa = 1.1e11", "youngs_modulus_pa = 1e308", 1);
+    let path = std::env::temp_dir().join(format!("rc-fmu-range-{}.toml", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    let name = std::ffi::CString::new(path.to_str().unwrap()).unwrap();
+    let c = instantiate(&callbacks);
+    // SAFETY: live instance, valid arrays and strings
+    unsafe {
+        assert_eq!(
+            fmi2SetString(c, [vr::MODEL_FILE].as_ptr(), 1, [name.as_ptr()].as_ptr()),
+            OK
+        );
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        LOG.with(|l| l.borrow_mut().clear());
+        assert_eq!(fmi2ExitInitializationMode(c), ERROR);
+        let log = LOG.with(|l| l.borrow().join("\n"));
+        assert!(
+            log.contains("youngs_modulus_pa") && log.contains("1e308") && log.contains("1e17"),
+            "{log}"
+        );
+        assert!(!log.contains("supports the shaft"), "{log}");
+        fmi2FreeInstance(c);
+    }
+    std::fs::remove_file(&path).ok();
+}

@@ -1,12 +1,16 @@
 """Bad input raises ValueError or TypeError naming the argument, never a crash."""
 
 import math
+import pathlib
 
 import pytest
 
 import rotorcrack as rc
 
 ROTOR = rc.Rotor.default()
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+DEFAULT_TOML = (ROOT / "src/model/paper_rotor.toml").read_text()
+COMPRESSOR = (ROOT / "examples/models/stepped_compressor.toml").read_text()
 
 
 @pytest.mark.parametrize("call, error, words", [
@@ -36,6 +40,12 @@ ROTOR = rc.Rotor.default()
     (lambda: rc.Rotor.from_toml("[shaft]\nlength_m = 1\nbogus = 2\n"), ValueError, "bogus"),
     (lambda: rc.Rotor.from_json("{"), ValueError, "model file"),
     (lambda: rc.Rotor.from_file("/no/such/model.toml"), OSError, "/no/such/model.toml"),
+    # physical ranges, checked when the rotor is built (the same bounds as every face)
+    (lambda: rc.Rotor.from_toml(DEFAULT_TOML.replace("length_m = 1.25", "length_m = 1e-30")),
+     ValueError, "shaft.length_m"),
+    (lambda: rc.Rotor.from_toml(COMPRESSOR.replace("youngs_modulus_pa = 1.1e11",
+                                                   "youngs_modulus_pa = 1e308")),
+     ValueError, "1e308"),
     (lambda: rc.sweep(ROTOR, [0.5], [0.2], modes=0), ValueError, "modes"),
     (lambda: rc.sweep(ROTOR, [0.5, math.nan], [0.2]), ValueError, "positions[1]"),
     (lambda: rc.sweep(ROTOR, [0.5], [1.5]), ValueError, "depth"),

@@ -198,10 +198,10 @@ pub fn run(a: ModalArgs) -> Result<()> {
             _ => "-".to_string(),
         };
         println!(
-            "{:>4} {:>12.4} {:>13.4} {:>12.4e} {:>10} {:>9.4} {:>9} {:>10.4}",
+            "{:>4} {:>12} {:>13} {:>12.4e} {:>10} {:>9.4} {:>9} {:>10.4}",
             i + 1,
-            m.frequency_hz,
-            m.frequency_rad_s,
+            rotorcrack::units::readable_fixed(m.frequency_hz, 4),
+            rotorcrack::units::readable_fixed(m.frequency_rad_s, 4),
             m.log_dec,
             format!("{:?}", m.whirl).to_lowercase(),
             m.whirl_index,

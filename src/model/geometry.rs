@@ -60,13 +60,12 @@ impl Tube {
     pub fn validate(&self, field: &str) -> Result<()> {
         for (end, i) in [("left", 0), ("right", 1)] {
             let (o, b) = (self.outer_diameter_m[i], self.inner_diameter_m[i]);
-            if !(o.is_finite() && o > 0.0) {
-                return Err(Error::invalid(
-                    format!("{field}.outer_diameter ({end})"),
-                    o,
-                    "must be positive and finite [m]",
-                ));
-            }
+            crate::physical_ranges::within(
+                format!("{field}.outer_diameter ({end})"),
+                o,
+                crate::physical_ranges::LENGTH_M,
+                "m",
+            )?;
             if !(b.is_finite() && b >= 0.0 && b < o) {
                 return Err(Error::invalid(
                     format!("{field}.inner_diameter ({end})"),
@@ -96,13 +95,12 @@ impl Segment {
     /// Check the segment; `index` names it in errors.
     pub fn validate(&self, index: usize) -> Result<()> {
         let field = format!("shaft.segment[{index}]");
-        if !(self.length_m.is_finite() && self.length_m > 0.0) {
-            return Err(Error::invalid(
-                format!("{field}.length_m"),
-                self.length_m,
-                "must be positive and finite",
-            ));
-        }
+        crate::physical_ranges::within(
+            format!("{field}.length_m"),
+            self.length_m,
+            crate::physical_ranges::LENGTH_M,
+            "m",
+        )?;
         if self.elements == 0 {
             return Err(Error::invalid(
                 format!("{field}.elements"),

@@ -89,12 +89,10 @@ impl Rotor {
         source: Option<ComplianceSource>,
     ) -> Result<Self> {
         let d = &definition;
-        if d.is_uniform() && !(d.diameter_m.is_finite() && d.diameter_m > 0.0) {
-            return Err(Error::invalid(
-                "shaft.diameter_m",
-                d.diameter_m,
-                "must be positive and finite",
-            ));
+        use crate::physical_ranges as ranges;
+        if d.is_uniform() {
+            ranges::within("shaft.diameter_m", d.diameter_m, ranges::LENGTH_M, "m")?;
+            ranges::within("shaft.length_m", d.length_m, ranges::LENGTH_M, "m")?;
         }
         let shaft = d.shaft_segments();
         for (i, seg) in shaft.iter().enumerate() {
@@ -140,34 +138,56 @@ impl Rotor {
         }
         for (i, (x, disk)) in d.disks.iter().enumerate() {
             check_station(&format!("disk[{i}].position"), *x, d.length_m)?;
+            ranges::at_most(
+                format!("disk[{i}].mass_kg"),
+                disk.mass_kg,
+                ranges::MAX_MASS_KG,
+                "kg",
+            )?;
             for (name, v) in [
-                ("mass_kg", disk.mass_kg),
                 ("polar_inertia_kg_m2", disk.polar_inertia_kg_m2),
                 ("diametral_inertia_kg_m2", disk.diametral_inertia_kg_m2),
             ] {
-                if !(v.is_finite() && v >= 0.0) {
-                    return Err(Error::invalid(
-                        format!("disk[{i}].{name}"),
-                        v,
-                        "must be finite and >= 0",
-                    ));
-                }
+                ranges::at_most(
+                    format!("disk[{i}].{name}"),
+                    v,
+                    ranges::MAX_INERTIA_KG_M2,
+                    "kg m²",
+                )?;
             }
         }
         for (i, (x, b)) in d.bearings.iter().enumerate() {
             check_station(&format!("bearing[{i}].position"), *x, d.length_m)?;
-            for c in &b.coefficients {
-                if c.stiffness_n_m
-                    .iter()
-                    .chain(c.damping_ns_m.iter())
-                    .any(|v| !v.is_finite())
-                {
-                    return Err(Error::invalid(
-                        format!("bearing[{i}]"),
-                        "non-finite",
-                        "coefficients must be finite",
-                    ));
+            for (t, c) in b.coefficients.iter().enumerate() {
+                let at = if b.coefficients.len() > 1 {
+                    format!("bearing[{i}] at table row {t}")
+                } else {
+                    format!("bearing[{i}]")
+                };
+                for &v in c.stiffness_n_m.iter() {
+                    ranges::magnitude_at_most(
+                        format!("{at} stiffness"),
+                        v,
+                        ranges::MAX_BEARING_STIFFNESS_N_M,
+                        "N/m",
+                    )?;
                 }
+                for &v in c.damping_ns_m.iter() {
+                    ranges::magnitude_at_most(
+                        format!("{at} damping"),
+                        v,
+                        ranges::MAX_BEARING_DAMPING_N_S_M,
+                        "N s/m",
+                    )?;
+                }
+            }
+            for &v in b.mass_kg.iter().chain(b.mass_table_kg.iter().flatten()) {
+                ranges::magnitude_at_most(
+                    format!("bearing[{i}] added mass"),
+                    v,
+                    ranges::MAX_BEARING_MASS_KG,
+                    "kg",
+                )?;
             }
         }
         let stations: Vec<f64> = d
@@ -176,7 +196,23 @@ impl Rotor {
             .map(|p| p.0)
             .chain(d.bearings.iter().map(|p| p.0))
             .collect();
-        let warnings = validate_cracks(d, &shaft, &starts)?;
+        let mut warnings = validate_cracks(d, &shaft, &starts)?;
+        for (i, seg) in shaft.iter().enumerate() {
+            for tube in std::iter::once(&seg.body).chain(&seg.layers) {
+                if let crate::section::ShaftMaterial::Homogeneous(p) = &tube.material {
+                    let field = if d.is_uniform() {
+                        "material".to_string()
+                    } else {
+                        format!("shaft.segment[{i}].material")
+                    };
+                    for w in ranges::typical_material(&field, p) {
+                        if !warnings.contains(&w) {
+                            warnings.push(w);
+                        }
+                    }
+                }
+            }
+        }
         let requested = shaft
             .iter()
             .fold(0usize, |n, s| n.saturating_add(s.elements));
