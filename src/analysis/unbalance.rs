@@ -180,18 +180,20 @@ pub fn unbalance_load(
 }
 
 /// Unwrap phases along a speed grid \[deg\] in place: a continuous lag instead of jumps at
-/// ±180° (each value moved by whole turns to within 180° of the one before).
+/// ±180° (each value moved by whole turns to within 180° of the one before). One step per value,
+/// whatever its size (no loop of turns that a huge or infinite value would never leave); a
+/// non-finite value is left as it is and the next one unwraps against it unchanged.
 pub fn unwrap_phase_deg(phases: &mut [f64]) {
     for i in 1..phases.len() {
         let prev = phases[i - 1];
-        let mut p = phases[i];
-        while p - prev > 180.0 {
-            p -= 360.0;
+        let p = phases[i];
+        if !(prev.is_finite() && p.is_finite()) {
+            continue;
         }
-        while p - prev < -180.0 {
-            p += 360.0;
+        let d = p - prev;
+        if d.abs() > 180.0 {
+            phases[i] = p - 360.0 * ((d + 180.0) / 360.0).floor();
         }
-        phases[i] = p;
     }
 }
 
@@ -389,4 +391,24 @@ pub fn run(rotor: &Rotor, options: &UnbalanceOptions) -> Result<UnbalanceRespons
         response,
         warnings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::unwrap_phase_deg;
+
+    /// Phases unwrap to within 180° of their neighbour in one step each; a huge value (where
+    /// subtracting whole turns one by one never changed it) and non-finite values end at once.
+    #[test]
+    fn phases_unwrap_in_one_step_even_when_absurd() {
+        let mut p = vec![170.0, -170.0, -10.0, 175.0, -175.0];
+        unwrap_phase_deg(&mut p);
+        assert_eq!(p, vec![170.0, 190.0, 350.0, 175.0, 185.0]);
+        // (1e300 has no meaningful turn count: that it returns is the point)
+        let mut odd = vec![0.0, 1e300, f64::INFINITY, f64::NAN, 10.0];
+        unwrap_phase_deg(&mut odd);
+        assert_eq!(odd[2], f64::INFINITY);
+        assert!(odd[3].is_nan());
+        assert_eq!(odd[4], 10.0);
+    }
 }
