@@ -3,9 +3,7 @@
 
 use crate::common::gauss;
 use rotorcrack::analysis::identify::{IdentifyOptions, Measurements, identify_one_crack};
-use rotorcrack::model::definition::CrackDefinition;
 use rotorcrack::model::file::ModelFile;
-use rotorcrack::model::rotor::Rotor;
 
 /// The paper rotor with its disk moved off midspan (no mirror symmetry).
 fn asymmetric() -> ModelFile {
@@ -15,25 +13,11 @@ fn asymmetric() -> ModelFile {
 }
 
 fn frequencies(file: &ModelFile, crack: Option<(f64, f64)>, n: usize) -> Vec<f64> {
-    let mut def = file.definition().unwrap();
-    if let Some((x, d)) = crack {
-        def.cracks.push(CrackDefinition {
-            position_m: x * def.length_m,
-            depth_ratio: d,
-            orientation_rad: std::f64::consts::PI,
-        });
-    }
-    rotorcrack::analysis::modal::analyse(
-        &Rotor::new(def).unwrap(),
-        0.0,
+    crate::common::standstill_hz(
+        &file.definition().unwrap(),
+        crack.map(|(x, d)| (x, d, std::f64::consts::PI)),
         n,
-        rotorcrack::analysis::modal::Solver::Krylov,
     )
-    .unwrap()
-    .modes
-    .iter()
-    .map(|m| m.frequency_hz)
-    .collect()
 }
 
 /// Noise-free data: position and depth recovered to 1e-4, orientation flagged not identifiable.

@@ -394,29 +394,6 @@ fn options_auto() -> OrderFitOptions {
     options()
 }
 
-/// Standstill frequencies of `def` with the crack (x/L, α/R, θ deg; or none), `n` modes.
-fn standstill_hz(def: &RotorDefinition, crack: Option<(f64, f64, f64)>, n: usize) -> Vec<f64> {
-    let mut def = def.clone();
-    if let Some((x, d, theta)) = crack {
-        def.cracks.push(CrackDefinition {
-            position_m: x * def.length_m,
-            depth_ratio: d,
-            orientation_rad: theta.to_radians(),
-        });
-    }
-    rotorcrack::analysis::modal::analyse(
-        &Rotor::new(def).unwrap(),
-        0.0,
-        n,
-        rotorcrack::analysis::modal::Solver::Krylov,
-    )
-    .unwrap()
-    .modes
-    .iter()
-    .map(|m| m.frequency_hz)
-    .collect()
-}
-
 /// Orders and a tap test in one fit: a run-up's tracks (10 nm of noise, so the orders alone
 /// leave a visible σ) and six standstill frequencies (1e-4 relative noise) of the same crack,
 /// the machine standing at the keyphasor mark for the tap test. Both fits find the crack; the
@@ -433,11 +410,15 @@ fn orders_and_standstill_frequencies_in_one_fit() {
     let measurements = Measurements {
         speed_rpm: 0.0,
         relative_std: 1e-4,
-        healthy_hz: Some(standstill_hz(&def, None, 6)),
-        cracked_hz: standstill_hz(&def, Some(truth), 6)
-            .into_iter()
-            .map(|f| f * (1.0 + 1e-4 * g.next()))
-            .collect(),
+        healthy_hz: Some(crate::common::standstill_hz(&def, None, 6)),
+        cracked_hz: crate::common::standstill_hz(
+            &def,
+            Some((truth.0, truth.1, truth.2.to_radians())),
+            6,
+        )
+        .into_iter()
+        .map(|f| f * (1.0 + 1e-4 * g.next()))
+        .collect(),
         ..Default::default()
     };
     let alone = run(&def, &tracks, &options()).unwrap();

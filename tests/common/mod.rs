@@ -185,3 +185,27 @@ pub fn paper_rotor(cracks: &[(f64, f64, f64)], law: BreathingLaw) -> Rotor {
     def.crack_model.breathing = law;
     Rotor::new(def).unwrap()
 }
+
+/// The `n` lowest standstill frequencies \[Hz\] of `def` with one crack (x/L, α/R, θ \[rad\]) or
+/// none.
+pub fn standstill_hz(def: &RotorDefinition, crack: Option<(f64, f64, f64)>, n: usize) -> Vec<f64> {
+    let mut def = def.clone();
+    if let Some((x, d, theta)) = crack {
+        def.cracks.push(CrackDefinition {
+            position_m: x * def.length_m,
+            depth_ratio: d,
+            orientation_rad: theta,
+        });
+    }
+    rotorcrack::analysis::modal::analyse(
+        &Rotor::new(def).unwrap(),
+        0.0,
+        n,
+        rotorcrack::analysis::modal::Solver::Krylov,
+    )
+    .unwrap()
+    .modes
+    .iter()
+    .map(|m| m.frequency_hz)
+    .collect()
+}

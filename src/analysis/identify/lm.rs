@@ -98,6 +98,36 @@ impl BoundedLevenbergMarquardt {
     }
 }
 
+/// Run [`BoundedLevenbergMarquardt`] in `lo`..`hi` on `problem` from `start` for at most
+/// `max_iters` iterations: the best parameters and their χ². Our own errors raised inside the
+/// problem come back as they are; argmin's become numerical errors.
+pub(crate) fn fit_bounded<O>(
+    problem: O,
+    (lo, hi): (Vec<f64>, Vec<f64>),
+    start: Vec<f64>,
+    max_iters: u64,
+) -> crate::error::Result<(Vec<f64>, f64)>
+where
+    O: Operator<Param = Vec<f64>, Output = Vec<f64>>
+        + Jacobian<Param = Vec<f64>, Jacobian = Vec<Vec<f64>>>,
+{
+    use crate::error::Error;
+    use argmin::core::{Executor, State};
+    let result = Executor::new(problem, BoundedLevenbergMarquardt::new(lo, hi))
+        .configure(|st| st.param(start).max_iters(max_iters))
+        .run()
+        .map_err(|e| match e.downcast::<Error>() {
+            Ok(ours) => ours,
+            Err(other) => Error::numerical("Levenberg-Marquardt", other.to_string()),
+        })?;
+    let state = result.state();
+    let p = state
+        .get_best_param()
+        .cloned()
+        .ok_or_else(|| Error::numerical("Levenberg-Marquardt", "no solution"))?;
+    Ok((p, state.get_best_cost()))
+}
+
 fn chi2(r: &[f64]) -> f64 {
     r.iter().map(|v| v * v).sum()
 }

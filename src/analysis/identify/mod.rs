@@ -31,7 +31,6 @@ pub mod lm;
 pub mod measurement;
 pub mod orders;
 
-use argmin::core::{Executor, State};
 use nalgebra::DMatrix;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -230,21 +229,12 @@ struct Fit {
 
 /// Bounded LM from `start` (argmin executor).
 fn local_fit(forward: &Forward, start: Vec<f64>) -> Result<Fit> {
-    let (lo, hi) = forward.param.bounds();
-    let solver = lm::BoundedLevenbergMarquardt::new(lo, hi);
-    let result = Executor::new(forward::ArgminProblem(forward), solver)
-        .configure(|s| s.param(start).max_iters(LOCAL_FIT_ITERATIONS))
-        .run()
-        .map_err(|e| match e.downcast::<Error>() {
-            Ok(ours) => ours,
-            Err(other) => Error::numerical("Levenberg-Marquardt", other.to_string()),
-        })?;
-    let state = result.state();
-    let p = state
-        .get_best_param()
-        .cloned()
-        .ok_or_else(|| Error::numerical("Levenberg-Marquardt", "no solution"))?;
-    let chi2 = state.get_best_cost();
+    let (p, chi2) = lm::fit_bounded(
+        forward::ArgminProblem(forward),
+        forward.param.bounds(),
+        start,
+        LOCAL_FIT_ITERATIONS,
+    )?;
     let jacobian = forward.residual_jacobian(&p)?;
     Ok(Fit { p, chi2, jacobian })
 }

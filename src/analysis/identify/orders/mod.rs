@@ -48,7 +48,6 @@
 
 mod jacobian;
 
-use argmin::core::{Executor, State};
 use faer::c64;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
@@ -785,20 +784,8 @@ impl argmin::core::Jacobian for Fit<'_, '_> {
 impl Fit<'_, '_> {
     /// Bounded LM from `start`: (p, χ²).
     fn run(self, start: Vec<f64>) -> Result<(Vec<f64>, f64)> {
-        let solver = lm::BoundedLevenbergMarquardt::new(self.lo.clone(), self.hi.clone());
-        let result = Executor::new(self, solver)
-            .configure(|st| st.param(start).max_iters(40))
-            .run()
-            .map_err(|e| match e.downcast::<Error>() {
-                Ok(ours) => ours,
-                Err(other) => Error::numerical("Levenberg-Marquardt", other.to_string()),
-            })?;
-        let state = result.state();
-        let p = state
-            .get_best_param()
-            .cloned()
-            .ok_or_else(|| Error::numerical("Levenberg-Marquardt", "no solution"))?;
-        Ok((p, state.get_best_cost()))
+        let bounds = (self.lo.clone(), self.hi.clone());
+        lm::fit_bounded(self, bounds, start, 40)
     }
 }
 
