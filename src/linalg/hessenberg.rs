@@ -331,6 +331,33 @@ mod tests {
     use super::*;
     use faer::Mat;
 
+    /// Adversarial input ends, with an error or with finite values: a NaN entry and entries
+    /// whose norm overflows are refused; entries of 1e-300 (a scale where products underflow)
+    /// give finite eigenvalues; an exactly zero matrix gives zeros.
+    #[test]
+    fn adversarial_matrices_end_with_an_error_or_finite_values() {
+        let nan = random_hessenberg(12, 3);
+        let mut vals: Vec<f64> = (0..144).map(|k| nan.at(k / 12, k % 12)).collect();
+        vals[5 * 12 + 4] = f64::NAN;
+        assert!(
+            Hessenberg::from_fn(12, |i, j| vals[i * 12 + j])
+                .eigenvalues()
+                .is_err()
+        );
+        let base = random_hessenberg(12, 5);
+        let huge = Hessenberg::from_fn(12, |i, j| base.at(i, j) * f64::MAX);
+        assert!(huge.eigenvalues().is_err());
+        let tiny = Hessenberg::from_fn(12, |i, j| base.at(i, j) * 1e-300);
+        if let Ok(v) = tiny.eigenvalues() {
+            assert!(
+                v.iter().all(|z| z.re.is_finite() && z.im.is_finite()),
+                "{v:?}"
+            );
+        }
+        let zero = Hessenberg::from_fn(8, |_, _| 0.0).eigenvalues().unwrap();
+        assert!(zero.iter().all(|z| z.norm() == 0.0));
+    }
+
     fn random_hessenberg(n: usize, seed: u64) -> Hessenberg {
         let mut s = seed;
         let vals: Vec<f64> = (0..n * n)

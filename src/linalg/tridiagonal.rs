@@ -119,6 +119,30 @@ fn ql(diag: &[f64], off: &[f64], last_only: bool) -> Result<(Vec<f64>, Vec<Vec<f
 mod tests {
     use super::*;
 
+    /// A NaN on the diagonal cannot split the matrix, so the QL iteration would never converge:
+    /// it stops at its cap with an error instead of looping.
+    #[test]
+    fn non_finite_entries_end_with_an_error() {
+        let mut diag = vec![2.0; 10];
+        let off = vec![-1.0; 9];
+        diag[4] = f64::NAN;
+        assert!(eigen(&diag, &off).is_err());
+        // an infinite entry decouples: one infinite value, the others those of the two chains
+        // either side (finite), returned at once
+        diag[4] = f64::INFINITY;
+        let (values, _) = eigen(&diag, &off).unwrap();
+        assert_eq!(
+            values.iter().filter(|v| v.is_infinite()).count(),
+            1,
+            "{values:?}"
+        );
+        assert_eq!(
+            values.iter().filter(|v| v.is_finite()).count(),
+            9,
+            "{values:?}"
+        );
+    }
+
     #[test]
     fn matches_definition_and_is_orthonormal() {
         let n = 30;
