@@ -114,6 +114,30 @@ impl IsotropicProperties {
         )
     }
 
+    /// Warnings when the properties lie outside real materials
+    /// ([`crate::physical_ranges::TYPICAL_MODULUS_PA`], `TYPICAL_DENSITY_KG_M3`); `field`
+    /// names the source.
+    pub fn typical_warnings(&self, field: &str) -> Vec<String> {
+        use crate::physical_ranges::{TYPICAL_DENSITY_KG_M3, TYPICAL_MODULUS_PA, typical};
+        [
+            typical(
+                &format!("{field}.youngs_modulus_pa"),
+                self.youngs_modulus_pa,
+                TYPICAL_MODULUS_PA,
+                "Pa",
+            ),
+            typical(
+                &format!("{field}.density_kg_m3"),
+                self.density_kg_m3,
+                TYPICAL_DENSITY_KG_M3,
+                "kg/m³",
+            ),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
     /// The properties of E and G given separately (ROSS files): `poisson_ratio` = E/(2G) − 1
     /// only needs a positive shear modulus, ν > −1. Mass-only layers of ROSS models carry
     /// E = G (ν = −0.5) or E > 3G (ν > 0.5): valid element data, not isotropic solids.

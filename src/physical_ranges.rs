@@ -90,24 +90,3 @@ pub fn typical(field: &str, value: f64, (lo, hi): (f64, f64), unit: &str) -> Opt
         )
     })
 }
-
-/// Warnings for the material properties `p` of `field` outside the typical ranges.
-pub fn typical_material(field: &str, p: &crate::material::IsotropicProperties) -> Vec<String> {
-    [
-        typical(
-            &format!("{field}.youngs_modulus_pa"),
-            p.youngs_modulus_pa,
-            TYPICAL_MODULUS_PA,
-            "Pa",
-        ),
-        typical(
-            &format!("{field}.density_kg_m3"),
-            p.density_kg_m3,
-            TYPICAL_DENSITY_KG_M3,
-            "kg/m³",
-        ),
-    ]
-    .into_iter()
-    .flatten()
-    .collect()
-}

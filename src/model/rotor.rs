@@ -205,7 +205,7 @@ impl Rotor {
                     } else {
                         format!("shaft.segment[{i}].material")
                     };
-                    for w in ranges::typical_material(&field, p) {
+                    for w in p.typical_warnings(&field) {
                         if !warnings.contains(&w) {
                             warnings.push(w);
                         }

@@ -16,7 +16,8 @@ use faer::c64;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 
-use super::{Forward, Reading, cracks_of, load_cases, readings};
+use super::readings::{Reading, readings};
+use super::{Forward, cracks_of, load_cases};
 use crate::analysis::harmonic_balance::Problem;
 use crate::analysis::harmonic_balance::sensitivity::ParameterChange;
 use crate::error::Result;
@@ -256,7 +257,7 @@ mod tests {
         };
         let forward = Forward {
             base: &base,
-            data: Data::new(&tracks, &options).unwrap(),
+            data: Data::new(&tracks, 3, 1e-9, options.change_weight).unwrap(),
             options: &options,
             solves: Default::default(),
             standstill: None,

@@ -46,7 +46,14 @@
 //! **Standstill frequencies** ([`StandstillFrequencies`]) join the same least-squares problem:
 //! their weighted residuals ([`super::forward`]) are appended to the orders', the crack shared.
 
+mod data;
 mod jacobian;
+mod readings;
+mod scan;
+
+use data::Data;
+use readings::{Reading, read_at, readings};
+use scan::equivalent_load_scan;
 
 use faer::c64;
 use nalgebra::{DMatrix, DVector};
@@ -59,13 +66,12 @@ use super::{CHI2_95, CrackCount, CrackEstimate, lm};
 use crate::analysis::harmonic_balance::{
     DEFAULT_HARMONICS, HarmonicBalanceOptions, LoadCase, Problem,
 };
-use crate::analysis::order_tracks::{Direction, OrderTracks};
-use crate::analysis::stations::{self, Probe};
+use crate::analysis::order_tracks::OrderTracks;
+use crate::analysis::stations;
 use crate::analysis::unbalance::Unbalance;
 use crate::error::{Error, Result};
 use crate::model::definition::{CrackDefinition, RotorDefinition};
 use crate::model::rotor::Rotor;
-use crate::units::rad_s_of_rpm;
 
 /// Options of a fit to order tracks.
 #[derive(Debug, Clone, PartialEq)]
@@ -199,235 +205,6 @@ pub struct OrderIdentification {
     pub model_selection: Vec<super::ModelChoice>,
     /// Remarks.
     pub warnings: Vec<String>,
-}
-
-/// Where a tracks sensor reads on a built rotor.
-enum Reading {
-    Node(usize),
-    Probe(Probe),
-}
-
-/// Where each of `sensors` reads on `rotor`: a station of the same name, else a probe at its
-/// position.
-fn readings(rotor: &Rotor, sensors: &[(String, Option<f64>)]) -> Result<Vec<Reading>> {
-    let named = stations::named(rotor);
-    sensors
-        .iter()
-        .map(|(name, position)| {
-            if let Some(st) = named.iter().find(|s| s.name == *name) {
-                Ok(Reading::Node(st.node))
-            } else if let Some(x) = position {
-                Ok(Reading::Probe(Probe::at(rotor, *x)?))
-            } else {
-                Err(Error::MeasurementFile(format!(
-                    "sensor {name} is no station of the model ({}) and has no position_m",
-                    named
-                        .iter()
-                        .map(|s| s.name.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )))
-            }
-        })
-        .collect()
-}
-
-/// The reading in direction `d` of a complex vector on the free DOFs given by `x(dof)`.
-fn read_at(rotor: &Rotor, reading: &Reading, d: Direction, x: impl Fn(usize) -> c64) -> c64 {
-    match reading {
-        Reading::Node(n) => rotor.reduced(*n, d.index()).map_or(c64::new(0.0, 0.0), x),
-        Reading::Probe(p) => {
-            let v: Vec<c64> = (0..rotor.dof_count()).map(x).collect();
-            let re: Vec<f64> = v.iter().map(|z| z.re).collect();
-            let im: Vec<f64> = v.iter().map(|z| z.im).collect();
-            c64::new(
-                p.displacement_m(&re)[d.index()],
-                p.displacement_m(&im)[d.index()],
-            )
-        }
-    }
-}
-
-/// Equivalent loads (Bachschmid, Pennacchi & Vania, JSV 2002): a crack in element e acts on the
-/// healthy rotor, at 2X and above, as a self-equilibrated load $\mathcal T G_k$ on the element's
-/// DOFs, nearly constant over speed while the weight drives the breathing. For every element
-/// and order k ≥ 2, $G_k \in \mathbb C^4$ is fitted by linear least squares to the data; the
-/// misfit against the element (χ² summed over the orders) locates the crack without knowing its
-/// depth or orientation. Returns (element centre as a fraction of the length, χ²), by element.
-fn equivalent_load_scan(
-    base: &RotorDefinition,
-    data: &Data,
-    options: &OrderFitOptions,
-) -> Result<Vec<(f64, f64)>> {
-    let orders: Vec<usize> = (2..=options.max_order as usize).collect();
-    if orders.is_empty() {
-        return Ok(Vec::new());
-    }
-    let rotor = Rotor::new(base.clone())?;
-    let readings = readings(&rotor, &data.sensors)?;
-    let hb = HarmonicBalanceOptions::new(Vec::new(), options.damping_ratio);
-    let problem = Problem::new(&rotor, &hb)?;
-    let elements = rotor.element_count();
-    let channels = 2 * readings.len();
-    // response[s][order][e][channel][j]: the order vector at a sensor channel of the unit load
-    // T e_j on element e
-    let response: Vec<Vec<Vec<Vec<[c64; 4]>>>> = data
-        .speeds_rad_s
-        .par_iter()
-        .map(|&speed| -> Result<Vec<Vec<Vec<[c64; 4]>>>> {
-            let mut by_order = Vec::with_capacity(orders.len());
-            for &k in &orders {
-                let lu = problem.factor_harmonic(speed, k)?;
-                let mut by_element = Vec::with_capacity(elements);
-                for e in 0..elements {
-                    let t = crate::crack::element::equilibrium_matrix(
-                        rotor.nodes_m[e + 1] - rotor.nodes_m[e],
-                    );
-                    let mut at = vec![[c64::new(0.0, 0.0); 4]; channels];
-                    for j in 0..4 {
-                        let mut f = vec![c64::new(0.0, 0.0); rotor.dof_count()];
-                        for a in 0..8 {
-                            if let Some(r) = rotor.reduced(e + a / 4, a % 4) {
-                                f[r] += c64::new(t[(a, j)], 0.0);
-                            }
-                        }
-                        lu.solve_in_place(&mut f);
-                        for (c, reading) in readings.iter().enumerate() {
-                            for d in [Direction::V, Direction::W] {
-                                at[2 * c + d.index()][j] =
-                                    read_at(&rotor, reading, d, |dof| f[dof] * 2.0);
-                            }
-                        }
-                    }
-                    by_element.push(at);
-                }
-                by_order.push(by_element);
-            }
-            Ok(by_order)
-        })
-        .collect::<Result<_>>()?;
-    let out = (0..elements)
-        .into_par_iter()
-        .map(|e| {
-            let mut total = 0.0;
-            for (ki, &k) in orders.iter().enumerate() {
-                let rows: Vec<_> = data.points.iter().filter(|p| p.3 == k).collect();
-                if rows.is_empty() {
-                    continue;
-                }
-                let a = DMatrix::<c64>::from_fn(rows.len(), 4, |i, j| {
-                    let p = rows[i];
-                    response[p.0][ki][e][2 * p.1 + p.2.index()][j] / p.5
-                });
-                let b = DVector::<c64>::from_fn(rows.len(), |i, _| rows[i].4 / rows[i].5);
-                let g = a
-                    .clone()
-                    .svd(true, true)
-                    .solve(&b, 1e-12)
-                    .unwrap_or_else(|_| DVector::zeros(4));
-                total += (&b - &a * g).iter().map(|v| v.norm_sqr()).sum::<f64>();
-            }
-            let centre =
-                0.5 * (rotor.nodes_m[e] + rotor.nodes_m[e + 1]) / rotor.definition.length_m;
-            (centre, total)
-        })
-        .collect();
-    Ok(out)
-}
-
-/// The data as the fit uses them.
-struct Data {
-    speeds_rad_s: Vec<f64>,
-    /// (speed index, sensor index, direction, order, measured vector, σ)
-    points: Vec<(usize, usize, Direction, usize, c64, f64)>,
-    /// per sensor: its name and position (if given)
-    sensors: Vec<(String, Option<f64>)>,
-}
-
-impl Data {
-    fn new(tracks: &OrderTracks, options: &OrderFitOptions) -> Result<Self> {
-        let mut speeds: Vec<f64> = tracks
-            .points
-            .iter()
-            .filter(|p| p.order <= options.max_order)
-            .map(|p| p.speed_rpm)
-            .collect();
-        speeds.sort_by(f64::total_cmp);
-        speeds.dedup();
-        if speeds.is_empty() {
-            return Err(Error::MeasurementFile(format!(
-                "the tracks hold no vector of order 1..={}",
-                options.max_order
-            )));
-        }
-        let sensors: Vec<(String, Option<f64>)> = tracks
-            .sensors
-            .iter()
-            .map(|s| (s.name.clone(), s.position_m))
-            .collect();
-        let mut points = Vec::new();
-        for p in tracks
-            .points
-            .iter()
-            .filter(|p| p.order <= options.max_order)
-        {
-            // the noise, and the steady-state model's error on a run-up: the vector lags its
-            // steady state by about its change over one window (module docs)
-            let sigma = p
-                .std_m
-                .max(options.std_floor_m)
-                .hypot(options.change_weight * p.change_m);
-            if sigma.is_nan() || sigma <= 0.0 {
-                return Err(Error::MeasurementFile(format!(
-                    "{} {} {}X at {} rpm has std_m = 0: give every point a noise estimate (or a \
-                     floor, --orders-std-m)",
-                    p.sensor,
-                    p.direction.name(),
-                    p.order,
-                    p.speed_rpm
-                )));
-            }
-            let s = speeds.partition_point(|v| *v < p.speed_rpm);
-            let sensor = sensors
-                .iter()
-                .position(|(n, _)| *n == p.sensor)
-                .expect("validated tracks list every sensor");
-            points.push((s, sensor, p.direction, p.order as usize, p.vector(), sigma));
-        }
-        Ok(Self {
-            speeds_rad_s: speeds.into_iter().map(rad_s_of_rpm).collect(),
-            points,
-            sensors,
-        })
-    }
-
-    /// The same data at every `step`-th speed only.
-    fn thinned(&self, count: usize) -> Self {
-        let n = self.speeds_rad_s.len();
-        if count == 0 || n <= count {
-            return Self {
-                speeds_rad_s: self.speeds_rad_s.clone(),
-                points: self.points.clone(),
-                sensors: self.sensors.clone(),
-            };
-        }
-        let keep: Vec<usize> = (0..count)
-            .map(|i| (i * (n - 1)) / (count - 1).max(1))
-            .collect();
-        let mut index = vec![None; n];
-        for (new, &old) in keep.iter().enumerate() {
-            index[old] = Some(new);
-        }
-        Self {
-            speeds_rad_s: keep.iter().map(|&i| self.speeds_rad_s[i]).collect(),
-            points: self
-                .points
-                .iter()
-                .filter_map(|p| index[p.0].map(|s| (s, p.1, p.2, p.3, p.4, p.5)))
-                .collect(),
-            sensors: self.sensors.clone(),
-        }
-    }
 }
 
 /// The model side of the fit. Its parameter vector is each crack's (x/L, α/R, θ) in turn,
@@ -861,7 +638,13 @@ pub fn run(
             "at least 2 positions, 1 depth and 1 orientation",
         ));
     }
-    let data = Data::new(tracks, options)?.thinned(options.max_speeds);
+    let data = Data::new(
+        tracks,
+        options.max_order,
+        options.std_floor_m,
+        options.change_weight,
+    )?
+    .thinned(options.max_speeds);
     let healthy_rotor = Rotor::new(base.clone())?;
     let mut warnings = Vec::new();
     let standstill = match &options.frequencies {
@@ -902,11 +685,7 @@ pub fn run(
     // global stage: where (equivalent loads on the healthy rotor with the model unknowns as
     // fitted), then depth × orientation there on a subset of the speeds
     let (scan_def, scan_damping) = full.model(&extra0);
-    let scan_options = OrderFitOptions {
-        damping_ratio: scan_damping,
-        ..options.clone()
-    };
-    let scan = equivalent_load_scan(&scan_def, &full.data, &scan_options)?;
+    let scan = equivalent_load_scan(&scan_def, &full.data, options.max_order, scan_damping)?;
     let starts = global_starts(&coarse, &scan, &[], &extra0)?;
     let mut solutions: Vec<Solution> = starts
         .into_iter()
