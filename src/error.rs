@@ -82,9 +82,15 @@ impl Error {
         value: impl ToString,
         reason: impl Into<String>,
     ) -> Self {
+        // a number as people read it: 1e21, not twenty-two digits
+        let value = value.to_string();
+        let value = match value.parse::<f64>() {
+            Ok(v) if value.len() > 12 => crate::units::readable(v),
+            _ => value,
+        };
         Error::InvalidParameter {
             field: field.into(),
-            value: value.to_string(),
+            value,
             reason: reason.into(),
         }
     }

@@ -159,7 +159,7 @@ impl IsotropicProperties {
             format!("{field}.shear_modulus_pa"),
             self.shear_modulus_pa(),
             crate::physical_ranges::MODULUS_PA,
-            "Pa",
+            "Pa (G = E/(2(1 + ν)), from the modulus and Poisson's ratio given)",
         )
     }
 }
@@ -180,7 +180,11 @@ impl Constituent {
             poisson_ratio: self.poisson_ratio.at(temperature_k),
             density_kg_m3: self.density_kg_m3.at(temperature_k),
         };
-        p.validate(&format!("{} at {temperature_k} K", self.name))?;
+        p.validate(&format!(
+            "{} at {} K",
+            self.name,
+            crate::units::readable(temperature_k)
+        ))?;
         Ok(p)
     }
 

@@ -13,6 +13,11 @@
 //! | density | 1e-6 – 1e6 kg/m³ | 10 – 1e5 kg/m³ |
 //! | Poisson's ratio | (−1, 0.5) (model files; ROSS's E and G only need G in range) | |
 //! | lengths and diameters | 1e-5 – 1e3 m (a bore may be 0) | |
+//! | shaft elements (all segments) | 1 – 32 000 | |
+//! | shaft length / thickest diameter | | below 2 (no beam) |
+//! | spin speed (every analysis, measurement files) | \|Ω\| ≤ 1e6 rpm | |
+//! | measured frequencies | (0, 1e6] Hz | |
+//! | absolute temperature of a graded shaft (300 K + rise) | (0, 3000] K | |
 //! | disk mass / inertias | 0 – 1e8 kg / 0 – 1e8 kg m² | |
 //! | bearing stiffness, damping, added mass | \|k\| ≤ 1e13 N/m, \|c\| ≤ 1e10 N s/m, \|m\| ≤ 1e8 kg | |
 
@@ -28,6 +33,21 @@ pub const DENSITY_KG_M3: (f64, f64) = (1e-6, 1e6);
 pub const TYPICAL_DENSITY_KG_M3: (f64, f64) = (10.0, 1e5);
 /// Lengths and diameters \[m\].
 pub const LENGTH_M: (f64, f64) = (1e-5, 1e3);
+/// Most shaft elements of a model (all segments together): at 25 600 a modal analysis takes
+/// 0.2–0.7 s and a Campbell speed about 0.7 s; finer meshes only cost time.
+pub const MAX_ELEMENTS: usize = 32_000;
+/// Shortest shaft, in diameters of its thickest part, that a beam model describes: a warning
+/// below.
+pub const MIN_SLENDERNESS: f64 = 2.0;
+/// Fastest spin speed \[rpm\] (about 1.05e5 rad/s): beyond the fastest turbomachines and
+/// dental drills; a typo such as 1e19 rpm would otherwise run the solvers at speeds where the
+/// gyroscopic terms swamp everything.
+pub const MAX_SPEED_RPM: f64 = 1e6;
+/// Highest measured frequency \[Hz\] an identification takes.
+pub const MAX_MEASURED_FREQUENCY_HZ: f64 = 1e6;
+/// Largest absolute temperature of a graded shaft \[K\] (300 K + rise): above the melting
+/// points of the metals and at that of zirconia; the property fits end far below.
+pub const MAX_TEMPERATURE_K: f64 = 3000.0;
 /// Largest disk mass \[kg\].
 pub const MAX_MASS_KG: f64 = 1e8;
 /// Largest disk inertia \[kg m²\].
@@ -38,6 +58,33 @@ pub const MAX_BEARING_STIFFNESS_N_M: f64 = 1e13;
 pub const MAX_BEARING_DAMPING_N_S_M: f64 = 1e10;
 /// Largest bearing added-mass coefficient magnitude \[kg\].
 pub const MAX_BEARING_MASS_KG: f64 = 1e8;
+
+/// A spin speed \[rad/s\] finite and within ±[`MAX_SPEED_RPM`].
+pub fn speed(field: &str, speed_rad_s: f64) -> Result<()> {
+    let max = MAX_SPEED_RPM * std::f64::consts::PI / 30.0;
+    if speed_rad_s.is_finite() && speed_rad_s.abs() <= max {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("{} rad/s", crate::units::readable(speed_rad_s)),
+            format!("must be finite with magnitude at most {MAX_SPEED_RPM:e} rpm ({max:.0} rad/s)"),
+        ))
+    }
+}
+
+/// A measured frequency \[Hz\] positive, finite and at most [`MAX_MEASURED_FREQUENCY_HZ`].
+pub fn measured_frequency(field: &str, frequency_hz: f64) -> Result<()> {
+    if frequency_hz.is_finite() && frequency_hz > 0.0 && frequency_hz <= MAX_MEASURED_FREQUENCY_HZ {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            crate::units::readable(frequency_hz),
+            format!("a frequency must lie in (0, {MAX_MEASURED_FREQUENCY_HZ:e}] Hz"),
+        ))
+    }
+}
 
 /// `value` of `field` in `[lo, hi]` `unit`, else the error that names all three.
 pub fn within(

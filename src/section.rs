@@ -128,11 +128,15 @@ impl GradedMaterial {
                 "must be finite and >= 0",
             ));
         }
-        if !(self.temperature_k.is_finite() && self.temperature_k > 0.0) {
+        let max = crate::physical_ranges::MAX_TEMPERATURE_K;
+        if !(self.temperature_k.is_finite()
+            && self.temperature_k > 0.0
+            && self.temperature_k <= max)
+        {
             return Err(Error::invalid(
                 "material.temperature_rise_k",
                 self.temperature_k - REFERENCE_TEMPERATURE_K,
-                "the absolute temperature 300 K + rise must be > 0 K",
+                format!("the absolute temperature 300 K + rise must lie in (0, {max}] K"),
             ));
         }
         self.metal.at(self.temperature_k)?;

@@ -7,6 +7,7 @@
 
 mod common;
 mod data;
+mod fuzz_faces;
 
 mod campbell_analytic;
 mod campbell_continuation;

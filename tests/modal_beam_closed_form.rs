@@ -92,6 +92,7 @@ fn timoshenko_exact(ends: [EndCondition; 2], count: usize) -> Vec<f64> {
             [Clamped, Clamped] => ([2, 3], [0, 1]),
             [Clamped, Free] => ([2, 3], [2, 3]),
             [SimplySupported, SimplySupported] => ([1, 3], [0, 2]),
+            [SimplySupported, Free] => ([1, 3], [2, 3]),
             _ => unreachable!(),
         };
         let col = |j: usize| t * Vector4::from_fn(|i, _| if i == j { 1.0 } else { 0.0 });
@@ -225,6 +226,46 @@ fn clamped_beams_match_exact_timoshenko() {
                 n + 1,
                 fe[n],
                 exact[n]
+            );
+        }
+    }
+}
+
+/// A pinned–free beam turns about its pin: K is singular, but only by one rigid-body rotation
+/// per plane, which rounding can leave with a tiny pivot that the banded LU does not flag.
+/// Shift-invert at σ = 0 then amplified that direction and blurred the elastic modes (found by
+/// the fuzz: a rotor whose second bearing was removed gave 126.157 Hz by Krylov, 126.083 Hz by
+/// the dense solver, and log decrements of ±2e-4 when spinning, undamped). The rigid rotation
+/// must be reported as such, both solvers must give the exact Timoshenko frequencies, and an
+/// undamped spinning rotor must keep zero decrements.
+#[test]
+fn pinned_free_beam_has_one_rigid_rotation_per_plane_and_exact_elastic_modes() {
+    let ends = [SimplySupported, Free];
+    let exact = timoshenko_exact(ends, 3);
+    let rotor = build(beam(L, D, 50, ends));
+    for solver in [Solver::Krylov, Solver::Dense] {
+        let res = analyse(&rotor, 0.0, 6, solver).unwrap();
+        assert_eq!(res.rigid_body_modes, 2, "{solver:?}");
+        for (n, exact) in exact.iter().enumerate() {
+            let fe = res.modes[2 * n].frequency_rad_s;
+            assert!(
+                rel(fe, *exact) < 1e-3,
+                "{solver:?} mode {}: FE {fe} vs {exact}",
+                n + 1
+            );
+        }
+    }
+    // spinning, K singular: the Krylov solve at σ = −1 s⁻² converges the rigid roots first and
+    // leaves the elastic ones with |δ| up to 1.8e-6 here (3e-6 on mode 5 at 300 rad/s; the
+    // dense solver gives 1e-11); the blurred solve at σ = 0 gave 2e-4
+    for (solver, bound) in [(Solver::Krylov, 1e-5), (Solver::Dense, 1e-9)] {
+        let spinning = analyse(&rotor, 300.0, 6, solver).unwrap();
+        assert_eq!(spinning.rigid_body_modes, 2, "{solver:?}");
+        for m in &spinning.modes {
+            assert!(
+                m.log_dec.abs() < bound,
+                "{solver:?}: undamped, yet δ = {}",
+                m.log_dec
             );
         }
     }

@@ -263,21 +263,21 @@ fn crack_entries_are_validated() {
     );
 }
 
-/// A mesh too large for the machine is refused before anything is allocated, with the memory it
-/// would need, instead of a panic inside the linear algebra or an allocation abort (it was:
-/// `AllocError` at 200 000 elements, "memory allocation of 6400000064 bytes failed" at 10⁸).
-/// With band storage the need is linear in the mesh (≈ 16 kB per node), so 200 000 elements
-/// (3.2 GB at most, far less in practice) now build, and their lowest modes are the shaft's.
+/// A mesh beyond the element bound (`physical_ranges::MAX_ELEMENTS`, 32 000) is refused before
+/// anything is allocated, with the bound, instead of a panic inside the linear algebra or an
+/// allocation abort (it was: `AllocError` at 200 000 elements, "memory allocation of
+/// 6400000064 bytes failed" at 10⁸; later 200 000 built, and a Campbell diagram of 4 speeds on
+/// 250 000 took 28 s). 32 000 elements build, and their lowest modes are the shaft's.
 #[test]
-fn huge_meshes_are_refused_with_the_memory_they_need() {
-    for elements in ["100000000", "18446744073709551"] {
+fn huge_meshes_are_refused_with_the_bound() {
+    for elements in ["32001", "200000", "100000000", "18446744073709551"] {
         let e = err_of(&with("elements = 25", &format!("elements = {elements}")));
         assert!(
-            e.contains("shaft.elements") && e.contains("GiB") && e.contains("at most about"),
+            e.contains("shaft.elements") && e.contains("at most 32000 elements"),
             "{elements}: {e}"
         );
     }
-    let fine = ModelFile::from_toml(&with("elements = 25", "elements = 200000"))
+    let fine = ModelFile::from_toml(&with("elements = 25", "elements = 32000"))
         .unwrap()
         .build()
         .unwrap();

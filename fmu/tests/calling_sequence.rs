@@ -13,14 +13,14 @@ use rotorcrack_fmu::ffi::*;
 use rotorcrack_fmu::model_description;
 use rotorcrack_fmu::variables::vr;
 
-const OK: c_int = 0;
+pub(crate) const OK: c_int = 0;
 const DISCARD: c_int = 2;
-const ERROR: c_int = 3;
+pub(crate) const ERROR: c_int = 3;
 
 thread_local! {
     /// Messages logged by the instances of this thread's test (the logger runs in the caller's
     /// thread).
-    static LOG: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
+    pub(crate) static LOG: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
 }
 
 /// The FMU's logger is variadic; it always passes "%s" and one string, which the x86-64
@@ -39,7 +39,7 @@ unsafe extern "C" fn logger(
 }
 
 #[repr(C)]
-struct Callbacks {
+pub(crate) struct Callbacks {
     logger: unsafe extern "C" fn(
         *mut c_void,
         *const c_char,
@@ -55,7 +55,7 @@ struct Callbacks {
 }
 
 /// Callbacks with the test's logger and no memory functions.
-fn callbacks() -> Callbacks {
+pub(crate) fn callbacks() -> Callbacks {
     Callbacks {
         logger,
         allocate: std::ptr::null(),
@@ -65,11 +65,11 @@ fn callbacks() -> Callbacks {
     }
 }
 
-fn last_log() -> String {
+pub(crate) fn last_log() -> String {
     LOG.with(|l| l.borrow().last().cloned().unwrap_or_default())
 }
 
-fn instantiate(callbacks: &Callbacks) -> *mut c_void {
+pub(crate) fn instantiate(callbacks: &Callbacks) -> *mut c_void {
     let guid = std::ffi::CString::new(model_description::guid()).unwrap();
     // SAFETY: valid strings and callbacks that outlive the instance
     let c = unsafe {

@@ -4,3 +4,4 @@
 
 mod calling_sequence;
 mod fmi3_calling_sequence;
+mod model_file_fuzz;

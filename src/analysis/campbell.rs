@@ -234,6 +234,24 @@ pub fn run(rotor: &Rotor, options: &CampbellOptions) -> Result<Campbell> {
                     .map(TrackedMode::start)
                     .collect();
             } else {
+                if res.modes.len() < modes.len() {
+                    return Err(Error::numerical(
+                        "campbell",
+                        format!(
+                            "at {} rpm only {} oscillating modes were found, {} are tracked \
+                             from the lower speeds (the others turned overdamped, or the \
+                             matrices went out of range there: {})",
+                            crate::units::readable(speed * 30.0 / std::f64::consts::PI),
+                            res.modes.len(),
+                            modes.len(),
+                            if warnings.is_empty() {
+                                "no warning".to_string()
+                            } else {
+                                warnings.join("; ")
+                            }
+                        ),
+                    ));
+                }
                 let assignment = assign(&modes, &res.modes);
                 for (t, (j, score)) in modes.iter_mut().zip(assignment) {
                     t.push(res.modes[j].clone(), score);

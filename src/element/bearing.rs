@@ -15,7 +15,7 @@
 
 use nalgebra::Matrix2;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::linalg::small_dense::solve_in_place;
 
 /// Eight bearing coefficients at one speed.
@@ -86,9 +86,7 @@ impl Bearing {
     /// Coefficients at spin speed `speed_rad_s` (interpolated in a table, extrapolated outside
     /// it; see the module notes).
     pub fn at(&self, speed_rad_s: f64) -> Result<BearingCoefficients> {
-        if !speed_rad_s.is_finite() {
-            return Err(Error::invalid("speed", speed_rad_s, "must be finite"));
-        }
+        crate::physical_ranges::speed("speed", speed_rad_s)?;
         let s = &self.speeds_rad_s;
         if s.len() <= 1 {
             return Ok(self.coefficients[0]);
@@ -103,6 +101,36 @@ impl Bearing {
         for (c, wi) in self.coefficients.iter().zip(&w) {
             out.stiffness_n_m += c.stiffness_n_m * *wi;
             out.damping_ns_m += c.damping_ns_m * *wi;
+        }
+        // the curve through the table can leave the physical range although every table
+        // value is inside it (table speeds 1e-12 rpm apart bend a parabola to 1e23 N/m)
+        let rpm = crate::units::readable(speed_rad_s * 30.0 / std::f64::consts::PI);
+        let bounds = [
+            (
+                "stiffness",
+                out.stiffness_n_m,
+                crate::physical_ranges::MAX_BEARING_STIFFNESS_N_M,
+                "N/m",
+            ),
+            (
+                "damping",
+                out.damping_ns_m,
+                crate::physical_ranges::MAX_BEARING_DAMPING_N_S_M,
+                "N s/m",
+            ),
+        ];
+        for (name, m, max, unit) in bounds {
+            for v in m.iter() {
+                crate::physical_ranges::magnitude_at_most(
+                    format!(
+                        "bearing {name} interpolated at {rpm} rpm (the curve through its speed \
+                         table)"
+                    ),
+                    *v,
+                    max,
+                    unit,
+                )?;
+            }
         }
         Ok(out)
     }

@@ -213,9 +213,40 @@ impl Rotor {
                 }
             }
         }
+        // a beam model needs a shaft longer than it is thick (1.25 mm of a 0.1 m shaft is a
+        // disk, whose "modes" come out above 1 MHz)
+        let total_length: f64 = shaft.iter().map(|s| s.length_m).sum();
+        let thickest = shaft
+            .iter()
+            .flat_map(|s| s.body.outer_diameter_m)
+            .fold(0.0, f64::max);
+        if total_length < crate::physical_ranges::MIN_SLENDERNESS * thickest {
+            warnings.push(format!(
+                "the shaft is {} m long and up to {} m thick: shorter than {} diameters, it \
+                 is no beam, and the beam model's frequencies do not describe it",
+                crate::units::readable(total_length),
+                crate::units::readable(thickest),
+                crate::physical_ranges::MIN_SLENDERNESS
+            ));
+        }
         let requested = shaft
             .iter()
             .fold(0usize, |n, s| n.saturating_add(s.elements));
+        let max = crate::physical_ranges::MAX_ELEMENTS;
+        if requested > max {
+            return Err(Error::invalid(
+                if d.segments.is_empty() {
+                    "shaft.elements"
+                } else {
+                    "shaft.segment elements (in all)"
+                },
+                requested,
+                format!(
+                    "at most {max} elements (a Timoshenko mesh finer than any rotor needs: 25 \
+                     converge the paper rotor's first mode to 1e-4)"
+                ),
+            ));
+        }
         check_memory(
             requested,
             requested
@@ -445,9 +476,7 @@ impl Rotor {
     /// Stiffness $K$ (shaft with cracks at their orientation, plus bearings) and bearing damping
     /// $C$ at `speed_rad_s`, in band storage.
     pub fn stiffness_damping_band(&self, speed_rad_s: f64) -> Result<(Banded, Banded)> {
-        if !speed_rad_s.is_finite() {
-            return Err(Error::invalid("speed", speed_rad_s, "must be finite"));
-        }
+        crate::physical_ranges::speed("speed", speed_rad_s)?;
         let mut stiffness = self.shaft_stiffness.clone();
         let mut damping = Banded::zeros(self.dof_count(), self.band);
         for (ra, rb, k, c) in self.bearing_entries(speed_rad_s)? {
@@ -525,9 +554,7 @@ impl Rotor {
     /// $T(\lambda) = \lambda^2 M + \lambda (C + \Omega G) + K$ at `speed_rad_s` in band storage
     /// (the matrices of [`Rotor::system`] combined).
     pub fn quadratic_band(&self, speed_rad_s: f64) -> Result<QuadraticBand> {
-        if !speed_rad_s.is_finite() {
-            return Err(Error::invalid("speed", speed_rad_s, "must be finite"));
-        }
+        crate::physical_ranges::speed("speed", speed_rad_s)?;
         let (stiffness, bearing_damping) = self.stiffness_damping_band(speed_rad_s)?;
         let damping = Banded::combination(&[
             (1.0, &bearing_damping),

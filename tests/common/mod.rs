@@ -209,3 +209,4 @@ pub fn standstill_hz(def: &RotorDefinition, crack: Option<(f64, f64, f64)>, n: u
     .map(|m| m.frequency_hz)
     .collect()
 }
+pub mod mutate;

@@ -178,9 +178,10 @@ impl Measurements {
             )));
         }
         let speed_rpm = s.speed_rpm.unwrap_or(0.0);
-        if !(speed_rpm.is_finite() && speed_rpm >= 0.0) {
+        if !(0.0..=crate::physical_ranges::MAX_SPEED_RPM).contains(&speed_rpm) {
             return Err(Error::MeasurementFile(format!(
-                "speed_rpm {speed_rpm} must be finite and >= 0"
+                "speed_rpm {} {SPEED_RANGE}",
+                crate::units::readable(speed_rpm)
             )));
         }
         let mut orders: Vec<u32> = Vec::new();
@@ -337,14 +338,8 @@ impl Measurements {
                 ("cracked_hz", Some(p.cracked_hz)),
                 ("healthy_hz", p.healthy_hz),
             ] {
-                if let Some(v) = v
-                    && !(v.is_finite() && v > 0.0)
-                {
-                    return Err(Error::invalid(
-                        field(name),
-                        v,
-                        "a frequency must be positive and finite [Hz]",
-                    ));
+                if let Some(v) = v {
+                    crate::physical_ranges::measured_frequency(&field(name), v)?;
                 }
             }
             if let Some(s) = p.std_hz
@@ -352,12 +347,8 @@ impl Measurements {
             {
                 return Err(Error::invalid(field("std_hz"), s, "must be positive"));
             }
-            if !(p.speed_rpm.is_finite() && p.speed_rpm >= 0.0) {
-                return Err(Error::invalid(
-                    field("speed_rpm"),
-                    p.speed_rpm,
-                    "must be >= 0",
-                ));
+            if !(0.0..=crate::physical_ranges::MAX_SPEED_RPM).contains(&p.speed_rpm) {
+                return Err(Error::invalid(field("speed_rpm"), p.speed_rpm, SPEED_RANGE));
             }
             if p.whirl.is_some() && p.speed_rpm == 0.0 {
                 return Err(Error::invalid(
@@ -374,8 +365,8 @@ impl Measurements {
                 ));
             }
         }
-        if !(self.speed_rpm.is_finite() && self.speed_rpm >= 0.0) {
-            return Err(Error::invalid("speed_rpm", self.speed_rpm, "must be >= 0"));
+        if !(0.0..=crate::physical_ranges::MAX_SPEED_RPM).contains(&self.speed_rpm) {
+            return Err(Error::invalid("speed_rpm", self.speed_rpm, SPEED_RANGE));
         }
         let peaks = self.all_peaks();
         if peaks.is_empty() {
@@ -465,15 +456,12 @@ impl Measurements {
     }
 }
 
+/// The reason a measurement's speed is refused.
+const SPEED_RANGE: &str = "must lie in [0, 1e6] rpm";
+
 fn check_list(field: &str, list: &[f64]) -> Result<()> {
     for (i, f) in list.iter().enumerate() {
-        if !(f.is_finite() && *f > 0.0) {
-            return Err(Error::invalid(
-                format!("{field}[{i}]"),
-                f,
-                "a frequency must be positive and finite [Hz]",
-            ));
-        }
+        crate::physical_ranges::measured_frequency(&format!("{field}[{i}]"), *f)?;
         if i > 0 && *f < list[i - 1] {
             return Err(Error::invalid(
                 format!("{field}[{i}]"),

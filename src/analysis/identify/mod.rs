@@ -665,7 +665,18 @@ pub fn run_with_progress(
     let forward = forward_for(*param)?;
     let fitted_hz = forward.frequencies(&best.p)?;
     let std = standard_deviations(&best.jacobian, best.p.len());
-    let mut warnings = warnings;
+    // the model's own remarks first (a value outside real materials, a shaft too short to be a
+    // beam), then the measurement's and the fit's
+    let mut warnings: Vec<String> = {
+        let mut all: Vec<String> = rotor
+            .warnings
+            .iter()
+            .filter(|w| !warnings.contains(w))
+            .cloned()
+            .collect();
+        all.extend(warnings);
+        all
+    };
     // a misfit far beyond the stated noise: the χ² of n − k degrees of freedom exceeds its
     // 99.9 % point by far (RMS > 3 is well past it for any n)
     if rms(best.chi2) > 3.0 {

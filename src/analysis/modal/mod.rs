@@ -176,6 +176,8 @@ pub fn analyse_system_from(
         );
     }
     let rigid_limit = 1e-5 * frequency_scale(sys);
+    // ω²/scale² below 1e-14: zero to rounding
+    let zero_limit = ZERO_FREQUENCY * frequency_scale(sys);
     // Shift-invert at σ = 0 needs a nonsingular K; rigid-body motion makes it singular, and then
     // a small negative shift σ = -1 s⁻² is used and the zero roots are filtered out.
     let singular_error = |e: &Error| {
@@ -189,41 +191,76 @@ pub fn analyse_system_from(
     };
 
     let mut raw: Vec<(c64, Vec<c64>)> = Vec::new();
-    let mut rigid = 0;
+    let mut rigid: usize;
     let mut overdamped = 0;
     let mut singular = false;
     let mut next_start = KrylovStart::default();
     if undamped {
-        let pairs = match solver {
-            Solver::Krylov => match undamped_krylov(rotor, sys, count) {
-                Ok((p, s)) => {
-                    singular = s;
-                    p
-                }
-                Err(e) => {
-                    warnings.push(format!(
-                        "the Krylov solver failed ({e}); the dense solver was used instead"
-                    ));
+        // the lowest pairs; when some are rigid-body or divergent roots that the LU did not
+        // flag (and so made no room for), ask once more for as many again
+        let mut want = count;
+        let mut divergent;
+        loop {
+            let mut dense_used = solver == Solver::Dense;
+            let pairs = match solver {
+                Solver::Krylov => match undamped_krylov(rotor, sys, want) {
+                    Ok((p, s)) => {
+                        singular = s;
+                        p
+                    }
+                    Err(e) => {
+                        warnings.push(format!(
+                            "the Krylov solver failed ({e}); the dense solver was used instead"
+                        ));
+                        dense_used = true;
+                        let (k, m) = (sys.stiffness.to_dense()?, sys.mass.to_dense()?);
+                        dense::symmetric_generalized(&k, &m)?
+                    }
+                },
+                Solver::Dense => {
+                    singular = BandedLu::factor_combination(&[(1.0, &sys.stiffness)]).is_err();
                     let (k, m) = (sys.stiffness.to_dense()?, sys.mass.to_dense()?);
                     dense::symmetric_generalized(&k, &m)?
                 }
-            },
-            Solver::Dense => {
-                singular = BandedLu::factor_combination(&[(1.0, &sys.stiffness)]).is_err();
-                let (k, m) = (sys.stiffness.to_dense()?, sys.mass.to_dense()?);
-                dense::symmetric_generalized(&k, &m)?
+            };
+            let SymmetricPairs { values, vectors } = pairs;
+            // zero to rounding: below 1e-14 of the scale squared after shift-invert, and below
+            // n·ε of the largest eigenvalue from a dense solve (its error is absolute)
+            let mut zero = zero_limit * zero_limit;
+            if dense_used {
+                let largest = values.iter().fold(0.0f64, |a, l| a.max(l.abs()));
+                zero = zero.max(n as f64 * f64::EPSILON * largest);
             }
-        };
-        let SymmetricPairs { values, vectors } = pairs;
-        for (lam, v) in values.into_iter().zip(vectors) {
-            let w = lam.max(0.0).sqrt();
-            if singular && w < rigid_limit {
-                rigid += 1;
-                continue;
+            raw.clear();
+            rigid = 0;
+            divergent = 0;
+            for (lam, v) in values.into_iter().zip(vectors) {
+                // a rigid-body mode: below the limit when K is singular, and a numerical
+                // zero whether or not the LU noticed (rounding can leave a tiny pivot)
+                if (singular && lam.abs().sqrt() < rigid_limit) || lam.abs() < zero {
+                    rigid += 1;
+                    continue;
+                }
+                if lam < 0.0 {
+                    // K not positive definite (a negative stiffness): a static divergence, a
+                    // real root pair ±√(−λ), not a vibration mode
+                    divergent += 1;
+                    continue;
+                }
+                raw.push((
+                    c64::new(0.0, lam.sqrt()),
+                    v.into_iter().map(|x| c64::new(x, 0.0)).collect(),
+                ));
             }
-            raw.push((
-                c64::new(0.0, w),
-                v.into_iter().map(|x| c64::new(x, 0.0)).collect(),
+            if raw.len() >= count || dense_used || want >= n || rigid + divergent == 0 {
+                break;
+            }
+            want = (count + rigid + divergent + 2).min(n);
+        }
+        if divergent > 0 {
+            warnings.push(format!(
+                "the stiffness matrix is not positive definite: {divergent} static divergence \
+                 root(s) (real, one growing) left out; check for negative stiffness"
             ));
         }
     } else {
@@ -233,7 +270,13 @@ pub fn analyse_system_from(
         loop {
             let pairs: ComplexPairs = match solver {
                 Solver::Krylov => {
-                    match arnoldi_state_space(&sys.mass, &d, &sys.stiffness, want, 0.0, start) {
+                    let first = if singular {
+                        // K is singular in fact (a numerical zero root at σ = 0 below)
+                        Err(Error::numerical("banded LU", "a zero root at σ = 0"))
+                    } else {
+                        arnoldi_state_space(&sys.mass, &d, &sys.stiffness, want, 0.0, start)
+                    };
+                    match first {
                         Err(e) if singular_error(&e) => {
                             singular = true;
                             arnoldi_state_space(
@@ -274,8 +317,30 @@ pub fn analyse_system_from(
                     first_check: Some(pairs.krylov_steps),
                 };
             }
+            // zero to rounding (a dense solve's error is absolute: about √(nε) of the largest
+            // root for the double zero root of a rigid-body mode)
+            let mut zero = zero_limit;
+            if solver == Solver::Dense || fallback.is_some() {
+                let largest = pairs.values.iter().fold(0.0f64, |a, l| a.max(l.norm()));
+                zero = zero.max((2.0 * n as f64 * f64::EPSILON).sqrt() * largest);
+            }
+            if !singular && pairs.values.iter().any(|l| l.norm() < zero) {
+                // a rigid-body root the LU did not flag: shift-invert at σ = 0 amplified it
+                // and blurred the rest, so solve again at the negative shift
+                singular = true;
+                if solver == Solver::Krylov {
+                    next_start = KrylovStart::default();
+                    continue;
+                }
+            }
             for (lam, v) in pairs.values.into_iter().zip(pairs.vectors) {
-                if singular && lam.norm() < rigid_limit {
+                if lam.norm()
+                    < if singular {
+                        rigid_limit.max(zero)
+                    } else {
+                        zero
+                    }
+                {
                     rigid += 1;
                 } else if lam.im.abs() <= 1e-9 * lam.norm() {
                     overdamped += 1;
@@ -329,12 +394,22 @@ fn lanczos_with_retry(
     count: usize,
     first_check: Option<usize>,
 ) -> Result<(SymmetricPairs, bool)> {
+    let shifted = || lanczos_shift_invert(k, m, count + 6, -1.0, first_check.map(|f| f + 6));
     match lanczos_shift_invert(k, m, count, 0.0, first_check) {
         Err(Error::Numerical {
             routine: "banded LU",
             ..
-        }) => lanczos_shift_invert(k, m, count + 6, -1.0, first_check.map(|f| f + 6))
-            .map(|p| (p, true)),
+        }) => shifted().map(|p| (p, true)),
+        // a numerical zero root that the LU did not flag: σ = 0 amplified it and blurred the
+        // others, so K is treated as singular
+        Ok(p)
+            if {
+                let zero = ZERO_FREQUENCY * frequency_scale_of(k, m);
+                p.values.iter().any(|l| l.abs() < zero * zero)
+            } =>
+        {
+            shifted().map(|p| (p, true))
+        }
         other => other.map(|p| (p, false)),
     }
 }
@@ -509,15 +584,20 @@ fn dense_state_space(sys: &SystemMatrices, d: &Banded) -> Result<ComplexPairs> {
     )
 }
 
+/// A root below this fraction of [`frequency_scale`] is zero to rounding (ω² below 1e-14 of
+/// the scale's square): a rigid-body mode even where the LU did not find K singular.
+const ZERO_FREQUENCY: f64 = 1e-7;
+
 /// A frequency scale of the model [rad/s]: $\sqrt{\max K_{ii}/\max M_{ii}}$ over translations.
 fn frequency_scale(sys: &SystemMatrices) -> f64 {
-    let n = sys.mass.size();
-    let kmax = (0..n)
-        .map(|i| sys.stiffness.diagonal(i).abs())
-        .fold(0.0, f64::max);
-    let mmax = (0..n)
-        .map(|i| sys.mass.diagonal(i).abs())
-        .fold(0.0, f64::max);
+    frequency_scale_of(&sys.stiffness, &sys.mass)
+}
+
+/// [`frequency_scale`] of a stiffness and a mass matrix.
+fn frequency_scale_of(k: &Banded, m: &Banded) -> f64 {
+    let n = m.size();
+    let kmax = (0..n).map(|i| k.diagonal(i).abs()).fold(0.0, f64::max);
+    let mmax = (0..n).map(|i| m.diagonal(i).abs()).fold(0.0, f64::max);
     (kmax / mmax).sqrt()
 }
 

@@ -295,14 +295,43 @@ impl Simulator {
         };
         if self.options.initial == InitialState::Static && self.options.gravity {
             let (k, _) = self.stiffness_damping(speed)?;
-            let lu = BandedLu::factor(&k).map_err(|_| {
-                Error::unsolvable(
-                    "no static equilibrium under gravity: nothing supports the shaft \
-                     (start from rest instead)",
-                )
+            let lu = BandedLu::factor(&k).map_err(|e| {
+                Error::unsolvable(format!(
+                    "no static equilibrium under gravity: {}; add a support, or start from rest",
+                    why_singular(&self.rotor, &k, &e)
+                ))
             })?;
             let mut u = self.gravity_force.clone();
             lu.solve_in_place(&mut u);
+            // a sag beyond the shaft's length is no small-displacement equilibrium: K is
+            // singular but for rounding (a rigid-body rotation the LU did not flag), or the
+            // supports are far too soft for the weight
+            let length = self.rotor.nodes_m.last().copied().unwrap_or(0.0)
+                - self.rotor.nodes_m.first().copied().unwrap_or(0.0);
+            let free = match &self.reduction {
+                Some(r) => r.expand(&u),
+                None => u.clone(),
+            };
+            let sag = free
+                .iter()
+                .zip(&self.rotor.free_dofs)
+                .filter(|(_, g)| *g % crate::element::DOF_PER_NODE < 2)
+                .map(|(x, _)| x.abs())
+                .fold(0.0, f64::max);
+            if !(sag.is_finite() && sag <= length) {
+                let short = |v: f64| crate::units::readable_digits(v, 3);
+                return Err(Error::unsolvable(format!(
+                    "no static equilibrium under gravity: the sag would be {} m on a shaft {} m \
+                     long; the supports let the shaft move as a rigid body (one bearing alone, \
+                     a pinned end alone) or are far too soft for its weight{}; add a support, \
+                     or start from rest",
+                    short(sag),
+                    short(length),
+                    conditioning(&self.rotor, &k)
+                        .map(|c| format!(" ({c})"))
+                        .unwrap_or_default()
+                )));
+            }
             self.state.displacement = u;
         }
         self.external = vec![Forcing::default(); self.external_dofs.len()];
@@ -443,6 +472,84 @@ impl Simulator {
     pub fn probe_node(&self) -> usize {
         self.probe_node
     }
+}
+
+/// Why the stiffness matrix `k` of `rotor` (on its free DOFs) could not be factorised, for the
+/// static start's message: nothing holds the shaft, an entry overflowed, stiffness scales too
+/// far apart for double precision, or a rigid-body motion the supports leave free.
+fn why_singular(
+    rotor: &crate::model::rotor::Rotor,
+    k: &crate::linalg::banded::Banded,
+    e: &Error,
+) -> String {
+    if rotor.is_unsupported() {
+        return "nothing supports the shaft (no bearing, no supported end)".into();
+    }
+    match conditioning(rotor, k) {
+        Some(c) => format!("the stiffness matrix is singular to working precision: {c}"),
+        None => format!(
+            "the stiffness matrix is singular ({e}): the supports let the shaft move as a rigid \
+             body (one bearing alone, a pinned end alone)"
+        ),
+    }
+}
+
+/// A diagnosis of `k` when its entries explain a failure: a non-finite entry (overflow), or
+/// diagonal entries more than 1e12 apart (the largest and the smallest, and where they sit).
+/// `None` when the entries are finite and of comparable scale.
+fn conditioning(
+    rotor: &crate::model::rotor::Rotor,
+    k: &crate::linalg::banded::Banded,
+) -> Option<String> {
+    let n = k.size();
+    if n == 0 || n != rotor.free_dofs.len() {
+        return None;
+    }
+    let dpn = crate::element::DOF_PER_NODE;
+    let place = |r: usize| {
+        let g = rotor.free_dofs[r];
+        let node = g / dpn;
+        let x = rotor.nodes_m.get(node).copied().unwrap_or(f64::NAN);
+        let unit = if g % dpn < 2 { "N/m" } else { "N m/rad" };
+        (
+            format!(
+                "{} at node {node}, x = {} m",
+                ["v", "w", "β", "Γ"][g % dpn],
+                crate::units::readable_digits(x, 4)
+            ),
+            unit,
+        )
+    };
+    let diag: Vec<f64> = (0..n).map(|i| k.diagonal(i)).collect();
+    if let Some(r) = diag.iter().position(|d| !d.is_finite()) {
+        return Some(format!(
+            "it overflowed (a non-finite stiffness on {}): a stiffness, modulus or crack \
+             flexibility is out of range",
+            place(r).0
+        ));
+    }
+    let (mut lo, mut hi) = (0, 0);
+    for (i, d) in diag.iter().enumerate() {
+        if d.abs() < diag[lo].abs() {
+            lo = i;
+        }
+        if d.abs() > diag[hi].abs() {
+            hi = i;
+        }
+    }
+    let spread = diag[hi].abs() / diag[lo].abs().max(f64::MIN_POSITIVE);
+    if spread < 1e12 {
+        return None;
+    }
+    let short = |v: f64| crate::units::readable_digits(v, 3);
+    let ((at_hi, unit_hi), (at_lo, unit_lo)) = (place(hi), place(lo));
+    Some(format!(
+        "its stiffness scales span {} (from {} {unit_lo} on {at_lo} to {} {unit_hi} on {at_hi}): \
+         one part is far softer or stiffer than the rest",
+        short(spread),
+        short(diag[lo]),
+        short(diag[hi])
+    ))
 }
 
 #[cfg(test)]

@@ -196,11 +196,12 @@ impl MaterialSpec {
                 }
                 let rise = self.temperature_rise_k.unwrap_or(0.0);
                 let temperature_k = REFERENCE_TEMPERATURE_K + rise;
-                if !(rise.is_finite() && temperature_k > 0.0) {
+                let max = crate::physical_ranges::MAX_TEMPERATURE_K;
+                if !(rise.is_finite() && temperature_k > 0.0 && temperature_k <= max) {
                     return Err(Error::invalid(
                         "material.temperature_rise_k",
                         rise,
-                        "300 K + rise must be a positive absolute temperature",
+                        format!("the absolute temperature 300 K + rise must lie in (0, {max}] K"),
                     ));
                 }
                 let g = GradedMaterial {
