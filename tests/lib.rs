@@ -35,6 +35,7 @@ mod random_rotors;
 mod report_in_browser;
 mod ross_import;
 mod shaft_segments;
+mod solver_bounds;
 mod spectrum_free_decay;
 mod sweep_crack_map;
 mod tap_test_identify;

@@ -116,7 +116,9 @@ pub(crate) fn check_speeds_rad_s(speeds_rad_s: &[f64]) -> crate::error::Result<(
             s,
             "speeds must be finite and >= 0",
         )),
-        None => Ok(()),
+        None => speeds_rad_s
+            .iter()
+            .try_for_each(|&s| crate::physical_ranges::speed("speeds_rad_s", s)),
     }
 }
 
