@@ -889,3 +889,68 @@ fn identify_fits_orders_and_a_tap_test_together() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--measured"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--csv -` writes the CSV alone on standard output (a pipe into another tool reads nothing
+/// else), and warnings go to standard error, also beside a table.
+#[test]
+fn csv_on_stdout_stands_alone_and_warnings_go_to_stderr() {
+    for (args, columns) in [
+        (
+            vec![
+                "campbell",
+                "--speeds-rpm",
+                "0:3000:3",
+                "--modes",
+                "2",
+                "--csv",
+                "-",
+            ],
+            "speed_rpm,mode1_hz",
+        ),
+        (
+            vec!["unbalance", "--speeds-rpm", "500:3000:3", "--csv", "-"],
+            "speed_rpm,disk1_v_amplitude_m",
+        ),
+        (
+            vec!["orders", "--speeds-rpm", "500:3000:3", "--csv", "-"],
+            "speed_rpm,sensor,direction,order",
+        ),
+    ] {
+        let out = rotorcrack(&args);
+        assert!(out.status.success(), "{args:?}");
+        let text = String::from_utf8_lossy(&out.stdout);
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines[0].starts_with(columns), "{args:?}: {}", lines[0]);
+        let width = lines[0].split(',').count();
+        for l in &lines {
+            assert_eq!(l.split(',').count(), width, "{args:?}: not CSV: {l}");
+        }
+    }
+    // a material outside real ones: the table on stdout, the warning on stderr only
+    let dir = std::env::temp_dir().join(format!("rc-cli-warn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = dir.join("soft.toml");
+    std::fs::write(
+        &model,
+        "[shaft]\nlength_m = 1.25\ndiameter_m = 0.1\nelements = 10\n[material]\n\
+         kind = \"homogeneous\"\nyoungs_modulus_pa = 3e3\npoisson_ratio = 0.3\n\
+         density_kg_m3 = 7800\n[[bearing]]\nposition = 0.0\nkvv_n_m = 1e3\nkww_n_m = 1e3\n\
+         [[bearing]]\nposition = 1.0\nkvv_n_m = 1e3\nkww_n_m = 1e3\n",
+    )
+    .unwrap();
+    let out = rotorcrack(&["modal", model.to_str().unwrap(), "--modes", "2"]);
+    assert!(out.status.success());
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(
+        stdout.contains("freq [Hz]") && !stdout.contains("warning"),
+        "{stdout}"
+    );
+    assert!(
+        stderr.contains("warning: material.youngs_modulus_pa"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

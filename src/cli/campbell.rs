@@ -97,6 +97,13 @@ pub fn run(a: CampbellArgs) -> Result<()> {
         print_json(&doc);
         return Ok(());
     }
+    if a.out.csv.as_deref().is_some_and(super::common::is_stdout) {
+        // the CSV on standard output stands alone
+        for w in &res.warnings {
+            eprintln!("warning: {w}");
+        }
+        return Ok(());
+    }
     println!("model: {label}");
     println!(
         "{} speeds from {} to {} rpm, {} tracked modes",
@@ -149,7 +156,7 @@ pub fn run(a: CampbellArgs) -> Result<()> {
         None => println!("stability: no negative log decrement in the range"),
     }
     for w in &res.warnings {
-        println!("warning: {w}");
+        eprintln!("warning: {w}");
     }
     Ok(())
 }

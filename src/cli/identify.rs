@@ -224,7 +224,7 @@ fn run_map(
         );
     }
     for w in &map.warnings {
-        let _ = writeln!(out, "warning: {w}");
+        eprintln!("warning: {w}");
     }
     Ok(())
 }
@@ -516,7 +516,7 @@ fn run_orders(
         "standard deviations: the Cramér–Rao bound of these data at their stated noise"
     );
     for w in &id.warnings {
-        let _ = writeln!(out, "warning: {w}");
+        eprintln!("warning: {w}");
     }
     Ok(())
 }
@@ -678,7 +678,7 @@ pub fn run(a: IdentifyArgs) -> RcResult<()> {
         let _ = writeln!(out, "{:>6} {m:>14.5} {f:>14.5}", i + 1);
     }
     for w in &id.warnings {
-        let _ = writeln!(out, "warning: {w}");
+        eprintln!("warning: {w}");
     }
     Ok(())
 }

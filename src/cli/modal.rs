@@ -210,7 +210,7 @@ pub fn run(a: ModalArgs) -> Result<()> {
         );
     }
     for w in &res.warnings {
-        println!("warning: {w}");
+        eprintln!("warning: {w}");
     }
     Ok(())
 }

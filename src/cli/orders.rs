@@ -172,6 +172,13 @@ pub fn run(a: OrdersArgs) -> Result<()> {
         print_json(&doc);
         return Ok(());
     }
+    if a.out.csv.as_deref().is_some_and(super::common::is_stdout) {
+        // the CSV on standard output stands alone
+        for w in &result.warnings {
+            eprintln!("warning: {w}");
+        }
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     let _ = writeln!(
         out,
@@ -232,7 +239,7 @@ pub fn run(a: OrdersArgs) -> Result<()> {
         }
     }
     for w in &result.warnings {
-        let _ = writeln!(out, "warning: {w}");
+        eprintln!("warning: {w}");
     }
     Ok(())
 }

@@ -516,7 +516,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         );
     }
     for w in &rotor.warnings {
-        let _ = writeln!(out, "warning: {w}");
+        eprintln!("warning: {w}");
     }
     Ok(())
 }

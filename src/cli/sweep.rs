@@ -155,6 +155,10 @@ pub fn run(a: SweepArgs) -> Result<()> {
         }));
         return Ok(());
     }
+    if a.out.csv.as_deref().is_some_and(super::common::is_stdout) {
+        // the CSV on standard output stands alone
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     let _ = writeln!(
         out,

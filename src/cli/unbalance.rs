@@ -187,6 +187,13 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
         }));
         return Ok(());
     }
+    if a.out.csv.as_deref().is_some_and(super::common::is_stdout) {
+        // the CSV on standard output stands alone
+        for w in &result.warnings {
+            eprintln!("warning: {w}");
+        }
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     let _ = writeln!(
         out,
@@ -223,7 +230,7 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
         );
     }
     for w in &result.warnings {
-        let _ = writeln!(out, "warning: {w}");
+        eprintln!("warning: {w}");
     }
     Ok(())
 }
