@@ -954,3 +954,26 @@ fn csv_on_stdout_stands_alone_and_warnings_go_to_stderr() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A grid flag takes one value (`--orientation-deg 90`), and `--shapes` without `--json` is a
+/// usage error (exit 2) instead of being ignored.
+#[test]
+fn one_value_grids_and_shapes_need_json() {
+    let v = json(&[
+        "sweep",
+        "--crack-position",
+        "0.3",
+        "--depth-ratio",
+        "0.2:0.4:2",
+        "--orientation-deg",
+        "90",
+        "--modes",
+        "2",
+        "--json",
+    ]);
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 2, "{v}");
+    let out = rotorcrack(&["modal", "--shapes"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--json"));
+}

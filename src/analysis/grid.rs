@@ -18,7 +18,7 @@ pub struct Grid {
     pub start: f64,
     /// Last value.
     pub stop: f64,
-    /// Number of values (≥ 2).
+    /// Number of values (≥ 1; one value has START = STOP).
     pub count: usize,
 }
 
@@ -39,13 +39,28 @@ pub const CAMPBELL_SPEEDS_RPM: Grid = Grid {
 };
 
 impl Grid {
-    /// Read `START:STOP:COUNT`; `field` names the argument in errors, and START must be at
-    /// least `min`.
+    /// Read `START:STOP:COUNT`, or one value `V` (the grid of that one point); `field` names
+    /// the argument in errors, and START must be at least `min`.
     pub fn parse(field: &str, text: &str, min: f64) -> Result<Self> {
         let bad = |why: &str| Error::invalid(field, text, why.to_string());
         let parts: Vec<&str> = text.split(':').collect();
+        if parts.len() == 1 {
+            let value: f64 = parts[0]
+                .trim()
+                .parse()
+                .map_err(|_| bad("expected one number or START:STOP:COUNT, e.g. 0:30000:61"))?;
+            let grid = Grid {
+                start: value,
+                stop: value,
+                count: 1,
+            };
+            grid.check(field, text, min)?;
+            return Ok(grid);
+        }
         if parts.len() != 3 {
-            return Err(bad("expected START:STOP:COUNT, e.g. 0:30000:61"));
+            return Err(bad(
+                "expected START:STOP:COUNT, e.g. 0:30000:61, or one number",
+            ));
         }
         let start: f64 = parts[0]
             .trim()
@@ -68,8 +83,18 @@ impl Grid {
     /// value is written in the error).
     pub fn check(&self, field: &str, shown: &str, min: f64) -> Result<()> {
         let bad = |why: &str| Error::invalid(field, shown, why.to_string());
+        if self.count == 1 {
+            // one point: START = STOP
+            return if self.start.is_finite() && self.start >= min && self.stop == self.start {
+                Ok(())
+            } else {
+                Err(bad(&format!(
+                    "one point needs START = STOP, finite and >= {min} (or give COUNT >= 2)"
+                )))
+            };
+        }
         if self.count < 2 {
-            return Err(bad("COUNT must be at least 2"));
+            return Err(bad("COUNT must be at least 1"));
         }
         if self.count > MAX_GRID_POINTS {
             return Err(bad(&format!(
@@ -86,6 +111,9 @@ impl Grid {
     /// The values, `start + (stop − start)·i/(count − 1)`.
     pub fn points(&self) -> Vec<f64> {
         let (start, stop, count) = (self.start, self.stop, self.count);
+        if count == 1 {
+            return vec![start];
+        }
         (0..count)
             .map(|i| start + (stop - start) * i as f64 / (count - 1) as f64)
             .collect()
@@ -94,6 +122,9 @@ impl Grid {
 
 impl fmt::Display for Grid {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.count == 1 {
+            return write!(f, "{}", self.start);
+        }
         write!(f, "{}:{}:{}", self.start, self.stop, self.count)
     }
 }
@@ -140,5 +171,14 @@ mod tests {
             assert!(Grid::parse("x", text, 0.0).is_err(), "{text}");
         }
         assert!(Grid::parse("x", "-720:720:5", -720.0).is_ok());
+        // one value is the grid of that point, and reads back as written
+        let one = Grid::parse("x", "90", 0.0).unwrap();
+        assert_eq!(
+            (one.points(), one.to_string()),
+            (vec![90.0], "90".to_string())
+        );
+        for text in ["-1", "inf", "nan", "x", "0:1:0"] {
+            assert!(Grid::parse("x", text, 0.0).is_err(), "{text}");
+        }
     }
 }

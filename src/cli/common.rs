@@ -146,7 +146,7 @@ pub fn parse_grid(text: &str) -> Result<Vec<f64>> {
     parse_range("--speeds-rpm", text, 0.0)
 }
 
-/// The values of the grid `text` (START:STOP:COUNT) of the argument `flag`; START ≥ `min`.
+/// The values of the grid `text` (START:STOP:COUNT, or one value) of the argument `flag`; START ≥ `min`.
 pub fn parse_range(flag: &str, text: &str, min: f64) -> Result<Vec<f64>> {
     Ok(Grid::parse(flag, text, min)?.points())
 }

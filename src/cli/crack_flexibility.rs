@@ -27,10 +27,10 @@ pub struct LfcArgs {
     /// Plane stress (paper) or plane strain.
     #[arg(long, value_enum, default_value_t = PlaneArg::Stress)]
     plane: PlaneArg,
-    /// Sweep the depth START:STOP:COUNT for each of --gradient-indices (paper Fig. 3a).
+    /// Sweep the depth START:STOP:COUNT or one value for each of --gradient-indices (paper Fig. 3a).
     #[arg(long)]
     sweep_depth: Option<String>,
-    /// Sweep θ START:STOP:COUNT [deg] for each of --temperature-rises-k (paper Fig. 3b).
+    /// Sweep θ START:STOP:COUNT or one value [deg] for each of --temperature-rises-k (paper Fig. 3b).
     #[arg(long)]
     sweep_orientation_deg: Option<String>,
     /// Gradient indices of a depth sweep.

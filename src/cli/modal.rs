@@ -25,8 +25,8 @@ pub struct ModalArgs {
     #[arg(long, value_enum, default_value_t = SolverArg::Krylov)]
     solver: SolverArg,
     /// With --json: add each mode's complex shape per node (v, w [m], β, Γ [rad] as [re, im],
-    /// normalised so that the largest translation is 1).
-    #[arg(long)]
+    /// normalised so that the largest translation is 1); without --json it is a usage error.
+    #[arg(long, requires = "json")]
     shapes: bool,
     /// Draw each mode's deflected shaft, both planes, with the disks, bearings and cracks, to
     /// this .png or .svg file.

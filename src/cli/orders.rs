@@ -27,7 +27,7 @@ pub struct OrdersArgs {
     /// `rotorcrack track`).
     #[arg(short = 'o', long)]
     output: Option<PathBuf>,
-    /// Speed grid START:STOP:COUNT [rpm].
+    /// Speed grid START:STOP:COUNT or one value [rpm].
     #[arg(long, default_value = "300:6000:115")]
     speeds_rpm: rotorcrack::analysis::grid::Grid,
     /// Add a crack POSITION:DEPTH_RATIO:ORIENTATION_DEG (position as a fraction of the length;

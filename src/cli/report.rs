@@ -37,16 +37,16 @@ pub struct ReportArgs {
     /// Excitation orders of the Campbell diagram, comma separated.
     #[arg(long, default_value = "1,2", value_delimiter = ',')]
     orders: Vec<f64>,
-    /// Speed grid of the unbalance response START:STOP:COUNT [rpm].
+    /// Speed grid of the unbalance response START:STOP:COUNT or one value [rpm].
     #[arg(long, default_value = "500:15000:146")]
     unbalance_speeds_rpm: String,
     /// Unbalance m·e at the first disk (midspan without disks) [kg m].
     #[arg(long, default_value_t = 1e-4)]
     unbalance_kg_m: f64,
-    /// Crack positions of the crack map START:STOP:COUNT, fractions of the length.
+    /// Crack positions of the crack map START:STOP:COUNT or one value, fractions of the length.
     #[arg(long, default_value = "0.05:0.95:19")]
     crack_position: String,
-    /// Depth ratios α/R of the crack map START:STOP:COUNT [default: 8 depths from 0.1 to 0.8,
+    /// Depth ratios α/R of the crack map START:STOP:COUNT or one value [default: 8 depths from 0.1 to 0.8,
     /// or to 90 % of the thinnest wall of a hollow shaft, 1 − r_i/r_o].
     #[arg(long)]
     depth_ratio: Option<String>,

@@ -20,16 +20,16 @@ pub struct SweepArgs {
     model: ModelArg,
     #[command(flatten)]
     out: OutputArgs,
-    /// Crack positions START:STOP:COUNT as fractions of the length, inside (0, 1).
+    /// Crack positions START:STOP:COUNT or one value, fractions of the length in (0, 1).
     #[arg(long, default_value = "0.05:0.95:19")]
     crack_position: String,
-    /// Depth ratios α/R START:STOP:COUNT in [0, 1).
+    /// Depth ratios α/R START:STOP:COUNT or one value in [0, 1).
     #[arg(long, default_value = "0.1:0.8:8")]
     depth_ratio: String,
-    /// Orientations θ START:STOP:COUNT [deg] (default: the fully open 180°).
+    /// Orientations θ START:STOP:COUNT or one value [deg] (default: the fully open 180°).
     #[arg(long)]
     orientation_deg: Option<String>,
-    /// Temperature rises START:STOP:COUNT [K] (graded shafts; default: the model's).
+    /// Temperature rises START:STOP:COUNT or one value [K] (graded shafts; default: the model's).
     #[arg(long)]
     temperature_rise_k: Option<String>,
     /// Lowest modes to report.

@@ -18,7 +18,7 @@ pub struct UnbalanceArgs {
     model: ModelArg,
     #[command(flatten)]
     out: OutputArgs,
-    /// Speed grid START:STOP:COUNT [rpm].
+    /// Speed grid START:STOP:COUNT or one value [rpm].
     #[arg(long, default_value_t = rotorcrack::analysis::grid::UNBALANCE_SPEEDS_RPM)]
     speeds_rpm: rotorcrack::analysis::grid::Grid,
     /// Unbalance m·e at the first disk (midspan without disks) [kg m].
