@@ -103,7 +103,19 @@ impl Bearing {
             out.damping_ns_m += c.damping_ns_m * *wi;
         }
         // the curve through the table can leave the physical range although every table
-        // value is inside it (table speeds 1e-12 rpm apart bend a parabola to 1e23 N/m)
+        // value is inside it (table speeds 1e-12 rpm apart bend a parabola to 1e23 N/m);
+        // a ramp calls this every step, so the message is built only when a value is out
+        let out_of_range =
+            |m: &Matrix2<f64>, max: f64| m.iter().any(|v| !(v.is_finite() && v.abs() <= max));
+        if !out_of_range(
+            &out.stiffness_n_m,
+            crate::physical_ranges::MAX_BEARING_STIFFNESS_N_M,
+        ) && !out_of_range(
+            &out.damping_ns_m,
+            crate::physical_ranges::MAX_BEARING_DAMPING_N_S_M,
+        ) {
+            return Ok(out);
+        }
         let rpm = crate::units::readable(speed_rad_s * 30.0 / std::f64::consts::PI);
         let bounds = [
             (
