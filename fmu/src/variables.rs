@@ -181,7 +181,7 @@ pub const VARIABLES: &[Variable] = &[
         min: None,
         max: None,
         relative: false,
-        description: "Rotor model file (TOML, or JSON by the .json extension); a relative path is taken in the FMU's resources folder; empty: the embedded default rotor (resources/paper_rotor.toml)",
+        description: "Rotor model file: rotorcrack TOML, JSON (by the .json extension) or a ROSS saved rotor (TOML); a relative name is a file inside the FMU's resources folder and may not leave it (no ..), an absolute path names a file anywhere (on Windows C:\\... as well); empty: the embedded default rotor (resources/paper_rotor.toml)",
     },
     real(
         "crack1.depth_ratio",

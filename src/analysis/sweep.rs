@@ -21,7 +21,7 @@ use crate::model::rotor::Rotor;
 pub struct SweepGrid {
     /// Crack positions as fractions of the shaft length, strictly inside (0, 1).
     pub positions: Vec<f64>,
-    /// Depth ratios α/R in [0, 1).
+    /// Depth ratios α/R in [0, 0.95].
     pub depth_ratios: Vec<f64>,
     /// Orientations θ \[deg\] (180: fully open).
     pub orientations_deg: Vec<f64>,

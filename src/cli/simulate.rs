@@ -62,7 +62,8 @@ pub struct SimulateArgs {
     /// repeat for several), on top of the model file's cracks.
     #[arg(long)]
     crack: Vec<String>,
-    /// Tap (impact) test: an ideal impulse at t = 0, then free decay, recorded at the disks'
+    /// Tap (impact) test: a hammer blow at t = 0 (a half-sine force pulse of --tap-duration-s,
+    /// 1 ms unless told; 0 s makes it an ideal impulse), then free decay, recorded at the disks'
     /// first station and the bearings; at rest unless --speed-rpm is given. Its CSV is what
     /// `spectrum` turns into the resonances `identify` fits.
     #[arg(long)]

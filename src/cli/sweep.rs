@@ -23,7 +23,7 @@ pub struct SweepArgs {
     /// Crack positions START:STOP:COUNT or one value, fractions of the length in (0, 1).
     #[arg(long, default_value = "0.05:0.95:19")]
     crack_position: String,
-    /// Depth ratios α/R START:STOP:COUNT or one value in [0, 1).
+    /// Depth ratios α/R START:STOP:COUNT or one value in [0, 0.95].
     #[arg(long, default_value = "0.1:0.8:8")]
     depth_ratio: String,
     /// Orientations θ START:STOP:COUNT or one value [deg] (default: the fully open 180°).

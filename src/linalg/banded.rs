@@ -8,6 +8,7 @@
 //! size check.
 
 use faer::Mat;
+use multiversion::multiversion;
 
 use crate::error::{Error, Result};
 use crate::memory;
@@ -285,24 +286,31 @@ impl Banded {
 
     /// `y += alpha A x`.
     pub fn mul_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
-        if alpha == 0.0 || self.n == 0 {
-            return;
+        band_mul_add(self, alpha, x, y);
+    }
+}
+
+/// [`Banded::mul_add`], compiled for the baseline and for AVX2 + FMA and chosen at run time
+/// ([`super::cpu`]); both copies do the same operations in the same order.
+#[multiversion(targets("x86_64+avx2+fma"))]
+fn band_mul_add(m: &Banded, alpha: f64, x: &[f64], y: &mut [f64]) {
+    if alpha == 0.0 || m.n == 0 {
+        return;
+    }
+    let n = m.n;
+    let lower = m.band.lower as isize;
+    for (k, diag) in m.diagonals.chunks_exact(n).enumerate() {
+        let d = k as isize - lower; // column offset j − i
+        let (i0, i1) = (
+            (-d).max(0) as usize,
+            (n as isize - d.max(0)).max(0) as usize,
+        );
+        if i1 <= i0 {
+            continue;
         }
-        let n = self.n;
-        let lower = self.band.lower as isize;
-        for (k, diag) in self.diagonals.chunks_exact(n).enumerate() {
-            let d = k as isize - lower; // column offset j − i
-            let (i0, i1) = (
-                (-d).max(0) as usize,
-                (n as isize - d.max(0)).max(0) as usize,
-            );
-            if i1 <= i0 {
-                continue;
-            }
-            let xs = &x[(i0 as isize + d) as usize..(i1 as isize + d) as usize];
-            for ((yi, a), xv) in y[i0..i1].iter_mut().zip(&diag[i0..i1]).zip(xs) {
-                *yi += alpha * a * xv;
-            }
+        let xs = &x[(i0 as isize + d) as usize..(i1 as isize + d) as usize];
+        for ((yi, a), xv) in y[i0..i1].iter_mut().zip(&diag[i0..i1]).zip(xs) {
+            *yi += alpha * a * xv;
         }
     }
 }
@@ -347,7 +355,8 @@ impl BandAssembler {
 }
 
 /// `y += A x + B z` in one sweep over the diagonals (falls back to two products when the
-/// bands or sizes differ).
+/// bands or sizes differ); compiled for the baseline and for AVX2 + FMA, chosen at run time.
+#[multiversion(targets("x86_64+avx2+fma"))]
 pub fn mul_add_pair(a: &Banded, x: &[f64], b: &Banded, z: &[f64], y: &mut [f64]) {
     if a.n != b.n || a.band != b.band {
         a.mul_add(1.0, x, y);
@@ -665,59 +674,67 @@ impl BandedLu {
 
     /// Solve $A x = b$ in place.
     pub fn solve_in_place(&self, b: &mut [f64]) {
-        let (n, kl) = (self.n, self.kl);
-        for (bi, d) in b.iter_mut().zip(&self.scale) {
-            *bi *= d;
-        }
-        if self.swapped {
-            for k in 0..n {
-                let p = self.pivots[k];
-                if p != k {
-                    b.swap(k, p);
+        lu_solve_in_place(self, b);
+    }
+}
+
+/// [`BandedLu::solve_in_place`], compiled for the baseline and for AVX2 + FMA and chosen at run
+/// time ([`super::cpu`]): hardware fused multiply–adds or the runtime's exactly rounded software
+/// ones, the same bits either way.
+#[multiversion(targets("x86_64+avx2+fma"))]
+fn lu_solve_in_place(lu: &BandedLu, b: &mut [f64]) {
+    let (n, kl) = (lu.n, lu.kl);
+    for (bi, d) in b.iter_mut().zip(&lu.scale) {
+        *bi *= d;
+    }
+    if lu.swapped {
+        for k in 0..n {
+            let p = lu.pivots[k];
+            if p != k {
+                b.swap(k, p);
+            }
+            let bk = b[k];
+            if bk != 0.0 {
+                let m = kl.min(n - 1 - k);
+                let l = &lu.lower[k * kl..k * kl + m];
+                for (bi, li) in b[k + 1..k + 1 + m].iter_mut().zip(l) {
+                    *bi -= li * bk;
                 }
-                let bk = b[k];
-                if bk != 0.0 {
-                    let m = kl.min(n - 1 - k);
-                    let l = &self.lower[k * kl..k * kl + m];
-                    for (bi, li) in b[k + 1..k + 1 + m].iter_mut().zip(l) {
-                        *bi -= li * bk;
-                    }
-                }
-            }
-        } else {
-            // row-oriented, the terms added oldest first as one chain of fused multiply–adds:
-            // the term that waits for b[i − 1] is the last, so rows follow each other one FMA
-            // latency apart (a sum split in partial sums would put three operations after it)
-            let head = if kl == RIM { n.min(kl) } else { n };
-            for i in 1..head {
-                let k0 = i.saturating_sub(kl);
-                let row = &self.lower_rows[i * kl + k0 + kl - i..(i + 1) * kl];
-                b[i] = fma_chain(b[i], row, &b[k0..i]);
-            }
-            if kl == RIM && n > kl {
-                forward_rim(&self.lower_rows, b);
             }
         }
-        // the same for U over its diagonal, nearest column last: b[k] = b[k]/U_kk − Σ U'_kj b[j]
-        let ku = self.ku_used;
-        let tail = if ku == RIM { n.saturating_sub(ku) } else { 0 };
-        for k in (tail..n).rev() {
-            let jmax = (k + ku).min(n - 1);
-            let row = &self.upper_rows[k * ku..k * ku + jmax - k];
-            b[k] = fma_chain_reversed(b[k] * self.inv_diag[k], row, &b[k + 1..=jmax]);
+    } else {
+        // row-oriented, the terms added oldest first as one chain of fused multiply–adds:
+        // the term that waits for b[i − 1] is the last, so rows follow each other one FMA
+        // latency apart (a sum split in partial sums would put three operations after it)
+        let head = if kl == RIM { n.min(kl) } else { n };
+        for i in 1..head {
+            let k0 = i.saturating_sub(kl);
+            let row = &lu.lower_rows[i * kl + k0 + kl - i..(i + 1) * kl];
+            b[i] = fma_chain(b[i], row, &b[k0..i]);
         }
-        if tail > 0 {
-            backward_rim(&self.upper_rows, &self.inv_diag, b, tail);
+        if kl == RIM && n > kl {
+            forward_rim(&lu.lower_rows, b);
         }
-        for (bi, d) in b.iter_mut().zip(&self.scale) {
-            *bi *= d;
-        }
+    }
+    // the same for U over its diagonal, nearest column last: b[k] = b[k]/U_kk − Σ U'_kj b[j]
+    let ku = lu.ku_used;
+    let tail = if ku == RIM { n.saturating_sub(ku) } else { 0 };
+    for k in (tail..n).rev() {
+        let jmax = (k + ku).min(n - 1);
+        let row = &lu.upper_rows[k * ku..k * ku + jmax - k];
+        b[k] = fma_chain_reversed(b[k] * lu.inv_diag[k], row, &b[k + 1..=jmax]);
+    }
+    if tail > 0 {
+        backward_rim(&lu.upper_rows, &lu.inv_diag, b, tail);
+    }
+    for (bi, d) in b.iter_mut().zip(&lu.scale) {
+        *bi *= d;
     }
 }
 
 /// $t - \sum_j a_j b_j$ as one chain of fused multiply–adds in index order (the last term
 /// enters last).
-#[inline]
+#[inline(always)]
 fn fma_chain(t: f64, a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(t, |acc, (x, y)| (-x).mul_add(*y, acc))
 }
@@ -730,6 +747,7 @@ const RIM: usize = 7;
 /// [`BandedLu::lower_rows`]). The last `RIM` solutions are carried in registers, a ring
 /// indexed by constants in blocks of `RIM` rows, so a row waits for the one before by one
 /// fused multiply–add, not by a store and a reload.
+#[inline(always)]
 fn forward_rim(lower_rows: &[f64], b: &mut [f64]) {
     let n = b.len();
     // w[(j + t) % RIM] = b[i + j − RIM + t] at row i + j of the block starting at i
@@ -758,6 +776,7 @@ fn forward_rim(lower_rows: &[f64], b: &mut [f64]) {
 /// Back substitution of rows `0..tail` (all rows below done) with `RIM` super-diagonals over
 /// the diagonal (rows by [`BandedLu::upper_rows`]), solutions carried in registers as in
 /// [`forward_rim`].
+#[inline(always)]
 fn backward_rim(upper_rows: &[f64], inv_diag: &[f64], b: &mut [f64], tail: usize) {
     // w[(t + RIM − j) % RIM] = b[top − j + t] at row top − 1 − j of the block below `top`
     let mut w: [f64; RIM] = b[tail..tail + RIM].try_into().expect("RIM rows below");
@@ -786,7 +805,7 @@ fn backward_rim(upper_rows: &[f64], inv_diag: &[f64], b: &mut [f64], tail: usize
 }
 
 /// As [`fma_chain`], in reverse index order (the first term enters last).
-#[inline]
+#[inline(always)]
 fn fma_chain_reversed(t: f64, a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)

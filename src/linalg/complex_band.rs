@@ -5,6 +5,7 @@
 //! sweep without a dense or Krylov eigen-solve.
 
 use faer::c64;
+use multiversion::multiversion;
 
 use super::banded::{Band, Banded};
 use crate::error::{Error, Result};
@@ -129,148 +130,167 @@ pub struct ComplexBandLu {
 
 impl ComplexBandLu {
     fn factor(t: &QuadraticBand, lambda: c64, extra: &[(c64, &Banded)]) -> Result<Self> {
-        if !(lambda.re.is_finite() && lambda.im.is_finite()) {
-            return Err(Error::numerical(
-                "complex band LU",
-                format!("non-finite shift {lambda}"),
-            ));
-        }
-        let n = t.size();
-        let band: Band = extra.iter().fold(
-            t.mass
-                .band()
-                .union(t.damping.band())
-                .union(t.stiffness.band()),
-            |b, (_, a)| b.union(a.band()),
-        );
-        let kl = band.lower;
-        let ku_fill = (band.upper + kl).min(n.saturating_sub(1));
-        let w = kl + ku_fill + 1;
-        let zero = c64::new(0.0, 0.0);
-        let mut data = vec![zero; n * w];
-        let l2 = lambda * lambda;
-        for (i, row) in data.chunks_exact_mut(w).enumerate() {
-            let (lo, m) = t.mass.row(i);
-            let (lo_d, d) = t.damping.row(i);
-            let (lo_k, k) = t.stiffness.row(i);
-            if lo_d == lo && lo_k == lo && d.len() == m.len() && k.len() == m.len() {
-                let dst = &mut row[lo + kl - i..lo + kl - i + m.len()];
-                for (((x, mv), dv), kv) in dst.iter_mut().zip(m).zip(d).zip(k) {
-                    *x = c64::new(
-                        l2.re * mv + lambda.re * dv + kv,
-                        l2.im * mv + lambda.im * dv,
-                    );
-                }
-            } else {
-                for (coef, lo_a, a) in [
-                    (l2, lo, m),
-                    (lambda, lo_d, d),
-                    (c64::new(1.0, 0.0), lo_k, k),
-                ] {
-                    let dst = &mut row[lo_a + kl - i..lo_a + kl - i + a.len()];
-                    for (x, v) in dst.iter_mut().zip(a) {
-                        *x += coef * *v;
-                    }
-                }
-            }
-            for (coef, a) in extra {
-                let (lo_a, values) = a.row(i);
-                let dst = &mut row[lo_a + kl - i..lo_a + kl - i + values.len()];
-                for (x, v) in dst.iter_mut().zip(values) {
-                    *x += *coef * *v;
-                }
-            }
-        }
-        let mut pivots = vec![0; n];
-        let mut row_end: Vec<usize> = (0..n).map(|i| (i + band.upper).min(n - 1)).collect();
-        for k in 0..n {
-            let last = (k + kl).min(n - 1);
-            // entry (i, k) sits at i·w + k + kl − i = i·(w − 1) + k + kl
-            let diag = data[k * w + kl].norm_sqr();
-            let (mut p, mut best) = (k, diag);
-            for i in k + 1..=last {
-                let v = data[i * (w - 1) + k + kl].norm_sqr();
-                if v > best {
-                    best = v;
-                    p = i;
-                }
-            }
-            // threshold pivoting: keep the diagonal unless it is below a tenth of the column's
-            // largest entry (squared: 1e-2); fewer swaps, less fill. The factorisation only
-            // preconditions residual inverse iteration, whose residuals are always exact.
-            if p != k && diag >= PIVOT_THRESHOLD_SQ * best {
-                p = k;
-                best = diag;
-            }
-            // exactly singular only: T(λ) at an eigenvalue is singular in theory, and a tiny
-            // pivot still gives a useful (huge, eigenvector-rich) solution for inverse iteration
-            if best == 0.0 || !best.is_finite() {
-                return Err(Error::numerical(
-                    "complex band LU",
-                    format!("zero or non-finite pivot {k} of {n}"),
-                ));
-            }
-            pivots[k] = p;
-            if p != k {
-                let end = row_end[k].max(row_end[p]);
-                let (a, b) = data.split_at_mut(p * w);
-                let rk = &mut a[k * w + kl..k * w + kl + end - k + 1];
-                let rp = &mut b[k + kl - p..k + kl - p + end - k + 1];
-                rk.swap_with_slice(rp);
-                row_end.swap(k, p);
-                row_end[k] = end;
-            }
-            let len = row_end[k] - k; // entries right of the diagonal
-            let (head, tail) = data.split_at_mut((k + 1) * w);
-            let urow = &head[k * w + kl..k * w + kl + len + 1];
-            let inv = c64::new(1.0, 0.0) / urow[0];
-            for (r, row) in tail.chunks_exact_mut(w).take(last - k).enumerate() {
-                let i = k + 1 + r;
-                let off = k + kl - i;
-                let target = &mut row[off..off + len + 1];
-                let l = target[0] * inv;
-                target[0] = l;
-                if l != zero {
-                    row_end[i] = row_end[i].max(k + len);
-                    for (x, u) in target[1..].iter_mut().zip(&urow[1..]) {
-                        *x -= l * *u;
-                    }
-                }
-            }
-        }
-        Ok(Self {
-            n,
-            kl,
-            width: w,
-            data,
-            pivots,
-            row_end,
-        })
+        factor_quadratic(t, lambda, extra)
     }
 
     /// Solve $T x = b$ in place.
     pub fn solve_in_place(&self, b: &mut [c64]) {
-        let (n, w, kl) = (self.n, self.width, self.kl);
-        for k in 0..n {
-            let p = self.pivots[k];
-            if p != k {
-                b.swap(k, p);
+        solve_complex_band(self, b);
+    }
+}
+
+/// The LU factorisation of $T(λ)$ (and the extra terms); compiled for the baseline and for
+/// AVX2 + FMA and chosen at run time (`super::cpu`); both do the same operations in the same
+/// order.
+#[multiversion(targets("x86_64+avx2+fma"))]
+fn factor_quadratic(
+    t: &QuadraticBand,
+    lambda: c64,
+    extra: &[(c64, &Banded)],
+) -> Result<ComplexBandLu> {
+    if !(lambda.re.is_finite() && lambda.im.is_finite()) {
+        return Err(Error::numerical(
+            "complex band LU",
+            format!("non-finite shift {lambda}"),
+        ));
+    }
+    let n = t.size();
+    let band: Band = extra.iter().fold(
+        t.mass
+            .band()
+            .union(t.damping.band())
+            .union(t.stiffness.band()),
+        |b, (_, a)| b.union(a.band()),
+    );
+    let kl = band.lower;
+    let ku_fill = (band.upper + kl).min(n.saturating_sub(1));
+    let w = kl + ku_fill + 1;
+    let zero = c64::new(0.0, 0.0);
+    let mut data = vec![zero; n * w];
+    let l2 = lambda * lambda;
+    for (i, row) in data.chunks_exact_mut(w).enumerate() {
+        let (lo, m) = t.mass.row(i);
+        let (lo_d, d) = t.damping.row(i);
+        let (lo_k, k) = t.stiffness.row(i);
+        if lo_d == lo && lo_k == lo && d.len() == m.len() && k.len() == m.len() {
+            let dst = &mut row[lo + kl - i..lo + kl - i + m.len()];
+            for (((x, mv), dv), kv) in dst.iter_mut().zip(m).zip(d).zip(k) {
+                *x = c64::new(
+                    l2.re * mv + lambda.re * dv + kv,
+                    l2.im * mv + lambda.im * dv,
+                );
             }
-            let bk = b[k];
-            let last = (k + kl).min(n - 1);
-            for (i, bi) in b.iter_mut().enumerate().take(last + 1).skip(k + 1) {
-                *bi -= self.data[i * (w - 1) + k + kl] * bk;
+        } else {
+            for (coef, lo_a, a) in [
+                (l2, lo, m),
+                (lambda, lo_d, d),
+                (c64::new(1.0, 0.0), lo_k, k),
+            ] {
+                let dst = &mut row[lo_a + kl - i..lo_a + kl - i + a.len()];
+                for (x, v) in dst.iter_mut().zip(a) {
+                    *x += coef * *v;
+                }
             }
         }
-        for k in (0..n).rev() {
-            let len = self.row_end[k] - k;
-            let row = &self.data[k * w + kl..k * w + kl + len + 1];
-            let mut s = b[k];
-            for (u, bj) in row[1..].iter().zip(&b[k + 1..=k + len]) {
-                s -= *u * *bj;
+        for (coef, a) in extra {
+            let (lo_a, values) = a.row(i);
+            let dst = &mut row[lo_a + kl - i..lo_a + kl - i + values.len()];
+            for (x, v) in dst.iter_mut().zip(values) {
+                *x += *coef * *v;
             }
-            b[k] = s / row[0];
         }
+    }
+    let mut pivots = vec![0; n];
+    let mut row_end: Vec<usize> = (0..n).map(|i| (i + band.upper).min(n - 1)).collect();
+    for k in 0..n {
+        let last = (k + kl).min(n - 1);
+        // entry (i, k) sits at i·w + k + kl − i = i·(w − 1) + k + kl
+        let diag = data[k * w + kl].norm_sqr();
+        let (mut p, mut best) = (k, diag);
+        for i in k + 1..=last {
+            let v = data[i * (w - 1) + k + kl].norm_sqr();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        // threshold pivoting: keep the diagonal unless it is below a tenth of the column's
+        // largest entry (squared: 1e-2); fewer swaps, less fill. The factorisation only
+        // preconditions residual inverse iteration, whose residuals are always exact.
+        if p != k && diag >= PIVOT_THRESHOLD_SQ * best {
+            p = k;
+            best = diag;
+        }
+        // exactly singular only: T(λ) at an eigenvalue is singular in theory, and a tiny
+        // pivot still gives a useful (huge, eigenvector-rich) solution for inverse iteration
+        if best == 0.0 || !best.is_finite() {
+            return Err(Error::numerical(
+                "complex band LU",
+                format!("zero or non-finite pivot {k} of {n}"),
+            ));
+        }
+        pivots[k] = p;
+        if p != k {
+            let end = row_end[k].max(row_end[p]);
+            let (a, b) = data.split_at_mut(p * w);
+            let rk = &mut a[k * w + kl..k * w + kl + end - k + 1];
+            let rp = &mut b[k + kl - p..k + kl - p + end - k + 1];
+            rk.swap_with_slice(rp);
+            row_end.swap(k, p);
+            row_end[k] = end;
+        }
+        let len = row_end[k] - k; // entries right of the diagonal
+        let (head, tail) = data.split_at_mut((k + 1) * w);
+        let urow = &head[k * w + kl..k * w + kl + len + 1];
+        let inv = c64::new(1.0, 0.0) / urow[0];
+        for (r, row) in tail.chunks_exact_mut(w).take(last - k).enumerate() {
+            let i = k + 1 + r;
+            let off = k + kl - i;
+            let target = &mut row[off..off + len + 1];
+            let l = target[0] * inv;
+            target[0] = l;
+            if l != zero {
+                row_end[i] = row_end[i].max(k + len);
+                for (x, u) in target[1..].iter_mut().zip(&urow[1..]) {
+                    *x -= l * *u;
+                }
+            }
+        }
+    }
+    Ok(ComplexBandLu {
+        n,
+        kl,
+        width: w,
+        data,
+        pivots,
+        row_end,
+    })
+}
+
+/// [`ComplexBandLu::solve_in_place`], compiled for the baseline and for AVX2 + FMA and chosen at
+/// run time.
+#[multiversion(targets("x86_64+avx2+fma"))]
+fn solve_complex_band(lu: &ComplexBandLu, b: &mut [c64]) {
+    let (n, w, kl) = (lu.n, lu.width, lu.kl);
+    for k in 0..n {
+        let p = lu.pivots[k];
+        if p != k {
+            b.swap(k, p);
+        }
+        let bk = b[k];
+        let last = (k + kl).min(n - 1);
+        for (i, bi) in b.iter_mut().enumerate().take(last + 1).skip(k + 1) {
+            *bi -= lu.data[i * (w - 1) + k + kl] * bk;
+        }
+    }
+    for k in (0..n).rev() {
+        let len = lu.row_end[k] - k;
+        let row = &lu.data[k * w + kl..k * w + kl + len + 1];
+        let mut s = b[k];
+        for (u, bj) in row[1..].iter().zip(&b[k + 1..=k + len]) {
+            s -= *u * *bj;
+        }
+        b[k] = s / row[0];
     }
 }
 

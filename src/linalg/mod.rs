@@ -4,6 +4,7 @@
 pub mod balance;
 pub mod banded;
 pub mod complex_band;
+pub mod cpu;
 pub mod hessenberg;
 pub mod krylov;
 pub mod small_dense;

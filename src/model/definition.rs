@@ -145,7 +145,7 @@ impl RotorDefinition {
 pub struct CrackDefinition {
     /// Axial position \[m\], strictly inside the shaft.
     pub position_m: f64,
-    /// Depth ratio α/R ∈ [0, 1).
+    /// Depth ratio α/R ∈ [0, 0.95] (`crate::crack::MAX_DEPTH_RATIO`).
     pub depth_ratio: f64,
     /// The paper's θ \[rad\]: crack-mouth angle from the position where the static (−Y) bending
     /// load closes it, towards +Z; π is fully open.

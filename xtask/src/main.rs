@@ -4,15 +4,22 @@
 //!   (FMI 2.0: modelDescription.xml from the variable table, `binaries/linux64/RotorCrack.so`,
 //!   `resources/paper_rotor.toml`, `documentation/index.html`) and
 //!   `target/fmu/RotorCrack-fmi3.fmu` (FMI 3.0: its modelDescription.xml from the same table, the
-//!   same library under `binaries/x86_64-linux/`, which exports both APIs). The files beside the
-//!   library are written by the FMU crate's `describe` tool; this task links no project crate.
-//! * `cargo xtask test`: every test: headless Chromium is installed when missing (Debian's
-//!   package, for the browser test of the HTML pages), `cargo test --release --workspace` (all but
-//!   the Python crate, which has no Rust tests), then the FMU is
-//!   packaged and checked with fmpy (pinned, installed into `target/fmu-venv`) by
+//!   same library under `binaries/x86_64-linux/`, which exports both APIs). The libraries for
+//!   Windows x86-64 (`win64`, `x86_64-windows`) and ARM64 Linux (`aarch64-linux`, FMI 3.0 only)
+//!   go in beside it when their cross toolchains are installed ([`platforms`]). The files beside
+//!   the libraries are written by the FMU crate's `describe` tool; this task links no project
+//!   crate.
+//! * `cargo xtask test`: every test: headless Chromium and the cross toolchains are installed
+//!   when missing (Debian's packages: Chromium for the browser test of the HTML pages, mingw-w64,
+//!   the ARM gcc, wine and qemu-user for the platform runs), `cargo test --release --workspace`
+//!   (all but the Python crate, which has no Rust tests), then the FMU is packaged with every
+//!   platform's binary and checked with fmpy (pinned, installed into `target/fmu-venv`) by
 //!   `fmu/tests/test_fmpy.py`, the Python package (python/) is built by maturin into the same
-//!   venv and checked by `python/tests`, then every command of the README's `sh` blocks is run as written
+//!   venv and checked by `python/tests`, the FMU is stepped on every platform (wine, qemu;
+//!   [`platforms::check`]), then every command of the README's `sh` blocks is run as written
 //!   (in `target/readme-run/`, see [`readme_commands`]).
+
+mod platforms;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -63,7 +70,7 @@ fn cargo() -> Command {
 /// What the archives hold besides the library (descriptions, documentation, the default
 /// model) the FMU crate writes itself (its `describe` tool), so this task links none of the
 /// project's crates and builds in seconds.
-fn package_fmu(with_python: bool) -> Result<(PathBuf, PathBuf)> {
+fn package_fmu(with_python: bool, cross: &[platforms::Built]) -> Result<(PathBuf, PathBuf)> {
     let mut build = cargo();
     build.args(["build", "--release", "--package", "rotorcrack-fmu"]);
     if with_python {
@@ -80,42 +87,61 @@ fn package_fmu(with_python: bool) -> Result<(PathBuf, PathBuf)> {
     };
     let id = String::from_utf8(read("model_identifier.txt")?)
         .map_err(|e| format!("model_identifier.txt: {e}"))?;
-    let so = target.join("release/librotorcrack_fmu.so");
-    let binary = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
+    let (host_fmi2, host_fmi3, cdylib, extension) = platforms::host()
+        .ok_or("FMI names no binaries/ folder for the platform building the FMU")?;
+    let host_library = target.join("release").join(cdylib);
+    // (FMI 2.0 folder, FMI 3.0 folder, extension, library file) of every platform
+    let mut binaries = vec![(host_fmi2, host_fmi3, extension, host_library)];
+    for b in cross {
+        binaries.push((
+            b.platform.fmi2_folder,
+            b.platform.fmi3_folder,
+            b.platform.extension,
+            b.library.clone(),
+        ));
+    }
     let model = read("resources/paper_rotor.toml")?;
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
-    let fmi2 = write_fmu(
-        &out_dir.join(format!("{id}.fmu")),
-        vec![
-            (
-                "modelDescription.xml".into(),
-                read("fmi2/modelDescription.xml")?,
-            ),
-            (format!("binaries/linux64/{id}.so"), binary.clone()),
-            ("resources/paper_rotor.toml".into(), model.clone()),
-            (
-                "documentation/index.html".into(),
-                read("fmi2/documentation/index.html")?,
-            ),
-        ],
-    )?;
-    let fmi3 = write_fmu(
-        &out_dir.join(format!("{id}-fmi3.fmu")),
-        vec![
-            (
-                "modelDescription.xml".into(),
-                read("fmi3/modelDescription.xml")?,
-            ),
-            (format!("binaries/x86_64-linux/{id}.so"), binary),
-            ("resources/paper_rotor.toml".into(), model),
-            (
-                "documentation/index.html".into(),
-                read("fmi3/documentation/index.html")?,
-            ),
-        ],
-    )?;
+    let mut files2 = vec![(
+        "modelDescription.xml".to_string(),
+        read("fmi2/modelDescription.xml")?,
+    )];
+    let mut files3 = vec![(
+        "modelDescription.xml".to_string(),
+        read("fmi3/modelDescription.xml")?,
+    )];
+    for (fmi2, fmi3, ext, library) in &binaries {
+        let bytes = std::fs::read(library).map_err(|e| format!("{}: {e}", library.display()))?;
+        if let Some(folder) = fmi2 {
+            files2.push((format!("binaries/{folder}/{id}.{ext}"), bytes.clone()));
+        }
+        files3.push((format!("binaries/{fmi3}/{id}.{ext}"), bytes));
+    }
+    for (files, version) in [(&mut files2, "fmi2"), (&mut files3, "fmi3")] {
+        files.push(("resources/paper_rotor.toml".into(), model.clone()));
+        files.push((
+            "documentation/index.html".into(),
+            read(&format!("{version}/documentation/index.html"))?,
+        ));
+    }
+    let fmi2 = write_fmu(&out_dir.join(format!("{id}.fmu")), files2)?;
+    let fmi3 = write_fmu(&out_dir.join(format!("{id}-fmi3.fmu")), files3)?;
     Ok((fmi2, fmi3))
+}
+
+/// Cross-build (or take from the store) the binaries of every platform whose toolchain is
+/// installed; say which are left out and how to add them.
+fn cross_binaries() -> Result<Vec<platforms::Built>> {
+    let (ready, skipped) = platforms::available();
+    for line in &skipped {
+        println!("xtask: the FMU leaves out {line}");
+    }
+    let key = platforms::source_key()?;
+    ready
+        .into_iter()
+        .map(|p| platforms::build(p, &key))
+        .collect()
 }
 
 /// Zip `files` (name, bytes) into the FMU archive `path`.
@@ -237,7 +263,11 @@ fn test() -> Result<()> {
             ])
             .env("ROTORCRACK_CHROMIUM", &browser))
     })?;
-    let (fmu, fmu3) = timed("FMU and Python extension build", || package_fmu(true))?;
+    timed("cross toolchains", platforms::install_all)?;
+    let cross = timed("cross builds", cross_binaries)?;
+    let (fmu, fmu3) = timed("FMU and Python extension build", || {
+        package_fmu(true, &cross)
+    })?;
     let py = timed("venv", venv)?;
     let bin = target_dir().join("release/rotorcrack");
     if !bin.exists() {
@@ -258,6 +288,18 @@ fn test() -> Result<()> {
             .env("ROTORCRACK_FMU", &fmu)
             .env("ROTORCRACK_FMU3", &fmu3)
             .env("ROTORCRACK_BIN", &bin))
+    })?;
+    timed("platform runs", || {
+        run(cargo().args([
+            "build",
+            "--release",
+            "--package",
+            "rotorcrack-fmi-master",
+            "--bin",
+            "fmi-run",
+        ]))?;
+        let master = target_dir().join("release/fmi-run");
+        platforms::check(&fmu, &fmu3, &master, &py, &cross)
     })?;
     timed("README commands", || readme_commands(&bin))
 }
@@ -406,10 +448,18 @@ fn readme_commands(bin: &Path) -> Result<()> {
 fn main() -> ExitCode {
     let task = std::env::args().nth(1).unwrap_or_default();
     let result = match task.as_str() {
-        "fmu" => package_fmu(false).map(|_| ()),
+        "fmu" => {
+            let host_only = std::env::args().nth(2).as_deref() == Some("--host-only");
+            let cross = if host_only {
+                Ok(Vec::new())
+            } else {
+                timed("cross builds", cross_binaries)
+            };
+            cross.and_then(|c| package_fmu(false, &c)).map(|_| ())
+        }
         "test" => test(),
         "readme" => readme_commands(&target_dir().join("release/rotorcrack")),
-        _ => Err("usage: cargo xtask fmu | test | readme\n  fmu     package target/fmu/RotorCrack.fmu\n  test    run every test (Rust, the FMU through fmpy and libcosim, the README's commands)\n  readme  run the README's commands (after `test` has built the binaries)".into()),
+        _ => Err("usage: cargo xtask fmu [--host-only] | test | readme\n  fmu     package target/fmu/RotorCrack.fmu (and -fmi3.fmu) with the binaries of every platform whose cross toolchain is installed (--host-only: this platform's alone)\n  test    run every test (Rust, the FMU through fmpy and libcosim, the README's commands)\n  readme  run the README's commands (after `test` has built the binaries)".into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

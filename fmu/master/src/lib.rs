@@ -1,16 +1,21 @@
 //! # fmi-master
 //!
 //! A small FMI 2.0 Co-Simulation importer: [`Fmu::open`] unpacks an `.fmu` into a temporary
-//! folder and reads its `modelDescription.xml`; [`Fmu::instantiate`] loads
-//! `binaries/linux64/<modelIdentifier>.so` (libloading) and returns a [`Slave`] whose methods
-//! are the FMI calls, each turning a status above `fmi2Warning` into an [`enum@Error`] that carries
-//! the messages the FMU logged. Any FMI 2.0 CS FMU for x86-64 Linux works, not only ours.
+//! folder and reads its `modelDescription.xml`; [`Fmu::instantiate`] loads the binary of the
+//! platform it runs on (`binaries/linux64/<id>.so`, `binaries/win64/<id>.dll`,
+//! `binaries/darwin64/<id>.dylib`; see [`binary_folder`]) with libloading and returns a [`Slave`]
+//! whose methods are the FMI calls, each turning a status above `fmi2Warning` into an
+//! [`enum@Error`] that carries the messages the FMU logged. Any FMI 2.0 CS FMU works, not only
+//! ours. [`Fmu::instantiate_library`] loads a binary named by path instead (FMI 2.0 has no
+//! folder name for ARM Linux; the FMI 3.0 one, `aarch64-linux`, is where ours sits).
 //!
 //! The FMU's logger is variadic in C; stable Rust cannot define a variadic function, so the
-//! callback given to the FMU takes the format and its first argument as fixed parameters
-//! (the x86-64 System V calling convention passes both in registers either way). It expands a
-//! message without conversions, or with one `%s` or `%d`/`%i`/`%u`; other formats are kept as
-//! they are, marked "(unformatted)".
+//! callback given to the FMU takes the format and its first argument as fixed parameters. The
+//! calling conventions this master is built for pass a variadic argument where the same fixed
+//! one would go (x86-64 System V and AArch64 Linux in registers, Windows x64 in the same
+//! register or stack slot); Apple's ARM64 convention does not (variadics go on the stack), so
+//! there the message is shown unexpanded. It expands a message without conversions, or with
+//! one `%s` or `%d`/`%i`/`%u`; other formats are kept as they are, marked "(unformatted)".
 
 use std::collections::HashMap;
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
@@ -317,13 +322,35 @@ impl Fmu {
         self.dir.path()
     }
 
-    /// Load the binary and instantiate one co-simulation slave.
+    /// Load the binary of this platform ([`binary_folder`]) and instantiate one co-simulation
+    /// slave.
     pub fn instantiate(&self, instance_name: &str, logging_on: bool) -> Result<Slave> {
+        let Some((folder, extension)) = binary_folder() else {
+            return Err(Error::Binary {
+                path: self.dir.path().join("binaries").display().to_string(),
+                message: "FMI 2.0 names no binaries/ folder for this platform; give the \
+                          library's path (Fmu::instantiate_library)"
+                    .into(),
+            });
+        };
         let so = self
             .dir
             .path()
-            .join("binaries/linux64")
-            .join(format!("{}.so", self.description.model_identifier));
+            .join("binaries")
+            .join(folder)
+            .join(format!("{}.{extension}", self.description.model_identifier));
+        self.instantiate_library(instance_name, logging_on, &so)
+    }
+
+    /// Load the FMU binary at `so` (any path) and instantiate one co-simulation slave with this
+    /// FMU's description and resources.
+    pub fn instantiate_library(
+        &self,
+        instance_name: &str,
+        logging_on: bool,
+        so: &Path,
+    ) -> Result<Slave> {
+        let so = so.to_path_buf();
         let bin_err = |m: String| Error::Binary {
             path: so.display().to_string(),
             message: m,
@@ -343,10 +370,12 @@ impl Fmu {
             .map_err(|_| Error::Variable("instance name contains NUL".into()))?;
         let guid = CString::new(self.description.guid.clone())
             .map_err(|_| Error::Description("GUID contains NUL".into()))?;
-        let resources = CString::new(format!("file://{}/resources/", self.dir.path().display()))
-            .map_err(|_| Error::Archive {
-                path: self.dir.path().display().to_string(),
-                message: "path contains NUL".into(),
+        let resources =
+            CString::new(file_uri(&self.dir.path().join("resources"), true)).map_err(|_| {
+                Error::Archive {
+                    path: self.dir.path().display().to_string(),
+                    message: "path contains NUL".into(),
+                }
             })?;
         // SAFETY: all pointers are valid C strings / a callback struct that outlives the slave
         let c = unsafe {
@@ -568,12 +597,27 @@ pub fn simulate(
     step: f64,
     settings: &[(String, String)],
 ) -> Result<Run> {
+    simulate_with(fmu, None, stop_time, step, settings)
+}
+
+/// [`simulate`] with the binary at `library` (when given) in place of the FMU's own for this
+/// platform.
+pub fn simulate_with(
+    fmu: &Fmu,
+    library: Option<&Path>,
+    stop_time: f64,
+    step: f64,
+    settings: &[(String, String)],
+) -> Result<Run> {
     if !(step.is_finite() && step > 0.0 && stop_time.is_finite() && stop_time > 0.0) {
         return Err(Error::Variable(format!(
             "stop time {stop_time} and step {step} must be positive and finite"
         )));
     }
-    let mut slave = fmu.instantiate("cosim", false)?;
+    let mut slave = match library {
+        Some(path) => fmu.instantiate_library("cosim", false, path)?,
+        None => fmu.instantiate("cosim", false)?,
+    };
     let outputs: Vec<&Variable> = fmu
         .description
         .variables
@@ -608,7 +652,61 @@ pub fn simulate(
     Ok(Run { names, rows, log })
 }
 
+/// The FMI 2.0 `binaries/` folder and the library's file extension on the platform this master
+/// was built for (FMI 2.0 section 2.3: `win64`, `linux64`, `darwin64`; 32-bit folders are not
+/// handled). `None` where the standard names none (ARM Linux, 32-bit platforms).
+pub fn binary_folder() -> Option<(&'static str, &'static str)> {
+    match (std::env::consts::OS, std::env::consts::ARCH) {
+        ("linux", "x86_64") => Some(("linux64", "so")),
+        ("windows", "x86_64") => Some(("win64", "dll")),
+        ("macos", _) => Some(("darwin64", "dylib")),
+        _ => None,
+    }
+}
+
+/// A `file:` URI for the folder `path` (FMI 2.0's `fmuResourceLocation`), as RFC 8089 writes
+/// it: `file:///home/u/x/` on Unix and `file:///C:/Users/u/x/` on Windows (backslashes turned
+/// into slashes), with bytes outside the unreserved set percent-encoded (a space is `%20`).
+/// `slash` ends it with `/`.
+pub fn file_uri(path: &Path, slash: bool) -> String {
+    let text = path.to_string_lossy().replace('\\', "/");
+    let mut uri = String::from("file://");
+    if !text.starts_with('/') {
+        // a drive letter path, C:/…
+        uri.push('/');
+    }
+    for b in text.bytes() {
+        if b.is_ascii_alphanumeric() || b"-._~/:".contains(&b) {
+            uri.push(b as char);
+        } else {
+            uri.push_str(&format!("%{b:02X}"));
+        }
+    }
+    if slash && !uri.ends_with('/') {
+        uri.push('/');
+    }
+    uri
+}
+
 /// Unpack-directory path of a resource file, for masters that pass files to an FMU.
 pub fn resource(fmu: &Fmu, name: &str) -> PathBuf {
     fmu.directory().join("resources").join(name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn file_uris_follow_rfc_8089_on_unix_and_windows_paths() {
+        assert_eq!(
+            file_uri(Path::new("/tmp/a b/resources"), true),
+            "file:///tmp/a%20b/resources/"
+        );
+        assert_eq!(
+            file_uri(Path::new(r"C:\Users\x y\Temp\fmu-1\resources"), true),
+            "file:///C:/Users/x%20y/Temp/fmu-1/resources/"
+        );
+        assert_eq!(file_uri(Path::new("/r/"), false), "file:///r/");
+    }
 }

@@ -51,8 +51,30 @@ pub struct CallbackFunctions {
     component_environment: *mut c_void,
 }
 
-/// `file:///dir/` or `file:/dir` (percent-encoded) to a path.
+/// `file:///dir/` or `file:/dir` (percent-encoded) to a path; on Windows `file:///C:/dir/` is
+/// `C:/dir/` and `file://server/share/dir` the UNC path `//server/share/dir`.
 fn resource_path(uri: &str) -> Option<PathBuf> {
+    resource_path_on(uri, cfg!(windows))
+}
+
+/// [`resource_path`] as on Windows (`windows`) or on Unix.
+fn resource_path_on(uri: &str, windows: bool) -> Option<PathBuf> {
+    let text = resource_text(uri)?;
+    if windows {
+        let b = text.as_bytes();
+        // RFC 8089 appendix E.2: a drive letter after the authority's empty host
+        if b.len() >= 3 && b[0] == b'/' && b[1].is_ascii_alphabetic() && b[2] == b':' {
+            return Some(PathBuf::from(&text[1..]));
+        }
+        if !text.starts_with('/') && !text.is_empty() {
+            return Some(PathBuf::from(format!("//{text}")));
+        }
+    }
+    Some(PathBuf::from(text))
+}
+
+/// The percent-decoded path text of a `file:` URI (host `localhost` dropped).
+fn resource_text(uri: &str) -> Option<String> {
     let rest = uri
         .strip_prefix("file://")
         .or_else(|| uri.strip_prefix("file:"))?;
@@ -73,7 +95,7 @@ fn resource_path(uri: &str) -> Option<PathBuf> {
             i += 1;
         }
     }
-    Some(PathBuf::from(String::from_utf8(out).ok()?))
+    String::from_utf8(out).ok()
 }
 
 /// `fmi2GetTypesPlatform`.
@@ -728,5 +750,27 @@ mod tests {
             Some(PathBuf::from("/tmp/x"))
         );
         assert_eq!(resource_path("http://x"), None);
+    }
+
+    #[test]
+    fn windows_resource_uris_keep_the_drive_letter_and_unc_host() {
+        let windows = |uri| resource_path_on(uri, true);
+        assert_eq!(
+            windows("file:///C:/Users/a%20b/Temp/fmu/resources/"),
+            Some(PathBuf::from("C:/Users/a b/Temp/fmu/resources/"))
+        );
+        assert_eq!(
+            windows("file://localhost/Z:/tmp/x"),
+            Some(PathBuf::from("Z:/tmp/x"))
+        );
+        assert_eq!(
+            windows("file://server/share/x"),
+            Some(PathBuf::from("//server/share/x"))
+        );
+        // the same URI on Unix is a path from the root
+        assert_eq!(
+            resource_path_on("file:///C:/x", false),
+            Some(PathBuf::from("/C:/x"))
+        );
     }
 }

@@ -115,6 +115,8 @@ pub fn modal(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
     ];
     let cracked = Rotor::new(def.clone())?;
     let cracked2 = cracked.clone();
+    let material = rotorcrack::paper::graded_material(5.0, 0.0);
+    let options = FlexibilityOptions::default();
     Ok(vec![
         Job::new(
             "lowest 8 undamped frequencies (Lanczos)",
@@ -153,6 +155,18 @@ pub fn modal(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
             move || analyse(rotor, speed, 8, Solver::Dense).map(|_| ()),
         )
         .repeat_at_most(10),
+        // the first job's quadrature again, now that faer's vector kernels have run in this
+        // process: on a CPU with the SSE/AVX transition penalty, baseline (SSE) code after a
+        // dirty upper register state would show here (docs/performance.md, "Instruction sets")
+        Job::new(
+            format!(
+                "crack LFC matrix, fully open, direct quadrature, after the dense eigen-solves \
+                 (kernels: {})",
+                rotorcrack::linalg::cpu::kernels()
+            ),
+            None,
+            move || crack_compliance(&material, 0.05, 0.6, Opening::Full, &options).map(|_| ()),
+        ),
     ])
 }
 

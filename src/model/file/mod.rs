@@ -80,7 +80,7 @@ pub struct CrackSpec {
     /// Position from the left end \[m\] (instead of `position`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub position_m: Option<f64>,
-    /// Depth α/R ∈ [0, 1).
+    /// Depth α/R ∈ [0, 0.95] (`crate::crack::MAX_DEPTH_RATIO`).
     pub depth_ratio: f64,
     /// The paper's θ \[deg\]: 180 = fully open (default), 0 = closed by the static load.
     #[serde(default = "default_orientation")]
