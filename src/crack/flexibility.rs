@@ -21,6 +21,7 @@
 //! θ = 0 fully closed. The open region is bounded by straight lines in the strip coordinates, so
 //! its limits are computed exactly and the quadrature never straddles the closure line.
 
+use multiversion::multiversion;
 use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
 
@@ -205,6 +206,7 @@ pub fn crack_compliance(
 /// A crack whose front reaches the bore (α/R ≥ 1 − m, a through-wall crack) is refused: the
 /// strip model of a part-through crack no longer applies. A graded material follows its law
 /// through the wall (0 at the bore, 1 at the surface), as in [`crate::section`].
+#[multiversion(targets("x86_64+avx2+fma"))]
 pub fn crack_compliance_tube(
     material: &ShaftMaterial,
     radius_m: f64,

@@ -880,32 +880,39 @@ impl BandedCholesky {
 
     /// Solve $A x = b$ in place.
     pub fn solve_in_place(&self, b: &mut [f64]) {
-        let (n, kl) = (self.n, self.kl);
-        let w = kl + 1;
-        // forward: the sum over the row is split in two chains, and the division by the
-        // diagonal is a multiplication, so that only the last term waits for b[i − 1]
-        for i in 0..n {
-            let k0 = i.saturating_sub(kl);
-            let row = &self.data[i * w + k0 + kl - i..i * w + kl];
-            let (mut s0, mut s1) = (0.0, 0.0);
-            let mut pairs = row.chunks_exact(2).zip(b[k0..i].chunks_exact(2));
-            for (l, y) in &mut pairs {
-                s0 += l[0] * y[0];
-                s1 += l[1] * y[1];
-            }
-            if row.len() % 2 == 1 {
-                s0 += row[row.len() - 1] * b[i - 1];
-            }
-            b[i] = (b[i] - (s0 + s1)) * self.inv_diag[i];
+        cholesky_solve_in_place(self, b);
+    }
+}
+
+/// [`BandedCholesky::solve_in_place`], compiled for the baseline and for AVX2 + FMA and chosen at
+/// run time ([`super::cpu`]); both do the same operations in the same order.
+#[multiversion(targets("x86_64+avx2+fma"))]
+fn cholesky_solve_in_place(chol: &BandedCholesky, b: &mut [f64]) {
+    let (n, kl) = (chol.n, chol.kl);
+    let w = kl + 1;
+    // forward: the sum over the row is split in two chains, and the division by the
+    // diagonal is a multiplication, so that only the last term waits for b[i − 1]
+    for i in 0..n {
+        let k0 = i.saturating_sub(kl);
+        let row = &chol.data[i * w + k0 + kl - i..i * w + kl];
+        let (mut s0, mut s1) = (0.0, 0.0);
+        let mut pairs = row.chunks_exact(2).zip(b[k0..i].chunks_exact(2));
+        for (l, y) in &mut pairs {
+            s0 += l[0] * y[0];
+            s1 += l[1] * y[1];
         }
-        for i in (0..n).rev() {
-            let xi = b[i] * self.inv_diag[i];
-            b[i] = xi;
-            let k0 = i.saturating_sub(kl);
-            let row = &self.data[i * w + k0 + kl - i..i * w + kl];
-            for (bk, l) in b[k0..i].iter_mut().zip(row) {
-                *bk -= l * xi;
-            }
+        if row.len() % 2 == 1 {
+            s0 += row[row.len() - 1] * b[i - 1];
+        }
+        b[i] = (b[i] - (s0 + s1)) * chol.inv_diag[i];
+    }
+    for i in (0..n).rev() {
+        let xi = b[i] * chol.inv_diag[i];
+        b[i] = xi;
+        let k0 = i.saturating_sub(kl);
+        let row = &chol.data[i * w + k0 + kl - i..i * w + kl];
+        for (bk, l) in b[k0..i].iter_mut().zip(row) {
+            *bk -= l * xi;
         }
     }
 }

@@ -15,6 +15,7 @@
 //! check first.
 
 use faer::{Mat, c64};
+use multiversion::multiversion;
 
 use super::banded::{BandFactor, Banded};
 use super::hessenberg::Hessenberg;
@@ -108,6 +109,7 @@ pub struct SymmetricPairs {
 /// `first_check` is the basis size of the first convergence test (`None`: $2\,nev + 10$). A
 /// single-vector Krylov space finds a repeated eigenvalue only through rounding, late; test early
 /// only when the spectrum is known to be simple (e.g. one bending plane).
+#[multiversion(targets("x86_64+avx2+fma"))]
 pub fn lanczos_shift_invert(
     k: &Banded,
     m: &Banded,

@@ -2,6 +2,8 @@
 //! shifts (the classical EISPACK `tql2` algorithm), for the Lanczos projection. faer has no
 //! tridiagonal entry point and would first re-tridiagonalise the dense matrix.
 
+use multiversion::multiversion;
+
 use crate::error::{Error, Result};
 
 /// Eigenvalues (ascending) and unit eigenvectors (`vectors[i]` belongs to `values[i]`) of the
@@ -19,6 +21,7 @@ pub fn eigen_last_components(diag: &[f64], off: &[f64]) -> Result<(Vec<f64>, Vec
 }
 
 /// Implicit QL; with `last_only` each returned "vector" holds only the last component.
+#[multiversion(targets("x86_64+avx2+fma"))]
 fn ql(diag: &[f64], off: &[f64], last_only: bool) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
     let n = diag.len();
     if n == 0 || off.len() + 1 != n {

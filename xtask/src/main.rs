@@ -16,9 +16,10 @@
 //!   platform's binary and checked with fmpy (pinned, installed into `target/fmu-venv`) by
 //!   `fmu/tests/test_fmpy.py`, the Python package (python/) is built by maturin into the same
 //!   venv and checked by `python/tests`, the FMU is stepped on every platform (wine, qemu;
-//!   [`platforms::check`]), then every command of the README's `sh` blocks is run as written
+//!   [`platform_runs::check`]), then every command of the README's `sh` blocks is run as written
 //!   (in `target/readme-run/`, see [`readme_commands`]).
 
+mod platform_runs;
 mod platforms;
 
 use std::io::Write;
@@ -299,7 +300,7 @@ fn test() -> Result<()> {
             "fmi-run",
         ]))?;
         let master = target_dir().join("release/fmi-run");
-        platforms::check(&fmu, &fmu3, &master, &py, &cross)
+        platform_runs::check(&fmu, &fmu3, &master, &py, &cross)
     })?;
     timed("README commands", || readme_commands(&bin))
 }
