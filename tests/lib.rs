@@ -14,6 +14,7 @@ mod campbell_continuation;
 mod cli;
 mod crack_position_smoothness;
 mod crack_properties;
+mod documented_flags;
 mod harmonic_balance;
 mod harmonic_balance_sensitivity;
 mod hill_stability;

@@ -3,5 +3,6 @@
 //! through fmpy.
 
 mod calling_sequence;
+mod documented_variables;
 mod fmi3_calling_sequence;
 mod model_file_fuzz;

@@ -28,8 +28,11 @@ pub struct Platform {
     pub exe_suffix: &'static str,
     /// The C compiler (and linker) of the cross toolchain.
     pub cc: &'static str,
-    /// Debian packages that provide the toolchain and what runs its binaries here.
+    /// Debian packages of the cross toolchain (what building needs).
     pub packages: &'static [&'static str],
+    /// The program that runs the platform's binaries here, and its Debian package (what the
+    /// platform runs of the test command need besides).
+    pub runner: (&'static str, &'static str),
 }
 
 /// Windows x86-64 (mingw-w64, run under wine) and ARM64 Linux (run under qemu-user).
@@ -41,7 +44,8 @@ pub const CROSS: [Platform; 2] = [
         extension: "dll",
         exe_suffix: ".exe",
         cc: "x86_64-w64-mingw32-gcc",
-        packages: &["gcc-mingw-w64-x86-64", "wine64"],
+        packages: &["gcc-mingw-w64-x86-64"],
+        runner: ("wine", "wine64"),
     },
     Platform {
         triple: "aarch64-unknown-linux-gnu",
@@ -50,11 +54,8 @@ pub const CROSS: [Platform; 2] = [
         extension: "so",
         exe_suffix: "",
         cc: "aarch64-linux-gnu-gcc",
-        packages: &[
-            "gcc-aarch64-linux-gnu",
-            "libc6-dev-arm64-cross",
-            "qemu-user",
-        ],
+        packages: &["gcc-aarch64-linux-gnu", "libc6-dev-arm64-cross"],
+        runner: ("qemu-aarch64", "qemu-user"),
     },
 ];
 
@@ -130,12 +131,7 @@ fn missing(p: &Platform, installed: &[String]) -> (Vec<&'static str>, Vec<&'stat
     } else {
         vec![p.triple]
     };
-    let runner = if p.exe_suffix == ".exe" {
-        "wine"
-    } else {
-        "qemu-aarch64"
-    };
-    let packages = if on_path(p.cc) && on_path(runner) {
+    let packages = if on_path(p.cc) {
         vec![]
     } else {
         p.packages.to_vec()
@@ -157,7 +153,8 @@ pub fn available() -> (Vec<&'static Platform>, Vec<String>) {
     let installed = rustup_targets();
     let mut ready = Vec::new();
     let mut skipped = Vec::new();
-    for p in &CROSS {
+    let host_folder = host().map(|h| h.1);
+    for p in CROSS.iter().filter(|p| Some(p.fmi3_folder) != host_folder) {
         let (targets, packages) = missing(p, &installed);
         if targets.is_empty() && packages.is_empty() {
             ready.push(p);
@@ -182,6 +179,9 @@ pub fn install_all() -> Result<()> {
         let (t, k) = missing(p, &installed);
         targets.extend(t);
         packages.extend(k);
+        if !on_path(p.runner.0) {
+            packages.push(p.runner.1);
+        }
     }
     if !on_path("qemu-x86_64") {
         packages.push(QEMU_PACKAGE);
