@@ -333,8 +333,10 @@ pub fn check(
                     .and_then(Path::parent)
                     .ok_or("the ARM C library sits in no sysroot")?;
                 let text = output(
+                    // the oldest 64-bit ARM core model (ARMv8.0, as in a Raspberry Pi 3): the
+                    // binary must not need later extensions
                     Command::new("qemu-aarch64")
-                        .arg("-L")
+                        .args(["-cpu", "cortex-a53", "-L"])
                         .arg(sysroot)
                         .arg(&b.master)
                         .arg(fmu2)
@@ -344,7 +346,7 @@ pub fn check(
                     "ARM64 Linux (qemu-aarch64)",
                 )?;
                 report.push(compare(
-                    "ARM64 Linux, the project's master (qemu-aarch64)",
+                    "ARM64 Linux on a Cortex-A53 (ARMv8.0), the project's master (qemu-aarch64)",
                     &text,
                 )?);
             }
