@@ -63,29 +63,39 @@ fn worst_difference(native: &Table, other: &Table, what: &str) -> Result<f64> {
     }
     let mut worst: f64 = 0.0;
     for (j, name) in native.names.iter().enumerate().skip(1) {
-        let peak = native.rows.iter().map(|r| r[j].abs()).fold(0.0, f64::max);
-        let diff = native
-            .rows
-            .iter()
-            .zip(&other.rows)
-            .map(|(a, b)| (a[j] - b[j]).abs())
-            .fold(0.0, f64::max);
-        let relative = if peak > 0.0 {
-            diff / peak
-        } else if diff == 0.0 {
-            0.0
-        } else {
-            f64::INFINITY
-        };
-        if relative.is_nan() || relative > RELATIVE_TOLERANCE {
+        let column = |t: &Table| t.rows.iter().map(|r| r[j]).collect::<Vec<_>>();
+        let relative = relative_difference(&column(native), &column(other));
+        if !within_tolerance(relative) {
             return Err(format!(
-                "{what}: {name} differs from the native run by {diff:e} (peak {peak:e}, \
-                 {relative:e} of it; allowed {RELATIVE_TOLERANCE:e})"
+                "{what}: {name} differs from the native run by {relative:e} of its peak \
+                 (allowed {RELATIVE_TOLERANCE:e})"
             ));
         }
         worst = worst.max(relative);
     }
     Ok(worst)
+}
+
+/// max |a − b| over max |a|: the largest difference as a fraction of the native values' peak
+/// (0 when both are all zero, ∞ when only the native ones are; NaN when a value is NaN).
+fn relative_difference(native: &[f64], other: &[f64]) -> f64 {
+    let peak = native.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    // a NaN anywhere must stay NaN (f64::max would drop it and pass the run)
+    let diff = native
+        .iter()
+        .zip(other)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, |m: f64, d| if d.is_nan() || d > m { d } else { m });
+    match (peak > 0.0, diff == 0.0) {
+        (true, _) => diff / peak,
+        (false, true) => 0.0,
+        (false, false) => f64::INFINITY,
+    }
+}
+
+/// Whether a relative difference passes (NaN does not).
+fn within_tolerance(relative: f64) -> bool {
+    relative <= RELATIVE_TOLERANCE
 }
 
 /// Every number in `text`, in order (words and punctuation between them skipped).
@@ -106,14 +116,8 @@ fn worst_number_difference(native: &str, other: &str, what: &str) -> Result<f64>
             a.len()
         ));
     }
-    let scale = a.iter().map(|v| v.abs()).fold(0.0, f64::max);
-    let diff = a
-        .iter()
-        .zip(&b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max);
-    let relative = if scale > 0.0 { diff / scale } else { diff };
-    if relative.is_nan() || relative > RELATIVE_TOLERANCE {
+    let relative = relative_difference(&a, &b);
+    if !within_tolerance(relative) {
         return Err(format!(
             "{what}: differs from the native run by {relative:e} of the largest number \
              (allowed {RELATIVE_TOLERANCE:e})"
@@ -356,4 +360,20 @@ pub fn check(
         println!("platforms: {line}");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn differences_are_fractions_of_the_native_peak_and_nan_fails() {
+        assert_eq!(relative_difference(&[2.0, -4.0], &[2.0, -4.0]), 0.0);
+        assert!((relative_difference(&[2.0, -4.0], &[2.0, -4.4]) - 0.1).abs() < 1e-12);
+        assert_eq!(relative_difference(&[0.0, 0.0], &[0.0, 0.0]), 0.0);
+        assert_eq!(relative_difference(&[0.0], &[1e-300]), f64::INFINITY);
+        assert!(!within_tolerance(relative_difference(&[1.0], &[f64::NAN])));
+        assert!(within_tolerance(1e-10) && !within_tolerance(2e-9));
+        assert_eq!(numbers("x: [1.5, -2e-3] 7"), vec![1.5, -2e-3, 7.0]);
+    }
 }
