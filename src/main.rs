@@ -3,12 +3,10 @@
 
 use std::process::ExitCode;
 
-use clap::Parser;
-
 mod cli;
-use cli::Cli;
 
 fn main() -> ExitCode {
+    cli::timings::start();
     // Output piped into a program that stops reading (`| head`) is not an error of ours: leave
     // quietly instead of reporting println!'s broken-pipe panic.
     let default_hook = std::panic::take_hook();
@@ -23,8 +21,10 @@ fn main() -> ExitCode {
         }
         default_hook(info);
     }));
-    let cli = Cli::parse();
+    let cli = cli::parse();
+    cli::timings::mark("parse arguments");
     let result = cli::run(cli);
+    cli::timings::report();
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -1,5 +1,6 @@
 //! `rotorcrack campbell`: speed sweep, critical speeds, stability threshold.
 
+use std::fmt::Write as _;
 use std::path::Path;
 
 use clap::Args;
@@ -38,7 +39,9 @@ fn whirl_name(w: rotorcrack::analysis::modal::Whirl) -> String {
 pub fn run(a: CampbellArgs) -> Result<()> {
     let speeds_rpm = a.speeds_rpm.points();
     let (file, label) = load(&a.model)?;
+    super::timings::mark("read model");
     let rotor = file.build()?;
+    super::timings::mark("build rotor");
     let speeds: Vec<f64> = speeds_rpm.iter().map(|s| s * RAD_S_PER_RPM).collect();
     let opts = CampbellOptions {
         speeds_rad_s: speeds,
@@ -47,6 +50,7 @@ pub fn run(a: CampbellArgs) -> Result<()> {
         solver: a.solver.into(),
     };
     let res = campbell::run(&rotor, &opts)?;
+    super::timings::mark("solve");
     let to_rpm = |v: f64| v / RAD_S_PER_RPM;
     if let Some(path) = &a.out.csv {
         write_campbell_csv(path, &speeds_rpm, &res)?;
@@ -104,43 +108,50 @@ pub fn run(a: CampbellArgs) -> Result<()> {
         }
         return Ok(());
     }
-    println!("model: {label}");
-    println!(
+    // the table is built in one string and written at once: standard output flushes at every
+    // line otherwise (a write call per speed)
+    let mut out = String::new();
+    let _ = writeln!(out, "model: {label}");
+    let _ = writeln!(
+        out,
         "{} speeds from {} to {} rpm, {} tracked modes",
         speeds_rpm.len(),
         speeds_rpm[0],
         speeds_rpm[speeds_rpm.len() - 1],
         res.modes.len()
     );
-    print!("{:>10}", "rpm");
+    let _ = write!(out, "{:>10}", "rpm");
     for i in 0..res.modes.len() {
-        print!(" {:>13}", format!("mode {} [Hz]", i + 1));
+        let _ = write!(out, " {:>13}", format!("mode {} [Hz]", i + 1));
     }
-    println!();
+    out.push('\n');
     for (k, s) in speeds_rpm.iter().enumerate() {
-        print!("{s:>10.1}");
+        let _ = write!(out, "{s:>10.1}");
         for m in &res.modes {
             let tag = match m.whirl[k] {
                 rotorcrack::analysis::modal::Whirl::Forward => "F",
                 rotorcrack::analysis::modal::Whirl::Backward => "B",
                 rotorcrack::analysis::modal::Whirl::None => " ",
             };
-            print!(
+            let _ = write!(
+                out,
                 " {:>12.3}{tag}",
                 m.frequency_rad_s[k] / (2.0 * std::f64::consts::PI)
             );
         }
-        println!();
+        out.push('\n');
     }
-    println!("(F forward, B backward whirl)");
+    let _ = writeln!(out, "(F forward, B backward whirl)");
     if res.crossings.is_empty() {
-        println!(
+        let _ = writeln!(
+            out,
             "no crossing with the excitation orders {:?} in the range",
             a.orders
         );
     }
     for c in &res.crossings {
-        println!(
+        let _ = writeln!(
+            out,
             "crossing: mode {} ({}) with {}X at {:.2} rpm",
             c.mode + 1,
             whirl_name(c.whirl),
@@ -148,13 +159,15 @@ pub fn run(a: CampbellArgs) -> Result<()> {
             to_rpm(c.speed_rad_s)
         );
     }
-    match res.stability_threshold_rad_s {
+    // writing to a String cannot fail
+    let _ = match res.stability_threshold_rad_s {
         Some(s) if res.unstable_at_start => {
-            println!("stability: already unstable at {:.2} rpm", to_rpm(s))
+            writeln!(out, "stability: already unstable at {:.2} rpm", to_rpm(s))
         }
-        Some(s) => println!("stability threshold: {:.2} rpm", to_rpm(s)),
-        None => println!("stability: no negative log decrement in the range"),
-    }
+        Some(s) => writeln!(out, "stability threshold: {:.2} rpm", to_rpm(s)),
+        None => writeln!(out, "stability: no negative log decrement in the range"),
+    };
+    print!("{out}");
     for w in &res.warnings {
         eprintln!("warning: {w}");
     }

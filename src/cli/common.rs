@@ -151,9 +151,9 @@ pub fn parse_range(flag: &str, text: &str, min: f64) -> Result<Vec<f64>> {
     Ok(Grid::parse(flag, text, min)?.points())
 }
 
-/// Median and minimum time of one call of `f` [s]: each sample runs `f` as often as fits in
-/// about 2 ms, so that short jobs are not dominated by timer resolution.
-pub fn time_it(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Result<(f64, f64)> {
+/// Median, minimum and maximum time of one call of `f` [s]: each sample runs `f` as often as
+/// fits in about 2 ms, so that short jobs are not dominated by timer resolution.
+pub fn time_it(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Result<(f64, f64, f64)> {
     let start = Instant::now();
     f()?; // warm-up, and a first estimate of the cost
     let once = start.elapsed().as_secs_f64();
@@ -167,10 +167,10 @@ pub fn time_it(repeat: usize, mut f: impl FnMut() -> Result<()>) -> Result<(f64,
         t.push(start.elapsed().as_secs_f64() / batch as f64);
     }
     t.sort_by(f64::total_cmp);
-    Ok((t[t.len() / 2], t[0]))
+    Ok((t[t.len() / 2], t[0], t[t.len() - 1]))
 }
 
-/// Median and minimum time of `job`, and the median over samples of the speed-up
+/// Median, minimum and maximum time of `job`, and the median over samples of the speed-up
 /// `scale` × t(`baseline`) / t(`job`), the two timed in turn `repeat` times (after a warm-up of
 /// each), so that the speed-up compares runs made under the same load of the machine.
 pub fn time_against(
@@ -178,7 +178,7 @@ pub fn time_against(
     mut job: impl FnMut() -> Result<()>,
     mut baseline: impl FnMut() -> Result<()>,
     scale: f64,
-) -> Result<(f64, f64, f64)> {
+) -> Result<(f64, f64, f64, f64)> {
     let timed = |f: &mut dyn FnMut() -> Result<()>| -> Result<f64> {
         let start = Instant::now();
         f()?;
@@ -195,5 +195,5 @@ pub fn time_against(
     }
     t.sort_by(f64::total_cmp);
     ratio.sort_by(f64::total_cmp);
-    Ok((t[t.len() / 2], t[0], ratio[ratio.len() / 2]))
+    Ok((t[t.len() / 2], t[0], t[t.len() - 1], ratio[ratio.len() / 2]))
 }

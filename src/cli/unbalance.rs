@@ -46,7 +46,9 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
         ));
     }
     let (file, label) = load(&a.model)?;
+    super::timings::mark("read model");
     let rotor = file.build()?;
+    super::timings::mark("build rotor");
     let mut options = UnbalanceOptions::at_reference_node(
         &rotor,
         speeds_rpm.iter().map(|r| r * RAD_S_PER_RPM).collect(),
@@ -80,6 +82,7 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
     options.extra_nodes = a.at_node.clone();
     let node = options.unbalance[0].node;
     let result = unbalance::run(&rotor, &options)?;
+    super::timings::mark("solve");
     let stations: Vec<(String, usize, Option<usize>)> = result
         .stations
         .iter()
@@ -194,7 +197,9 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let mut out = std::io::stdout().lock();
+    // one buffer for the table: standard output flushes at every line otherwise (a write
+    // call per speed)
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     let _ = writeln!(
         out,
         "model: {label}\nunbalance {} kg·m at {at}; damping ratio {}; amplitude [m] and phase [deg]; \
@@ -229,6 +234,8 @@ pub fn run(a: UnbalanceArgs) -> Result<()> {
             fmax
         );
     }
+    let _ = out.flush();
+    drop(out);
     for w in &result.warnings {
         eprintln!("warning: {w}");
     }

@@ -6,7 +6,8 @@
 //! not shared. A job may instead be judged against a baseline timed in the same run
 //! ([`Job::against`]): the two are sampled in turn, so that a machine that slows down or speeds
 //! up during the run slows both, and the verdict is on the median of the per-sample speed-ups.
-//! The jobs are set up by the functions of [`jobs`], one per topic.
+//! The jobs are set up by the functions of [`jobs`], one per topic; [`processes`] times whole
+//! processes of the binary itself (start-up, parsing, output included).
 
 use clap::Args;
 
@@ -16,6 +17,7 @@ use rotorcrack::{Error, Result};
 use super::common::*;
 
 mod jobs;
+mod processes;
 mod scaling;
 
 #[derive(Args)]
@@ -49,6 +51,8 @@ pub struct Job<'a> {
     pub run: Box<dyn FnMut() -> Result<()> + 'a>,
     /// A baseline to beat by a factor instead of a time target.
     pub baseline: Option<Baseline<'a>>,
+    /// Judge the target on the slowest sample instead of the median ("in every run").
+    pub every_run: bool,
 }
 
 /// What a job is compared with: `run`'s time times `scale` against the job's time (e.g. 10 for
@@ -74,6 +78,7 @@ impl<'a> Job<'a> {
             max_repeat: usize::MAX,
             run: Box::new(run),
             baseline: None,
+            every_run: false,
         }
     }
 
@@ -95,6 +100,12 @@ impl<'a> Job<'a> {
             run: Box::new(baseline),
         });
         job
+    }
+
+    /// The target holds for every sample (the maximum), not only the median.
+    pub fn in_every_run(mut self) -> Self {
+        self.every_run = true;
+        self
     }
 
     /// At most `n` samples.
@@ -131,11 +142,11 @@ pub fn run(a: BenchArgs) -> Result<()> {
         rayon::current_num_threads()
     );
     println!(
-        "{:<70} {:>11} {:>11} {:>16}  verdict",
-        "job", "median", "min", "target"
+        "{:<70} {:>11} {:>11} {:>11} {:>16}  verdict",
+        "job", "median", "min", "max", "target"
     );
     let mut missed = Vec::new();
-    let topics: [Topic; 8] = [
+    let topics: [Topic; 9] = [
         jobs::crack,
         jobs::modal,
         jobs::campbell,
@@ -144,6 +155,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         jobs::sweep,
         jobs::real_rotors,
         jobs::running_machine,
+        processes::whole_processes,
     ];
     for topic in topics {
         for mut job in topic(&rotor)? {
@@ -154,8 +166,8 @@ pub fn run(a: BenchArgs) -> Result<()> {
                 continue;
             }
             let repeat = a.repeat.min(job.max_repeat);
-            let (median, min, target, verdict) = if let Some(base) = job.baseline.as_mut() {
-                let (median, min, ratio) =
+            let (median, min, max, target, verdict) = if let Some(base) = job.baseline.as_mut() {
+                let (median, min, max, ratio) =
                     time_against(repeat, &mut job.run, &mut base.run, base.scale)?;
                 let target = format!("{:.0}× {}", base.speedup, base.label);
                 let verdict = if ratio >= base.speedup {
@@ -167,29 +179,36 @@ pub fn run(a: BenchArgs) -> Result<()> {
                     ));
                     format!("MISSED ({ratio:.1}×)")
                 };
-                (median, min, target, verdict)
+                (median, min, max, target, verdict)
             } else {
-                let (median, min) = time_it(repeat, &mut job.run)?;
+                let (median, min, max) = time_it(repeat, &mut job.run)?;
+                // the median, or the slowest sample for a target that holds in every run
+                let (judged, which) = if job.every_run {
+                    (max, "max")
+                } else {
+                    (median, "median")
+                };
                 let (target, verdict) = match job.target_s {
-                    Some(t) if median <= t => (seconds(t), "met".to_string()),
+                    Some(t) if judged <= t => (seconds(t), "met".to_string()),
                     Some(t) => {
                         missed.push(format!(
-                            "{}: {} > {}",
+                            "{}: {which} {} > {}",
                             job.name,
-                            seconds(median),
+                            seconds(judged),
                             seconds(t)
                         ));
-                        (seconds(t), "MISSED".to_string())
+                        (seconds(t), format!("MISSED ({which})"))
                     }
                     None => ("-".to_string(), String::new()),
                 };
-                (median, min, target, verdict)
+                (median, min, max, target, verdict)
             };
             println!(
-                "{:<70} {:>11} {:>11} {:>16}  {verdict}",
+                "{:<70} {:>11} {:>11} {:>11} {:>16}  {verdict}",
                 job.name,
                 seconds(median),
                 seconds(min),
+                seconds(max),
                 target
             );
         }
