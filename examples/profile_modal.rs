@@ -111,6 +111,11 @@ fn transient(
         ..Default::default()
     };
     let mut sim = Simulator::new(&cracked, options).unwrap();
+    // the ramp's acceleration [rad/s²]: RAMP_RATE, else 500 (28.8 is 500 → 6000 rpm in 20 s)
+    let ramp_rate: f64 = std::env::var("RAMP_RATE")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(500.0);
     let t = std::time::Instant::now();
     let steps = 200_000;
     if modal {
@@ -120,8 +125,8 @@ fn transient(
     for k in 0..if modal { 0 } else { steps } {
         let segment = if ramp {
             SpeedSegment {
-                start_rad_s: speed + 500.0 * 1e-4 * k as f64,
-                acceleration_rad_s2: 500.0,
+                start_rad_s: speed + ramp_rate * 1e-4 * k as f64,
+                acceleration_rad_s2: ramp_rate,
             }
         } else if held {
             SpeedSegment::constant(speed + (k / 10) as f64 * 1e-3)
@@ -131,8 +136,9 @@ fn transient(
         sim.step(1e-4, segment, [0.0, 0.0]).unwrap();
     }
     println!(
-        "{:.3} µs per step ({} coordinates)",
+        "{:.3} µs per step ({} coordinates, {} factorisations)",
         t.elapsed().as_secs_f64() / steps as f64 * 1e6,
-        sim.dof_count()
+        sim.dof_count(),
+        sim.factorisation_count()
     );
 }

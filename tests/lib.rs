@@ -42,6 +42,7 @@ mod sweep_crack_map;
 mod tap_test_identify;
 mod transient_input_timing;
 mod transient_newmark;
+mod transient_ramp_reuse;
 mod transient_reduced;
 mod transient_spinup_conservation;
 mod transient_torque_drive;

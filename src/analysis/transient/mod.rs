@@ -65,7 +65,9 @@ use breathing_update::Breathing;
 use loads::Forcing;
 use reduction::Reduction;
 use simulator::{finite, internal_steps};
-use step_solver::{DenseParts, Effective, StepSolver, solve_small, woodbury};
+use step_solver::{
+    DenseParts, Effective, MAX_CORRECTIONS, REUSE_TOLERANCE, StepSolver, solve_small, woodbury,
+};
 
 /// Internal steps shorter than this \[s\] are taken as a Taylor step of the current motion
 /// instead of a Newmark step: below it the effective matrix's $(4/h^2)M$ exceeds the stiffness
@@ -260,9 +262,16 @@ pub struct Simulator {
     external: Vec<Forcing>,
     /// the two DOFs each external load acts on
     external_dofs: Vec<[Option<usize>; 2]>,
+    /// over a speed ramp, solve with the factorisation of a nearby speed and correct
+    /// (`step_solver::Effective`); off: factorise at every new speed
+    reuse_factorisation: bool,
+    /// effective matrices factorised so far (a diagnostic)
+    factorisations: usize,
     // work space
     rhs: Vec<f64>,
     tmp: Vec<f64>,
+    /// two vectors for the ramp's corrections
+    correction: Vec<f64>,
     kernels: Vec<Matrix4<f64>>,
     small: Vec<f64>,
 }

@@ -166,8 +166,11 @@ impl Simulator {
                 .bearings
                 .iter()
                 .any(|(_, b)| !b.speeds_rad_s.is_empty()),
+            reuse_factorisation: true,
+            factorisations: 0,
             rhs: vec![0.0; n],
             tmp: vec![0.0; 2 * n],
+            correction: vec![0.0; 2 * n],
             small: vec![0.0; m4 * (m4 + 2)],
             rotor: rotor.clone(),
             reduced_kc: None,
@@ -412,6 +415,21 @@ impl Simulator {
         self.state.acceleration = f;
         self.state.inputs = Some(inputs);
         Ok(())
+    }
+
+    /// Over a speed ramp, factorise the step's matrix at every new speed (`true`) instead of
+    /// solving with the factorisation of a nearby speed and correcting for the difference to a
+    /// relative 1e-12 (the default, `false`; docs/physics.md "Run-ups"). Either way the step
+    /// solves the same Newmark equations; the exact way costs a band LU and the breathing
+    /// update's solves at every step.
+    pub fn factorise_every_speed(&mut self, every: bool) {
+        self.reuse_factorisation = !every;
+    }
+
+    /// How often the step's effective matrix has been factorised so far (once per step length
+    /// at constant speed; over a ramp, once per stretch of speeds the corrections cover).
+    pub fn factorisation_count(&self) -> usize {
+        self.factorisations
     }
 
     /// The rotor being simulated.

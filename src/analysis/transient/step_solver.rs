@@ -9,10 +9,36 @@ use crate::error::{Error, Result};
 use crate::linalg::banded::{Banded, BandedLu};
 use breathing_update::Breathing;
 
+/// Largest relative size of the neglected remainder when a step over a speed ramp is solved
+/// with the factorisation of a nearby speed (see [`Effective::solving`]).
+pub(super) const REUSE_TOLERANCE: f64 = 1e-12;
+
+/// Corrections a step may take before the effective matrix is factorised anew at the step's
+/// own speed; a step that needed more than [`KEEP_AFTER`] has the next step refactorise.
+pub(super) const MAX_CORRECTIONS: usize = 4;
+pub(super) const KEEP_AFTER: usize = 1;
+
 /// Factorised effective matrix at one (Ω, Ω̇, h).
+///
+/// Over a speed ramp, S changes with Ω and Ω̇ only through $\Delta S = (2/h)\Delta\Omega\,G +
+/// \Delta\dot\Omega\,K_{st}$. A step at (Ω, Ω̇) near the factorised (Ω₀, Ω̇₀) (`solving` ≠
+/// `key`) is solved with the factorisation of $A_0 = S_0 + U\Delta U^T$ (the breathing update
+/// included) as the Neumann series $x = \sum_k \delta_k$, $\delta_0 = A_0^{-1}b$,
+/// $\delta_k = -A_0^{-1}\Delta S\,\delta_{k-1}$, whose ratio is
+/// $\rho = \|A_0^{-1}\Delta S\| \approx h|\Delta\Omega|\,\|M^{-1}G\|/2$: about 1e-6 per 0.01 rad/s
+/// at h = 1e-4 s, so one correction covers about that much speed. The series stops when the estimated remainder $\|\delta_k\|^2/\|\delta_{k-1}\|$ is
+/// below [`REUSE_TOLERANCE`] × ‖x‖, i.e. the step solves the Newmark equations with a matrix
+/// within 1e-12 of the exact one; a step that needs more than [`KEEP_AFTER`] corrections makes
+/// the next one refactorise at its own speed, and one that does not converge in
+/// [`MAX_CORRECTIONS`] is solved again after refactorising.
 #[derive(Debug, Clone)]
 pub(super) struct Effective {
+    /// (Ω₀, Ω̇₀, h) of the factorisation
     pub(super) key: [f64; 3],
+    /// (Ω, Ω̇) of the step being solved
+    pub(super) solving: [f64; 2],
+    /// corrections the last step took (refactorise when above [`KEEP_AFTER`])
+    pub(super) corrections: usize,
     /// solves with the effective matrix S
     pub(super) solver: StepSolver,
     /// $W = S^{-1}U$ (columns)
@@ -234,11 +260,29 @@ pub(super) fn solve_small(a: &mut [f64], b: &mut [f64], n: usize) -> Result<()> 
 }
 
 impl Simulator {
+    /// Make the effective matrix ready for a step at (Ω, Ω̇, h): kept when it was factorised for
+    /// these, or for a nearby speed and acceleration on a ramp with the same h (the step then
+    /// corrects for the difference, [`Effective`]), else factorised anew.
     pub(super) fn effective(&mut self, speed: f64, accel: f64, h: f64) -> Result<()> {
         let key = [speed, accel, h];
-        if self.effective.as_ref().is_some_and(|e| e.key == key) {
-            return Ok(());
+        let reuse = self.reuse_factorisation && self.reduction.is_none() && !self.speed_dependent;
+        if let Some(e) = self.effective.as_mut() {
+            let near = reuse
+                && e.key[2] == h
+                && e.corrections <= KEEP_AFTER
+                && matches!(e.solver, StepSolver::Band { .. });
+            if e.key == key || near {
+                e.solving = [speed, accel];
+                return Ok(());
+            }
         }
+        self.factorise(speed, accel, h)
+    }
+
+    /// Factorise the effective matrix at (Ω, Ω̇, h) (see [`Simulator::effective`]).
+    pub(super) fn factorise(&mut self, speed: f64, accel: f64, h: f64) -> Result<()> {
+        let key = [speed, accel, h];
+        self.factorisations += 1;
         // K + (2/h)(C + C_s) + (4/h²)M and C + C_s change only with h, and with the speed when
         // a bearing's coefficients are tabulated against it
         let static_key = [if self.speed_dependent { speed } else { 0.0 }, h];
@@ -305,6 +349,8 @@ impl Simulator {
         let bearings = self.rotor.bearing_coefficients_at(speed)?;
         self.effective = Some(Effective {
             key,
+            solving: [speed, accel],
+            corrections: 0,
             solver,
             w,
             z,

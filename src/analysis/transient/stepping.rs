@@ -168,10 +168,17 @@ impl Simulator {
             *t2 = a1 * u + v;
         }
         let eff = self.effective.as_mut().expect("factorised above");
+        // (ΔΩ, ΔΩ̇) of this step from the factorised ones (zero but on a ramp, [`Effective`])
+        let change = [eff.solving[0] - eff.key[0], eff.solving[1] - eff.key[1]];
         match &mut eff.solver {
             StepSolver::Dense(d) => d.solve(x1, x2, rhs),
             StepSolver::Band { lu, damping } => {
                 mul_add_pair(&self.mass, x1, damping, x2, rhs);
+                if change[0] != 0.0 {
+                    // D = C + C_s + ΩG at this step's speed (kept out of the first correction,
+                    // whose size estimates the series' ratio)
+                    self.gyroscopic.mul_add(change[0], x2, rhs);
+                }
                 lu.solve_in_place(rhs);
             }
         }
@@ -187,6 +194,11 @@ impl Simulator {
                 rhs,
             )?;
         }
+        if change != [0.0, 0.0] && !self.correct_ramp(h, change, rhs)? {
+            // too far from the factorised speed: factorise at this one and solve again
+            self.factorise(speed1, accel, h)?;
+            return self.solve_step(h, angle1, speed1, accel, probe_force_n, external, rhs, tmp);
+        }
         if rhs.iter().any(|v| !v.is_finite()) {
             return Err(Error::numerical(
                 "time step",
@@ -194,6 +206,55 @@ impl Simulator {
             ));
         }
         Ok(())
+    }
+
+    /// Add to `x` = $A_0^{-1}b$ the Neumann terms $\delta_k = -A_0^{-1}\Delta S\,\delta_{k-1}$ of a
+    /// step solved with the factorisation of a nearby (Ω₀, Ω̇₀), `change` = (ΔΩ, ΔΩ̇) (see
+    /// [`Effective`]); false when the series did not reach the tolerance in
+    /// [`MAX_CORRECTIONS`] terms.
+    fn correct_ramp(&mut self, h: f64, change: [f64; 2], x: &mut [f64]) -> Result<bool> {
+        let n = x.len();
+        let eff = self.effective.as_mut().expect("factorised above");
+        let StepSolver::Band { lu, .. } = &eff.solver else {
+            return Ok(false);
+        };
+        let norm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let (prev, next) = self.correction.split_at_mut(n);
+        let (mut prev, mut next) = (&mut prev[..], &mut next[..n]);
+        prev.copy_from_slice(x);
+        let mut prev_norm = norm(prev);
+        for k in 1..=MAX_CORRECTIONS {
+            next.iter_mut().for_each(|v| *v = 0.0);
+            self.gyroscopic.mul_add(-2.0 * change[0] / h, prev, next);
+            if change[1] != 0.0 {
+                self.k_st.mul_add(-change[1], prev, next);
+            }
+            lu.solve_in_place(next);
+            if !self.breathing.is_empty() {
+                woodbury(
+                    &self.breathing,
+                    &self.kernels,
+                    &eff.w,
+                    &eff.z,
+                    &mut self.small,
+                    next,
+                )?;
+            }
+            x.iter_mut().zip(next.iter()).for_each(|(a, d)| *a += d);
+            let next_norm = norm(next);
+            if !next_norm.is_finite() {
+                break;
+            }
+            // the next term is about ρ‖δ_k‖ with ρ ≈ ‖δ_k‖/‖δ_{k-1}‖
+            if next_norm * next_norm <= REUSE_TOLERANCE * norm(x) * prev_norm {
+                eff.corrections = k;
+                return Ok(true);
+            }
+            std::mem::swap(&mut prev, &mut next);
+            prev_norm = next_norm;
+        }
+        eff.corrections = MAX_CORRECTIONS + 1;
+        Ok(false)
     }
 
     /// Advance by `duration_s` in equal internal steps no longer than `max_step_s` (exactly

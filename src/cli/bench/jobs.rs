@@ -237,13 +237,14 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
         ..Default::default()
     };
     let (h, steps, accel) = (1e-4, 10_000, 500.0);
-    // how the speed goes over the second: held, ramped (refactorised every step), or held for
-    // 1 ms at a time and then changed (a master that sets the speed at each communication
-    // point of 1 ms: one refactorisation per 10 steps)
+    // how the speed goes over the second: held, ramped at an acceleration [rad/s²] (the step
+    // matrix of a nearby speed corrected, refactorised when the corrections no longer cover the
+    // change), or held for 1 ms at a time and then changed (a master that sets the speed at each
+    // communication point of 1 ms)
     #[derive(Clone, Copy)]
     enum Speed {
         Constant,
-        Ramp,
+        Ramp(f64),
         HeldPerMillisecond,
     }
     let second = |sim: Simulator, how: Speed| {
@@ -251,7 +252,7 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
             let mut s = sim.clone();
             for k in 0..steps {
                 let segment = match how {
-                    Speed::Ramp => SpeedSegment {
+                    Speed::Ramp(accel) => SpeedSegment {
                         start_rad_s: speed + accel * (k as f64 * h),
                         acceleration_rad_s2: accel,
                     },
@@ -289,10 +290,23 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
             second(full.clone(), Speed::Constant),
         )
         .repeat_at_most(10),
-        Job::new(
-            "time response, 1 s at 10 kHz, speed ramp (refactorised every step)",
-            None,
-            second(full.clone(), Speed::Ramp),
+        // issue 31: a ramped step within 2× of a constant-speed step, the two timed in turn
+        Job::against(
+            "time response, 1 s at 10 kHz, steep ramp (500 rad/s², 0.05 rad/s a step)",
+            "constant speed",
+            0.5,
+            1.0,
+            second(full.clone(), Speed::Constant),
+            second(full.clone(), Speed::Ramp(accel)),
+        )
+        .repeat_at_most(5),
+        Job::against(
+            "time response, 1 s at 10 kHz, run-up 500 → 6000 rpm in 20 s (28.8 rad/s²)",
+            "constant speed",
+            0.5,
+            1.0,
+            second(full.clone(), Speed::Constant),
+            second(full.clone(), Speed::Ramp(28.8)),
         )
         .repeat_at_most(5),
         Job::new(

@@ -169,7 +169,12 @@ pub fn run(a: BenchArgs) -> Result<()> {
             let (median, min, max, target, verdict) = if let Some(base) = job.baseline.as_mut() {
                 let (median, min, max, ratio) =
                     time_against(repeat, &mut job.run, &mut base.run, base.scale)?;
-                let target = format!("{:.0}× {}", base.speedup, base.label);
+                // a factor below 1 is a slowdown allowed ("0.5× constant speed": at most 2×)
+                let target = if base.speedup < 1.0 {
+                    format!("{}× {}", base.speedup, base.label)
+                } else {
+                    format!("{:.0}× {}", base.speedup, base.label)
+                };
                 let verdict = if ratio >= base.speedup {
                     format!("met ({ratio:.1}×)")
                 } else {
