@@ -32,17 +32,19 @@
 //! amplitudes to 0.5 % there). $K_{ii}$ holds the shaft only (bearings sit on kept nodes), so
 //! T does not depend on the speed.
 
-use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
 
 use crate::analysis::modal::dense::symmetric_generalized;
 use crate::element::DOF_PER_NODE;
 use crate::error::{Error, Result};
-use crate::linalg::banded::{Band, Banded};
+use crate::linalg::banded::{Band, Banded, BandedCholesky};
+use crate::linalg::krylov::lanczos_shift_invert;
 use crate::model::rotor::Rotor;
 
-/// Largest free-DOF count reduced (the split and the fixed-interface modes are computed with
-/// dense matrices: 4 000 DOFs need 128 MB per matrix and a few seconds).
+/// Largest free-DOF count reduced. The constraint modes, static vectors and fixed-interface
+/// modes are band computations (Cholesky, products, shift-invert Lanczos per decoupled group of
+/// DOFs), but an interior whose bending planes couple is solved densely (4 000 DOFs: 128 MB per
+/// matrix and seconds), and T is kept as a dense n × r matrix.
 pub const MAX_DOFS: usize = 4000;
 
 /// Residual-inertia directions whose weight (an eigenvalue of their Gram matrix) is at least
@@ -111,82 +113,96 @@ impl Reduction {
                 ),
             ));
         }
+        // K_ii and M_ii keep the band (removing kept DOFs only narrows it): every operation
+        // below is a band product or a band Cholesky solve, and the modes come from Lanczos
         let (k, _) = rotor.stiffness_damping_band(0.0)?;
-        let k = k.to_dense()?;
-        let m = rotor.mass_band().to_dense()?;
-        let sym = |a: &Mat<f64>, i: usize, j: usize| 0.5 * (a[(i, j)] + a[(j, i)]);
-        let k_ii = Mat::<f64>::from_fn(ni, ni, |r, c| sym(&k, interior[r], interior[c]));
-        let m_ii = Mat::<f64>::from_fn(ni, ni, |r, c| sym(&m, interior[r], interior[c]));
-        let k_ib = Mat::<f64>::from_fn(ni, nb, |r, c| k[(interior[r], boundary[c])]);
+        let m = rotor.mass_band();
+        let k_ii = k.submatrix(&interior);
+        let m_ii = m.submatrix(&interior);
+        // the interior rows of column `b` of a full matrix (K_ib, M_ib)
+        let column =
+            |a: &Banded, b: usize| -> Vec<f64> { interior.iter().map(|&i| a.get(i, b)).collect() };
+        let m_times = |x: &[f64]| -> Vec<f64> {
+            let mut y = vec![0.0; ni];
+            m_ii.mul_add(1.0, x, &mut y);
+            y
+        };
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let mut columns: Vec<Vec<f64>> = Vec::new(); // interior parts of Φ, Φ_s
         let mut frequencies_hz = Vec::new();
-        let mut psi = Mat::<f64>::zeros(ni, nb);
+        let mut psi: Vec<Vec<f64>> = vec![vec![0.0; ni]; nb];
         if ni > 0 {
-            let llt = k_ii.llt(Side::Lower).map_err(|_| {
+            let chol = BandedCholesky::factor_combination(&[(1.0, &k_ii)]).map_err(|_| {
                 Error::unsolvable(
                     "the reduced model needs the kept nodes to hold the shaft in place (with \
                      them fixed, the rest of the shaft is a mechanism): keep more nodes or use \
                      the full model",
                 )
             })?;
-            psi = -llt.solve(&k_ib);
+            let solve = |mut x: Vec<f64>| {
+                chol.solve_in_place(&mut x);
+                x
+            };
+            for (c, &b) in boundary.iter().enumerate() {
+                psi[c] = solve(column(&k, b).into_iter().map(|v| -v).collect());
+            }
             if modes > 0 {
-                let pairs = symmetric_generalized(&k_ii, &m_ii)?;
-                for (value, vector) in pairs.values.iter().zip(pairs.vectors).take(modes) {
+                for (value, vector) in fixed_interface_modes(&k_ii, &m_ii, modes)? {
                     frequencies_hz.push(value.max(0.0).sqrt() / (2.0 * std::f64::consts::PI));
                     columns.push(vector);
                 }
             }
-            let as_mat = |v: &[Vec<f64>]| Mat::<f64>::from_fn(ni, v.len(), |r, c| v[c][r]);
-            let m_times = |x: &[f64]| -> Vec<f64> {
-                let xm = Mat::<f64>::from_fn(ni, 1, |r, _| x[r]);
-                let y = &m_ii * &xm;
-                (0..ni).map(|r| y[(r, 0)]).collect()
-            };
-            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
             // candidates: gravity's static vector, then the residual-inertia directions
             let mut candidates: Vec<Vec<f64>> = loads
                 .iter()
-                .map(|load| {
-                    let rhs = Mat::<f64>::from_fn(ni, 1, |r, _| load[interior[r]]);
-                    let x = llt.solve(&rhs);
-                    (0..ni).map(|r| x[(r, 0)]).collect()
-                })
+                .map(|load| solve(interior.iter().map(|&i| load[i]).collect()))
                 .collect();
             if nb > 0 {
                 // the interior's static response to the inertia of unit accelerations of the
                 // kept DOFs, K_ii⁻¹(M_ib + M_ii Ψ), out of the modes' span: what the truncated
                 // modes would have carried to first order in (ω/ω_truncated)²
-                let m_ib = Mat::<f64>::from_fn(ni, nb, |r, c| m[(interior[r], boundary[c])]);
-                let mut x = llt.solve(&(&m_ib + &m_ii * &psi));
-                if !columns.is_empty() {
-                    let phi = as_mat(&columns);
+                let mut x: Vec<Vec<f64>> = boundary
+                    .iter()
+                    .zip(&psi)
+                    .map(|(&b, psi_c)| {
+                        let mut rhs = column(m, b);
+                        m_ii.mul_add(1.0, psi_c, &mut rhs);
+                        solve(rhs)
+                    })
+                    .collect();
+                for col in &mut x {
                     for _ in 0..2 {
-                        let coef = phi.transpose() * (&m_ii * &x);
-                        x -= &phi * &coef;
-                    }
-                }
-                // equal weight for every kept DOF, then the dominant directions
-                for c in 0..nb {
-                    let col: Vec<f64> = (0..ni).map(|r| x[(r, c)]).collect();
-                    let norm = dot(&col, &m_times(&col)).sqrt();
-                    if norm > 0.0 {
-                        for r in 0..ni {
-                            x[(r, c)] /= norm;
+                        let mx = m_times(col);
+                        let coef: Vec<f64> = columns.iter().map(|phi| dot(phi, &mx)).collect();
+                        for (phi, c) in columns.iter().zip(coef) {
+                            col.iter_mut().zip(phi).for_each(|(v, p)| *v -= c * p);
                         }
                     }
+                    // equal weight for every kept DOF
+                    let norm = dot(col, &m_times(col)).sqrt();
+                    if norm > 0.0 {
+                        col.iter_mut().for_each(|v| *v /= norm);
+                    }
                 }
-                let gram = x.transpose() * (&m_ii * &x);
-                let gram = Mat::<f64>::from_fn(nb, nb, |a, b| 0.5 * (gram[(a, b)] + gram[(b, a)]));
+                // the dominant directions: eigenvectors of the Gram matrix XᵀM_iiX
+                let mx: Vec<Vec<f64>> = x.iter().map(|c| m_times(c)).collect();
+                let gram = Mat::<f64>::from_fn(nb, nb, |a, b| {
+                    0.5 * (dot(&x[a], &mx[b]) + dot(&x[b], &mx[a]))
+                });
                 let eig = gram
                     .self_adjoint_eigen(Side::Lower)
                     .map_err(|e| Error::numerical("Craig–Bampton reduction", format!("{e:?}")))?;
                 let values = eig.S().column_vector();
+                let u = eig.U();
                 let largest = (0..nb).map(|k| values[k]).fold(0.0, f64::max);
-                let directions = &x * eig.U();
                 for k in (0..nb).rev() {
                     if largest > 0.0 && values[k] >= RESIDUAL_SHARE * largest {
-                        candidates.push((0..ni).map(|r| directions[(r, k)]).collect());
+                        let mut d = vec![0.0; ni];
+                        for (c, col) in x.iter().enumerate() {
+                            let w = u[(c, k)];
+                            d.iter_mut().zip(col).for_each(|(v, x)| *v += w * x);
+                        }
+                        candidates.push(d);
                     }
                 }
             }
@@ -219,7 +235,7 @@ impl Reduction {
         for (c, &d) in boundary.iter().enumerate() {
             t[(d, c)] = 1.0;
             for (row, &di) in interior.iter().enumerate() {
-                t[(di, c)] = psi[(row, c)];
+                t[(di, c)] = psi[c][row];
             }
         }
         for (j, col) in columns.iter().enumerate() {
@@ -313,4 +329,75 @@ impl Reduction {
         }
         q
     }
+}
+
+/// The `modes` lowest pairs (ω², M_ii-orthonormal vector) of $K_{ii}\phi = \omega^2M_{ii}\phi$,
+/// ascending. The interior splits into the groups of DOFs that no entry of K_ii or M_ii couples
+/// (an isotropic shaft's two bending planes): each group's pairs come from shift-invert Lanczos
+/// on its band, so a frequency repeated across the planes is found in both, which a single
+/// Krylov space finds only through rounding. An interior that is one group is solved densely.
+fn fixed_interface_modes(
+    k_ii: &Banded,
+    m_ii: &Banded,
+    modes: usize,
+) -> Result<Vec<(f64, Vec<f64>)>> {
+    let n = k_ii.size();
+    // connected groups of the coupling graph (union–find over the band entries)
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for a in [k_ii, m_ii] {
+        for i in 0..n {
+            let (lo, row) = a.row(i);
+            for (j, v) in (lo..).zip(row) {
+                if *v != 0.0 && j != i {
+                    let (ri, rj) = (root(&mut parent, i), root(&mut parent, j));
+                    parent[ri.max(rj)] = ri.min(rj);
+                }
+            }
+        }
+    }
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut group_of = vec![usize::MAX; n];
+    for i in 0..n {
+        let r = root(&mut parent, i);
+        if group_of[r] == usize::MAX {
+            group_of[r] = groups.len();
+            groups.push(Vec::new());
+        }
+        groups[group_of[r]].push(i);
+    }
+    let mut pairs: Vec<(f64, Vec<f64>)> = Vec::new();
+    if groups.len() == 1 {
+        let dense = symmetric_generalized(&k_ii.to_dense()?, &m_ii.to_dense()?)?;
+        pairs.extend(dense.values.into_iter().zip(dense.vectors).take(modes));
+    } else {
+        for g in &groups {
+            let want = modes.min(g.len());
+            if want == 0 {
+                continue;
+            }
+            let (kg, mg) = (k_ii.submatrix(g), m_ii.submatrix(g));
+            let found = if g.len() <= 2 * want + 10 {
+                symmetric_generalized(&kg.to_dense()?, &mg.to_dense()?)?
+            } else {
+                lanczos_shift_invert(&kg, &mg, want, 0.0, None)?
+            };
+            for (value, vector) in found.values.into_iter().zip(found.vectors).take(want) {
+                let mut full = vec![0.0; n];
+                for (&i, v) in g.iter().zip(vector) {
+                    full[i] = v;
+                }
+                pairs.push((value, full));
+            }
+        }
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        pairs.truncate(modes);
+    }
+    Ok(pairs)
 }

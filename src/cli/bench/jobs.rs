@@ -395,7 +395,47 @@ pub fn time_response(rotor: &Rotor) -> Result<Vec<Job<'_>>> {
             move || Simulator::new(&cracked, options(&cracked, 0)).map(|_| ()),
         )
         .repeat_at_most(5),
+        // issue 31: the reduced model's set-up (split, constraint modes, 12 fixed-interface
+        // modes by band Lanczos, static vectors, projection) on the paper rotor meshed finer,
+        // with a crack at 0.35 L: what an FMU pays at initialisation
+        reduced_setup(100, Some(15.0 * MILLISECOND))?,
+        reduced_setup(400, None)?,
     ])
+}
+
+/// The paper rotor with `elements` shaft elements and a crack (α/R 0.5) at 0.35 L.
+fn paper_rotor_meshed(elements: i64) -> Result<Rotor> {
+    let mut file = rotorcrack::model::file::ModelFile::default_model();
+    file.shaft.elements = Some(elements);
+    let mut def = file.build()?.definition;
+    def.cracks.push(CrackDefinition {
+        position_m: 0.35 * def.length_m,
+        depth_ratio: 0.5,
+        orientation_rad: 0.0,
+    });
+    Rotor::new(def)
+}
+
+/// The set-up of a 12-mode reduced simulator of the paper rotor with `elements` elements.
+fn reduced_setup(elements: i64, target_s: Option<f64>) -> Result<Job<'static>> {
+    let rotor = paper_rotor_meshed(elements)?;
+    let options = SimulationOptions {
+        gravity: true,
+        damping_ratio: 0.02,
+        initial: InitialState::Static,
+        initial_speed_rad_s: 1800.0 * RAD_S_PER_RPM,
+        reduced_modes: 12,
+        ..Default::default()
+    };
+    Ok(Job::new(
+        format!(
+            "reduced simulator set-up, 12 modes, paper rotor with {elements} elements ({} DOFs)",
+            rotor.dof_count()
+        ),
+        target_s,
+        move || Simulator::new(&rotor, options.clone()).map(|_| ()),
+    )
+    .repeat_at_most(5))
 }
 
 /// Cracks identified from the 8 lowest standstill frequencies of the model, made by the forward
