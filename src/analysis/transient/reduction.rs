@@ -401,3 +401,57 @@ fn fixed_interface_modes(
     }
     Ok(pairs)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::file::ModelFile;
+
+    #[test]
+    fn band_fixed_interface_modes_are_the_dense_ones() {
+        // the paper rotor meshed with 60 elements, every 7th node held: an isotropic interior
+        // of two decoupled bending planes, whose frequencies all come in repeated pairs
+        let mut file = ModelFile::default_model();
+        file.shaft.elements = Some(60);
+        let rotor = file.build().unwrap();
+        let n = rotor.dof_count();
+        let held: Vec<usize> = (0..rotor.node_count())
+            .step_by(7)
+            .flat_map(|node| (0..DOF_PER_NODE).map(move |l| (node, l)))
+            .filter_map(|(node, l)| rotor.reduced(node, l))
+            .collect();
+        let interior: Vec<usize> = (0..n).filter(|d| !held.contains(d)).collect();
+        let (k, _) = rotor.stiffness_damping_band(0.0).unwrap();
+        let (k_ii, m_ii) = (
+            k.submatrix(&interior),
+            rotor.mass_band().submatrix(&interior),
+        );
+        let band = fixed_interface_modes(&k_ii, &m_ii, 12).unwrap();
+        let dense =
+            symmetric_generalized(&k_ii.to_dense().unwrap(), &m_ii.to_dense().unwrap()).unwrap();
+        assert_eq!(band.len(), 12);
+        for (i, (value, vector)) in band.iter().enumerate() {
+            let reference = dense.values[i];
+            assert!(
+                (value - reference).abs() <= 1e-9 * reference,
+                "mode {i}: {value} against {reference}"
+            );
+            // an eigenvector of the pencil: ‖Kφ − λMφ‖ small against ‖Kφ‖
+            let (mut kx, mut mx) = (vec![0.0; vector.len()], vec![0.0; vector.len()]);
+            k_ii.mul_add(1.0, vector, &mut kx);
+            m_ii.mul_add(1.0, vector, &mut mx);
+            let residual: f64 = kx
+                .iter()
+                .zip(&mx)
+                .map(|(a, b)| (a - value * b).powi(2))
+                .sum();
+            let scale: f64 = kx.iter().map(|a| a * a).sum();
+            assert!(residual.sqrt() <= 1e-8 * scale.sqrt(), "mode {i}");
+        }
+        // the repeated pairs are found whole: values 2j and 2j+1 agree
+        for j in 0..6 {
+            let (a, b) = (band[2 * j].0, band[2 * j + 1].0);
+            assert!((a - b).abs() <= 1e-9 * a, "pair {j}: {a} and {b}");
+        }
+    }
+}
