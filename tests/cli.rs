@@ -977,3 +977,36 @@ fn one_value_grids_and_shapes_need_json() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--json"));
 }
+
+#[test]
+fn campbell_ends_where_the_bearing_tables_end_unless_told() {
+    // the compressor's journal bearings are tabulated to 12 000 rpm: beyond, they would be
+    // extrapolated, so the default diagram stops there (as `report` does)
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/models/stepped_compressor.toml"
+    );
+    let v = json(&["campbell", model, "--modes", "4", "--json"]);
+    let speeds: Vec<f64> = v["speeds_rpm"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_f64().unwrap())
+        .collect();
+    assert_eq!(speeds.len(), 61);
+    assert_eq!(speeds[0], 0.0);
+    assert!((speeds[60] - 12000.0).abs() < 1e-9, "{}", speeds[60]);
+    // a model without tables keeps 0 to 30 000 rpm; a grid given is taken as it is
+    let v = json(&["campbell", "--modes", "4", "--json"]);
+    assert_eq!(v["speeds_rpm"].as_array().unwrap().last().unwrap(), 30000.0);
+    let v = json(&[
+        "campbell",
+        model,
+        "--modes",
+        "4",
+        "--speeds-rpm",
+        "0:15000:11",
+        "--json",
+    ]);
+    assert_eq!(v["speeds_rpm"].as_array().unwrap().last().unwrap(), 15000.0);
+}

@@ -38,6 +38,27 @@ pub const CAMPBELL_SPEEDS_RPM: Grid = Grid {
     count: 61,
 };
 
+/// The Campbell grid when none is given, for `rotor` \[rpm\]: [`CAMPBELL_SPEEDS_RPM`], but
+/// ending at the last speed of the shortest bearing coefficient table when that comes first
+/// (beyond its table a bearing is extrapolated: the diagram ends where the data end).
+pub fn default_campbell_speeds_rpm(rotor: &crate::model::rotor::Rotor) -> Grid {
+    let stop = rotor
+        .definition
+        .bearings
+        .iter()
+        .filter_map(|(_, b)| {
+            b.speeds_rad_s
+                .last()
+                .map(|s| s * 30.0 / std::f64::consts::PI)
+        })
+        .filter(|s| *s > 0.0)
+        .fold(CAMPBELL_SPEEDS_RPM.stop, f64::min);
+    Grid {
+        stop,
+        ..CAMPBELL_SPEEDS_RPM
+    }
+}
+
 impl Grid {
     /// Read `START:STOP:COUNT`, or one value `V` (the grid of that one point); `field` names
     /// the argument in errors, and START must be at least `min`.

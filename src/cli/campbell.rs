@@ -18,9 +18,10 @@ pub struct CampbellArgs {
     model: ModelArg,
     #[command(flatten)]
     out: OutputArgs,
-    /// Speed grid START:STOP:COUNT [rpm].
-    #[arg(long, default_value_t = rotorcrack::analysis::grid::CAMPBELL_SPEEDS_RPM)]
-    speeds_rpm: rotorcrack::analysis::grid::Grid,
+    /// Speed grid START:STOP:COUNT [rpm] [default: 61 speeds from 0 to 30000 rpm, or to the end
+    /// of the shortest bearing coefficient table].
+    #[arg(long)]
+    speeds_rpm: Option<rotorcrack::analysis::grid::Grid>,
     /// Number of modes to track.
     #[arg(long, default_value_t = 8)]
     modes: usize,
@@ -37,11 +38,14 @@ fn whirl_name(w: rotorcrack::analysis::modal::Whirl) -> String {
 }
 
 pub fn run(a: CampbellArgs) -> Result<()> {
-    let speeds_rpm = a.speeds_rpm.points();
     let (file, label) = load(&a.model)?;
     super::timings::mark("read model");
     let rotor = file.build()?;
     super::timings::mark("build rotor");
+    let speeds_rpm = a
+        .speeds_rpm
+        .unwrap_or_else(|| rotorcrack::analysis::grid::default_campbell_speeds_rpm(&rotor))
+        .points();
     let speeds: Vec<f64> = speeds_rpm.iter().map(|s| s * RAD_S_PER_RPM).collect();
     let opts = CampbellOptions {
         speeds_rad_s: speeds,

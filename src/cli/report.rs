@@ -97,17 +97,7 @@ pub fn run(a: ReportArgs) -> Result<()> {
     };
     let campbell_rpm = match &a.speeds_rpm {
         Some(text) => parse_grid(text)?,
-        None => {
-            // beyond its table a bearing is extrapolated: end where the data end
-            let stop = rotor
-                .definition
-                .bearings
-                .iter()
-                .filter_map(|(_, b)| b.speeds_rad_s.last().map(|s| s / RAD_S_PER_RPM))
-                .filter(|s| *s > 0.0)
-                .fold(30000.0f64, f64::min);
-            (0..61).map(|i| stop * i as f64 / 60.0).collect()
-        }
+        None => rotorcrack::analysis::grid::default_campbell_speeds_rpm(&rotor).points(),
     };
     let name = short_label(&label);
     let mut page = Report::new(
