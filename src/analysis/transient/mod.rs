@@ -66,7 +66,7 @@ use loads::Forcing;
 use reduction::Reduction;
 use simulator::{finite, internal_steps};
 use step_solver::{
-    DenseParts, Effective, MAX_CORRECTIONS, REUSE_TOLERANCE, StepSolver, solve_small, woodbury,
+    DenseParts, Effective, MAX_CORRECTIONS, REUSE_TOLERANCE, StepSolver, solve_small,
 };
 
 /// Internal steps shorter than this \[s\] are taken as a Taylor step of the current motion

@@ -13,7 +13,9 @@ impl Simulator {
         let st = &self.state;
         let get = |v: &[f64], d: Option<usize>| d.map_or(0.0, |r| v[r]);
         let bearings: Vec<BearingCoefficients> = match &self.effective {
-            Some(e) if e.key[0] == st.speed_rad_s => e.bearings.clone(),
+            // the factorisation's bearings, also when a ramp step was solved with it (bearings
+            // tabulated against speed are always refactorised at the step's speed)
+            Some(e) if e.solving[0] == st.speed_rad_s => e.bearings.clone(),
             _ => self
                 .rotor
                 .definition

@@ -26,8 +26,8 @@ pub(super) const KEEP_AFTER: usize = 1;
 /// included) as the Neumann series $x = \sum_k \delta_k$, $\delta_0 = A_0^{-1}b$,
 /// $\delta_k = -A_0^{-1}\Delta S\,\delta_{k-1}$, whose ratio is
 /// $\rho = \|A_0^{-1}\Delta S\| \approx h|\Delta\Omega|\,\|M^{-1}G\|/2$: about 1e-6 per 0.01 rad/s
-/// at h = 1e-4 s, so one correction covers about that much speed. The series stops when the estimated remainder $\|\delta_k\|^2/\|\delta_{k-1}\|$ is
-/// below [`REUSE_TOLERANCE`] × ‖x‖, i.e. the step solves the Newmark equations with a matrix
+/// at h = 1e-4 s, so one correction covers about that much speed. The series stops when the
+/// estimated remainder $\|\delta_k\|^2/\|\delta_{k-1}\|$ is below [`REUSE_TOLERANCE`] × ‖x‖, i.e. the step solves the Newmark equations with a matrix
 /// within 1e-12 of the exact one; a step that needs more than [`KEEP_AFTER`] corrections makes
 /// the next one refactorise at its own speed, and one that does not converge in
 /// [`MAX_CORRECTIONS`] is solved again after refactorising.
@@ -257,6 +257,20 @@ pub(super) fn solve_small(a: &mut [f64], b: &mut [f64], n: usize) -> Result<()> 
     }
     crate::linalg::small_dense::solve_in_place(a, b, n, "breathing update")
         .map_err(|_| Error::numerical("breathing update", "the low-rank correction is singular"))
+}
+
+impl Effective {
+    /// `x` ← the breathing cracks' Woodbury update of `x` = $S^{-1}b$, i.e. $A^{-1}b$ with the
+    /// kernel changes `kernels` of the step (nothing when no kernel changed or there is no crack).
+    pub(super) fn breathe(
+        &self,
+        breathing: &Breathing,
+        kernels: &[Matrix4<f64>],
+        work: &mut [f64],
+        x: &mut [f64],
+    ) -> Result<()> {
+        woodbury(breathing, kernels, &self.w, &self.z, work, x)
+    }
 }
 
 impl Simulator {

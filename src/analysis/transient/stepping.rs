@@ -185,14 +185,7 @@ impl Simulator {
         let eff = self.effective.as_ref().expect("factorised above");
         if !self.breathing.is_empty() {
             self.breathing.kernel_changes(angle1, &mut self.kernels)?;
-            woodbury(
-                &self.breathing,
-                &self.kernels,
-                &eff.w,
-                &eff.z,
-                &mut self.small,
-                rhs,
-            )?;
+            eff.breathe(&self.breathing, &self.kernels, &mut self.small, rhs)?;
         }
         if change != [0.0, 0.0] && !self.correct_ramp(h, change, rhs)? {
             // too far from the factorised speed: factorise at this one and solve again
@@ -230,16 +223,7 @@ impl Simulator {
                 self.k_st.mul_add(-change[1], prev, next);
             }
             lu.solve_in_place(next);
-            if !self.breathing.is_empty() {
-                woodbury(
-                    &self.breathing,
-                    &self.kernels,
-                    &eff.w,
-                    &eff.z,
-                    &mut self.small,
-                    next,
-                )?;
-            }
+            eff.breathe(&self.breathing, &self.kernels, &mut self.small, next)?;
             x.iter_mut().zip(next.iter()).for_each(|(a, d)| *a += d);
             let next_norm = norm(next);
             if !next_norm.is_finite() {
